@@ -1,0 +1,35 @@
+// What one rendered frame holds: linear beauty and the AOVs a compositor expects (depth, normal,
+// albedo, per-bone id). The renderer fills it; io/ writes it as EXR layers or a view-transformed PNG.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace gt::render {
+
+struct FrameBuffers {
+  int width = 0;
+  int height = 0;
+  // All row-major, top row first, interleaved per pixel.
+  std::vector<float> rgba;        // 4 per pixel: linear scene-referred RGB (Rec.709 primaries), alpha coverage
+  std::vector<float> depth;       // 1 per pixel: camera-space distance along the view axis, metres; finite
+                                  // (background = large finite value kBackgroundDepth)
+  std::vector<float> normal;      // 3 per pixel: world-space shading normal of the first hit, 0 for background
+  std::vector<float> albedo;      // 3 per pixel: base colour of the first hit, 0 for background
+  std::vector<uint32_t> bone_id;  // 1 per pixel: 0 = background/prop, 1 + WebXR joint index of the bone hit
+
+  static constexpr float kBackgroundDepth = 1.0e10f;
+
+  void resize(int w, int h) {
+    width = w;
+    height = h;
+    const size_t n = static_cast<size_t>(w) * static_cast<size_t>(h);
+    rgba.assign(4 * n, 0.0f);
+    depth.assign(n, kBackgroundDepth);
+    normal.assign(3 * n, 0.0f);
+    albedo.assign(3 * n, 0.0f);
+    bone_id.assign(n, 0u);
+  }
+};
+
+}  // namespace gt::render

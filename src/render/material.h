@@ -1,0 +1,49 @@
+// glTF 2.0 metallic-roughness material (core spec section 3.9) and its evaluation at a surface point:
+// factors times textures, tangent-space normal mapping, emission. Also the white-clay override used
+// for look development and tests.
+#pragma once
+
+#include "render/texture.h"
+
+#include <Imath/ImathVec.h>
+
+#include <string>
+#include <vector>
+
+namespace gt::render {
+
+struct Material {
+  std::string name;
+  Imath::V4f base_color_factor{1, 1, 1, 1};
+  int base_color_texture = -1;            // index into the scene's textures, -1 none
+  float metallic_factor = 1.0f;
+  float roughness_factor = 1.0f;
+  int metallic_roughness_texture = -1;    // B = metallic, G = roughness (glTF)
+  int normal_texture = -1;
+  float normal_scale = 1.0f;
+  Imath::V3f emissive_factor{0, 0, 0};
+  int emissive_texture = -1;
+  float emissive_strength = 1.0f;         // KHR_materials_emissive_strength
+  bool double_sided = false;
+
+  bool is_emissive() const { return emissive_factor.x > 0 || emissive_factor.y > 0 || emissive_factor.z > 0; }
+  static Material white_clay();           // base colour 0.8, roughness 0.6, dielectric
+};
+
+// A material evaluated at one hit point, in world space.
+struct SurfaceSample {
+  Imath::V3f base_color{0.8f, 0.8f, 0.8f};
+  float metallic = 0.0f;
+  float roughness = 0.5f;
+  Imath::V3f emission{0, 0, 0};          // emitted radiance, W / (sr m^2)
+  Imath::V3f shading_normal{0, 0, 1};    // unit, after normal mapping, facing the incoming ray's side
+  Imath::V3f geometric_normal{0, 0, 1};  // unit, same side as shading_normal
+};
+
+// uv: TEXCOORD_0; n: interpolated unit vertex normal (world); tangent: xyz world tangent, w = bitangent
+// sign (glTF), ignored if zero; ng: unit geometric normal (world); wo: unit direction toward the viewer.
+SurfaceSample evaluate_material(const Material& m, const std::vector<Texture>& textures, const Imath::V2f& uv,
+                                const Imath::V3f& n, const Imath::V4f& tangent, const Imath::V3f& ng,
+                                const Imath::V3f& wo);
+
+}  // namespace gt::render

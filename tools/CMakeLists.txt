@@ -1,0 +1,10 @@
+# Authoring and benchmark programs; they link the project's libraries rather than re-implement them.
+# Each tools/<name>.cpp becomes build/tools/<name>.
+file(GLOB _tools CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(_t IN LISTS _tools)
+  get_filename_component(_n ${_t} NAME_WE)
+  add_executable(${_n} ${_t})
+  target_compile_options(${_n} PRIVATE ${GT_WARNINGS})
+  target_link_libraries(${_n} PRIVATE gt_io gt_render gt_motion gt_decode gt_hand CLI11::CLI11 TBB::tbb)
+endforeach()
+find_package(benchmark CONFIG QUIET)
