@@ -17,7 +17,9 @@ struct BsdfSample {
 
 class Bsdf {
  public:
-  Bsdf(const SurfaceSample& s, const Imath::V3f& wo);
+  // multiple_scattering: add Kulla-Conty (2017) energy compensation so rough metals do not lose
+  // energy to multiple bounces between microfacets (off only for measurements).
+  Bsdf(const SurfaceSample& s, const Imath::V3f& wo, bool multiple_scattering = true);
 
   // f(wo, wi) * |cos theta_i| (zero below the geometric horizon).
   Imath::V3f eval(const Imath::V3f& wi) const;
@@ -35,6 +37,24 @@ class Bsdf {
   Imath::V3f t_, b_, n_;  // shading frame
   float alpha_;           // GGX roughness alpha = roughness^2 (clamped)
   float spec_weight_;     // lobe selection probability for the specular lobe
+  // Cached at construction (see bsdf.cpp): geometric normal, wo in the local frame, Fresnel F0,
+  // multiple-scattering colour factor, GGX albedo (F = 1) at wo and the diffuse layer's terms.
+  Imath::V3f ng_{0, 0, 1};
+  Imath::V3f wo_local_{0, 0, 1};
+  Imath::V3f f0_{0.04f, 0.04f, 0.04f};
+  Imath::V3f ms_color_{0, 0, 0};
+  Imath::V3f diffuse_color_{0, 0, 0};
+  float e_o_ = 1.0f, e_avg_ = 1.0f;        // single-scatter GGX albedo (F = 1) at wo, cosine average
+  float ed_o_ = 0.0f, ed_avg_ = 0.0f;      // dielectric specular albedo seen by the diffuse layer
+  float table_r_ = 0.0f;                   // sqrt(alpha): the tables' roughness coordinate
+  bool ms_ = true;
+
+  float spec_albedo_dielectric(float mu) const;
 };
+
+// Single-scattering GGX directional albedo for Fresnel = 1 (the Kulla-Conty E(mu)), from the table
+// computed once at first use; exposed for tests and documentation.
+float ggx_directional_albedo(float mu, float alpha);
+float ggx_average_albedo(float alpha);
 
 }  // namespace gt::render

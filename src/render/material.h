@@ -46,4 +46,12 @@ SurfaceSample evaluate_material(const Material& m, const std::vector<Texture>& t
                                 const Imath::V3f& n, const Imath::V4f& tangent, const Imath::V3f& ng,
                                 const Imath::V3f& wo);
 
+// Tangent of a triangle from its uv derivatives, in glTF's convention (xyz = dP/du orthogonalised
+// against n, w = sign so that w * cross(n, t) = -dP/dv, i.e. toward the image's top row as in
+// MikkTSpace-exported glTF). Returns zero if the uv mapping is degenerate. The glTF loader uses it
+// to fill Mesh::tangents when a normal-mapped primitive has none; the renderer may use it per hit.
+Imath::V4f triangle_tangent(const Imath::V3f& p0, const Imath::V3f& p1, const Imath::V3f& p2,
+                            const Imath::V2f& uv0, const Imath::V2f& uv1, const Imath::V2f& uv2,
+                            const Imath::V3f& n);
+
 }  // namespace gt::render

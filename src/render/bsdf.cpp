@@ -1,0 +1,262 @@
+// glTF metallic-roughness BSDF (glTF 2.0 spec appendix B): GGX specular with Smith height-correlated G2
+// and Schlick Fresnel, Kulla-Conty (2017) multiple-scattering compensation, and a Lambertian base layered
+// under the dielectric specular with albedo scaling (1 - E(mu_o)) (1 - E(mu_i)) / (1 - E_avg), which is
+// reciprocal and sums with the specular to exactly the base colour's energy. Sampling: GGX visible normals
+// (Heitz 2018) or cosine-weighted, picked by estimated lobe albedo; pdf() is the exact mixture density.
+#include "render/bsdf.h"
+
+#include "render/microfacet.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace gt::render {
+
+namespace {
+
+using Imath::V3f;
+
+// Albedo tables over (mu = cos theta_o, r = sqrt(alpha)): Ea for Fresnel = 1, Eb for Fresnel = (1 - wo.m)^5,
+// so Schlick's E(F0) = F0 Ea + (1 - F0) Eb.
+constexpr int kMuRes = 32;
+constexpr int kRRes = 32;
+constexpr int kTableSamples = 1024;
+
+struct AlbedoTables {
+  std::array<float, kMuRes * kRRes> ea{}, eb{};
+  std::array<float, kRRes> ea_avg{}, eb_avg{};
+};
+
+float radical_inverse2(uint32_t i) {
+  i = (i << 16u) | (i >> 16u);
+  i = ((i & 0x55555555u) << 1u) | ((i & 0xAAAAAAAAu) >> 1u);
+  i = ((i & 0x33333333u) << 2u) | ((i & 0xCCCCCCCCu) >> 2u);
+  i = ((i & 0x0F0F0F0Fu) << 4u) | ((i & 0xF0F0F0F0u) >> 4u);
+  i = ((i & 0x00FF00FFu) << 8u) | ((i & 0xFF00FF00u) >> 8u);
+  return static_cast<float>(i) * 2.3283064365386963e-10f;
+}
+
+float node_alpha(int ri) {
+  const float r = static_cast<float>(ri) / (kRRes - 1);
+  return std::max(ggx::kMinAlpha, r * r);
+}
+
+// 2 * integral of the piecewise-linear interpolant of e(mu) times mu over [0, 1] (exact for the
+// interpolant, so the compensation lobes integrate to exactly what the lookups promise).
+float cosine_average(const float* e) {
+  double sum = 0.0;
+  const double h = 1.0 / (kMuRes - 1);
+  for (int i = 0; i + 1 < kMuRes; ++i) {
+    const double m0 = i * h, m1 = (i + 1) * h;
+    sum += h * (e[i] * (2.0 * m0 + m1) + e[i + 1] * (m0 + 2.0 * m1)) / 6.0;
+  }
+  return static_cast<float>(2.0 * sum);
+}
+
+AlbedoTables build_tables() {
+  AlbedoTables t;
+  for (int ri = 0; ri < kRRes; ++ri) {
+    const float alpha = node_alpha(ri);
+    std::array<float, kMuRes> col_a{}, col_b{};
+    for (int mi = 0; mi < kMuRes; ++mi) {
+      const float mu = std::max(1.0e-3f, static_cast<float>(mi) / (kMuRes - 1));
+      const V3f wo(std::sqrt(1.0f - mu * mu), 0.0f, mu);
+      const float g1o = ggx::G1(wo, alpha);
+      double sa = 0.0, sb = 0.0;
+      for (int k = 0; k < kTableSamples; ++k) {
+        const float u1 = (k + 0.5f) / kTableSamples, u2 = radical_inverse2(static_cast<uint32_t>(k));
+        const V3f m = ggx::sample_visible_normal(wo, alpha, u1, u2);
+        const float om = wo.dot(m);
+        const V3f wi = 2.0f * om * m - wo;
+        if (wi.z <= 0.0f || om <= 0.0f) continue;
+        // VNDF estimator of the albedo: f cos / pdf = F G2 / G1(wo).
+        const float w = ggx::G2(wo, wi, alpha) / g1o;
+        const float s = std::pow(1.0f - om, 5.0f);
+        sa += w;
+        sb += w * s;
+      }
+      col_a[mi] = static_cast<float>(sa / kTableSamples);
+      col_b[mi] = static_cast<float>(sb / kTableSamples);
+      t.ea[mi * kRRes + ri] = col_a[mi];
+      t.eb[mi * kRRes + ri] = col_b[mi];
+    }
+    t.ea_avg[ri] = cosine_average(col_a.data());
+    t.eb_avg[ri] = cosine_average(col_b.data());
+  }
+  return t;
+}
+
+const AlbedoTables& tables() {
+  static const AlbedoTables t = build_tables();
+  return t;
+}
+
+float lookup2(const std::array<float, kMuRes * kRRes>& a, float mu, float r) {
+  const float x = std::clamp(mu, 0.0f, 1.0f) * (kMuRes - 1);
+  const float y = std::clamp(r, 0.0f, 1.0f) * (kRRes - 1);
+  const int x0 = std::min(static_cast<int>(x), kMuRes - 2), y0 = std::min(static_cast<int>(y), kRRes - 2);
+  const float fx = x - x0, fy = y - y0;
+  const float v00 = a[x0 * kRRes + y0], v01 = a[x0 * kRRes + y0 + 1];
+  const float v10 = a[(x0 + 1) * kRRes + y0], v11 = a[(x0 + 1) * kRRes + y0 + 1];
+  return (1 - fx) * ((1 - fy) * v00 + fy * v01) + fx * ((1 - fy) * v10 + fy * v11);
+}
+
+float lookup1(const std::array<float, kRRes>& a, float r) {
+  const float y = std::clamp(r, 0.0f, 1.0f) * (kRRes - 1);
+  const int y0 = std::min(static_cast<int>(y), kRRes - 2);
+  const float fy = y - y0;
+  return (1 - fy) * a[y0] + fy * a[y0 + 1];
+}
+
+float luminance(const V3f& c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
+
+V3f schlick(const V3f& f0, float c) {
+  const float s = std::pow(std::clamp(1.0f - c, 0.0f, 1.0f), 5.0f);
+  return f0 + (V3f(1.0f) - f0) * s;
+}
+
+constexpr float kDielectricF0 = 0.04f;  // ior 1.5, glTF
+
+}  // namespace
+
+float ggx_directional_albedo(float mu, float alpha) {
+  return lookup2(tables().ea, mu, std::sqrt(std::max(alpha, ggx::kMinAlpha)));
+}
+
+float ggx_average_albedo(float alpha) { return lookup1(tables().ea_avg, std::sqrt(std::max(alpha, ggx::kMinAlpha))); }
+
+float Bsdf::spec_albedo_dielectric(float mu) const {
+  const AlbedoTables& t = tables();
+  const float ea = lookup2(t.ea, mu, table_r_), eb = lookup2(t.eb, mu, table_r_);
+  float e = kDielectricF0 * ea + (1.0f - kDielectricF0) * eb;
+  if (ms_) {
+    const float f_avg = kDielectricF0 + (1.0f - kDielectricF0) / 21.0f;
+    const float f_ms = f_avg * f_avg * e_avg_ / (1.0f - f_avg * (1.0f - e_avg_));
+    e += f_ms * (1.0f - ea);
+  }
+  return std::clamp(e, 0.0f, 1.0f);
+}
+
+Bsdf::Bsdf(const SurfaceSample& s, const V3f& wo, bool multiple_scattering) : s_(s), wo_(wo), ms_(multiple_scattering) {
+  ng_ = s.geometric_normal;
+  n_ = s.shading_normal;
+  // An interpolated or normal-mapped normal can face away from the viewer although the geometric
+  // normal does not; bend it just enough that wo is above the shading horizon.
+  const float d = wo.dot(n_);
+  if (d < 1.0e-2f) n_ = (n_ + (1.0e-2f - d) * wo).normalized();
+  // Orthonormal basis (Duff et al. 2017).
+  const float sign = std::copysign(1.0f, n_.z);
+  const float a = -1.0f / (sign + n_.z);
+  const float b = n_.x * n_.y * a;
+  t_ = V3f(1.0f + sign * n_.x * n_.x * a, sign * b, -sign * n_.x);
+  b_ = V3f(b, sign + n_.y * n_.y * a, -n_.y);
+  wo_local_ = V3f(wo.dot(t_), wo.dot(b_), std::max(1.0e-4f, wo.dot(n_)));
+
+  const float metallic = std::clamp(s.metallic, 0.0f, 1.0f);
+  const float roughness = std::clamp(s.roughness, 0.0f, 1.0f);
+  alpha_ = std::max(ggx::kMinAlpha, roughness * roughness);
+  table_r_ = std::sqrt(alpha_);
+  V3f base(std::clamp(s.base_color.x, 0.0f, 1.0f), std::clamp(s.base_color.y, 0.0f, 1.0f),
+           std::clamp(s.base_color.z, 0.0f, 1.0f));
+  f0_ = V3f(kDielectricF0) * (1.0f - metallic) + base * metallic;
+
+  const AlbedoTables& t = tables();
+  const float mu_o = wo_local_.z;
+  e_o_ = lookup2(t.ea, mu_o, table_r_);
+  e_avg_ = lookup1(t.ea_avg, table_r_);
+  const float eb_o = lookup2(t.eb, mu_o, table_r_);
+  if (ms_ && 1.0f - e_avg_ > 1.0e-4f) {
+    // Kulla-Conty Fresnel factor per channel; F_avg of Schlick is F0 + (1 - F0) / 21.
+    for (int c = 0; c < 3; ++c) {
+      const float f_avg = f0_[c] + (1.0f - f0_[c]) / 21.0f;
+      ms_color_[c] = f_avg * f_avg * e_avg_ / (1.0f - f_avg * (1.0f - e_avg_));
+    }
+  } else {
+    ms_color_ = V3f(0.0f);
+  }
+  ed_o_ = spec_albedo_dielectric(mu_o);
+  {
+    const float f_avg = kDielectricF0 + (1.0f - kDielectricF0) / 21.0f;
+    float e = kDielectricF0 * lookup1(t.ea_avg, table_r_) + (1.0f - kDielectricF0) * lookup1(t.eb_avg, table_r_);
+    if (ms_) e += f_avg * f_avg * e_avg_ / (1.0f - f_avg * (1.0f - e_avg_)) * (1.0f - e_avg_);
+    ed_avg_ = std::clamp(e, 0.0f, 1.0f - 1.0e-4f);
+  }
+  diffuse_color_ = base * (1.0f - metallic);
+
+  // Lobe selection by estimated albedo at wo.
+  const V3f spec_ss = f0_ * (e_o_ - eb_o) + V3f(eb_o);
+  const float w_spec = luminance(spec_ss);
+  const float w_cos = luminance(ms_color_) * (1.0f - e_o_) + luminance(diffuse_color_) * (1.0f - ed_o_);
+  if (w_cos <= 0.0f) {
+    spec_weight_ = 1.0f;
+  } else if (w_spec <= 0.0f) {
+    spec_weight_ = 0.0f;
+  } else {
+    spec_weight_ = std::clamp(w_spec / (w_spec + w_cos), 0.05f, 0.95f);
+  }
+}
+
+V3f Bsdf::eval(const V3f& wi) const {
+  if (wi.dot(ng_) <= 0.0f) return V3f(0.0f);
+  const V3f l(wi.dot(t_), wi.dot(b_), wi.dot(n_));
+  if (l.z <= 0.0f) return V3f(0.0f);
+  const V3f& o = wo_local_;
+  V3f result(0.0f);
+  // Single-scattering specular: F D G2 / (4 cos_o cos_i), times cos_i.
+  V3f h = o + l;
+  const float hl = h.length();
+  if (hl > 0.0f) {
+    h /= hl;
+    const float d = ggx::D(h, alpha_);
+    if (d > 0.0f) result += schlick(f0_, o.dot(h)) * (d * ggx::G2(o, l, alpha_) / (4.0f * o.z));
+  }
+  const float cos_pi = l.z / ggx::kPi;
+  if (ms_color_ != V3f(0.0f)) {
+    const float e_i = lookup2(tables().ea, l.z, table_r_);
+    result += ms_color_ * ((1.0f - e_o_) * (1.0f - e_i) / (1.0f - e_avg_) * cos_pi);
+  }
+  if (diffuse_color_ != V3f(0.0f)) {
+    const float ed_i = spec_albedo_dielectric(l.z);
+    result += diffuse_color_ * ((1.0f - ed_o_) * (1.0f - ed_i) / (1.0f - ed_avg_) * cos_pi);
+  }
+  return result;
+}
+
+float Bsdf::pdf(const V3f& wi) const {
+  if (wi.dot(ng_) <= 0.0f) return 0.0f;
+  const V3f l(wi.dot(t_), wi.dot(b_), wi.dot(n_));
+  if (l.z <= 0.0f) return 0.0f;
+  float p = 0.0f;
+  if (spec_weight_ > 0.0f) p += spec_weight_ * ggx::reflected_pdf(wo_local_, l, alpha_);
+  if (spec_weight_ < 1.0f) p += (1.0f - spec_weight_) * l.z / ggx::kPi;
+  return p;
+}
+
+bool Bsdf::sample(float u_lobe, const Imath::V2f& u, BsdfSample& out) const {
+  V3f l;
+  if (u_lobe < spec_weight_) {
+    const V3f m = ggx::sample_visible_normal(wo_local_, alpha_, u.x, u.y);
+    l = 2.0f * wo_local_.dot(m) * m - wo_local_;
+  } else {
+    const float r = std::sqrt(u.x), phi = 2.0f * ggx::kPi * u.y;
+    l = V3f(r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0f, 1.0f - u.x)));
+  }
+  if (l.z <= 0.0f) return false;
+  const V3f wi = (l.x * t_ + l.y * b_ + l.z * n_).normalized();
+  const float p = pdf(wi);
+  if (!(p > 0.0f)) return false;
+  out.wi = wi;
+  out.pdf = p;
+  out.weight = eval(wi) / p;
+  return true;
+}
+
+V3f Bsdf::albedo() const {
+  const float m = std::clamp(s_.metallic, 0.0f, 1.0f);
+  const float eb_o = lookup2(tables().eb, wo_local_.z, table_r_);
+  const V3f metal = f0_ * (e_o_ - eb_o) + V3f(eb_o) + ms_color_ * (1.0f - e_o_);
+  return diffuse_color_ + metal * m;
+}
+
+}  // namespace gt::render
