@@ -1,0 +1,180 @@
+#!/bin/bash
+# slurm-render.sh: render a gesturetrace sequence on a Slurm farm as one job array, one task per chunk
+# of frames (issue 7). Each task runs `gesturetrace render SCENE -o DIR --frames A-B --skip-existing`
+# with --threads from SLURM_CPUS_PER_TASK; because every sample is hashed from (seed, frame, pixel,
+# sample), the frames are bit-identical to a single-machine render. Resubmitting the same command
+# renders only the frames that are missing. README-farm.md explains cluster use and scaling.
+set -u
+
+usage() {
+  cat <<'EOF'
+usage: slurm-render.sh SCENE -o DIR [options] [--] [extra render args...]
+  -o DIR                output folder (on a filesystem every node shares); logs go to DIR/logs/
+  --frames A-B          frames to render (default: `gesturetrace render SCENE --list-frames`)
+  --chunk N             frames per array task (default 10); array task id = first frame of its chunk
+  --cpus-per-task N     CPUs per task, passed to gesturetrace as --threads (default 1)
+  --partition P         Slurm partition
+  --time T              Slurm time limit per task (e.g. 00:30:00)
+  --wait                wait for the array (sbatch --wait); exit 1 if a chunk failed or a frame is missing
+  --check               submit nothing: report missing frames of --frames in DIR (exit 1 if any)
+  --dry-run             print the sbatch command and the task script, submit nothing
+  --gesturetrace BIN    the gesturetrace binary, same path on every node
+                        (default: $GESTURETRACE, else build/gesturetrace next to tools/, else PATH)
+Any other arguments (e.g. --spp 4 --resolution 64x48) are passed to every `gesturetrace render`.
+Exit: 0 ok, 1 a chunk failed or frames are missing, 2 usage error or submission failed.
+EOF
+}
+
+die() { echo "slurm-render: $*" >&2; exit 2; }
+abspath() { case $1 in /*) printf '%s' "$1";; *) printf '%s/%s' "$PWD" "$1";; esac; }
+
+[ $# -ge 1 ] || { usage >&2; exit 2; }
+case $1 in -h|--help) usage; exit 0;; -*) die "the first argument must be the scene file (see --help)";; esac
+scene=$(abspath "$1"); shift
+out="" frames="" chunk=10 cpus=1 partition="" time_limit="" wait=0 dry=0 check=0 bin="${GESTURETRACE:-}"
+extra=()
+need() { [ $# -ge 2 ] && [ -n "$2" ] || die "$1 needs a value"; }
+while [ $# -gt 0 ]; do
+  case $1 in
+    -o|--output) need "$@"; out=$2; shift 2;;
+    --frames) need "$@"; frames=$2; shift 2;;
+    --chunk) need "$@"; chunk=$2; shift 2;;
+    --cpus-per-task) need "$@"; cpus=$2; shift 2;;
+    --partition) need "$@"; partition=$2; shift 2;;
+    --time) need "$@"; time_limit=$2; shift 2;;
+    --gesturetrace) need "$@"; bin=$2; shift 2;;
+    --wait) wait=1; shift;;
+    --check) check=1; shift;;
+    --dry-run) dry=1; shift;;
+    -h|--help) usage; exit 0;;
+    --) shift; extra+=("$@"); break;;
+    --threads|--skip-existing|--list-frames|--frames=*|--threads=*)
+      die "$1 is set by slurm-render.sh itself";;
+    *) extra+=("$1"); shift;;
+  esac
+done
+[ -f "$scene" ] || die "scene '$scene' does not exist"
+[ -n "$out" ] || die "-o DIR is required"
+out=$(abspath "$out")
+[[ $chunk =~ ^[1-9][0-9]*$ ]] || die "--chunk must be a positive integer, got '$chunk'"
+[[ $cpus =~ ^[1-9][0-9]*$ ]] || die "--cpus-per-task must be a positive integer, got '$cpus'"
+
+if [ -z "$bin" ]; then
+  here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+  if [ -x "$here/../build/gesturetrace" ]; then bin="$here/../build/gesturetrace"
+  else bin=$(command -v gesturetrace) || die "no gesturetrace binary: pass --gesturetrace BIN"; fi
+fi
+[ -x "$bin" ] || die "gesturetrace binary '$bin' is not executable"
+bin=$(abspath "$bin")
+
+if [ -z "$frames" ]; then
+  frames=$("$bin" render "$scene" --list-frames) || die "'$bin render $scene --list-frames' failed"
+  frames=$(printf '%s' "$frames" | tr -d '[:space:]')
+fi
+[[ $frames =~ ^([0-9]+)-([0-9]+)$ ]] || die "--frames must be A-B, got '$frames'"
+first=$((10#${BASH_REMATCH[1]})) last=$((10#${BASH_REMATCH[2]}))
+[ "$first" -ge 1 ] && [ "$first" -le "$last" ] || die "bad frame range $frames"
+
+# Frames present in DIR: a non-empty regular file <name>.<frame, at least 4 digits>.exr|png. Temp files
+# the renderer writes before its rename never end in that pattern, and a directory never counts.
+missing_frames() {
+  declare -A have=()
+  local f n
+  while IFS= read -r f; do
+    n=${f%.*}; n=${n##*.}
+    have[$((10#$n))]=1
+  done < <(find "$out" -maxdepth 1 -type f -size +0 \( -name '*.[0-9][0-9][0-9][0-9]*.exr' \
+             -o -name '*.[0-9][0-9][0-9][0-9]*.png' \) -printf '%f\n' 2>/dev/null | grep -E '\.[0-9]{4,}\.(exr|png)$')
+  for ((f = first; f <= last; f++)); do [ -n "${have[$f]:-}" ] || printf '%d\n' "$f"; done
+}
+
+# Collapses a sorted list of frame numbers into "3-5 9 12-14".
+ranges() { awk 'NR==1{a=b=$1;next} $1==b+1{b=$1;next} {printf "%s ", (a==b?a:a"-"b); a=b=$1}
+                END{if(NR) printf "%s", (a==b?a:a"-"b)}'; }
+
+if [ $check = 1 ]; then
+  miss=$(missing_frames)
+  if [ -n "$miss" ]; then
+    echo "slurm-render: $(printf '%s\n' "$miss" | wc -l) of $((last - first + 1)) frames missing in $out: $(printf '%s\n' "$miss" | ranges)"
+    exit 1
+  fi
+  echo "slurm-render: all $((last - first + 1)) frames $first-$last present in $out"
+  exit 0
+fi
+
+# The task script: baked-in absolute paths (nodes share the filesystem), chunk bounds from the array.
+q() { printf '%q' "$1"; }
+extra_q=""
+for a in ${extra[@]+"${extra[@]}"}; do extra_q+=" $(q "$a")"; done
+task_script=$(cat <<EOF
+#!/bin/bash
+# gesturetrace farm task (generated by tools/slurm-render.sh): renders frames TASK_ID..TASK_ID+STEP-1.
+set -u
+first=\$SLURM_ARRAY_TASK_ID
+last=\$((first + \${SLURM_ARRAY_TASK_STEP:-$chunk} - 1))
+[ \$last -le $last ] || last=$last
+threads=\${SLURM_CPUS_PER_TASK:-1}
+echo "gesturetrace farm: job \${SLURM_ARRAY_JOB_ID} task \${SLURM_ARRAY_TASK_ID} frames \$first-\$last on \$(hostname), \$threads threads"
+t0=\$(date +%s.%N)
+$(q "$bin") render $(q "$scene") -o $(q "$out") --frames \$first-\$last --threads \$threads --skip-existing$extra_q
+rc=\$?
+t1=\$(date +%s.%N)
+status=$(q "$out/logs/status")/\${SLURM_ARRAY_JOB_ID}_\$first.rc
+echo "\$rc \$first-\$last \$(hostname) \$(awk -v a=\$t0 -v b=\$t1 'BEGIN{printf "%.3f", b-a}')" > "\$status.tmp.\$\$" && mv -f "\$status.tmp.\$\$" "\$status"
+echo "gesturetrace farm: frames \$first-\$last exit \$rc"
+exit \$rc
+EOF
+)
+
+sb=(sbatch --parsable --job-name="gt-$(basename "$scene" .json)" --array="$first-$last:$chunk"
+    --cpus-per-task="$cpus" --ntasks=1 --chdir="$out" --output="$out/logs/%A_%a.log")
+[ -n "$partition" ] && sb+=(--partition="$partition")
+[ -n "$time_limit" ] && sb+=(--time="$time_limit")
+[ $wait = 1 ] && sb+=(--wait)
+
+if [ $dry = 1 ]; then
+  printf '%q ' "${sb[@]}"; printf '<<'"'"'TASK'"'"'\n%s\nTASK\n' "$task_script"
+  exit 0
+fi
+
+command -v sbatch >/dev/null || die "sbatch not found (is slurm-client installed?)"
+mkdir -p "$out/logs/status" || die "cannot create $out/logs/status"
+nchunks=$(( (last - first) / chunk + 1 ))
+echo "slurm-render: frames $first-$last in $nchunks chunks of $chunk, $cpus CPUs each -> $out" >&2
+sbout=$(printf '%s\n' "$task_script" | "${sb[@]}")
+sbrc=$?
+job=$(printf '%s\n' "$sbout" | grep -Eo '^[0-9]+' | head -n1)
+[ -n "$job" ] || die "sbatch failed (exit $sbrc): $sbout"
+echo "slurm-render: submitted job array $job; logs in $out/logs/${job}_<first frame>.log" >&2
+if [ $wait = 0 ]; then
+  echo "$job"
+  exit 0
+fi
+
+# --wait: each task left <job>_<first>.rc; a missing one means the task never ran or was killed.
+fail=0
+for ((c = first; c <= last; c += chunk)); do
+  e=$((c + chunk - 1)); [ $e -le $last ] || e=$last
+  st="$out/logs/status/${job}_$c.rc"
+  if [ ! -f "$st" ]; then
+    echo "slurm-render: chunk $c-$e left no status (cancelled, timed out or killed); see $out/logs/${job}_$c.log" >&2
+    fail=1
+  else
+    read -r rc _ host secs < "$st"
+    if [ "$rc" != 0 ]; then
+      echo "slurm-render: chunk $c-$e failed on $host with exit $rc; see $out/logs/${job}_$c.log" >&2
+      fail=1
+    fi
+  fi
+done
+miss=$(missing_frames)
+if [ -n "$miss" ]; then
+  echo "slurm-render: $(printf '%s\n' "$miss" | wc -l) frames missing: $(printf '%s\n' "$miss" | ranges); resubmit the same command to render only those" >&2
+  fail=1
+fi
+if [ $fail = 0 ] && [ $sbrc != 0 ]; then
+  echo "slurm-render: sbatch --wait exited $sbrc" >&2
+  fail=1
+fi
+[ $fail = 0 ] && echo "slurm-render: job $job done, all $((last - first + 1)) frames present in $out" >&2
+exit $fail
