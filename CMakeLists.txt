@@ -50,6 +50,12 @@ set(GT_WARNINGS -Wall -Wextra -Wno-missing-field-initializers)
 # gt_module(NAME DEPS...): a static library from src/NAME/*.cpp, include root src/.
 function(gt_module name)
   file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp)
+  if(NOT _src)  # a module still being written: header-only for now
+    add_library(gt_${name} INTERFACE)
+    target_include_directories(gt_${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+    target_link_libraries(gt_${name} INTERFACE ${ARGN})
+    return()
+  endif()
   add_library(gt_${name} STATIC ${_src})
   target_include_directories(gt_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_compile_options(gt_${name} PRIVATE ${GT_WARNINGS})

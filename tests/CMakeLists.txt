@@ -12,6 +12,7 @@ function(gt_test_suite name)
   endif()
   add_executable(test_${name} ${_src})
   target_link_libraries(test_${name} PRIVATE ${ARGN} GTest::gtest_main)
+  target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(test_${name} PRIVATE ${GT_WARNINGS})
   target_compile_definitions(test_${name} PRIVATE
     GT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

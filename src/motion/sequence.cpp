@@ -1,0 +1,211 @@
+// Laying a gesture sequence on minor frames and evaluating the motion model (paper section 3):
+// delta = (final - start) / s per minor frame, for every joint angle and every finger's rotation.
+#include "motion/sequence.h"
+
+#include "common/input_error.h"
+#include "motion/json_file.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace gt::motion {
+
+HandPose interpolate(const HandPose& from, const HandPose& to, double progress) {
+  if (progress >= 1.0) return to;  // arrive exactly, whatever rounding the steps had
+  if (progress <= 0.0) return from;
+  HandPose out;
+  for (int f = 0; f < kFingerCount; ++f) {
+    for (int k = 0; k < kFlexJointsPerFinger; ++k) {
+      const double a = from.fingers[f].flex_rad[k], b = to.fingers[f].flex_rad[k];
+      out.fingers[f].flex_rad[k] = a + progress * (b - a);
+    }
+    const double a = from.fingers[f].spread_rad, b = to.fingers[f].spread_rad;
+    out.fingers[f].spread_rad = a + progress * (b - a);
+  }
+  return out;
+}
+
+Sequence::Sequence(const GestureLibrary* library, std::vector<SequenceStep> steps)
+    : library_(library), steps_(std::move(steps)) {
+  if (!library_ || steps_.empty()) throw std::invalid_argument("a sequence needs at least one gesture");
+  // Frame 1 shows the first gesture, then it is held; each later step moves for s frames
+  // (arriving on the s-th) and holds.
+  int frame = 1;
+  arrive_frame_.resize(steps_.size());
+  for (size_t i = 0; i < steps_.size(); ++i) {
+    const auto& st = steps_[i];
+    if (st.gesture < 0 || static_cast<size_t>(st.gesture) >= library_->size())
+      throw std::invalid_argument("sequence step names a gesture outside the library");
+    if (i > 0 && st.minor_frames < 1) throw std::invalid_argument("minor_frames must be at least 1");
+    if (st.hold_frames < 0) throw std::invalid_argument("hold_frames must not be negative");
+    if (i > 0) frame += st.minor_frames;
+    arrive_frame_[i] = frame;
+    frame += st.hold_frames;
+  }
+  frame_count_ = frame;
+}
+
+FrameState Sequence::state(int frame) const {
+  frame = std::clamp(frame, 1, frame_count_);
+  FrameState st;
+  st.frame = frame;
+  // The step whose transition or hold contains this frame: the first step arriving at or after it
+  // (moving toward it), unless the frame lies in the hold after an arrival.
+  size_t i = 0;
+  while (i + 1 < steps_.size() && frame > arrive_frame_[i] + steps_[i].hold_frames) ++i;
+  st.step = static_cast<int>(i);
+  st.to_gesture = steps_[i].gesture;
+  if (frame > arrive_frame_[i] || i == 0) {
+    st.from_gesture = st.to_gesture;
+    st.k = 0;
+    st.s = 0;
+  } else {
+    st.from_gesture = steps_[i - 1].gesture;
+    st.s = steps_[i].minor_frames;
+    st.k = st.s - (arrive_frame_[i] - frame);
+  }
+  return st;
+}
+
+HandPose Sequence::pose(double frame) const {
+  frame = std::clamp(frame, 1.0, static_cast<double>(frame_count_));
+  size_t i = 0;
+  while (i + 1 < steps_.size() && frame > arrive_frame_[i] + steps_[i].hold_frames) ++i;
+  const auto& to = library_->gestures()[steps_[i].gesture].pose;
+  if (i == 0 || frame >= arrive_frame_[i]) return to;
+  const auto& from = library_->gestures()[steps_[i - 1].gesture].pose;
+  const int s = steps_[i].minor_frames;
+  const double k = s - (arrive_frame_[i] - frame);  // minor frames done, fractional between frames
+  return interpolate(from, to, timing_progress(steps_[i].timing, k / s));
+}
+
+std::string Sequence::describe(int frame) const {
+  const FrameState st = state(frame);
+  const auto& g = library_->gestures();
+  if (st.holding()) return g[st.to_gesture].name;
+  return g[st.from_gesture].name + "->" + g[st.to_gesture].name;
+}
+
+std::vector<int> random_gestures(const std::vector<int>& pool, int count, uint64_t seed) {
+  // splitmix64: tiny, fully specified, identical on every platform (std distributions are not).
+  auto next = [&seed]() {
+    uint64_t z = (seed += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  };
+  std::vector<int> out;
+  out.reserve(count);
+  for (int i = 0; i < count; ++i) {
+    if (pool.size() == 1) {
+      out.push_back(pool[0]);
+      continue;
+    }
+    int g;
+    do {
+      g = pool[next() % pool.size()];
+    } while (!out.empty() && g == out.back());
+    out.push_back(g);
+  }
+  return out;
+}
+
+namespace {
+
+int read_int(const nlohmann::json& obj, const char* key, int fallback, int min, const std::string& file,
+             const std::string& ptr) {
+  if (!obj.contains(key)) return fallback;
+  const auto& v = obj[key];
+  if (!v.is_number_integer()) throw InputError(file, ptr + "/" + key, "expected an integer");
+  const auto x = v.get<long long>();
+  if (x < min || x > 1000000)
+    throw InputError(file, ptr + "/" + key, "expected an integer in [" + std::to_string(min) + ", 1000000], got " +
+                                                std::to_string(x));
+  return static_cast<int>(x);
+}
+
+Timing read_timing(const nlohmann::json& obj, Timing fallback, const std::string& file, const std::string& ptr) {
+  if (!obj.contains("timing")) return fallback;
+  const auto& v = obj["timing"];
+  if (!v.is_string()) throw InputError(file, ptr + "/timing", "expected \"linear\" or \"minimum-jerk\"");
+  const auto t = parse_timing(v.get<std::string>());
+  if (!t)
+    throw InputError(file, ptr + "/timing",
+                     "unknown timing '" + v.get<std::string>() + "' (expected \"linear\" or \"minimum-jerk\")");
+  return *t;
+}
+
+int gesture_index(const nlohmann::json& v, const GestureLibrary& library, const std::string& file,
+                  const std::string& ptr) {
+  if (!v.is_string()) throw InputError(file, ptr, "expected a gesture name");
+  const int g = library.index_of(v.get<std::string>());
+  if (g < 0) {
+    std::string known;
+    for (const auto& x : library.gestures()) known += (known.empty() ? "" : ", ") + x.name;
+    throw InputError(file, ptr, "unknown gesture '" + v.get<std::string>() + "' (the library " + library.source() +
+                                    " has: " + known + ")");
+  }
+  return g;
+}
+
+}  // namespace
+
+Sequence parse_sequence(const nlohmann::json& sec, const GestureLibrary& library, const std::string& file,
+                        const std::string& ptr) {
+  if (!sec.is_object()) throw InputError(file, ptr, "expected a sequence object");
+  reject_unknown_keys(sec, {"gestures", "random", "minor_frames", "hold_frames", "timing"}, file, ptr);
+  const int s = read_int(sec, "minor_frames", 24, 1, file, ptr);
+  const int hold = read_int(sec, "hold_frames", 0, 0, file, ptr);
+  const Timing timing = read_timing(sec, Timing::Linear, file, ptr);
+  std::vector<SequenceStep> steps;
+  const bool has_list = sec.contains("gestures"), has_random = sec.contains("random");
+  if (has_list == has_random) throw InputError(file, ptr, "expected exactly one of \"gestures\" or \"random\"");
+  if (has_list) {
+    const auto& list = sec["gestures"];
+    if (!list.is_array() || list.empty()) throw InputError(file, ptr + "/gestures", "expected a non-empty array");
+    for (size_t i = 0; i < list.size(); ++i) {
+      const std::string p = ptr + "/gestures/" + std::to_string(i);
+      const auto& e = list[i];
+      SequenceStep st{0, s, hold, timing};
+      if (e.is_object()) {
+        reject_unknown_keys(e, {"gesture", "minor_frames", "hold_frames", "timing"}, file, p);
+        if (!e.contains("gesture")) throw InputError(file, p + "/gesture", "missing gesture name");
+        st.gesture = gesture_index(e["gesture"], library, file, p + "/gesture");
+        st.minor_frames = read_int(e, "minor_frames", s, 1, file, p);
+        st.hold_frames = read_int(e, "hold_frames", hold, 0, file, p);
+        st.timing = read_timing(e, timing, file, p);
+      } else {
+        st.gesture = gesture_index(e, library, file, p);
+      }
+      steps.push_back(st);
+    }
+  } else {
+    const auto& r = sec["random"];
+    const std::string p = ptr + "/random";
+    if (!r.is_object()) throw InputError(file, p, "expected {\"count\": N, \"seed\": S}");
+    reject_unknown_keys(r, {"count", "seed", "from"}, file, p);
+    const int count = read_int(r, "count", 0, 1, file, p);
+    if (count < 1) throw InputError(file, p + "/count", "missing gesture count");
+    uint64_t seed = 1;
+    if (r.contains("seed")) {
+      if (!r["seed"].is_number_unsigned()) throw InputError(file, p + "/seed", "expected a non-negative integer");
+      seed = r["seed"].get<uint64_t>();
+    }
+    std::vector<int> pool;
+    if (r.contains("from")) {
+      if (!r["from"].is_array() || r["from"].empty())
+        throw InputError(file, p + "/from", "expected a non-empty array of gesture names");
+      for (size_t i = 0; i < r["from"].size(); ++i)
+        pool.push_back(gesture_index(r["from"][i], library, file, p + "/from/" + std::to_string(i)));
+    } else {
+      for (size_t i = 0; i < library.size(); ++i) pool.push_back(static_cast<int>(i));
+    }
+    for (int g : random_gestures(pool, count, seed)) steps.push_back({g, s, hold, timing});
+  }
+  return Sequence(&library, std::move(steps));
+}
+
+}  // namespace gt::motion
