@@ -30,12 +30,19 @@ if [ -z "${GT_FARM_INSIDE:-}" ]; then
     have_slurm || { log "SKIP: slurm/munge commands missing after install"; exit 77; }
   fi
   tmp=$(mktemp -d /tmp/gt-slurm-test.XXXXXX) || fail "mktemp"
-  trap 'rm -rf "$tmp"' EXIT
-  # --pid + --kill-child: if anything kills this test, the namespace's init dies and the kernel ends
-  # every daemon and task inside it; the inner script also stops them itself on every exit path.
+  # --pid + --kill-child: if this test is killed, unshare's child (PID 1 of the new pid namespace) is
+  # killed, and with it the kernel ends every daemon and task inside; normally the inner script stops
+  # them itself on every exit path.
+  nspid=""
+  trap '[ -n "$nspid" ] && kill -TERM "$nspid" 2>/dev/null && wait "$nspid"; rm -rf "$tmp"' EXIT
+  trap 'exit 143' TERM INT HUP
   GT_FARM_INSIDE="$tmp" unshare --net --uts --mount --pid --fork --mount-proc --kill-child \
-    bash "${BASH_SOURCE[0]}" "$@"
-  exit $?
+    bash "${BASH_SOURCE[0]}" "$@" &
+  nspid=$!
+  wait "$nspid"
+  rc=$?
+  nspid=""
+  exit $rc
 fi
 
 # ---- inside the namespaces: PID 1 of a fresh pid namespace, empty network, private mounts ----
@@ -43,87 +50,6 @@ T=$GT_FARM_INSIDE
 script="$src/tools/slurm-render.sh"
 [ -x "$bin" ] || fail "gesturetrace binary '$bin' not executable"
 [ -f "$script" ] || fail "missing $script"
-
-pids=()
-stop_cluster() {
-  local p
-  for p in ${pids[@]+"${pids[@]}"}; do kill -TERM "$p" 2>/dev/null; done
-  for p in ${pids[@]+"${pids[@]}"}; do
-    for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
-    kill -KILL "$p" 2>/dev/null
-  done
-  wait 2>/dev/null
-}
-on_exit() {
-  local rc=$?
-  if [ $rc != 0 ] && [ $rc != 77 ]; then
-    log "daemon logs (tail):"; tail -n 15 "$T"/log/*.log 2>/dev/null | sed 's/^/  /'
-    for l in "$T"/out*/logs/*.log; do [ -f "$l" ] && { echo "  --- $l"; tail -n 5 "$l" | sed 's/^/  /'; }; done
-  fi
-  stop_cluster
-  exit $rc
-}
-trap on_exit EXIT
-
-# Network: lo plus a second loopback address for the node; the node's name resolves through a
-# private /etc/hosts bind-mounted in this mount namespace only.
-ip link set lo up && ip addr add 127.0.0.2/8 dev lo || fail "cannot configure lo"
-hostname gtfarm || fail "cannot set hostname"
-mkdir -p "$T/etc" "$T/munge" "$T/state" "$T/spool" "$T/log"
-printf '127.0.0.1 localhost\n127.0.0.2 gtfarm\n' > "$T/etc/hosts"
-mount --bind "$T/etc/hosts" /etc/hosts || fail "cannot bind-mount /etc/hosts"
-chmod 0755 "$T" "$T/munge"   # munged refuses a socket directory that is not 0755
-
-head -c 1024 /dev/urandom > "$T/munge/munge.key" && chmod 0400 "$T/munge/munge.key"
-sock="$T/munge/munge.socket.2"
-munged -F --force --key-file="$T/munge/munge.key" --socket="$sock" --pid-file="$T/munge/munged.pid" \
-  --log-file="$T/log/munged.log" --seed-file="$T/munge/munged.seed" > "$T/log/munged.out" 2>&1 &
-pids+=($!)
-for _ in $(seq 50); do [ -S "$sock" ] && break; sleep 0.1; done
-munge -n -S "$sock" | unmunge -S "$sock" >/dev/null || fail "munged does not answer on $sock"
-
-cat > "$T/slurm.conf" <<EOF
-ClusterName=gtfarm
-SlurmctldHost=gtfarm
-AuthType=auth/munge
-CredType=cred/munge
-AuthInfo=socket=$sock
-SlurmUser=root
-SlurmdUser=root
-StateSaveLocation=$T/state
-SlurmdSpoolDir=$T/spool
-SlurmctldPidFile=$T/slurmctld.pid
-SlurmdPidFile=$T/slurmd.pid
-SlurmctldLogFile=$T/log/slurmctld.log
-SlurmdLogFile=$T/log/slurmd.log
-ProctrackType=proctrack/linuxproc
-TaskPlugin=task/none
-MpiDefault=none
-JobAcctGatherType=jobacct_gather/none
-AccountingStorageType=accounting_storage/none
-JobCompType=jobcomp/filetxt
-JobCompLoc=$T/log/jobcomp.txt
-SchedulerType=sched/builtin
-SchedulerParameters=batch_sched_delay=0
-SelectType=select/cons_tres
-SelectTypeParameters=CR_CPU
-ReturnToService=2
-NodeName=gtfarm NodeAddr=127.0.0.2 CPUs=2 State=UNKNOWN
-PartitionName=farm Nodes=gtfarm Default=YES MaxTime=INFINITE State=UP
-EOF
-export SLURM_CONF="$T/slurm.conf"
-slurmctld -D -i > "$T/log/slurmctld.out" 2>&1 &
-pids+=($!)
-slurmd -D > "$T/log/slurmd.out" 2>&1 &
-pids+=($!)
-up=0
-for _ in $(seq 60); do
-  state=$(timeout 5 sinfo -h -n gtfarm -o %t 2>/dev/null)
-  [ "$state" = idle ] && { up=1; break; }
-  sleep 0.5
-done
-[ $up = 1 ] || fail "node gtfarm never became idle (state '${state:-none}')"
-log "cluster up: $(timeout 5 sinfo -h -o '%P %D nodes %c CPUs %t')"
 
 # ---- the scene: at least 20 frames ----
 frame_count() { local r; r=$("$bin" render "$1" --list-frames 2>/dev/null | tr -d '[:space:]') || return 1
@@ -139,20 +65,39 @@ n=$(frame_count "$scene") || fail "'$bin render $scene --list-frames' did not pr
 [ "$n" -ge 20 ] || fail "scene $scene has only $n frames, need 20"
 log "scene $scene, frames 1-$n, chunks of $chunk, render args ${render_args[*]}"
 
+source "$src/tests/farm/one_node_cluster.sh" || fail "missing tests/farm/one_node_cluster.sh"
+on_exit() {
+  local rc=$?
+  if [ $rc != 0 ] && [ $rc != 77 ]; then
+    log "daemon logs (tail):"; tail -n 15 "$T"/log/*.log 2>/dev/null | sed 's/^/  /'
+    for l in "$T"/out*/logs/*.log; do [ -f "$l" ] && { echo "  --- $l"; tail -n 5 "$l" | sed 's/^/  /'; }; done
+  fi
+  farm_cluster_stop
+  exit $rc
+}
+trap on_exit EXIT
+farm_cluster_start "$T" 2 || fail "cluster did not start"
+log "cluster up: $(timeout 5 sinfo -h -o '%P %D nodes %c CPUs %t')"
+
 # ---- reference: the whole sequence on one machine, outside Slurm ----
 t0=$(date +%s.%N)
 "$bin" render "$scene" -o "$T/ref" --frames "1-$n" --threads 2 "${render_args[@]}" > "$T/log/ref.out" 2>&1 \
   || fail "single-machine render failed: $(tail -n 3 "$T/log/ref.out")"
 t1=$(date +%s.%N)
-mapfile -t names < <(cd "$T/ref" && ls)
-[ ${#names[@]} = "$n" ] || fail "reference render wrote ${#names[@]} files, expected $n: ${names[*]}"
+# Every file a render leaves (frames, label sidecars, their per-frame rows), minus farm logs and temps.
+output_files() { (cd "$1" && find . -type f ! -path './logs/*' ! -name '.*.tmp.*' | sort); }
+mapfile -t names < <(cd "$T/ref" && ls | grep -E '\.[0-9]{4,}\.(exr|png)$')
+[ ${#names[@]} = "$n" ] || fail "reference render wrote ${#names[@]} frame files, expected $n: ${names[*]}"
+mapfile -t ref_files < <(output_files "$T/ref")
 log "reference render: $n frames in $(awk -v a=$t0 -v b=$t1 'BEGIN{printf "%.1f", b-a}') s"
 
-same_as_ref() {  # $1 = folder: exactly the reference's frame files, each byte-identical
+same_as_ref() {  # $1 = folder: exactly the reference's files (frames, sidecars), each byte-identical
   local d=$1 f got
-  got=$(cd "$d" && find . -maxdepth 1 -type f | wc -l)
-  [ "$got" = "$n" ] || { echo "$d has $got files, expected $n: $(cd "$d" && ls | tr '\n' ' ')"; return 1; }
-  for f in "${names[@]}"; do cmp -s "$T/ref/$f" "$d/$f" || { echo "$d/$f differs from the reference"; return 1; }; done
+  got=$(output_files "$d")
+  [ "$got" = "$(printf '%s\n' "${ref_files[@]}")" ] || {
+    echo "$d holds other files than the reference: $(diff <(printf '%s\n' "${ref_files[@]}") <(echo "$got") | grep '^[<>]' | tr '\n' ' ')"
+    return 1; }
+  for f in "${ref_files[@]}"; do cmp -s "$T/ref/$f" "$d/$f" || { echo "$d/$f differs from the reference"; return 1; }; done
 }
 
 # dry-run prints the array over first frames with step = chunk and submits nothing

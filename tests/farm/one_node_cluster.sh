@@ -1,0 +1,53 @@
+# one_node_cluster.sh: sourced by tests/cli/slurm_cluster.sh and tests/farm/measure_scaling.sh. Starts
+# a private one-node Slurm cluster (munged, slurmctld, slurmd, no systemd, no slurmdbd) for farm tests.
+# Call farm_cluster_start only as root inside fresh namespaces
+# (unshare --net --uts --mount --pid --fork --mount-proc): it renames the host, adds 127.0.0.2 to lo and
+# bind-mounts a private /etc/hosts, none of which may leak to the real machine.
+
+farm_cluster_pids=()
+
+# farm_cluster_start DIR CPUS: config and state under DIR; exports SLURM_CONF; returns 1 with a message.
+farm_cluster_start() {
+  local T=$1 cpus=$2 sock state=""
+  ip link set lo up && ip addr add 127.0.0.2/8 dev lo || { echo "cannot configure lo" >&2; return 1; }
+  hostname gtfarm || { echo "cannot set hostname" >&2; return 1; }
+  mkdir -p "$T/etc" "$T/munge" "$T/state" "$T/spool" "$T/log"
+  # Without an address for the node name, slurmd and slurmctld fail name resolution.
+  printf '127.0.0.1 localhost\n127.0.0.2 gtfarm\n' > "$T/etc/hosts"
+  mount --bind "$T/etc/hosts" /etc/hosts || { echo "cannot bind-mount /etc/hosts" >&2; return 1; }
+  chmod 0755 "$T" "$T/munge"   # munged refuses a socket directory that is not 0755
+
+  head -c 1024 /dev/urandom > "$T/munge/munge.key" && chmod 0400 "$T/munge/munge.key"
+  sock="$T/munge/munge.socket.2"
+  munged -F --force --key-file="$T/munge/munge.key" --socket="$sock" --pid-file="$T/munge/munged.pid" \
+    --log-file="$T/log/munged.log" --seed-file="$T/munge/munged.seed" > "$T/log/munged.out" 2>&1 &
+  farm_cluster_pids+=($!)
+  for _ in $(seq 50); do [ -S "$sock" ] && break; sleep 0.1; done
+  munge -n -S "$sock" | unmunge -S "$sock" >/dev/null || { echo "munged does not answer on $sock" >&2; return 1; }
+
+  sed -e "s|@DIR@|$T|g" -e "s|@CPUS@|$cpus|g" "$(dirname "${BASH_SOURCE[0]}")/slurm.conf.in" > "$T/slurm.conf"
+  export SLURM_CONF="$T/slurm.conf"
+  slurmctld -D -i > "$T/log/slurmctld.out" 2>&1 &
+  farm_cluster_pids+=($!)
+  slurmd -D > "$T/log/slurmd.out" 2>&1 &
+  farm_cluster_pids+=($!)
+  for _ in $(seq 60); do
+    state=$(timeout 5 sinfo -h -n gtfarm -o %t 2>/dev/null)
+    [ "$state" = idle ] && return 0
+    sleep 0.5
+  done
+  echo "node gtfarm never became idle (state '${state:-none}')" >&2
+  return 1
+}
+
+# farm_cluster_stop: TERM, then KILL after 5 s, every daemon farm_cluster_start launched.
+farm_cluster_stop() {
+  local p
+  for p in ${farm_cluster_pids[@]+"${farm_cluster_pids[@]}"}; do kill -TERM "$p" 2>/dev/null; done
+  for p in ${farm_cluster_pids[@]+"${farm_cluster_pids[@]}"}; do
+    for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
+    kill -KILL "$p" 2>/dev/null
+  done
+  wait 2>/dev/null
+  farm_cluster_pids=()
+}
