@@ -19,7 +19,9 @@ using Imath::V3f;
 
 // Albedo tables over (mu = cos theta_o, r = sqrt(alpha)): Ea for Fresnel = 1, Eb for Fresnel = (1 - wo.m)^5,
 // so Schlick's E(F0) = F0 Ea + (1 - F0) Eb.
-constexpr int kMuRes = 32;
+// The mu axis is uniform in sqrt(mu): albedos change fastest at grazing angles, where the Fresnel term
+// rises and masking sets in, and linear interpolation there would otherwise break energy balance by ~0.5%.
+constexpr int kMuRes = 48;
 constexpr int kRRes = 32;
 constexpr int kTableSamples = 1024;
 
@@ -42,16 +44,18 @@ float node_alpha(int ri) {
   return std::max(ggx::kMinAlpha, r * r);
 }
 
-// 2 * integral of the piecewise-linear interpolant of e(mu) times mu over [0, 1] (exact for the
-// interpolant, so the compensation lobes integrate to exactly what the lookups promise).
+float lookup_column(const float* e, float mu);
+
+// 2 * integral of e(mu) mu over [0, 1] for the interpolated column, by fine midpoint quadrature, so the
+// compensation lobes integrate to what the lookups promise (error ~1e-6).
 float cosine_average(const float* e) {
+  constexpr int kSteps = 4096;
   double sum = 0.0;
-  const double h = 1.0 / (kMuRes - 1);
-  for (int i = 0; i + 1 < kMuRes; ++i) {
-    const double m0 = i * h, m1 = (i + 1) * h;
-    sum += h * (e[i] * (2.0 * m0 + m1) + e[i + 1] * (m0 + 2.0 * m1)) / 6.0;
+  for (int i = 0; i < kSteps; ++i) {
+    const float mu = (i + 0.5f) / kSteps;
+    sum += lookup_column(e, mu) * mu;
   }
-  return static_cast<float>(2.0 * sum);
+  return static_cast<float>(2.0 * sum / kSteps);
 }
 
 AlbedoTables build_tables() {
@@ -60,7 +64,8 @@ AlbedoTables build_tables() {
     const float alpha = node_alpha(ri);
     std::array<float, kMuRes> col_a{}, col_b{};
     for (int mi = 0; mi < kMuRes; ++mi) {
-      const float mu = std::max(1.0e-3f, static_cast<float>(mi) / (kMuRes - 1));
+      const float x = static_cast<float>(mi) / (kMuRes - 1);
+      const float mu = std::max(1.0e-3f, x * x);
       const V3f wo(std::sqrt(1.0f - mu * mu), 0.0f, mu);
       const float g1o = ggx::G1(wo, alpha);
       double sa = 0.0, sb = 0.0;
@@ -92,8 +97,15 @@ const AlbedoTables& tables() {
   return t;
 }
 
+float lookup_column(const float* e, float mu) {
+  const float x = std::sqrt(std::clamp(mu, 0.0f, 1.0f)) * (kMuRes - 1);
+  const int x0 = std::min(static_cast<int>(x), kMuRes - 2);
+  const float fx = x - x0;
+  return (1 - fx) * e[x0] + fx * e[x0 + 1];
+}
+
 float lookup2(const std::array<float, kMuRes * kRRes>& a, float mu, float r) {
-  const float x = std::clamp(mu, 0.0f, 1.0f) * (kMuRes - 1);
+  const float x = std::sqrt(std::clamp(mu, 0.0f, 1.0f)) * (kMuRes - 1);
   const float y = std::clamp(r, 0.0f, 1.0f) * (kRRes - 1);
   const int x0 = std::min(static_cast<int>(x), kMuRes - 2), y0 = std::min(static_cast<int>(y), kRRes - 2);
   const float fx = x - x0, fy = y - y0;
@@ -184,7 +196,7 @@ Bsdf::Bsdf(const SurfaceSample& s, const V3f& wo, bool multiple_scattering) : s_
   }
   diffuse_color_ = base * (1.0f - metallic);
 
-  // Lobe selection by estimated albedo at wo.
+  // Lobe selection in proportion to each lobe's albedo at wo, so eval / pdf stays near the albedo.
   const V3f spec_ss = f0_ * (e_o_ - eb_o) + V3f(eb_o);
   const float w_spec = luminance(spec_ss);
   const float w_cos = luminance(ms_color_) * (1.0f - e_o_) + luminance(diffuse_color_) * (1.0f - ed_o_);
@@ -193,7 +205,7 @@ Bsdf::Bsdf(const SurfaceSample& s, const V3f& wo, bool multiple_scattering) : s_
   } else if (w_spec <= 0.0f) {
     spec_weight_ = 0.0f;
   } else {
-    spec_weight_ = std::clamp(w_spec / (w_spec + w_cos), 0.05f, 0.95f);
+    spec_weight_ = w_spec / (w_spec + w_cos);
   }
 }
 
