@@ -2,6 +2,7 @@
 // albedo, per-bone id). The renderer fills it; io/ writes it as EXR layers or a view-transformed PNG.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 

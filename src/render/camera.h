@@ -1,0 +1,53 @@
+// Perspective camera with thin-lens depth of field (pbrt-v4 PerspectiveCamera, section 5.2.3).
+// Vertical field of view; lens model assumes a 36 x 24 mm ("full frame") film back, so the focal length
+// is f = 12 mm / tan(fov_y / 2) and the aperture radius of f-number N is f / (2 N).
+#pragma once
+
+#include "render/scene_geometry.h"
+
+#include <Imath/ImathVec.h>
+
+#include <string>
+
+namespace gt::render {
+
+inline constexpr double kFilmBackHeightM = 0.024;  // 36 x 24 mm film back
+
+struct CameraDesc {
+  Imath::V3d position{0, 0.12, 0.45};
+  Imath::V3d look_at{0, 0.09, 0};
+  Imath::V3d up{0, 1, 0};
+  double fov_deg = 35.0;      // vertical
+  double f_stop = 0.0;        // 0 = pinhole
+  double focus_m = 0.0;       // focus distance; 0 = distance from position to look_at
+  std::string gltf_camera;    // non-empty: use the glTF camera of that name (position/look_at/up/fov ignored)
+};
+
+class Camera {
+ public:
+  Camera() = default;
+  // Throws std::invalid_argument for a degenerate view (look_at == position, up parallel to the view).
+  Camera(const CameraDesc& desc, int width, int height);
+  // From a glTF camera (looks down its local -Z, +Y up); f_stop/focus_m as in CameraDesc.
+  static Camera from_gltf(const GltfCamera& cam, int width, int height, double f_stop, double focus_m);
+
+  // Ray through film position (px, py) in pixels (origin top-left, y down), lens sample in [0,1)^2.
+  // dir is unit.
+  void generate_ray(float px, float py, const Imath::V2f& lens, Imath::V3f& origin, Imath::V3f& dir) const;
+
+  const Imath::V3f& position() const { return position_; }
+  const Imath::V3f& forward() const { return forward_; }
+  float focal_length_m() const { return focal_length_; }
+  float aperture_radius_m() const { return aperture_radius_; }
+  float focus_distance_m() const { return focus_distance_; }
+
+ private:
+  void init(const Imath::V3d& pos, const Imath::V3d& fwd, const Imath::V3d& up, double fov_rad, int width,
+            int height, double f_stop, double focus_m);
+  Imath::V3f position_{0, 0, 0}, forward_{0, 0, -1}, right_{1, 0, 0}, up_{0, 1, 0};
+  float tan_half_y_ = 0.3f, aspect_ = 1.0f;
+  float inv_width_ = 1.0f, inv_height_ = 1.0f;
+  float focal_length_ = 0.05f, aperture_radius_ = 0.0f, focus_distance_ = 1.0f;
+};
+
+}  // namespace gt::render

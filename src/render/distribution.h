@@ -1,0 +1,49 @@
+// Piecewise-constant 1-D and 2-D distributions for importance sampling (pbrt-v4 section A.4.2 / A.5):
+// light selection by power and lat-long environment sampling by luminance * sin(theta).
+#pragma once
+
+#include <Imath/ImathVec.h>
+
+#include <vector>
+
+namespace gt::render {
+
+class Distribution1D {
+ public:
+  Distribution1D() = default;
+  // Negative or NaN weights count as zero. All-zero weights: uniform.
+  explicit Distribution1D(const std::vector<float>& weights);
+
+  int size() const { return static_cast<int>(func_.size()); }
+  float total() const { return total_; }            // sum of weights * (1/size) (the integral over [0,1))
+  float weight_sum() const { return total_ * static_cast<float>(func_.size()); }
+  // Discrete: index with probability weight / sum; u_remapped is u rescaled within the bin.
+  int sample_discrete(float u, float* pmf, float* u_remapped = nullptr) const;
+  float pmf(int i) const;
+  // Continuous on [0,1): density pdf with respect to x.
+  float sample_continuous(float u, float* pdf, int* bin = nullptr) const;
+  float func(int i) const { return func_[i]; }
+
+ private:
+  std::vector<float> func_;
+  std::vector<float> cdf_;   // size + 1
+  float total_ = 0.0f;
+};
+
+class Distribution2D {
+ public:
+  Distribution2D() = default;
+  // values: nv rows of nu, row-major (row = v).
+  Distribution2D(const std::vector<float>& values, int nu, int nv);
+  // Returns (u, v) in [0,1)^2 with density pdf in the unit square.
+  Imath::V2f sample(const Imath::V2f& u, float* pdf) const;
+  float pdf(const Imath::V2f& uv) const;
+  bool empty() const { return rows_.empty(); }
+
+ private:
+  std::vector<Distribution1D> rows_;
+  Distribution1D marginal_;
+  int nu_ = 0, nv_ = 0;
+};
+
+}  // namespace gt::render

@@ -1,0 +1,247 @@
+// Two-level Embree scene: per-mesh BVHs built once, per-frame instance transforms with quaternion motion
+// blur (Embree 3 rtcSetGeometryTransformQuaternion, as Cycles uses for moving instances).
+#include "render/embree_scene.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace gt::render {
+
+Affine3f Affine3f::from_row_vector(const Imath::M44d& M) {
+  Affine3f a;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 3; ++c) a.m[3 * r + c] = static_cast<float>(M[r][c]);
+  return a;
+}
+
+Imath::V3f Affine3f::normal(const Imath::V3f& n) const {
+  const Imath::V3f c0(m[0], m[1], m[2]), c1(m[3], m[4], m[5]), c2(m[6], m[7], m[8]);
+  // Cofactor matrix columns: (c1 x c2), (c2 x c0), (c0 x c1) map the object normal components.
+  return c1.cross(c2) * n.x + c2.cross(c0) * n.y + c0.cross(c1) * n.z;
+}
+
+RTCQuaternionDecomposition decompose_transform(const Imath::M44d& M) {
+  RTCQuaternionDecomposition q;
+  rtcInitQuaternionDecomposition(&q);
+  Imath::V3d c0(M[0][0], M[0][1], M[0][2]), c1(M[1][0], M[1][1], M[1][2]), c2(M[2][0], M[2][1], M[2][2]);
+  const double r00 = c0.length();
+  if (!(r00 > 0)) throw std::invalid_argument("instance transform has a zero axis");
+  const Imath::V3d q0 = c0 / r00;
+  const double r01 = q0.dot(c1);
+  Imath::V3d u1 = c1 - q0 * r01;
+  const double r11 = u1.length();
+  if (!(r11 > 0)) throw std::invalid_argument("instance transform is singular");
+  const Imath::V3d q1 = u1 / r11;
+  const double r02 = q0.dot(c2), r12 = q1.dot(c2);
+  Imath::V3d u2 = c2 - q0 * r02 - q1 * r12;
+  double r22 = u2.length();
+  if (!(r22 > 0)) throw std::invalid_argument("instance transform is singular");
+  Imath::V3d q2 = u2 / r22;
+  if (q2.dot(q0.cross(q1)) < 0) {
+    q2 = -q2;
+    r22 = -r22;
+  }
+  // Rotation matrix R with columns q0, q1, q2 (column-vector convention): R(i, j) = qj[i].
+  const double R00 = q0.x, R10 = q0.y, R20 = q0.z, R01 = q1.x, R11 = q1.y, R21 = q1.z, R02 = q2.x, R12 = q2.y,
+               R22 = q2.z;
+  double w, x, y, z;
+  const double tr = R00 + R11 + R22;
+  if (tr > 0) {
+    const double s = std::sqrt(tr + 1.0) * 2;
+    w = 0.25 * s;
+    x = (R21 - R12) / s;
+    y = (R02 - R20) / s;
+    z = (R10 - R01) / s;
+  } else if (R00 > R11 && R00 > R22) {
+    const double s = std::sqrt(1.0 + R00 - R11 - R22) * 2;
+    w = (R21 - R12) / s;
+    x = 0.25 * s;
+    y = (R01 + R10) / s;
+    z = (R02 + R20) / s;
+  } else if (R11 > R22) {
+    const double s = std::sqrt(1.0 + R11 - R00 - R22) * 2;
+    w = (R02 - R20) / s;
+    x = (R01 + R10) / s;
+    y = 0.25 * s;
+    z = (R12 + R21) / s;
+  } else {
+    const double s = std::sqrt(1.0 + R22 - R00 - R11) * 2;
+    w = (R10 - R01) / s;
+    x = (R02 + R20) / s;
+    y = (R12 + R21) / s;
+    z = 0.25 * s;
+  }
+  const double len = std::sqrt(w * w + x * x + y * y + z * z);
+  q.quaternion_r = static_cast<float>(w / len);
+  q.quaternion_i = static_cast<float>(x / len);
+  q.quaternion_j = static_cast<float>(y / len);
+  q.quaternion_k = static_cast<float>(z / len);
+  q.scale_x = static_cast<float>(r00);
+  q.scale_y = static_cast<float>(r11);
+  q.scale_z = static_cast<float>(r22);
+  q.skew_xy = static_cast<float>(r01);
+  q.skew_xz = static_cast<float>(r02);
+  q.skew_yz = static_cast<float>(r12);
+  q.translation_x = static_cast<float>(M[3][0]);
+  q.translation_y = static_cast<float>(M[3][1]);
+  q.translation_z = static_cast<float>(M[3][2]);
+  return q;
+}
+
+TracingScene::TracingScene(const EmbreeDevice& device, const SceneGeometry& geometry)
+    : device_(device), geometry_(geometry) {
+  RTCDevice dev = device.get();
+  mesh_scenes_.reserve(geometry.meshes.size());
+  for (size_t mi = 0; mi < geometry.meshes.size(); ++mi) {
+    const Mesh& mesh = geometry.meshes[mi];
+    if (mesh.indices.size() % 3 != 0)
+      throw std::invalid_argument("mesh '" + mesh.name + "': index count is not a multiple of 3");
+    for (uint32_t idx : mesh.indices)
+      if (idx >= mesh.positions.size())
+        throw std::invalid_argument("mesh '" + mesh.name + "': index out of range");
+    EmbreeScene scene(rtcNewScene(dev));
+    rtcSetSceneBuildQuality(scene.get(), RTC_BUILD_QUALITY_HIGH);
+    EmbreeGeometry tri(rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE));
+    rtcSetGeometryBuildQuality(tri.get(), RTC_BUILD_QUALITY_HIGH);
+    // Copies (not shared buffers): Embree may read 16 bytes past the last vertex.
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(tri.get(), RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                          3 * sizeof(float), mesh.positions.size()));
+    for (size_t i = 0; i < mesh.positions.size(); ++i) {
+      v[3 * i + 0] = mesh.positions[i].x;
+      v[3 * i + 1] = mesh.positions[i].y;
+      v[3 * i + 2] = mesh.positions[i].z;
+    }
+    auto* ix = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(tri.get(), RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                              3 * sizeof(uint32_t), mesh.indices.size() / 3));
+    std::copy(mesh.indices.begin(), mesh.indices.end(), ix);
+    rtcCommitGeometry(tri.get());
+    rtcAttachGeometryByID(scene.get(), tri.get(), 0);
+    rtcCommitScene(scene.get());
+    device.check(("building BVH of mesh '" + mesh.name + "'").c_str());
+    mesh_scenes_.push_back(std::move(scene));
+  }
+
+  top_ = EmbreeScene(rtcNewScene(dev));
+  rtcSetSceneBuildQuality(top_.get(), RTC_BUILD_QUALITY_LOW);
+  rtcSetSceneFlags(top_.get(), RTC_SCENE_FLAG_DYNAMIC);
+  const size_t n = geometry.instances.size();
+  instances_.reserve(n);
+  steps_.assign(n, 1);
+  static_xf_.assign(n, Affine3f{});
+  for (size_t i = 0; i < n; ++i) {
+    const MeshInstance& mi = geometry.instances[i];
+    if (mi.mesh < 0 || mi.mesh >= static_cast<int>(mesh_scenes_.size()))
+      throw std::invalid_argument("instance '" + mi.node_name + "' names a missing mesh");
+    EmbreeGeometry g(rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_INSTANCE));
+    rtcSetGeometryInstancedScene(g.get(), mesh_scenes_[mi.mesh].get());
+    rtcSetGeometryTimeStepCount(g.get(), 1);
+    RTCQuaternionDecomposition q = decompose_transform(Imath::M44d());
+    rtcSetGeometryTransformQuaternion(g.get(), 0, &q);
+    rtcCommitGeometry(g.get());
+    rtcAttachGeometryByID(top_.get(), g.get(), static_cast<unsigned>(i));
+    instances_.push_back(std::move(g));
+  }
+  rtcCommitScene(top_.get());
+  device.check("building the instance level");
+}
+
+void TracingScene::set_instance_transforms(const std::vector<std::vector<Imath::M44d>>& per_instance_steps) {
+  if (per_instance_steps.size() != instances_.size())
+    throw std::invalid_argument("set_instance_transforms: " + std::to_string(per_instance_steps.size()) +
+                                " instances given, scene has " + std::to_string(instances_.size()));
+  for (size_t i = 0; i < instances_.size(); ++i) {
+    const auto& steps = per_instance_steps[i];
+    if (steps.empty() || steps.size() > 129)
+      throw std::invalid_argument("set_instance_transforms: instance " + std::to_string(i) + " has " +
+                                  std::to_string(steps.size()) + " time steps (1..129 allowed)");
+    RTCGeometry g = instances_[i].get();
+    rtcSetGeometryTimeStepCount(g, static_cast<unsigned>(steps.size()));
+    float prev[4] = {1, 0, 0, 0};
+    for (size_t s = 0; s < steps.size(); ++s) {
+      RTCQuaternionDecomposition q = decompose_transform(steps[s]);
+      // Keep consecutive quaternions in one hemisphere so interpolation takes the short way.
+      if (s > 0 && q.quaternion_r * prev[0] + q.quaternion_i * prev[1] + q.quaternion_j * prev[2] +
+                           q.quaternion_k * prev[3] < 0) {
+        q.quaternion_r = -q.quaternion_r;
+        q.quaternion_i = -q.quaternion_i;
+        q.quaternion_j = -q.quaternion_j;
+        q.quaternion_k = -q.quaternion_k;
+      }
+      prev[0] = q.quaternion_r;
+      prev[1] = q.quaternion_i;
+      prev[2] = q.quaternion_j;
+      prev[3] = q.quaternion_k;
+      rtcSetGeometryTransformQuaternion(g, static_cast<unsigned>(s), &q);
+    }
+    rtcCommitGeometry(g);
+    steps_[i] = static_cast<int>(steps.size());
+  }
+  rtcCommitScene(top_.get());
+  device_.check("committing instance transforms");
+  for (size_t i = 0; i < instances_.size(); ++i)
+    if (steps_[i] == 1)
+      rtcGetGeometryTransform(instances_[i].get(), 0.0f, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, static_xf_[i].m);
+}
+
+Imath::Box3f TracingScene::bounds() const {
+  RTCBounds b;
+  rtcGetSceneBounds(top_.get(), &b);
+  Imath::Box3f box;
+  if (b.lower_x <= b.upper_x) box = Imath::Box3f({b.lower_x, b.lower_y, b.lower_z}, {b.upper_x, b.upper_y, b.upper_z});
+  return box;
+}
+
+Affine3f TracingScene::instance_transform(int inst, float time) const {
+  if (steps_[inst] == 1) return static_xf_[inst];
+  Affine3f a;
+  rtcGetGeometryTransform(instances_[inst].get(), time, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, a.m);
+  return a;
+}
+
+float TracingScene::object_area(int mesh, unsigned prim) const {
+  const Mesh& m = geometry_.meshes[mesh];
+  const Imath::V3f& a = m.positions[m.indices[3 * prim]];
+  const Imath::V3f& b = m.positions[m.indices[3 * prim + 1]];
+  const Imath::V3f& c = m.positions[m.indices[3 * prim + 2]];
+  return 0.5f * (b - a).cross(c - a).length();
+}
+
+SurfacePoint TracingScene::surface_point(int inst, unsigned prim, float b1, float b2, float time) const {
+  const MeshInstance& mi = geometry_.instances[inst];
+  const Mesh& m = geometry_.meshes[mi.mesh];
+  const Affine3f xf = instance_transform(inst, time);
+  const uint32_t i0 = m.indices[3 * prim], i1 = m.indices[3 * prim + 1], i2 = m.indices[3 * prim + 2];
+  const float b0 = 1.0f - b1 - b2;
+  const Imath::V3f& p0 = m.positions[i0];
+  const Imath::V3f& p1 = m.positions[i1];
+  const Imath::V3f& p2 = m.positions[i2];
+  SurfacePoint sp;
+  sp.p = xf.point(p0 * b0 + p1 * b1 + p2 * b2);
+  const Imath::V3f ng_obj = (p1 - p0).cross(p2 - p0);
+  const float obj_len = ng_obj.length();
+  Imath::V3f ng = xf.normal(ng_obj);
+  const float world_len = ng.length();
+  sp.area_scale = obj_len > 0 ? world_len / obj_len : 1.0f;
+  sp.ng = world_len > 0 ? ng / world_len : Imath::V3f(0, 0, 1);
+  if (m.normals.size() == m.positions.size()) {
+    Imath::V3f n = xf.normal(m.normals[i0] * b0 + m.normals[i1] * b1 + m.normals[i2] * b2);
+    const float len = n.length();
+    sp.n = len > 0 ? n / len : sp.ng;
+  } else {
+    sp.n = sp.ng;
+  }
+  if (m.uvs.size() == m.positions.size()) sp.uv = m.uvs[i0] * b0 + m.uvs[i1] * b1 + m.uvs[i2] * b2;
+  if (m.tangents.size() == m.positions.size()) {
+    const Imath::V4f t = m.tangents[i0] * b0 + m.tangents[i1] * b1 + m.tangents[i2] * b2;
+    Imath::V3f tw = xf.vector(Imath::V3f(t.x, t.y, t.z));
+    const float len = tw.length();
+    if (len > 0) {
+      tw /= len;
+      sp.tangent = Imath::V4f(tw.x, tw.y, tw.z, m.tangents[i0].w < 0 ? -1.0f : 1.0f);
+    }
+  }
+  return sp;
+}
+
+}  // namespace gt::render

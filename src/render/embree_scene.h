@@ -1,0 +1,86 @@
+// The two-level Embree scene for rigid bones (rendering-practice.md "Embree 3.13 for animated rigid
+// bones"): one RTCScene per mesh built once with RTC_BUILD_QUALITY_HIGH, one instance per MeshInstance in a
+// dynamic low-quality top scene recommitted per frame, with quaternion-decomposed motion steps over the
+// shutter. Hit data is object space; surface_point() brings it to world space at the ray time.
+#pragma once
+
+#include "render/embree_device.h"
+#include "render/scene_geometry.h"
+
+#include <Imath/ImathBox.h>
+#include <Imath/ImathMatrix.h>
+#include <Imath/ImathVec.h>
+
+#include <embree3/rtcore.h>
+
+#include <vector>
+
+namespace gt::render {
+
+// An affine transform as Embree's RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR: m[0..2], m[3..5], m[6..8] are the
+// images of the x, y, z axes, m[9..11] the translation.
+struct Affine3f {
+  float m[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+
+  static Affine3f from_row_vector(const Imath::M44d& M);  // Imath p * M convention
+  Imath::V3f point(const Imath::V3f& p) const {
+    return {m[0] * p.x + m[3] * p.y + m[6] * p.z + m[9], m[1] * p.x + m[4] * p.y + m[7] * p.z + m[10],
+            m[2] * p.x + m[5] * p.y + m[8] * p.z + m[11]};
+  }
+  Imath::V3f vector(const Imath::V3f& v) const {
+    return {m[0] * v.x + m[3] * v.y + m[6] * v.z, m[1] * v.x + m[4] * v.y + m[7] * v.z,
+            m[2] * v.x + m[5] * v.y + m[8] * v.z};
+  }
+  // Normals transform by the cofactor matrix (det * inverse transpose): it keeps the winding-based
+  // orientation under mirroring and needs no inverse. Result is not normalised.
+  Imath::V3f normal(const Imath::V3f& n) const;
+};
+
+// Embree's T * R * S decomposition of an affine row-vector matrix (QR of the linear part, rotation with
+// positive determinant; a mirror goes into a negative scale_z).
+RTCQuaternionDecomposition decompose_transform(const Imath::M44d& M);
+
+struct SurfacePoint {
+  Imath::V3f p{0, 0, 0};      // world position
+  Imath::V3f ng{0, 0, 1};     // world geometric normal, unit, by the triangle's winding (front side)
+  Imath::V3f n{0, 0, 1};      // world interpolated vertex normal, unit (ng if the mesh has none)
+  Imath::V2f uv{0, 0};
+  Imath::V4f tangent{0, 0, 0, 0};  // world xyz + glTF bitangent sign; zero if the mesh has none
+  float area_scale = 1.0f;    // world area / object area of this triangle at this time
+};
+
+class TracingScene {
+ public:
+  // Builds every mesh's BVH once and the instance level with identity transforms (call
+  // set_instance_transforms before tracing). The geometry must outlive the TracingScene.
+  TracingScene(const EmbreeDevice& device, const SceneGeometry& geometry);
+
+  // World transforms per instance, per motion step (steps evenly spaced over the shutter; 1 step =
+  // static). Commits the top scene. Throws std::invalid_argument on size mismatch or 0 / >129 steps.
+  void set_instance_transforms(const std::vector<std::vector<Imath::M44d>>& per_instance_steps);
+
+  RTCScene top() const { return top_.get(); }
+  const SceneGeometry& geometry() const { return geometry_; }
+  int instance_count() const { return static_cast<int>(geometry_.instances.size()); }
+  bool instance_moves(int inst) const { return steps_[inst] > 1; }
+  // World bounds of the committed top scene (union over the shutter).
+  Imath::Box3f bounds() const;
+
+  // The instance's world transform at ray time in [0, 1], interpolated exactly as Embree does.
+  Affine3f instance_transform(int inst, float time) const;
+  // World surface data of triangle prim of instance inst at barycentrics (b1, b2) (Embree's u, v).
+  SurfacePoint surface_point(int inst, unsigned prim, float b1, float b2, float time) const;
+  // Object-space area of one triangle.
+  float object_area(int mesh, unsigned prim) const;
+
+ private:
+  const EmbreeDevice& device_;
+  const SceneGeometry& geometry_;
+  std::vector<EmbreeScene> mesh_scenes_;
+  std::vector<EmbreeGeometry> instances_;
+  std::vector<int> steps_;
+  std::vector<Affine3f> static_xf_;  // valid when steps_ == 1
+  EmbreeScene top_;
+};
+
+}  // namespace gt::render

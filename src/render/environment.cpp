@@ -1,0 +1,138 @@
+// Lat-long environment light with luminance * sin(theta) importance sampling (pbrt-v4 section 12.5.2).
+// Lookups are nearest-texel so the sampled density matches the radiance exactly (piecewise constant).
+#include "render/environment.h"
+
+#include "common/input_error.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace gt::render {
+
+namespace {
+constexpr float kPi = 3.14159265358979f;
+}
+
+Environment::Environment(const EnvironmentDesc& desc) {
+  strength_ = desc.strength;
+  const float rot = desc.rotation_deg * kPi / 180.0f;
+  rot_cos_ = std::cos(rot);
+  rot_sin_ = std::sin(rot);
+  if (desc.type == EnvironmentDesc::Type::Constant) {
+    color_ = desc.color;
+    black_ = !(luminance(color_) * strength_ > 0) && !(std::max({color_.x, color_.y, color_.z}) * strength_ > 0);
+    mean_luminance_ = luminance(color_) * strength_;
+    return;
+  }
+  auto in = OIIO::ImageInput::open(desc.map_path);
+  if (!in) throw InputError(desc.map_path, "", "cannot read environment map: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.width < 2 || spec.height < 1 || spec.nchannels < 1)
+    throw InputError(desc.map_path, "", "environment map has no pixels");
+  Texture t;
+  t.width = spec.width;
+  t.height = spec.height;
+  t.channels = std::min(spec.nchannels, 3);
+  t.texels.resize(static_cast<size_t>(t.width) * t.height * t.channels);
+  if (!in->read_image(0, 0, 0, t.channels, OIIO::TypeDesc::FLOAT, t.texels.data()))
+    throw InputError(desc.map_path, "", "cannot decode environment map: " + in->geterror());
+  for (float& f : t.texels)
+    if (!std::isfinite(f) || f < 0) f = 0.0f;  // negative or NaN texels would break sampling
+  map_ = std::move(t);
+  build_distribution();
+}
+
+Environment::Environment(Texture map, float strength, float rotation_deg) : map_(std::move(map)), strength_(strength) {
+  const float rot = rotation_deg * kPi / 180.0f;
+  rot_cos_ = std::cos(rot);
+  rot_sin_ = std::sin(rot);
+  build_distribution();
+}
+
+Imath::V3f Environment::texel(int x, int y) const {
+  const float* t = &map_.texels[(static_cast<size_t>(y) * map_.width + x) * map_.channels];
+  if (map_.channels >= 3) return {t[0], t[1], t[2]};
+  if (map_.channels == 2) return {t[0], t[0], t[0]};
+  return {t[0], t[0], t[0]};
+}
+
+void Environment::build_distribution() {
+  const int w = map_.width, h = map_.height;
+  std::vector<float> weights(static_cast<size_t>(w) * h);
+  double lum_sum = 0, weight_sum = 0;
+  for (int y = 0; y < h; ++y) {
+    const float sin_theta = std::sin(kPi * (static_cast<float>(y) + 0.5f) / static_cast<float>(h));
+    for (int x = 0; x < w; ++x) {
+      const float l = luminance(texel(x, y));
+      weights[static_cast<size_t>(y) * w + x] = l * sin_theta;
+      lum_sum += static_cast<double>(l) * sin_theta;
+      weight_sum += sin_theta;
+    }
+  }
+  mean_luminance_ = static_cast<float>(lum_sum / std::max(weight_sum, 1e-30)) * strength_;
+  black_ = !(lum_sum > 0) || !(strength_ > 0);
+  dist_ = Distribution2D(weights, w, h);
+}
+
+Imath::V2f Environment::dir_to_uv(const Imath::V3f& d) const {
+  // Undo the map rotation about +Y.
+  const float x = rot_cos_ * d.x - rot_sin_ * d.z;
+  const float z = rot_sin_ * d.x + rot_cos_ * d.z;
+  float u = 0.5f + std::atan2(x, -z) / (2 * kPi);
+  float v = std::acos(std::clamp(d.y, -1.0f, 1.0f)) / kPi;
+  u = u - std::floor(u);
+  return {std::min(u, 0.99999994f), std::min(v, 0.99999994f)};
+}
+
+Imath::V3f Environment::uv_to_dir(const Imath::V2f& uv) const {
+  const float phi = (uv.x - 0.5f) * 2 * kPi, theta = uv.y * kPi;
+  const float st = std::sin(theta);
+  const float x = st * std::sin(phi), z = -st * std::cos(phi), y = std::cos(theta);
+  // Apply the rotation (inverse of dir_to_uv's).
+  return {rot_cos_ * x + rot_sin_ * z, y, -rot_sin_ * x + rot_cos_ * z};
+}
+
+Imath::V3f Environment::eval(const Imath::V3f& dir) const {
+  if (black_) return {0, 0, 0};
+  if (is_constant()) return color_ * strength_;
+  const Imath::V2f uv = dir_to_uv(dir);
+  const int x = std::min(static_cast<int>(uv.x * map_.width), map_.width - 1);
+  const int y = std::min(static_cast<int>(uv.y * map_.height), map_.height - 1);
+  return texel(x, y) * strength_;
+}
+
+Imath::V3f Environment::sample(const Imath::V2f& u, Imath::V3f& dir, float& pdf) const {
+  if (black_) {
+    pdf = 0;
+    return {0, 0, 0};
+  }
+  if (is_constant()) {
+    const float z = 1 - 2 * u.x, r = std::sqrt(std::max(0.0f, 1 - z * z)), phi = 2 * kPi * u.y;
+    dir = Imath::V3f(r * std::cos(phi), r * std::sin(phi), z);
+    pdf = 1.0f / (4 * kPi);
+    return color_ * strength_;
+  }
+  float map_pdf;
+  const Imath::V2f uv = dist_.sample(u, &map_pdf);
+  const float sin_theta = std::sin(uv.y * kPi);
+  if (!(map_pdf > 0) || !(sin_theta > 0)) {
+    pdf = 0;
+    return {0, 0, 0};
+  }
+  dir = uv_to_dir(uv);
+  pdf = map_pdf / (2 * kPi * kPi * sin_theta);
+  return eval(dir);
+}
+
+float Environment::pdf(const Imath::V3f& dir) const {
+  if (black_) return 0.0f;
+  if (is_constant()) return 1.0f / (4 * kPi);
+  const Imath::V2f uv = dir_to_uv(dir);
+  const float sin_theta = std::sin(uv.y * kPi);
+  if (!(sin_theta > 0)) return 0.0f;
+  return dist_.pdf(uv) / (2 * kPi * kPi * sin_theta);
+}
+
+}  // namespace gt::render

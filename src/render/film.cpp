@@ -1,0 +1,88 @@
+// Filter importance sampling and per-pixel accumulation into FrameBuffers (pbrt-v4 section 8.8.3).
+#include "render/film.h"
+
+#include "render/render_settings.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gt::render {
+
+namespace {
+constexpr int kTableSize = 512;
+constexpr float kPi = 3.14159265358979f;
+}
+
+FilterSampler::FilterSampler(PixelFilter filter, float radius_px) : filter_(filter), radius_(radius_px) {
+  // Tabulate the CDF of the profile with the trapezoid rule; inverse is linear within a cell, which
+  // matches the profile to well under 0.1% at 512 cells.
+  cdf_.assign(kTableSize + 1, 0.0f);
+  double acc = 0;
+  std::vector<double> c(kTableSize + 1, 0.0);
+  for (int i = 0; i < kTableSize; ++i) {
+    const float x0 = -radius_ + 2 * radius_ * static_cast<float>(i) / kTableSize;
+    const float x1 = -radius_ + 2 * radius_ * static_cast<float>(i + 1) / kTableSize;
+    acc += 0.5 * (std::max(profile(x0), 0.0f) + std::max(profile(x1), 0.0f));
+    c[i + 1] = acc;
+  }
+  for (int i = 0; i <= kTableSize; ++i) cdf_[i] = static_cast<float>(c[i] / acc);
+}
+
+float FilterSampler::profile(float x) const {
+  if (std::abs(x) > radius_) return 0.0f;
+  if (filter_ == PixelFilter::Gaussian) {
+    const float sigma = radius_ / 3.0f;
+    auto g = [&](float v) { return std::exp(-v * v / (2 * sigma * sigma)); };
+    return std::max(0.0f, g(x) - g(radius_));
+  }
+  // Blackman-Harris window over [-radius, radius].
+  const float t = (x + radius_) / (2 * radius_);
+  return 0.35875f - 0.48829f * std::cos(2 * kPi * t) + 0.14128f * std::cos(4 * kPi * t) -
+         0.01168f * std::cos(6 * kPi * t);
+}
+
+float FilterSampler::sample_1d(float u) const {
+  const int i = std::clamp(static_cast<int>(std::upper_bound(cdf_.begin(), cdf_.end(), u) - cdf_.begin()) - 1, 0,
+                           kTableSize - 1);
+  const float w = cdf_[i + 1] - cdf_[i];
+  const float t = w > 0 ? (u - cdf_[i]) / w : 0.5f;
+  return -radius_ + 2 * radius_ * (static_cast<float>(i) + t) / kTableSize;
+}
+
+void PixelAccumulator::add(const Imath::V3f& radiance, float coverage, bool hit, const Imath::V3f& normal_w,
+                           const Imath::V3f& albedo_c, float depth_m, uint32_t bone, float offset2) {
+  rgb[0] += radiance.x;
+  rgb[1] += radiance.y;
+  rgb[2] += radiance.z;
+  alpha += coverage;
+  if (hit) {
+    normal[0] += normal_w.x;
+    normal[1] += normal_w.y;
+    normal[2] += normal_w.z;
+    albedo[0] += albedo_c.x;
+    albedo[1] += albedo_c.y;
+    albedo[2] += albedo_c.z;
+  }
+  if (offset2 < best_offset2) {
+    best_offset2 = offset2;
+    depth = hit ? depth_m : FrameBuffers::kBackgroundDepth;
+    bone_id = hit ? bone : 0;
+  }
+  ++samples;
+}
+
+void PixelAccumulator::write(FrameBuffers& fb, int x, int y, bool opaque_alpha) const {
+  const size_t p = static_cast<size_t>(y) * fb.width + x;
+  const double inv = samples > 0 ? 1.0 / samples : 0.0;
+  for (int c = 0; c < 3; ++c) fb.rgba[4 * p + c] = static_cast<float>(rgb[c] * inv);
+  fb.rgba[4 * p + 3] = opaque_alpha ? 1.0f : static_cast<float>(alpha * inv);
+  const double nl = std::sqrt(normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]);
+  for (int c = 0; c < 3; ++c) {
+    fb.normal[3 * p + c] = nl > 0 ? static_cast<float>(normal[c] / nl) : 0.0f;
+    fb.albedo[3 * p + c] = static_cast<float>(albedo[c] * inv);
+  }
+  fb.depth[p] = depth;
+  fb.bone_id[p] = bone_id;
+}
+
+}  // namespace gt::render

@@ -1,0 +1,199 @@
+// Path tracing kernel (pbrt-v4 section 13.4 PathIntegrator::Li), single precision, no allocation.
+#include "render/integrator.h"
+
+#include "render/bsdf.h"
+#include "render/material.h"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace gt::render {
+
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+inline float power_heuristic(float a, float b) {
+  const float a2 = a * a, b2 = b * b;
+  return (a2 + b2) > 0 ? a2 / (a2 + b2) : 0.0f;
+}
+
+inline float max_component(const Imath::V3f& v) { return std::max(v.x, std::max(v.y, v.z)); }
+
+inline Imath::V3f clamped(const Imath::V3f& c, float limit) {
+  if (limit <= 0) return c;
+  const float m = max_component(c);
+  return m > limit ? c * (limit / m) : c;
+}
+
+// Offset along the geometric normal toward the side of `dir`, scaled with the coordinate magnitude.
+inline Imath::V3f offset_origin(const Imath::V3f& p, const Imath::V3f& ng, const Imath::V3f& dir) {
+  const float mag = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z), 1.0f});
+  const float eps = 2e-5f * mag;
+  return ng.dot(dir) >= 0 ? p + ng * eps : p - ng * eps;
+}
+
+inline void init_ray(RTCRay& r, const Imath::V3f& o, const Imath::V3f& d, float tnear, float tfar, float time) {
+  r.org_x = o.x;
+  r.org_y = o.y;
+  r.org_z = o.z;
+  r.dir_x = d.x;
+  r.dir_y = d.y;
+  r.dir_z = d.z;
+  r.tnear = tnear;
+  r.tfar = tfar;
+  r.time = time;
+  r.mask = 0xFFFFFFFFu;
+  r.id = 0;
+  r.flags = 0;
+}
+
+const Material& material_of(const SceneGeometry& g, int inst) {
+  static const Material kDefault{};
+  const int m = g.meshes[g.instances[inst].mesh].material;
+  return (m >= 0 && m < static_cast<int>(g.materials.size())) ? g.materials[m] : kDefault;
+}
+
+}  // namespace
+
+PathIntegrator::PathIntegrator(const TracingScene& scene, const LightSet& lights, const Environment& environment,
+                               const std::vector<InstanceFlags>& flags, const RenderSettings& settings)
+    : scene_(scene), lights_(lights), environment_(environment), flags_(flags), settings_(settings) {}
+
+PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir0, float time, PixelSampler& sampler,
+                                 const Imath::V3f& forward) const {
+  PathResult result;
+  const SceneGeometry& g = scene_.geometry();
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+
+  // Weight of emission found by BSDF sampling (the light-sampling side uses the complement).
+  auto mis_for_bsdf_hit = [&](float bsdf_pdf, float light_pdf) {
+    switch (settings_.strategy) {
+      case SamplingStrategy::LightsOnly: return light_pdf > 0 ? 0.0f : 1.0f;
+      case SamplingStrategy::BsdfOnly: return 1.0f;
+      default: return power_heuristic(bsdf_pdf, light_pdf);
+    }
+  };
+  Imath::V3f L(0, 0, 0), beta(1, 1, 1);
+  Imath::V3f org = origin, dir = dir0;
+  float prev_bsdf_pdf = 0.0f;
+  Imath::V3f prev_p = origin;
+  float tnear = 0.0f;
+  int passes = 0;
+
+  for (int depth = 0;; ) {
+    RTCRayHit rh;
+    init_ray(rh.ray, org, dir, tnear, kInf, time);
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene_.top(), &ctx, &rh);
+    ++result.rays;
+
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+      if (depth == 0) {
+        if (!settings_.transparent) L += environment_.eval(dir);
+      } else {
+        const Imath::V3f Le = environment_.eval(dir);
+        if (Le.x > 0 || Le.y > 0 || Le.z > 0) {
+          const float w = mis_for_bsdf_hit(prev_bsdf_pdf, lights_.pdf_environment(dir));
+          L += clamped(beta * Le * w, settings_.clamp);
+        }
+      }
+      break;
+    }
+    const int inst = static_cast<int>(rh.hit.instID[0]);
+    const InstanceFlags& fl = flags_[inst];
+    if (depth == 0 && !fl.camera_visible && passes < 8) {
+      // Camera rays pass through studio lights: continue from the same origin past this hit.
+      tnear = std::nextafter(rh.ray.tfar, kInf) * 1.0001f;
+      ++passes;
+      continue;
+    }
+    tnear = 0.0f;
+    const unsigned prim = rh.hit.primID;
+    const SurfacePoint sp = scene_.surface_point(inst, prim, rh.hit.u, rh.hit.v, time);
+    const Imath::V3f wo = -dir;
+
+    if (lights_.is_emitter(inst)) {
+      const Imath::V3f Le = lights_.emitted(inst, sp, wo);
+      if (Le.x > 0 || Le.y > 0 || Le.z > 0) {
+        if (depth == 0) {
+          L += Le;
+        } else {
+          const float w = mis_for_bsdf_hit(prev_bsdf_pdf, lights_.pdf_emitter(inst, prim, prev_p, sp));
+          L += clamped(beta * Le * w, settings_.clamp);
+        }
+      }
+    }
+
+    const Material& mat = material_of(g, inst);
+    const SurfaceSample s = evaluate_material(mat, g.textures, sp.uv, sp.n, sp.tangent, sp.ng, wo);
+    const Bsdf bsdf(s, wo);
+    if (depth == 0) {
+      result.hit = true;
+      result.normal = s.shading_normal;
+      result.albedo = bsdf.albedo();
+      result.depth = (sp.p - origin).dot(forward);
+      const int joint = g.instances[inst].joint;
+      result.bone_id = joint >= 0 ? static_cast<uint32_t>(joint + 1) : 0u;
+    }
+    if (fl.terminates_paths || depth + 1 > settings_.max_depth) break;
+
+    sampler.set_dimension(3 + 4 * static_cast<uint32_t>(depth));
+    const Imath::V2f u_pick = sampler.next_2d();  // x: light selection, y: BSDF lobe
+    const Imath::V2f u_light = sampler.next_2d();
+    const Imath::V2f u_bsdf = sampler.next_2d();
+    const Imath::V2f u_rr = sampler.next_2d();
+
+    // Next-event estimation.
+    LightSample ls;
+    if (lights_.sample(sp.p, u_pick.x, u_light, time, ls) &&
+        (ls.delta || settings_.strategy != SamplingStrategy::BsdfOnly)) {
+      const Imath::V3f f = bsdf.eval(ls.wi);
+      if (f.x > 0 || f.y > 0 || f.z > 0) {
+        const Imath::V3f so = offset_origin(sp.p, sp.ng, ls.wi);
+        RTCRay shadow;
+        const float tfar = std::isinf(ls.distance) ? kInf : ls.distance * (1.0f - 1e-4f);
+        init_ray(shadow, so, ls.wi, 0.0f, tfar, time);
+        RTCIntersectContext sctx;
+        rtcInitIntersectContext(&sctx);
+        sctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+        rtcOccluded1(scene_.top(), &sctx, &shadow);
+        ++result.rays;
+        if (shadow.tfar >= 0) {
+          const float w = (ls.delta || settings_.strategy == SamplingStrategy::LightsOnly)
+                              ? 1.0f
+                              : power_heuristic(ls.pdf, bsdf.pdf(ls.wi));
+          const Imath::V3f c = beta * f * ls.radiance * (w / ls.pdf);
+          L += depth == 0 ? c : clamped(c, settings_.clamp);
+        }
+      }
+    }
+
+    // BSDF sampling for the next vertex.
+    BsdfSample bs;
+    if (!bsdf.sample(u_pick.y, u_bsdf, bs) || !(bs.pdf > 0)) break;
+    beta *= bs.weight;
+    if (!(max_component(beta) > 0) || !std::isfinite(beta.x + beta.y + beta.z)) break;
+    prev_bsdf_pdf = bs.pdf;
+    prev_p = sp.p;
+    ++depth;
+    if (depth >= settings_.rr_start_depth) {
+      const float q = std::min(1.0f, max_component(beta));
+      if (u_rr.x >= q) break;
+      beta /= q;
+    }
+    org = offset_origin(sp.p, sp.ng, bs.wi);
+    dir = bs.wi;
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  }
+  result.radiance = L;
+  return result;
+}
+
+}  // namespace gt::render

@@ -1,0 +1,51 @@
+// Unidirectional path tracing with next-event estimation and multiple importance sampling (power
+// heuristic, Veach 1997 chapter 9; pbrt-v4 PathIntegrator, section 13.4): one light sample and one BSDF
+// sample per vertex, Russian roulette on throughput after rr_start_depth, optional clamp of indirect light.
+#pragma once
+
+#include "render/embree_scene.h"
+#include "render/environment.h"
+#include "render/lights.h"
+#include "render/render_settings.h"
+#include "render/sampler.h"
+
+#include <Imath/ImathVec.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace gt::render {
+
+struct PathResult {
+  Imath::V3f radiance{0, 0, 0};
+  bool hit = false;              // the camera ray hit (camera-visible) geometry
+  Imath::V3f normal{0, 0, 0};    // first hit: world shading normal
+  Imath::V3f albedo{0, 0, 0};    // first hit: Bsdf::albedo()
+  float depth = 0.0f;            // first hit: distance along the camera forward axis
+  uint32_t bone_id = 0;          // first hit: 1 + joint, 0 static
+  uint32_t rays = 0;             // rays traced for this path (camera, extension, shadow)
+};
+
+struct InstanceFlags {
+  bool camera_visible = true;    // false: camera rays pass through (studio lights)
+  bool terminates_paths = false; // pure emitters: paths end after taking their emission
+};
+
+class PathIntegrator {
+ public:
+  PathIntegrator(const TracingScene& scene, const LightSet& lights, const Environment& environment,
+                 const std::vector<InstanceFlags>& flags, const RenderSettings& settings);
+
+  // Traces one camera path. time in [0, 1] over the shutter; forward = camera view axis (for depth).
+  PathResult trace(const Imath::V3f& origin, const Imath::V3f& dir, float time, PixelSampler& sampler,
+                   const Imath::V3f& forward) const;
+
+ private:
+  const TracingScene& scene_;
+  const LightSet& lights_;
+  const Environment& environment_;
+  const std::vector<InstanceFlags>& flags_;
+  const RenderSettings& settings_;
+};
+
+}  // namespace gt::render

@@ -1,0 +1,60 @@
+// The scene's light sources and their sampling for next-event estimation: KHR_lights_punctual point,
+// spot (glTF smooth cone falloff and range window) and directional lights, emissive triangles of any
+// instance (area lights, sampled uniformly by area at the ray time), and the environment. One light is
+// picked per shading point by a power-proportional distribution (pbrt-v4 PowerLightSampler).
+// Photometric glTF units are used as scene-linear radiometric values: 1 cd -> radiant intensity 1,
+// 1 lux -> irradiance 1 (as glTF viewers do); emission is radiance.
+#pragma once
+
+#include "render/distribution.h"
+#include "render/embree_scene.h"
+#include "render/environment.h"
+#include "render/light_desc.h"
+#include "render/scene_geometry.h"
+
+#include <Imath/ImathVec.h>
+
+#include <string>
+#include <vector>
+
+namespace gt::render {
+
+struct LightSample {
+  Imath::V3f wi{0, 0, 1};   // unit, from the shading point toward the light
+  float distance = 0.0f;    // to the light point (infinity for distant lights)
+  Imath::V3f radiance{0, 0, 0};  // incident radiance (delta lights: intensity / d^2, irradiance)
+  float pdf = 0.0f;         // solid-angle pdf including light selection; delta lights: selection pmf
+  bool delta = false;
+};
+
+class LightSet {
+ public:
+  LightSet(const TracingScene& scene, const std::vector<PunctualLight>& punctual, const Environment& environment);
+  // Recomputes emitter areas and the selection distribution; call after the scene's transforms change.
+  void update();
+
+  bool empty() const { return count_ == 0; }
+  bool sample(const Imath::V3f& p, float u_select, const Imath::V2f& u, float time, LightSample& out) const;
+
+  // Is triangle prim of instance inst an emitter? (its mesh has an emissive material)
+  bool is_emitter(int inst) const { return tri_base_[inst] >= 0; }
+  // Radiance emitted toward wo (unit, away from the surface) from a surface point of an emitter instance.
+  Imath::V3f emitted(int inst, const SurfacePoint& sp, const Imath::V3f& wo) const;
+  // Solid-angle pdf with which sample() from point `from` would have chosen this emitter point.
+  float pdf_emitter(int inst, unsigned prim, const Imath::V3f& from, const SurfacePoint& sp) const;
+  // Solid-angle pdf with which sample() would have chosen direction dir toward the environment.
+  float pdf_environment(const Imath::V3f& dir) const;
+
+ private:
+  const TracingScene& scene_;
+  std::vector<PunctualLight> punctual_;
+  const Environment& environment_;
+  std::vector<int> tri_base_;              // per instance: first light index of its triangles, -1 none
+  std::vector<int> tri_instance_;          // per triangle light
+  std::vector<unsigned> tri_prim_;
+  int tri_begin_ = 0, tri_end_ = 0, env_index_ = -1, count_ = 0;
+  float scene_radius_ = 1.0f;
+  Distribution1D select_;
+};
+
+}  // namespace gt::render

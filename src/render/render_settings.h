@@ -1,0 +1,46 @@
+// Render settings and the render-related parts of a scene (camera, lights, environment) as plain data:
+// what io/render_scene_json parses and the Renderer consumes. Defaults match DESIGN.md's example scene.
+#pragma once
+
+#include "render/camera.h"
+#include "render/environment.h"
+#include "render/light_desc.h"
+
+#include <cstdint>
+#include <string>
+
+namespace gt::render {
+
+enum class PixelFilter { BlackmanHarris, Gaussian };
+
+// Which estimators carry light from non-delta emitters: both with MIS (the default), or one alone
+// (for consistency tests and debugging; delta lights always use light sampling).
+enum class SamplingStrategy { Mis, LightsOnly, BsdfOnly };
+
+struct RenderSettings {
+  int width = 960, height = 540;
+  int spp = 64;
+  int max_depth = 8;           // path vertices after the camera (1 = direct light only)
+  uint32_t seed = 1;
+  double shutter = 0.5;        // fraction of a frame, centred on the frame time; 0 = no motion blur
+  int motion_steps = 2;        // transforms per instance over the shutter (>= 2 when shutter > 0)
+  PixelFilter filter = PixelFilter::BlackmanHarris;
+  float filter_radius_px = 1.5f;
+  float clamp = 0.0f;          // max per-sample radiance component of indirect light; 0 = off
+  bool transparent = false;    // background alpha 0 and rgb 0 (environment still lights the scene)
+  std::string material_override;  // "" or "white-clay"
+  int rr_start_depth = 3;      // Russian roulette from this path depth on
+  int threads = 0;             // 0 = all cores (TBB default)
+  int tile_size = 16;
+  SamplingStrategy strategy = SamplingStrategy::Mis;
+};
+
+struct RenderParts {
+  CameraDesc camera;
+  LightRig lights;             // empty & use_studio_rig -> default studio rig
+  EnvironmentDesc environment;
+  bool environment_given = false;  // false: the studio rig's dim environment (or black with explicit lights)
+  RenderSettings settings;
+};
+
+}  // namespace gt::render

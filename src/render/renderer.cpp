@@ -1,0 +1,212 @@
+// Renderer: scene setup (material override, studio rig, area-light quads), per-frame instance updates and
+// the tiled, deterministic TBB render loop with FTZ/DAZ set on every worker.
+#include "render/renderer.h"
+
+#include "common/input_error.h"
+#include "render/camera.h"
+#include "render/embree_device.h"
+#include "render/embree_scene.h"
+#include "render/environment.h"
+#include "render/film.h"
+#include "render/integrator.h"
+#include "render/lights.h"
+#include "render/sampler.h"
+#include "render/studio_rig.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <pmmintrin.h>
+#include <xmmintrin.h>
+
+#include <atomic>
+#include <stdexcept>
+
+namespace gt::render {
+
+struct Renderer::Impl {
+  RenderSettings settings;
+  SceneGeometry geometry;     // caller's instances first, then internal ones (rig lights, backdrop)
+  int caller_instances = 0;
+  std::vector<InstanceFlags> flags;
+  EmbreeDevice device;
+  Environment environment;
+  Camera camera;
+  std::unique_ptr<TracingScene> scene;
+  std::unique_ptr<LightSet> lights;
+  std::unique_ptr<FilterSampler> filter;
+  std::vector<std::vector<Imath::M44d>> transforms;
+  std::atomic<uint64_t> rays{0};
+
+  Impl(const SceneGeometry& g, const RenderParts& parts) : settings(parts.settings), geometry(g) {}
+};
+
+namespace {
+Camera make_camera(const RenderParts& parts, const SceneGeometry& g) {
+  const RenderSettings& s = parts.settings;
+  if (parts.camera.gltf_camera.empty()) {
+    try {
+      return Camera(parts.camera, s.width, s.height);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("", "/camera", e.what());
+    }
+  }
+  std::string names;
+  for (const GltfCamera& c : g.cameras) {
+    if (c.name == parts.camera.gltf_camera)
+      return Camera::from_gltf(c, s.width, s.height, parts.camera.f_stop, parts.camera.focus_m);
+    names += (names.empty() ? "" : ", ") + c.name;
+  }
+  throw InputError("", "/camera/gltf_camera",
+                   "no glTF camera named '" + parts.camera.gltf_camera + "' (cameras: " +
+                       (names.empty() ? "none" : names) + ")");
+}
+}  // namespace
+
+Renderer::Renderer(const SceneGeometry& geometry, const RenderParts& parts)
+    : impl_(std::make_unique<Impl>(geometry, parts)) {
+  Impl& m = *impl_;
+  const RenderSettings& s = m.settings;
+  if (s.width <= 0 || s.height <= 0 || s.spp <= 0 || s.max_depth < 0)
+    throw std::invalid_argument("Renderer: resolution, spp must be positive and max_depth >= 0");
+  m.caller_instances = static_cast<int>(m.geometry.instances.size());
+  if (s.material_override == "white-clay") {
+    // Emitters keep their material so glTF emissive props still light the scene.
+    const Material clay = Material::white_clay();
+    for (Material& mat : m.geometry.materials)
+      if (!mat.is_emissive()) mat = clay;
+    bool uses_default = false;
+    for (const Mesh& mesh : m.geometry.meshes) uses_default |= mesh.material < 0;
+    if (uses_default) {
+      const int idx = static_cast<int>(m.geometry.materials.size());
+      m.geometry.materials.push_back(clay);
+      for (Mesh& mesh : m.geometry.meshes)
+        if (mesh.material < 0) mesh.material = idx;
+    }
+  } else if (!s.material_override.empty()) {
+    throw InputError("", "/render/material_override",
+                     "unknown material override '" + s.material_override + "' (allowed: \"white-clay\", null)");
+  }
+  m.flags.assign(m.geometry.instances.size(), InstanceFlags{});
+
+  EnvironmentDesc env_desc = parts.environment;
+  bool have_env = parts.environment_given;
+  std::vector<AreaLightDesc> areas = parts.lights.areas;
+  if (parts.lights.use_studio_rig) {
+    const StudioRig rig = default_studio_rig();
+    areas.insert(areas.end(), rig.areas.begin(), rig.areas.end());
+    if (!have_env) {
+      env_desc = rig.environment;
+      have_env = true;
+    }
+    if (rig.cyclorama) {
+      append_cyclorama(m.geometry);
+      m.flags.push_back(InstanceFlags{});
+    }
+  }
+  for (const AreaLightDesc& a : areas) {
+    append_area_light(m.geometry, a);
+    m.flags.push_back(InstanceFlags{a.visible_to_camera, true});
+  }
+  if (have_env) {
+    try {
+      m.environment = Environment(env_desc);
+    } catch (const InputError& e) {
+      throw InputError(env_desc.map_path, "/environment/map", e.what());
+    }
+  }
+  m.camera = make_camera(parts, m.geometry);
+
+  std::vector<PunctualLight> punctual = m.geometry.lights;  // lights from glTF files
+  punctual.insert(punctual.end(), parts.lights.punctual.begin(), parts.lights.punctual.end());
+
+  m.scene = std::make_unique<TracingScene>(m.device, m.geometry);
+  m.transforms.resize(m.geometry.instances.size());
+  for (size_t i = 0; i < m.geometry.instances.size(); ++i) m.transforms[i] = {m.geometry.instances[i].offset};
+  m.scene->set_instance_transforms(m.transforms);
+  m.lights = std::make_unique<LightSet>(*m.scene, punctual, m.environment);
+  m.filter = std::make_unique<FilterSampler>(s.filter, s.filter_radius_px);
+}
+
+Renderer::~Renderer() = default;
+
+const RenderSettings& Renderer::settings() const { return impl_->settings; }
+int Renderer::instance_count() const { return impl_->caller_instances; }
+uint64_t Renderer::last_ray_count() const { return impl_->rays.load(); }
+
+std::vector<double> Renderer::motion_step_frame_offsets(const RenderSettings& s) {
+  if (s.shutter <= 0 || s.motion_steps <= 1) return {0.0};
+  std::vector<double> t(s.motion_steps);
+  for (int k = 0; k < s.motion_steps; ++k)
+    t[k] = s.shutter * (static_cast<double>(k) / (s.motion_steps - 1) - 0.5);
+  return t;
+}
+
+void Renderer::set_instance_transforms(const std::vector<std::vector<Imath::M44d>>& per_instance_steps) {
+  Impl& m = *impl_;
+  if (static_cast<int>(per_instance_steps.size()) != m.caller_instances)
+    throw std::invalid_argument("Renderer::set_instance_transforms: " + std::to_string(per_instance_steps.size()) +
+                                " instances given, the scene has " + std::to_string(m.caller_instances));
+  for (int i = 0; i < m.caller_instances; ++i) m.transforms[i] = per_instance_steps[i];
+  m.scene->set_instance_transforms(m.transforms);
+  m.lights->update();
+}
+
+void Renderer::render(int frame, FrameBuffers& fb) {
+  Impl& m = *impl_;
+  const RenderSettings& s = m.settings;
+  fb.resize(s.width, s.height);
+  const int tile = std::max(4, s.tile_size);
+  const int tiles_x = (s.width + tile - 1) / tile, tiles_y = (s.height + tile - 1) / tile;
+  const PathIntegrator integrator(*m.scene, *m.lights, m.environment, m.flags, s);
+  const bool motion = s.shutter > 0;
+  m.rays.store(0);
+
+  auto render_tile = [&](int t) {
+    _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+    _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+    const int x0 = (t % tiles_x) * tile, y0 = (t / tiles_x) * tile;
+    const int x1 = std::min(x0 + tile, s.width), y1 = std::min(y0 + tile, s.height);
+    uint64_t rays = 0;
+    for (int y = y0; y < y1; ++y) {
+      for (int x = x0; x < x1; ++x) {
+        PixelAccumulator acc;
+        for (int i = 0; i < s.spp; ++i) {
+          PixelSampler sampler(s.seed, static_cast<uint32_t>(frame), static_cast<uint32_t>(x),
+                               static_cast<uint32_t>(y), static_cast<uint32_t>(i));
+          const Imath::V2f off = m.filter->sample(sampler.next_2d());
+          const Imath::V2f lens = sampler.next_2d();
+          const float time = motion ? sampler.next_1d() : 0.5f;
+          Imath::V3f o, d;
+          m.camera.generate_ray(static_cast<float>(x) + 0.5f + off.x, static_cast<float>(y) + 0.5f + off.y, lens, o,
+                                d);
+          const PathResult r = integrator.trace(o, d, time, sampler, m.camera.forward());
+          rays += r.rays;
+          Imath::V3f L = r.radiance;
+          if (!std::isfinite(L.x + L.y + L.z)) L = Imath::V3f(0, 0, 0);  // never let one NaN poison a pixel
+          acc.add(L, r.hit ? 1.0f : 0.0f, r.hit, r.normal, r.albedo, r.depth, r.bone_id, off.length2());
+        }
+        acc.write(fb, x, y, !s.transparent);
+      }
+    }
+    m.rays.fetch_add(rays);
+  };
+
+  auto run = [&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1),
+                      [&](const tbb::blocked_range<int>& r) {
+                        for (int t = r.begin(); t != r.end(); ++t) render_tile(t);
+                      },
+                      tbb::simple_partitioner());
+  };
+  if (s.threads > 0) {
+    tbb::task_arena arena(s.threads);
+    arena.execute(run);
+  } else {
+    run();
+  }
+  m.device.check("rendering");
+}
+
+}  // namespace gt::render

@@ -1,0 +1,53 @@
+// The offline renderer: owns the Embree device and scenes (built once), the lights, environment and
+// camera; per frame it takes instance transforms over the shutter and fills FrameBuffers by tiles in
+// parallel (TBB), each pixel accumulated by one task in sample order, so the result is bit-identical for
+// any thread count and any frame range (DESIGN.md determinism).
+#pragma once
+
+#include "render/frame_buffers.h"
+#include "render/render_settings.h"
+#include "render/scene_geometry.h"
+
+#include <Imath/ImathMatrix.h>
+
+#include <memory>
+#include <vector>
+
+namespace gt::render {
+
+class Renderer {
+ public:
+  // Copies the geometry, applies settings.material_override, adds the studio rig if parts.lights says so
+  // and area lights as emissive quads, builds one BVH per mesh. Static instances start at their offset
+  // (world) transform; joint-attached ones at offset too until set_instance_transforms is called.
+  // Throws gt::InputError("", "/camera/gltf_camera", ...) for an unknown glTF camera, "/environment/map"
+  // for an unreadable map, std::invalid_argument for inconsistent geometry.
+  Renderer(const SceneGeometry& geometry, const RenderParts& parts);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  const RenderSettings& settings() const;
+  // Number of instances the caller transforms (those of the geometry given to the constructor).
+  int instance_count() const;
+
+  // Offsets, in frames, of the motion steps relative to the frame time: settings.motion_steps values
+  // evenly spaced over [-shutter/2, +shutter/2] (one value 0 when shutter is 0 or motion_steps is 1).
+  static std::vector<double> motion_step_frame_offsets(const RenderSettings& settings);
+
+  // World transforms per caller instance, per motion step (at motion_step_frame_offsets; static
+  // instances may pass 1 step). Throws std::invalid_argument on a size mismatch.
+  void set_instance_transforms(const std::vector<std::vector<Imath::M44d>>& per_instance_steps);
+
+  // Renders frame `frame` (its number enters the sample hashes) into fb (resized to the resolution).
+  void render(int frame, FrameBuffers& fb);
+
+  // Rays traced by the last render() (camera + extension + shadow), for benchmarks.
+  uint64_t last_ray_count() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace gt::render

@@ -1,0 +1,46 @@
+// Shuffled Owen-scrambled Sobol pairs (Burley 2020, listings 2-4).
+#include "render/sampler.h"
+
+namespace gt::render {
+
+uint32_t reverse_bits(uint32_t x) {
+  x = ((x >> 1) & 0x55555555U) | ((x & 0x55555555U) << 1);
+  x = ((x >> 2) & 0x33333333U) | ((x & 0x33333333U) << 2);
+  x = ((x >> 4) & 0x0F0F0F0FU) | ((x & 0x0F0F0F0FU) << 4);
+  x = ((x >> 8) & 0x00FF00FFU) | ((x & 0x00FF00FFU) << 8);
+  return (x >> 16) | (x << 16);
+}
+
+namespace {
+uint32_t laine_karras_permutation(uint32_t x, uint32_t seed) {
+  x ^= x * 0x3d20adeaU;
+  x += seed;
+  x *= (seed >> 16) | 1U;
+  x ^= x * 0x05526c56U;
+  x ^= x * 0x53a22864U;
+  return x;
+}
+}  // namespace
+
+uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed) {
+  return reverse_bits(laine_karras_permutation(reverse_bits(x), seed));
+}
+
+uint32_t sobol_dim1(uint32_t index) {
+  uint32_t v = 1U << 31, r = 0;
+  for (; index; index >>= 1, v ^= v >> 1)
+    if (index & 1U) r ^= v;
+  return r;
+}
+
+Imath::V2f PixelSampler::next_2d() {
+  const uint32_t seed = hash_combine(pixel_seed_, pair_++);
+  const uint32_t shuffled = nested_uniform_scramble(index_, seed);
+  const uint32_t x = nested_uniform_scramble(reverse_bits(shuffled), hash_combine(seed, 1));
+  const uint32_t y = nested_uniform_scramble(sobol_dim1(shuffled), hash_combine(seed, 2));
+  // 24 bits so the float is exactly representable and strictly below 1.
+  constexpr float k = 1.0f / 16777216.0f;
+  return {static_cast<float>(x >> 8) * k, static_cast<float>(y >> 8) * k};
+}
+
+}  // namespace gt::render

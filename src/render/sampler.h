@@ -1,0 +1,45 @@
+// Deterministic low-discrepancy samples: the shuffled, Owen-scrambled 2-D Sobol (0,2)-sequence of Burley,
+// "Practical Hash-based Owen Scrambling" (JCGT 2020), with Laine-Karras style hashing (Vegdahl's
+// constants). Every value is a pure function of (seed, frame, pixel, sample index, dimension): no global
+// state, so output is identical for any thread count or frame range.
+#pragma once
+
+#include <Imath/ImathVec.h>
+
+#include <cstdint>
+
+namespace gt::render {
+
+inline uint32_t hash_u32(uint32_t x) {  // lowbias32 (Chris Wellons)
+  x ^= x >> 16;
+  x *= 0x7feb352dU;
+  x ^= x >> 15;
+  x *= 0x846ca68bU;
+  x ^= x >> 16;
+  return x;
+}
+inline uint32_t hash_combine(uint32_t seed, uint32_t v) { return hash_u32(seed ^ (v + 0x9e3779b9U + (seed << 6) + (seed >> 2))); }
+
+uint32_t reverse_bits(uint32_t x);
+uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed);  // Owen scramble of a base-2 fixed-point value
+uint32_t sobol_dim1(uint32_t index);                          // second Sobol dimension (first = bit reversal)
+
+// One path's sample stream. Dimensions are consumed in pairs; each pair has its own shuffle and scramble.
+class PixelSampler {
+ public:
+  PixelSampler(uint32_t seed, uint32_t frame, uint32_t pixel_x, uint32_t pixel_y, uint32_t sample_index)
+      : pixel_seed_(hash_combine(hash_combine(hash_combine(hash_u32(seed), frame), pixel_x), pixel_y)),
+        index_(sample_index) {}
+
+  // Jump to a fixed dimension (e.g. per bounce) so later dimensions do not depend on earlier branches.
+  void set_dimension(uint32_t pair) { pair_ = pair; }
+  Imath::V2f next_2d();
+  float next_1d() { return next_2d().x; }
+
+ private:
+  uint32_t pixel_seed_;
+  uint32_t index_;
+  uint32_t pair_ = 0;
+};
+
+}  // namespace gt::render

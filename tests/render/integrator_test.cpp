@@ -1,0 +1,181 @@
+// Integrator correctness on scenes with known answers (pbrt-v4 integrators_test.cpp style): white
+// furnace, a point light inside a diffuse sphere, a plane under a directional light, and an area light
+// estimated by light sampling, BSDF sampling and MIS. All use the real Bsdf and material evaluation.
+#include "render/renderer.h"
+#include "render_test_scenes.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace gt::render {
+namespace {
+
+using namespace testing;
+constexpr double kPi = 3.14159265358979;
+
+Imath::M44d translate(double x, double y, double z) {
+  Imath::M44d m;
+  m.setTranslation(Imath::V3d(x, y, z));
+  return m;
+}
+
+// Albedo-1 objects (two intersecting spheres on a two-sided floor) in a constant environment L:
+// every pixel must read L. Tolerance 1.5% on the image mean (64 spp x 1024 px; energy conservation of
+// the Bsdf is exact by construction, Kulla-Conty compensated).
+SceneGeometry furnace_scene() {
+  SceneGeometry g;
+  add_object(g, make_sphere(0.5f), diffuse(1.0f));
+  add_object(g, make_sphere(0.3f), diffuse(1.0f, 0.4f), translate(0.6, 0, 0));
+  add_object(g, make_floor(2.0f), diffuse(1.0f), translate(0, -0.5, 0));
+  return g;
+}
+
+RenderParts furnace_parts(int max_depth) {
+  RenderParts p = basic_parts(32, 32, 64);
+  set_constant_environment(p, 0.5f);
+  p.camera.position = {0, 0.6, 3};
+  p.camera.look_at = {0, -0.1, 0};
+  p.camera.fov_deg = 30;
+  p.settings.max_depth = max_depth;
+  return p;
+}
+
+TEST(Integrator, WhiteFurnaceReturnsEnvironmentRadiance) {
+  const SceneGeometry g = furnace_scene();
+  for (int max_depth : {64, 1000}) {
+    Renderer r(g, furnace_parts(max_depth));
+    FrameBuffers fb;
+    r.render(0, fb);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(mean_channel(fb, c, 0, 0, 32, 32), 0.5, 0.0075) << max_depth;
+    // No pixel far above L (energy gain) and the objects do cover most of the image.
+    int covered = 0;
+    for (int i = 0; i < 32 * 32; ++i) {
+      EXPECT_LT(fb.rgba[4 * i], 0.8f);
+      covered += fb.depth[i] < FrameBuffers::kBackgroundDepth;
+    }
+    EXPECT_GT(covered, 600);
+  }
+  // Cut paths lose energy: the same check must fail with one bounce.
+  Renderer r1(g, furnace_parts(1));
+  FrameBuffers fb;
+  r1.render(0, fb);
+  EXPECT_LT(mean_channel(fb, 0, 0, 0, 32, 32), 0.47);
+}
+
+// A point light of intensity pi at the centre of a closed sphere of radius 1 and albedo a = 0.5:
+// radiance on the wall is a E / (pi (1 - a)) with E = pi / R^2, i.e. 1.0 (pbrt-v4's analytic test).
+// The real Bsdf is a diffuse base under a dielectric GGX coat (F0 0.04), whose albedo is slightly above
+// the base colour and not Lambertian in shape; measured +3.5% here. Tolerance 5% (noise ~0.5%).
+TEST(Integrator, PointLightInsideDiffuseSphere) {
+  SceneGeometry g;
+  add_object(g, make_sphere(1.0f, 64, 128, true), diffuse(0.5f));
+  RenderParts p = basic_parts(24, 24, 128);
+  PunctualLight light;
+  light.type = PunctualLight::Type::Point;
+  light.intensity = static_cast<float>(kPi);
+  light.position = {0, 0, 0};
+  p.lights.punctual.push_back(light);
+  p.camera.position = {0.2, 0.1, 0.5};
+  p.camera.look_at = {-0.3, 0, -1};
+  p.camera.fov_deg = 60;
+  p.settings.max_depth = 200;
+  Renderer r(g, p);
+  FrameBuffers fb;
+  r.render(0, fb);
+  EXPECT_NEAR(mean_channel(fb, 1, 0, 0, 24, 24), 1.0, 0.05);
+}
+
+// Diffuse plane of albedo 0.5 under a directional light of E = 2 lux: L = a E / pi = 0.318.
+TEST(Integrator, PlaneUnderDirectionalLight) {
+  SceneGeometry g;
+  add_object(g, make_floor(20.0f), diffuse(0.5f));
+  RenderParts p = basic_parts(16, 16, 64);
+  PunctualLight sun;
+  sun.type = PunctualLight::Type::Directional;
+  sun.intensity = 2.0f;
+  sun.direction = {0, -1, 0};
+  p.lights.punctual.push_back(sun);
+  p.camera.position = {0, 1, 1};
+  p.camera.look_at = {0, 0, 0};
+  p.camera.fov_deg = 20;
+  p.settings.max_depth = 4;
+  Renderer r(g, p);
+  FrameBuffers fb;
+  r.render(0, fb);
+  EXPECT_NEAR(mean_channel(fb, 0, 0, 0, 16, 16), 0.5 * 2.0 / kPi, 0.03 * 0.318);
+}
+
+// Irradiance at a point right below the centre of a parallel emitting rectangle (2a x 2b at height d,
+// radiance Le): pi Le * 4 F_quarter, F from the standard differential-area-to-rectangle form factor.
+double irradiance_below_rectangle(double Le, double a, double b, double d) {
+  const double X = a / d, Y = b / d;
+  const double F = (X / std::sqrt(1 + X * X) * std::atan(Y / std::sqrt(1 + X * X)) +
+                    Y / std::sqrt(1 + Y * Y) * std::atan(X / std::sqrt(1 + Y * Y))) /
+                   (2 * kPi);
+  return kPi * Le * 4 * F;
+}
+
+TEST(Integrator, AreaLightAgreesAcrossStrategiesAndAnalytic) {
+  SceneGeometry g;
+  add_object(g, make_floor(5.0f), diffuse(0.5f));
+  RenderParts p = basic_parts(9, 9, 256);
+  AreaLightDesc quad;
+  quad.position = {0, 0.5f, 0};
+  quad.look_at = {0, 0, 0};
+  quad.up = {0, 0, -1};
+  quad.size = {0.8f, 0.8f};
+  quad.color = {1, 1, 1};
+  quad.intensity = 2.0f;
+  quad.visible_to_camera = true;
+  p.lights.areas.push_back(quad);
+  p.camera.position = {0, 0.3, 1.2};
+  p.camera.look_at = {0, 0, 0};
+  p.camera.fov_deg = 2;  // 9 px cover ~4 cm around the origin
+  p.settings.max_depth = 1;
+  const double expected = 0.5 / kPi * irradiance_below_rectangle(2.0, 0.4, 0.4, 0.5);
+  double results[3];
+  int k = 0;
+  for (SamplingStrategy st : {SamplingStrategy::Mis, SamplingStrategy::LightsOnly, SamplingStrategy::BsdfOnly}) {
+    p.settings.strategy = st;
+    Renderer r(g, p);
+    FrameBuffers fb;
+    r.render(0, fb);
+    results[k] = mean_channel(fb, 0, 0, 0, 9, 9);
+    EXPECT_NEAR(results[k], expected, 0.03 * expected) << "strategy " << k;
+    ++k;
+  }
+  EXPECT_NEAR(results[1], results[0], 0.03 * results[0]);
+  EXPECT_NEAR(results[2], results[0], 0.03 * results[0]);
+
+  // Seen directly, the emitter reads its radiance exactly.
+  RenderParts direct = p;
+  direct.settings.strategy = SamplingStrategy::Mis;
+  direct.camera.position = {0, 0.1, 0};
+  direct.camera.look_at = {0, 1, 0};
+  direct.camera.up = {0, 0, -1};
+  direct.camera.fov_deg = 20;
+  Renderer r(g, direct);
+  FrameBuffers fb;
+  r.render(0, fb);
+  EXPECT_NEAR(fb.rgba[4 * (4 * 9 + 4)], 2.0f, 1e-4f);
+}
+
+// The studio rig lights a camera-invisible-light scene without black or blown-out object pixels.
+TEST(Integrator, StudioRigLightsObjectWithoutClipping) {
+  SceneGeometry g;
+  add_object(g, make_box(0.04f), diffuse(0.8f, 0.6f), translate(0, 0.09, 0));
+  RenderParts p = basic_parts(32, 18, 32);
+  p.lights.use_studio_rig = true;
+  Renderer r(g, p);
+  FrameBuffers fb;
+  r.render(0, fb);
+  const float centre = fb.rgba[4 * (9 * 32 + 16) + 1];
+  EXPECT_GT(centre, 0.05f);
+  EXPECT_LT(centre, 1.0f);
+  // The backdrop fills the background: alpha 1 and finite depth everywhere.
+  for (int i = 0; i < 32 * 18; ++i) EXPECT_LT(fb.depth[i], 10.0f);
+}
+
+}  // namespace
+}  // namespace gt::render
