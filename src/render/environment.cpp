@@ -81,7 +81,7 @@ Imath::V2f Environment::dir_to_uv(const Imath::V3f& d) const {
   const float x = rot_cos_ * d.x - rot_sin_ * d.z;
   const float z = rot_sin_ * d.x + rot_cos_ * d.z;
   float u = 0.5f + std::atan2(x, -z) / (2 * kPi);
-  float v = std::acos(std::clamp(d.y, -1.0f, 1.0f)) / kPi;
+  float v = std::atan2(std::sqrt(x * x + z * z), d.y) / kPi;  // precise near the poles, unlike acos
   u = u - std::floor(u);
   return {std::min(u, 0.99999994f), std::min(v, 0.99999994f)};
 }

@@ -2,7 +2,8 @@
 // strength and rotated about +Y, importance-sampled by a 2-D piecewise-constant distribution over
 // luminance * sin(theta) (pbrt-v4 section 12.5.2, ImageInfiniteLight with equal-area replaced by lat-long).
 // Mapping: u = 0.5 + atan2(d.x, -d.z) / 2pi, v = acos(d.y) / pi, so the map's centre lies along -Z
-// (in front of the default camera) and its top row is straight up; rotation_deg turns the map about +Y.
+// (in front of the default camera) and its top row is straight up; rotation_deg turns the map about +Y
+// (right-handed: positive turns the map's -Z centre toward -X).
 #pragma once
 
 #include "render/distribution.h"
