@@ -7,7 +7,8 @@
 # GT_FARM_SCENE overrides the scene (default: first scenes/*.json with at least 20 frames).
 set -u
 bin=$1 src=$2 build=$3
-render_args=(--resolution 64x48 --spp 4)
+# --reproducible: no wall-clock metadata (render time, date) in the files, so they can compare byte for byte.
+render_args=(--resolution 64x48 --spp 4 --reproducible)
 chunk=6
 
 log() { echo "slurm_cluster: $*"; }
