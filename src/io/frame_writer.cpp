@@ -13,6 +13,7 @@
 
 #include <Imath/half.h>
 #include <OpenImageIO/imageio.h>
+#include <OpenImageIO/parallel.h>
 #include <unistd.h>
 
 #include "common/input_error.h"
@@ -159,24 +160,26 @@ OIIO::ImageBuf png_display_image(const render::FrameBuffers& f, const FrameMetad
   const int nch = straight ? 4 : 3;
   OIIO::ImageBuf img(OIIO::ImageSpec(f.width, f.height, nch, OIIO::TypeDesc::FLOAT));
   float* px = static_cast<float*>(img.localpixels());
-  const size_t n = static_cast<size_t>(f.width) * static_cast<size_t>(f.height);
-  for (size_t i = 0; i < n; ++i) {
-    const float* in = &f.rgba[4 * i];
-    float a = std::isfinite(in[3]) ? std::clamp(in[3], 0.0f, 1.0f) : 0.0f;
-    float lin[3], disp[3];
-    if (straight) {
-      // Un-premultiply so the view transform sees the surface colour, then re-premultiply the display
-      // value so the label overlay composites correctly; quantisation un-premultiplies again.
-      for (int c = 0; c < 3; ++c) lin[c] = a > 0.0f ? in[c] / a : 0.0f;
-    } else {
-      for (int c = 0; c < 3; ++c) lin[c] = in[c] + (1.0f - a) * opt.background[c];
-      a = 1.0f;
+  // Per-pixel work is independent; rows run in parallel (the pow/exp2 calls dominate PNG time).
+  OIIO::parallel_for(0, f.height, [&](int y) {
+    for (size_t i = static_cast<size_t>(y) * f.width, e = i + f.width; i < e; ++i) {
+      const float* in = &f.rgba[4 * i];
+      float a = std::isfinite(in[3]) ? std::clamp(in[3], 0.0f, 1.0f) : 0.0f;
+      float lin[3], disp[3];
+      if (straight) {
+        // Un-premultiply so the view transform sees the surface colour, then re-premultiply the display
+        // value so the label overlay composites correctly; quantisation un-premultiplies again.
+        for (int c = 0; c < 3; ++c) lin[c] = a > 0.0f ? in[c] / a : 0.0f;
+      } else {
+        for (int c = 0; c < 3; ++c) lin[c] = in[c] + (1.0f - a) * opt.background[c];
+        a = 1.0f;
+      }
+      apply_view_transform(opt.view, opt.exposure_stops, lin, disp);
+      float* o = px + i * nch;
+      for (int c = 0; c < 3; ++c) o[c] = disp[c] * a;
+      if (straight) o[3] = a;
     }
-    apply_view_transform(opt.view, opt.exposure_stops, lin, disp);
-    float* o = px + i * nch;
-    for (int c = 0; c < 3; ++c) o[c] = disp[c] * a;
-    if (straight) o[3] = a;
-  }
+  });
   if (opt.burn_label) burn_label(img, meta.decoded_label, opt.label_style);
   return img;
 }
@@ -198,6 +201,7 @@ void write_png(const render::FrameBuffers& f, const FrameMetadata& meta, const P
     spec.attribute("oiio:UnassociatedAlpha", 1);
   }
   spec.attribute("oiio:ColorSpace", "sRGB");
+  spec.attribute("png:compressionLevel", std::clamp(opt.compression_level, 0, 9));
   spec.attribute("gt:view_transform", view_transform_name(opt.view));
   spec.attribute("gt:exposure_stops", opt.exposure_stops);
   add_common_metadata(spec, meta, opt.deterministic_metadata);
@@ -206,18 +210,20 @@ void write_png(const render::FrameBuffers& f, const FrameMetadata& meta, const P
   std::vector<uint16_t> data16;
   if (opt.bits == 8) data8.resize(n * nch);
   else data16.resize(n * nch);
-  for (size_t i = 0; i < n; ++i) {
-    const float* p = px + i * nch;
-    const float a = nch == 4 ? p[3] : 1.0f;
-    const int x = static_cast<int>(i % f.width), y = static_cast<int>(i / f.width);
-    for (int c = 0; c < nch; ++c) {
-      float v = p[c];
-      if (c < 3 && nch == 4) v = a > 0.0f ? std::min(v / a, 1.0f) : 0.0f;  // straight alpha in the file
-      if (opt.bits == 16) data16[i * nch + c] = quantize16(v);
-      else if (opt.dither == Dither::kHash && c < 3) data8[i * nch + c] = quantize8_dithered(v, x, y, c);
-      else data8[i * nch + c] = quantize8(v);
+  OIIO::parallel_for(0, f.height, [&](int y) {
+    for (int x = 0; x < f.width; ++x) {
+      const size_t i = static_cast<size_t>(y) * f.width + x;
+      const float* p = px + i * nch;
+      const float a = nch == 4 ? p[3] : 1.0f;
+      for (int c = 0; c < nch; ++c) {
+        float v = p[c];
+        if (c < 3 && nch == 4) v = a > 0.0f ? std::min(v / a, 1.0f) : 0.0f;  // straight alpha in the file
+        if (opt.bits == 16) data16[i * nch + c] = quantize16(v);
+        else if (opt.dither == Dither::kHash && c < 3) data8[i * nch + c] = quantize8_dithered(v, x, y, c);
+        else data8[i * nch + c] = quantize8(v);
+      }
     }
-  }
+  });
   write_file_atomically(path, [&](const fs::path& temp) {
     if (opt.bits == 8) write_with_oiio(path, temp, spec, OIIO::TypeDesc::UINT8, data8.data());
     else write_with_oiio(path, temp, spec, OIIO::TypeDesc::UINT16, data16.data());

@@ -64,6 +64,9 @@ struct PngOptions {
   bool burn_label = true;  // burn metadata.decoded_label into the image (paper Fig. 1d)
   LabelStyle label_style;
   bool deterministic_metadata = false;  // as ExrOptions
+  // zlib level 0-9. 1 is the default: on noisy path-traced 1280x720 frames it gave the same size as
+  // 6 (1.66 MB) in a third of the time (measured, see README-output.md).
+  int compression_level = 1;
 };
 
 // Free functions: write exactly `path` (atomically). Throw std::runtime_error with the path on failure.

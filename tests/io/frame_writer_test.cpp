@@ -147,7 +147,9 @@ TEST(FrameWriter, DeterministicExrIsByteIdenticalAndOmitsWallClock) {
     EXPECT_EQ(in->spec().get_string_attribute("DateTime"), "") << c;
     EXPECT_EQ(in->spec().find_attribute("gt:render_seconds"), nullptr) << c;
     EXPECT_EQ(in->spec().get_string_attribute("compression"), c.substr(0, 4));
-    if (c == "dwaa:45") EXPECT_NEAR(in->spec().get_float_attribute("openexr:dwaCompressionLevel"), 45.0f, 1e-3);
+    if (c == "dwaa:45") {
+      EXPECT_NEAR(in->spec().get_float_attribute("openexr:dwaCompressionLevel"), 45.0f, 1e-3);
+    }
   }
 }
 

@@ -27,13 +27,13 @@ std::string read_all(const fs::path& p) {
 std::vector<LabelRow> sample_rows() {
   std::vector<LabelRow> rows;
   const char* gestures[] = {"one -> two", "two", "two -> three", "three"};
-  for (int f = 1; f <= 24; ++f) {
+  for (int f = 1; f <= 12; ++f) {  // few frames: each record fsyncs three files
     LabelRow r;
     r.frame = f;
     r.file = "counting." + std::string(f < 10 ? "000" : "00") + std::to_string(f) + ".exr";
-    r.gesture = gestures[(f - 1) / 6];
-    r.decoded_label = f < 6 ? "one" : (f < 18 ? "two" : "three");
-    r.snapshot = f % 6 == 0;
+    r.gesture = gestures[(f - 1) / 3];
+    r.decoded_label = f < 3 ? "one" : (f < 9 ? "two" : "three");
+    r.snapshot = f % 3 == 0;
     r.fingers_matched = f % 6;
     rows.push_back(r);
   }
