@@ -1,0 +1,337 @@
+// make_hand_model: writes the default skeletal hand (models/hand-bones.glb) or the studio backdrop
+// (models/backdrop.glb). The node tree is the 25 WebXR joints in rest pose (hand-kinematics.md §1-§2,
+// §6-§7), each bone mesh a "<joint>.bone" child (§3 diameters, Buryanov bone lengths); output is
+// byte-reproducible. --check-poses reloads the file through gt::io::skeleton_from_gltf and checks the
+// fist, tuck and OK poses of §5 with gt::Skeleton; --preview writes a PNG to look at.
+#include "hand_model_bone_mesh.h"
+#include "hand_model_gltf.h"
+#include "hand_model_layout.h"
+#include "hand_model_preview.h"
+
+#include "hand/skeleton.h"
+#include "io/hand_skeleton_gltf.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <map>
+
+namespace gt::handmodel {
+namespace {
+
+using V = Imath::V3d;
+
+// Quaternion (x, y, z, w) of the rotation whose columns are the axes a, b, c (Shepperd's method).
+void quat_from_axes(const V& a, const V& b, const V& c, double q[4]) {
+  const double m[3][3] = {{a.x, b.x, c.x}, {a.y, b.y, c.y}, {a.z, b.z, c.z}};
+  const double tr = m[0][0] + m[1][1] + m[2][2];
+  double x, y, z, w;
+  if (tr > 0) {
+    const double s = 2 * std::sqrt(1 + tr);
+    w = s / 4; x = (m[2][1] - m[1][2]) / s; y = (m[0][2] - m[2][0]) / s; z = (m[1][0] - m[0][1]) / s;
+  } else if (m[0][0] > m[1][1] && m[0][0] > m[2][2]) {
+    const double s = 2 * std::sqrt(1 + m[0][0] - m[1][1] - m[2][2]);
+    w = (m[2][1] - m[1][2]) / s; x = s / 4; y = (m[0][1] + m[1][0]) / s; z = (m[0][2] + m[2][0]) / s;
+  } else if (m[1][1] > m[2][2]) {
+    const double s = 2 * std::sqrt(1 + m[1][1] - m[0][0] - m[2][2]);
+    w = (m[0][2] - m[2][0]) / s; x = (m[0][1] + m[1][0]) / s; y = s / 4; z = (m[1][2] + m[2][1]) / s;
+  } else {
+    const double s = 2 * std::sqrt(1 + m[2][2] - m[0][0] - m[1][1]);
+    w = (m[1][0] - m[0][1]) / s; x = (m[0][2] + m[2][0]) / s; y = (m[1][2] + m[2][1]) / s; z = s / 4;
+  }
+  const double sign = w < 0 ? -1.0 : 1.0, n = std::sqrt(x * x + y * y + z * z + w * w);
+  q[0] = sign * x / n; q[1] = sign * y / n; q[2] = sign * z / n; q[3] = sign * w / n;
+}
+
+// §3 shaft radii (mm at HB 85) and Buryanov bone lengths (mm), per finger: MC, PP, MP, DP.
+struct DigitBones {
+  double radius[4];
+  double buryanov[4];
+};
+const DigitBones kDigits[5] = {
+    {{4.6, 4.25, 0.0, 3.6}, {46.2, 31.6, 0.0, 21.7}},
+    {{4.25, 3.9, 3.2, 3.0}, {68.1, 39.8, 22.4, 15.8}},
+    {{4.5, 4.0, 3.25, 3.05}, {64.6, 44.6, 26.3, 17.4}},
+    {{4.1, 3.75, 3.1, 2.9}, {58.0, 41.4, 25.7, 17.3}},
+    {{3.75, 3.4, 2.8, 2.6}, {53.7, 32.6, 18.1, 16.0}},
+};
+// Buryanov's radiographs imply a hand of about 178 mm (middle-ray bones + joints + soft tissue).
+constexpr double kBuryanovHandMm = 178.0;
+constexpr double kJointGapMm = 1.5;  // visible cartilage gap at each joint
+
+struct BuiltBone {
+  int joint;
+  MeshData mesh;
+  bool carpal = false;
+};
+
+// Bone meshes in their joint frames (metres).
+std::vector<BuiltBone> build_bones(const HandLayout& L) {
+  std::vector<BuiltBone> out;
+  const double r_scale = L.sxz() * 1e-3, gap = kJointGapMm * L.sy() * 1e-3;
+  const double bury = L.params().hand_length_mm / kBuryanovHandMm * 1e-3;
+  for (int f = 0; f < kFingerCount; ++f) {
+    const int first = finger_first_joint(f);
+    const int nbones = finger_joint_count(f) - 1;  // thumb 3, fingers 4
+    double prev_head = 0.0;                        // how far the previous bone's head passes this joint
+    for (int b = 0; b < nbones; ++b) {
+      const int j = first + b;
+      const int slot = (f == 0 && b == 2) ? 3 : b;  // thumb: MC, PP, DP (no middle phalanx)
+      const bool distal = b == nbones - 1, metacarpal = b == 0;
+      LongBoneSpec s;
+      s.shaft_radius = kDigits[f].radius[slot] * r_scale;
+      s.start = metacarpal ? gap * 0.5 : prev_head + gap;
+      if (metacarpal) {
+        s.depth_ratio = 0.92; s.palmar_flatten = 0.9; s.condyle_notch = 0.12; s.dorsal_bow = 0.025;
+        s.base_flare = 1.55; s.head_flare = 1.5; s.base_cap = 0.3;
+      } else if (!distal) {
+        s.depth_ratio = 0.78; s.palmar_flatten = 0.7; s.condyle_notch = 0.3; s.dorsal_bow = 0.012;
+        s.base_flare = 1.5; s.head_flare = 1.35;
+      } else {
+        s.depth_ratio = 0.75; s.palmar_flatten = 0.7; s.condyle_notch = 0.0; s.dorsal_bow = 0.0;
+        s.base_flare = 1.45; s.head_flare = 1.3; s.taper = 0.62; s.head_cap = 1.1; s.base_cap = 0.3;
+      }
+      if (distal) {
+        // Tuft ends at the tip joint at most; Buryanov's length where it fits.
+        s.end = std::min(s.start + kDigits[f].buryanov[slot] * bury, L.length(j));
+      } else {
+        // The head's rounded end reaches one head-cap length past the child joint centre, so the head
+        // is centred on the joint the next bone turns about.
+        const double head = s.head_cap * s.shaft_radius * s.head_flare * s.taper;
+        s.end = L.length(j) + head;
+        prev_head = head;
+      }
+      out.push_back({j, make_long_bone(s), false});
+    }
+  }
+  // Carpus (H frame mm at HL 190 / HB 85: x radial, y distal, z palmar): two rows of rounded bones.
+  struct Carpal { double c[3], s[3], tilt_deg; };
+  const Carpal carpals[] = {
+      {{16.0, -1.0, 3.0}, {5.5, 10.5, 6.0}, 40},   // scaphoid
+      {{0.0, -5.5, 2.0}, {7.0, 7.0, 7.5}, 0},      // lunate
+      {{-14.0, -1.0, 1.0}, {5.5, 6.0, 6.0}, -25},  // triquetrum
+      {{-15.5, 0.0, 10.0}, {4.0, 4.5, 4.0}, 0},    // pisiform
+      {{20.0, 16.0, 8.0}, {6.0, 7.5, 6.0}, 30},    // trapezium
+      {{12.5, 15.0, 0.0}, {4.8, 6.5, 6.0}, 0},     // trapezoid
+      {{0.0, 12.0, 1.0}, {6.8, 10.0, 7.0}, 0},     // capitate
+      {{-14.0, 14.0, 1.0}, {6.2, 9.0, 7.0}, -10},  // hamate
+      {{-14.0, 14.5, 9.5}, {2.5, 4.0, 3.0}, 0},    // hook of hamate
+  };
+  MeshData carpus;
+  int phase = 0;
+  for (const Carpal& c : carpals) {
+    const double t = c.tilt_deg * M_PI / 180.0;
+    const Frame& wrist = L.rest()[kWrist];
+    carpus.append(make_blob(
+        [&](const V& u) {
+          const V e(u.x * c.s[0], u.y * c.s[1], u.z * c.s[2]);
+          const V r(e.x * std::cos(t) + e.y * std::sin(t), -e.x * std::sin(t) + e.y * std::cos(t), e.z);
+          return wrist.to_local(L.world_from_hand(V(c.c[0], c.c[1], c.c[2]) + r));
+        },
+        0.9 * ++phase));
+  }
+  out.push_back({kWrist, carpus, true});
+  return out;
+}
+
+const float kBoneColor[4] = {0.80f, 0.74f, 0.62f, 1.0f};
+const float kCarpalColor[4] = {0.82f, 0.72f, 0.62f, 1.0f};
+const float kBackdropColor[4] = {0.22f, 0.22f, 0.22f, 1.0f};
+
+std::string hand_glb(const HandLayout& L, const std::vector<BuiltBone>& bones, size_t* triangles) {
+  GltfAssembler g;
+  const int bone_mat = g.add_material("bone", kBoneColor, 0.0, 0.55);
+  const int carpal_mat = g.add_material("carpal", kCarpalColor, 0.0, 0.6);
+  const auto& rest = L.rest();
+  std::array<int, kJointCount> node{};
+  for (int j = 0; j < kJointCount; ++j) {
+    double q[4];
+    V t;
+    if (j == kWrist) {
+      t = rest[j].origin;
+      quat_from_axes(rest[j].x, rest[j].y, rest[j].z, q);
+    } else {
+      const Frame& p = rest[joint_parent(j)];
+      t = p.to_local(rest[j].origin);
+      quat_from_axes(p.dir_to_local(rest[j].x), p.dir_to_local(rest[j].y), p.dir_to_local(rest[j].z), q);
+    }
+    node[j] = g.add_node(std::string(kJointNames[j]), t, q);
+    if (j != kWrist) g.add_child(node[joint_parent(j)], node[j]);
+  }
+  *triangles = 0;
+  const double id[4] = {0, 0, 0, 1};
+  for (const BuiltBone& b : bones) {
+    const std::string name = std::string(kJointNames[b.joint]) + ".bone";
+    const int mesh = g.add_mesh(name, b.mesh, b.carpal ? carpal_mat : bone_mat);
+    g.add_child(node[b.joint], g.add_node(name, V(0, 0, 0), id, mesh));
+    *triangles += b.mesh.triangle_count();
+  }
+  tinygltf::Value::Object extras;
+  extras["hand_length_mm"] = tinygltf::Value(L.params().hand_length_mm);
+  extras["hand_breadth_mm"] = tinygltf::Value(L.params().hand_breadth_mm);
+  extras["handedness"] = tinygltf::Value(std::string(L.params().right ? "right" : "left"));
+  extras["joint_frames"] = tinygltf::Value(std::string("WebXR: -Z along the bone to the child joint, +Y dorsal, X = Y x Z"));
+  g.model().asset.extras = tinygltf::Value(extras);
+  return g.glb({node[kWrist]});
+}
+
+std::string backdrop_glb(const BackdropSpec& b, size_t* triangles) {
+  GltfAssembler g;
+  const int mat = g.add_material("backdrop", kBackdropColor, 0.0, 0.9);
+  const MeshData m = make_cyclorama(b);
+  *triangles = m.triangle_count();
+  const double id[4] = {0, 0, 0, 1};
+  const int n = g.add_node("backdrop", V(0, 0, 0), id, g.add_mesh("backdrop", m, mat));
+  tinygltf::Value::Object extras;
+  extras["floor_y_m"] = tinygltf::Value(b.floor_y);
+  extras["wall_z_m"] = tinygltf::Value(b.wall_z);
+  extras["cove_radius_m"] = tinygltf::Value(b.cove);
+  g.model().asset.extras = tinygltf::Value(extras);
+  return g.glb({n});
+}
+
+// §5 poses in degrees (thumb, index, middle, ring, pinky).
+PoseDeg named_pose(const std::string& name) {
+  PoseDeg p{};
+  auto curl = [&](int f) { p[f].flex[0] = 85; p[f].flex[1] = 100; p[f].flex[2] = 67; };
+  if (name == "rest") return p;
+  if (name == "fist") {
+    for (int f = 1; f < 5; ++f) curl(f);
+    p[0] = {{20, 50, 40}, -25};
+  } else if (name == "ok") {
+    p[0] = {{25, 30, 30}, 10};
+    p[1] = {{40, 55, 37}, 0};
+    p[3].spread = -8;
+    p[4].spread = -15;
+  } else if (name == "L") {
+    for (int f = 2; f < 5; ++f) curl(f);
+    p[0].spread = 45;
+  } else if (name == "five") {
+    p[0].spread = 20; p[1].spread = 12; p[3].spread = -10; p[4].spread = -20;
+  } else {
+    throw CLI::ValidationError("--preview-pose", "expected rest, fist, ok, L or five");
+  }
+  return p;
+}
+
+HandPose to_hand_pose(const PoseDeg& d) {
+  HandPose p;
+  for (int f = 0; f < kFingerCount; ++f) {
+    for (int k = 0; k < 3; ++k) p.fingers[f].flex_rad[k] = d[f].flex[k] * M_PI / 180.0;
+    p.fingers[f].spread_rad = d[f].spread * M_PI / 180.0;
+  }
+  return p;
+}
+
+V pos(const BonePose& b, int j) { return b.position[j]; }
+
+// Reload the GLB through the project's own loader and check §5 poses with gt::Skeleton.
+bool check_poses(const std::string& glb, const HandLayout& L) {
+  tinygltf::TinyGLTF io;
+  tinygltf::Model model;
+  std::string err, warn;
+  if (!io.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(glb.data()),
+                               static_cast<unsigned>(glb.size())))
+    throw std::runtime_error("reloading the GLB failed: " + err);
+  const auto sk = io::skeleton_from_gltf(model, "hand-bones.glb");
+  bool ok = true;
+  auto report = [&](bool pass, const char* what) {
+    std::printf("  [%s] %s\n", pass ? "ok" : "FAIL", what);
+    ok = ok && pass;
+  };
+  // Own FK and the project's FK must agree (same convention).
+  double fk_diff = 0;
+  for (const char* n : {"fist", "ok", "L"}) {
+    const auto mine = solve_pose(L, named_pose(n));
+    const BonePose theirs = sk.skeleton.solve(to_hand_pose(named_pose(n)));
+    for (int j = 0; j < kJointCount; ++j) fk_diff = std::max(fk_diff, (mine[j].origin - theirs.position[j]).length());
+  }
+  std::printf("radial_sign %+.0f; max |own FK - gt::Skeleton| %.2e m\n", sk.skeleton.radial_sign(), fk_diff);
+  report(fk_diff < 1e-9, "own forward kinematics matches gt::Skeleton");
+
+  const BonePose okp = sk.skeleton.solve(to_hand_pose(named_pose("ok")));
+  const double ok_mm = (pos(okp, 4) - pos(okp, 9)).length() * 1e3;
+  std::printf("OK pose (thumb 25/30/30 +10, index 40/55/37): thumb-index tip distance %.1f mm\n", ok_mm);
+  report(ok_mm <= 15.0, "OK pose closes the pinch within 15 mm");
+
+  const BonePose fist = sk.skeleton.solve(to_hand_pose(named_pose("fist")));
+  std::printf("fist (85/100/67; thumb tuck 20/50/40 -25), world mm (palm faces +Z):\n");
+  for (int f = 1; f < 5; ++f) {
+    const int mcp = flex_joint(f, 0), tip = finger_first_joint(f) + 4;
+    const V t = pos(fist, tip), m = pos(fist, mcp);
+    std::printf("  %-6s tip (%6.1f %6.1f %6.1f)  tip-MCP: %5.1f distal %5.1f palmar\n",
+                std::string(kFingerNames[f]).c_str(), t.x * 1e3, t.y * 1e3, t.z * 1e3, (t.y - m.y) * 1e3,
+                (t.z - m.z) * 1e3);
+    // In front of the palm (palmar of its knuckle), proximal of the knuckle, not past the carpus.
+    const bool pass = t.z - m.z > 0.005 && t.y < m.y && t.y > 0.02;
+    report(pass, ("fist: " + std::string(kFingerNames[f]) + " tip curls into the palm, not through the back").c_str());
+  }
+  const V tt = pos(fist, 4);
+  const double front = tt.z - std::max(pos(fist, 7).z, pos(fist, 12).z);
+  std::printf("  thumb  tip (%6.1f %6.1f %6.1f)  %.1f mm in front of the index/middle PIPs\n", tt.x * 1e3,
+              tt.y * 1e3, tt.z * 1e3, front * 1e3);
+  const double radial = L.params().right ? -1.0 : 1.0;  // world X sign of the thumb side
+  report(front > 0.004 && (tt.x * radial) < 0.01, "tuck: thumb tip lies over the curled fingers, in front of them");
+  const BonePose lp = sk.skeleton.solve(to_hand_pose(named_pose("L")));
+  auto angle = [](const V& a, const V& b) { return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180 / M_PI; };
+  const BonePose rp = sk.skeleton.rest_pose();
+  std::printf("thumb proximal phalanx vs index proximal phalanx: rest %.1f deg, L pose (+45) %.1f deg\n",
+              angle(pos(rp, 3) - pos(rp, 2), pos(rp, 7) - pos(rp, 6)), angle(pos(lp, 3) - pos(lp, 2), pos(lp, 7) - pos(lp, 6)));
+  return ok;
+}
+
+}  // namespace
+}  // namespace gt::handmodel
+
+int main(int argc, char** argv) {
+  using namespace gt::handmodel;
+  CLI::App app{"Write the procedural skeletal hand (WebXR joints + bone meshes) or the studio backdrop as GLB"};
+  HandModelParams params;
+  std::string handedness = "right", out, preview, preview_pose = "rest", preview_view = "front";
+  bool backdrop = false, check = false;
+  app.add_option("--hand-length-mm", params.hand_length_mm, "wrist crease to middle fingertip")->check(CLI::Range(120.0, 260.0));
+  app.add_option("--hand-breadth-mm", params.hand_breadth_mm, "breadth across the knuckles")->check(CLI::Range(55.0, 120.0));
+  app.add_option("--handedness", handedness, "right or left")->check(CLI::IsMember({"right", "left"}));
+  app.add_option("-o,--output", out, "output .glb")->required();
+  app.add_flag("--backdrop", backdrop, "write the cyclorama prop instead of the hand");
+  app.add_flag("--check-poses", check, "reload the hand and check fist / tuck / OK poses; exit 1 on failure");
+  app.add_option("--preview", preview, "also write a PNG preview of the hand (and backdrop)");
+  app.add_option("--preview-pose", preview_pose, "rest, fist, ok, L or five");
+  app.add_option("--preview-view", preview_view, "front (scene camera), side or thumb")->check(CLI::IsMember({"front", "side", "thumb"}));
+  CLI11_PARSE(app, argc, argv);
+  params.right = handedness == "right";
+  try {
+    size_t tris = 0;
+    if (backdrop) {
+      write_file_atomically(out, backdrop_glb(BackdropSpec{}, &tris));
+      std::printf("wrote %s: backdrop, %zu triangles\n", out.c_str(), tris);
+      return 0;
+    }
+    const HandLayout layout(params);
+    const auto bones = build_bones(layout);
+    const std::string glb = hand_glb(layout, bones, &tris);
+    write_file_atomically(out, glb);
+    std::printf("wrote %s: %s hand, HL %.1f mm, HB %.1f mm, %zu bone meshes, %zu triangles, %zu bytes\n", out.c_str(),
+                handedness.c_str(), params.hand_length_mm, params.hand_breadth_mm, bones.size(), tris, glb.size());
+    bool ok = true;
+    if (check) ok = check_poses(glb, layout);
+    if (!preview.empty()) {
+      const auto posed = solve_pose(layout, named_pose(preview_pose));
+      const MeshData back = make_cyclorama(BackdropSpec{});
+      std::vector<PreviewItem> items;
+      PreviewCamera cam;
+      if (preview_view == "front") items.push_back({&back, Frame{}, {0.35f, 0.35f, 0.35f}});
+      if (preview_view == "side") { cam.eye = {0.40, 0.10, 0.05}; cam.target = {0, 0.08, 0.02}; cam.vfov_deg = 24; }
+      if (preview_view == "thumb") { cam.eye = {params.right ? -0.30 : 0.30, 0.14, 0.30}; cam.target = {0, 0.08, 0.02}; cam.vfov_deg = 24; }
+      for (const auto& b : bones)
+        items.push_back({&b.mesh, posed[b.joint], b.carpal ? Imath::V3f(0.82f, 0.70f, 0.6f) : Imath::V3f(0.8f, 0.74f, 0.62f)});
+      write_preview_png(preview, items, cam);
+      std::printf("wrote preview %s (%s pose, %s view)\n", preview.c_str(), preview_pose.c_str(), preview_view.c_str());
+    }
+    return ok ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "make_hand_model: %s\n", e.what());
+    return 2;
+  }
+}
