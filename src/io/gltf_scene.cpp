@@ -277,6 +277,11 @@ class SceneBuilder {
       throw InputError(path_, where + "/index", "texture " + std::to_string(tex_index) + " does not exist");
     if (tex_coord != 0) warn(path_, where + "/texCoord", "only TEXCOORD_0 is supported; using it");
     const tinygltf::Texture& t = model_.textures[tex_index];
+    if (t.sampler >= 0 && t.sampler < static_cast<int>(model_.samplers.size())) {
+      const tinygltf::Sampler& smp = model_.samplers[t.sampler];
+      if (smp.wrapS != TINYGLTF_TEXTURE_WRAP_REPEAT || smp.wrapT != TINYGLTF_TEXTURE_WRAP_REPEAT)
+        warn(path_, ptr("samplers", t.sampler), "only REPEAT wrapping is supported; using it");
+    }
     const int src = t.source;
     if (src < 0 || src >= static_cast<int>(model_.images.size()))
       throw InputError(path_, ptr("textures", tex_index) + "/source",

@@ -77,7 +77,8 @@ AlbedoTables build_tables() {
         if (wi.z <= 0.0f || om <= 0.0f) continue;
         // VNDF estimator of the albedo: f cos / pdf = F G2 / G1(wo).
         const float w = ggx::G2(wo, wi, alpha) / g1o;
-        const float s = std::pow(1.0f - om, 5.0f);
+        const float q = 1.0f - om, q2 = q * q;
+        const float s = q2 * q2 * q;
         sa += w;
         sb += w * s;
       }
@@ -124,7 +125,8 @@ float lookup1(const std::array<float, kRRes>& a, float r) {
 float luminance(const V3f& c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
 
 V3f schlick(const V3f& f0, float c) {
-  const float s = std::pow(std::clamp(1.0f - c, 0.0f, 1.0f), 5.0f);
+  const float q = std::clamp(1.0f - c, 0.0f, 1.0f), q2 = q * q;
+  const float s = q2 * q2 * q;
   return f0 + (V3f(1.0f) - f0) * s;
 }
 
