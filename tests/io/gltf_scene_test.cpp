@@ -468,6 +468,45 @@ TEST(GltfScene, ExternalImageFileRelativeToTheGltf) {
   EXPECT_THROW(load_gltf_geometry(load_gltf_model(file), file), InputError);
 }
 
+TEST(GltfScene, GlbImageInABufferView) {
+  TempDir dir;
+  // PNG bytes (written by OIIO) stored in the GLB's binary chunk through a buffer view.
+  const tinygltf::Image pixels = test_image("bv");
+  const std::string png = dir.file("bv.png");
+  {
+    auto out = OIIO::ImageOutput::create(png);
+    ASSERT_TRUE(out);
+    ASSERT_TRUE(out->open(png, OIIO::ImageSpec(2, 2, 4, OIIO::TypeDesc::UINT8)));
+    ASSERT_TRUE(out->write_image(OIIO::TypeDesc::UINT8, pixels.image.data()));
+    ASSERT_TRUE(out->close());
+  }
+  std::ifstream in(png, std::ios::binary);
+  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(bytes.size(), 8u);
+  ModelBuilder b;
+  b.mesh(triangle(b, true, 0), "tri");
+  b.node("n");
+  b.model.nodes[0].mesh = 0;
+  tinygltf::Image img;
+  img.name = "bv";
+  img.mimeType = "image/png";
+  img.bufferView = b.view(bytes.data(), bytes.size());
+  b.model.images.push_back(img);
+  tinygltf::Texture tex;
+  tex.source = 0;
+  b.model.textures.push_back(tex);
+  tinygltf::Material mat;
+  mat.emissiveFactor = {1, 1, 1};
+  mat.emissiveTexture.index = 0;
+  b.model.materials.push_back(mat);
+  const std::string file = b.save(dir.file("bv.glb"), true);
+  const render::SceneGeometry g = load_gltf_geometry(load_gltf_model(file), file);
+  ASSERT_EQ(g.textures.size(), 1u);
+  ASSERT_EQ(g.textures[0].width, 2);
+  EXPECT_NEAR(g.textures[0].texels[0], render::srgb_to_linear(128.0f / 255.0f), 1e-6f);  // emissive: sRGB
+  EXPECT_NEAR(g.textures[0].texels[14], render::srgb_to_linear(30.0f / 255.0f), 1e-6f);
+}
+
 // ---- malformed input -----------------------------------------------------------------------------
 
 TEST(GltfSceneErrors, MalformedJson) {
