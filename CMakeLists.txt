@@ -85,3 +85,9 @@ if(GT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Fuzzing (tests/fuzz/): libFuzzer targets when GT_FUZZ is ON (clang); otherwise, with the tests, a
+# replay of the seed corpus and the kept crash inputs through the same entry points (no libFuzzer).
+if(GT_FUZZ OR GT_BUILD_TESTS)
+  add_subdirectory(tests/fuzz)
+endif()

@@ -79,6 +79,18 @@ void write_file_atomically(const fs::path& final_path, const std::function<void(
   if (!fs::is_directory(folder, ec)) {
     fail(final_path, "folder " + folder.string() + (fs::exists(folder, ec) ? " is not a folder" : " does not exist"));
   }
+  // An existing target that is not a regular file (/dev/stdout, /dev/full, a FIFO) is written in
+  // place: renaming a temporary over it would replace the device node itself.
+  if (fs::exists(final_path, ec) && !fs::is_regular_file(final_path, ec) && !fs::is_directory(final_path, ec)) {
+    try {
+      write_temp(final_path);
+    } catch (const std::exception& e) {
+      std::string what = e.what();
+      if (const auto nl = what.find('\n'); nl != std::string::npos) what.resize(nl);
+      fail(final_path, what);
+    }
+    return;
+  }
   const fs::path temp = temp_path_for(final_path);
   try {
     write_temp(temp);

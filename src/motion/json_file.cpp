@@ -31,6 +31,28 @@ nlohmann::json read_json_file(const std::string& path) {
     const auto pos = msg.find("syntax error");
     if (pos != std::string::npos) msg = msg.substr(pos);
     throw InputError(path, "line " + std::to_string(line) + " column " + std::to_string(col), "invalid JSON: " + msg);
+  } catch (const nlohmann::json::exception& e) {
+    // A number too large for a double ("1e999", which is how some writers spell infinity) is reported
+    // by nlohmann as out_of_range 406 without a byte offset: point at the token instead.
+    std::string msg = e.what();
+    if (const auto pos = msg.find("] "); pos != std::string::npos) msg = msg.substr(pos + 2);
+    std::string where;
+    if (const auto q = msg.find('\''); q != std::string::npos) {
+      const std::string token = msg.substr(q + 1, msg.find('\'', q + 1) - q - 1);
+      if (const size_t at = token.empty() ? std::string::npos : text.find(token); at != std::string::npos) {
+        size_t line = 1, col = 1;
+        for (size_t i = 0; i < at; ++i) {
+          if (text[i] == '\n') {
+            ++line;
+            col = 1;
+          } else {
+            ++col;
+          }
+        }
+        where = "line " + std::to_string(line) + " column " + std::to_string(col);
+      }
+    }
+    throw InputError(path, where, "invalid JSON: " + msg + (e.id == 406 ? " (expected a finite number)" : ""));
   }
 }
 

@@ -33,7 +33,8 @@ Sequence::Sequence(const GestureLibrary* library, std::vector<SequenceStep> step
   if (!library_ || steps_.empty()) throw std::invalid_argument("a sequence needs at least one gesture");
   // Frame 1 shows the first gesture, then it is held; each later step moves for s frames
   // (arriving on the s-th) and holds.
-  int frame = 1;
+  // 64-bit sum: a million steps of a million frames must be refused, not wrap (signed overflow is UB).
+  long long frame = 1;
   arrive_frame_.resize(steps_.size());
   for (size_t i = 0; i < steps_.size(); ++i) {
     const auto& st = steps_[i];
@@ -42,10 +43,12 @@ Sequence::Sequence(const GestureLibrary* library, std::vector<SequenceStep> step
     if (i > 0 && st.minor_frames < 1) throw std::invalid_argument("minor_frames must be at least 1");
     if (st.hold_frames < 0) throw std::invalid_argument("hold_frames must not be negative");
     if (i > 0) frame += st.minor_frames;
-    arrive_frame_[i] = frame;
+    arrive_frame_[i] = static_cast<int>(std::min<long long>(frame, kMaxSequenceFrames));
     frame += st.hold_frames;
+    if (frame > kMaxSequenceFrames)
+      throw std::invalid_argument("the sequence is longer than " + std::to_string(kMaxSequenceFrames) + " frames");
   }
-  frame_count_ = frame;
+  frame_count_ = static_cast<int>(frame);
 }
 
 FrameState Sequence::state(int frame) const {
@@ -99,8 +102,10 @@ std::vector<int> random_gestures(const std::vector<int>& pool, int count, uint64
   };
   std::vector<int> out;
   out.reserve(count);
+  // A pool naming one gesture several times has no "different next gesture": hold it, do not spin.
+  const bool single = std::all_of(pool.begin(), pool.end(), [&](int g) { return g == pool[0]; });
   for (int i = 0; i < count; ++i) {
-    if (pool.size() == 1) {
+    if (single) {
       out.push_back(pool[0]);
       continue;
     }
@@ -205,6 +210,11 @@ Sequence parse_sequence(const nlohmann::json& sec, const GestureLibrary& library
     }
     for (int g : random_gestures(pool, count, seed)) steps.push_back({g, s, hold, timing});
   }
+  long long frames = 1;
+  for (size_t i = 0; i < steps.size(); ++i) frames += (i > 0 ? steps[i].minor_frames : 0) + steps[i].hold_frames;
+  if (frames > kMaxSequenceFrames)
+    throw InputError(file, ptr, "the sequence is " + std::to_string(frames) + " frames long; at most " +
+                                    std::to_string(kMaxSequenceFrames) + " are supported");
   return Sequence(&library, std::move(steps));
 }
 

@@ -33,10 +33,14 @@ struct FrameState {
   bool holding() const { return s == 0; }
 };
 
+// Longest sequence accepted (frame numbers stay far inside int; 10M frames is 4.6 days at 25 fps).
+inline constexpr int kMaxSequenceFrames = 10'000'000;
+
 class Sequence {
  public:
   Sequence() = default;
-  // Throws std::invalid_argument if steps is empty or any s < 1 or hold < 0.
+  // Throws std::invalid_argument if steps is empty or any s < 1 or hold < 0, or if the sequence is
+  // longer than kMaxSequenceFrames.
   Sequence(const GestureLibrary* library, std::vector<SequenceStep> steps);
 
   int frame_count() const { return frame_count_; }

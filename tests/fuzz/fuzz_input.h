@@ -1,0 +1,51 @@
+// Shared by the fuzz targets (tests/fuzz/): writes one fuzz input to a file in a private scratch
+// folder, because the loaders under test take paths exactly as the gesturetrace command does. The
+// folder /tmp/gt-fuzz-<pid>/ also holds `models` -> the source tree's models/ so scene inputs can name
+// "../models/gestures.json" like the shipped scenes, and `gltf` -> tests/fuzz/corpus/gltf/.
+#pragma once
+
+#include "common/input_error.h"
+
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace gt::fuzz {
+
+inline const std::filesystem::path& scratch_folder() {
+  // Leaked on purpose: the atexit cleanup below must still see it after static destructors ran.
+  static const std::filesystem::path* dir = [] {
+    auto* d = new std::filesystem::path(std::filesystem::temp_directory_path() /
+                                        ("gt-fuzz-" + std::to_string(::getpid())));
+    std::error_code ec;
+    std::filesystem::create_directories(*d / "scenes", ec);
+    std::filesystem::create_symlink(std::filesystem::path(GT_SOURCE_DIR) / "models", *d / "models", ec);
+    // Small glTF hands for scene inputs ("../gltf/hand-skeleton.gltf"): loading the 1.7 MB shipped
+    // model on every run would cost most of the fuzzing time.
+    std::filesystem::create_symlink(std::filesystem::path(GT_SOURCE_DIR) / "tests/fuzz/corpus/gltf", *d / "gltf", ec);
+    // Removed at exit so thousands of runs do not fill /tmp (the symlink itself, never its target).
+    std::atexit([] {
+      std::error_code e;
+      std::filesystem::remove(scratch_folder() / "models", e);
+      std::filesystem::remove(scratch_folder() / "gltf", e);
+      std::filesystem::remove_all(scratch_folder(), e);
+    });
+    return d;
+  }();
+  return *dir;
+}
+
+// Writes data to scratch_folder()/relative and returns the path.
+inline std::string write_input(const uint8_t* data, size_t size, const std::string& relative) {
+  const std::filesystem::path p = scratch_folder() / relative;
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  return p.string();
+}
+
+}  // namespace gt::fuzz
