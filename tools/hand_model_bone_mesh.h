@@ -164,7 +164,7 @@ inline MeshData make_long_bone(const LongBoneSpec& s, int around = 32, int shaft
   });
 }
 
-// A rounded carpal bone: an ellipsoid with gentle deterministic lumps, given by a map from the unit
+// A rounded carpal bone: a squared-off ellipsoid with gentle deterministic lumps, given by a map from the unit
 // sphere's parameters to final (joint-local) coordinates.
 inline MeshData make_blob(const std::function<Imath::V3d(const Imath::V3d&)>& place, double lump_phase,
                           int around = 24, int rings = 16) {
@@ -176,7 +176,9 @@ inline MeshData make_blob(const std::function<Imath::V3d(const Imath::V3d&)>& pl
     const double phi = M_PI * r / rings, th = 2 * M_PI * c / around;
     const double lump = 1.0 + 0.07 * std::sin(2 * th + lump_phase) * std::sin(phi) * std::sin(phi) +
                         0.05 * std::cos(3 * phi + 1.7 * lump_phase);
-    const Imath::V3d unit(std::sin(phi) * std::cos(th), std::sin(phi) * std::sin(th), std::cos(phi));
+    // Superellipsoid exponent < 1 squares the ellipsoid off: carpals are rounded blocks, not eggs.
+    auto boxy = [](double v) { return std::copysign(std::pow(std::abs(v), 0.7), v); };
+    const Imath::V3d unit(boxy(std::sin(phi) * std::cos(th)), boxy(std::sin(phi) * std::sin(th)), boxy(std::cos(phi)));
     return place(unit * lump);
   });
 }

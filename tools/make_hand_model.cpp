@@ -107,16 +107,18 @@ std::vector<BuiltBone> build_bones(const HandLayout& L) {
   }
   // Carpus (H frame mm at HL 190 / HB 85: x radial, y distal, z palmar): two rows of rounded bones.
   struct Carpal { double c[3], s[3], tilt_deg; };
+  // Proximal row around and below the wrist centre, distal row up to 2 mm short of the metacarpal bases;
+  // the trapezium carries the (palmar) thumb CMC.
   const Carpal carpals[] = {
-      {{16.0, -1.0, 3.0}, {5.5, 10.5, 6.0}, 40},   // scaphoid
-      {{0.0, -5.5, 2.0}, {7.0, 7.0, 7.5}, 0},      // lunate
-      {{-14.0, -1.0, 1.0}, {5.5, 6.0, 6.0}, -25},  // triquetrum
-      {{-15.5, 0.0, 10.0}, {4.0, 4.5, 4.0}, 0},    // pisiform
-      {{20.0, 16.0, 8.0}, {6.0, 7.5, 6.0}, 30},    // trapezium
-      {{12.5, 15.0, 0.0}, {4.8, 6.5, 6.0}, 0},     // trapezoid
-      {{0.0, 12.0, 1.0}, {6.8, 10.0, 7.0}, 0},     // capitate
-      {{-14.0, 14.0, 1.0}, {6.2, 9.0, 7.0}, -10},  // hamate
-      {{-14.0, 14.5, 9.5}, {2.5, 4.0, 3.0}, 0},    // hook of hamate
+      {{15.0, -1.5, 4.0}, {5.6, 10.0, 6.0}, 45},   // scaphoid
+      {{0.0, -7.5, 2.0}, {6.3, 6.3, 7.0}, 0},      // lunate
+      {{-13.5, -3.0, 0.0}, {5.5, 5.8, 5.8}, -30},  // triquetrum
+      {{-15.0, -2.0, 10.0}, {3.8, 4.3, 3.8}, 0},   // pisiform
+      {{16.0, 21.0, 14.5}, {5.6, 6.2, 6.0}, 40},   // trapezium
+      {{10.5, 14.5, 0.5}, {3.5, 6.3, 6.0}, 5},     // trapezoid
+      {{0.0, 10.5, 1.0}, {6.0, 10.8, 7.0}, 0},     // capitate
+      {{-13.8, 12.5, 1.0}, {6.5, 8.8, 7.0}, -8},   // hamate
+      {{-12.5, 15.0, 10.0}, {2.4, 4.4, 3.0}, 0},   // hook of hamate
   };
   MeshData carpus;
   int phase = 0;
@@ -125,7 +127,8 @@ std::vector<BuiltBone> build_bones(const HandLayout& L) {
     const Frame& wrist = L.rest()[kWrist];
     carpus.append(make_blob(
         [&](const V& u) {
-          const V e(u.x * c.s[0], u.y * c.s[1], u.z * c.s[2]);
+          const double k = 1.12;  // the table's half-sizes leave the carpus looking sparse; pack it
+          const V e(u.x * c.s[0] * k, u.y * c.s[1] * k, u.z * c.s[2] * k);
           const V r(e.x * std::cos(t) + e.y * std::sin(t), -e.x * std::sin(t) + e.y * std::cos(t), e.z);
           return wrist.to_local(L.world_from_hand(V(c.c[0], c.c[1], c.c[2]) + r));
         },
@@ -298,7 +301,7 @@ int main(int argc, char** argv) {
   app.add_flag("--check-poses", check, "reload the hand and check fist / tuck / OK poses; exit 1 on failure");
   app.add_option("--preview", preview, "also write a PNG preview of the hand (and backdrop)");
   app.add_option("--preview-pose", preview_pose, "rest, fist, ok, L or five");
-  app.add_option("--preview-view", preview_view, "front (scene camera), side or thumb")->check(CLI::IsMember({"front", "side", "thumb"}));
+  app.add_option("--preview-view", preview_view, "front (scene camera), close, side or thumb")->check(CLI::IsMember({"front", "close", "side", "thumb"}));
   CLI11_PARSE(app, argc, argv);
   params.right = handedness == "right";
   try {
@@ -322,6 +325,7 @@ int main(int argc, char** argv) {
       std::vector<PreviewItem> items;
       PreviewCamera cam;
       if (preview_view == "front") items.push_back({&back, Frame{}, {0.35f, 0.35f, 0.35f}});
+      if (preview_view == "close") { cam.eye = {0, 0.09, 0.40}; cam.target = {0, 0.085, 0}; cam.vfov_deg = 30; }
       if (preview_view == "side") { cam.eye = {0.40, 0.10, 0.05}; cam.target = {0, 0.08, 0.02}; cam.vfov_deg = 24; }
       if (preview_view == "thumb") { cam.eye = {params.right ? -0.30 : 0.30, 0.14, 0.30}; cam.target = {0, 0.08, 0.02}; cam.vfov_deg = 24; }
       for (const auto& b : bones)
