@@ -560,6 +560,11 @@ TEST(GltfSceneErrors, TruncatedGlb) {
   for (const size_t keep : {data.size() - 8, data.size() / 2, size_t(16)}) {
     write_all(file, std::vector<char>(data.begin(), data.begin() + static_cast<long>(keep)));
     expect_input_error([&] { load_gltf_geometry(load_gltf_model(file), file); }, file, "");
+    try {
+      load_gltf_model(file);
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("truncated GLB"), std::string::npos) << e.what();
+    }
   }
 }
 
