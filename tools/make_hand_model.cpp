@@ -9,6 +9,7 @@
 #include "hand_model_preview.h"
 
 #include "hand/skeleton.h"
+#include "io/gltf_scene.h"
 #include "io/hand_skeleton_gltf.h"
 
 #include <CLI/CLI.hpp>
@@ -281,6 +282,14 @@ bool check_poses(const std::string& glb, const HandLayout& L) {
   const BonePose rp = sk.skeleton.rest_pose();
   std::printf("thumb proximal phalanx vs index proximal phalanx: rest %.1f deg, L pose (+45) %.1f deg\n",
               angle(pos(rp, 3) - pos(rp, 2), pos(rp, 7) - pos(rp, 6)), angle(pos(lp, 3) - pos(lp, 2), pos(lp, 7) - pos(lp, 6)));
+  // The renderer's loader must attach every "<joint>.bone" mesh to that joint.
+  const render::SceneGeometry geo = io::load_gltf_geometry(model, "hand-bones.glb");
+  int attached = 0;
+  for (const auto& inst : geo.instances)
+    if (inst.joint >= 0 && inst.node_name == std::string(kJointNames[inst.joint]) + ".bone") ++attached;
+  std::printf("gt::io::load_gltf_geometry: %zu meshes, %zu instances, %d attached to their joints, %zu materials\n",
+              geo.meshes.size(), geo.instances.size(), attached, geo.materials.size());
+  report(attached == 20 && geo.instances.size() == 20, "every bone mesh instance hangs on its own joint");
   return ok;
 }
 
