@@ -68,7 +68,11 @@ int remove_in(const fs::path& folder, StrayScope scope) {
 }  // namespace
 
 fs::path temp_path_for(const fs::path& final_path) {
-  const std::string name = "." + final_path.filename().string() + kTempMarker + std::to_string(::getpid());
+  // Built by appending: GCC 12 warns falsely (-Wrestrict) on `"." + std::string` here.
+  std::string name(1, '.');
+  name += final_path.filename().string();
+  name += kTempMarker;
+  name += std::to_string(::getpid());
   return final_path.parent_path() / name;
 }
 
