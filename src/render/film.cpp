@@ -10,6 +10,7 @@ namespace gt::render {
 
 namespace {
 constexpr int kTableSize = 512;
+constexpr int kInverseSize = 4096;
 constexpr float kPi = 3.14159265358979f;
 }
 
@@ -26,6 +27,8 @@ FilterSampler::FilterSampler(PixelFilter filter, float radius_px) : filter_(filt
     c[i + 1] = acc;
   }
   for (int i = 0; i <= kTableSize; ++i) cdf_[i] = static_cast<float>(c[i] / acc);
+  inverse_.resize(kInverseSize + 1);
+  for (int i = 0; i <= kInverseSize; ++i) inverse_[i] = invert_cdf(static_cast<float>(i) / kInverseSize);
 }
 
 float FilterSampler::profile(float x) const {
@@ -42,6 +45,13 @@ float FilterSampler::profile(float x) const {
 }
 
 float FilterSampler::sample_1d(float u) const {
+  const float f = u * kInverseSize;
+  const int i = std::min(static_cast<int>(f), kInverseSize - 1);
+  const float t = f - static_cast<float>(i);
+  return inverse_[i] + (inverse_[i + 1] - inverse_[i]) * t;
+}
+
+float FilterSampler::invert_cdf(float u) const {
   const int i = std::clamp(static_cast<int>(std::upper_bound(cdf_.begin(), cdf_.end(), u) - cdf_.begin()) - 1, 0,
                            kTableSize - 1);
   const float w = cdf_[i + 1] - cdf_[i];

@@ -25,9 +25,11 @@ class FilterSampler {
 
  private:
   float sample_1d(float u) const;
+  float invert_cdf(float u) const;
   PixelFilter filter_;
   float radius_;
   std::vector<float> cdf_;  // tabulated CDF over [-radius, radius], piecewise linear inverse
+  std::vector<float> inverse_;  // the inverse CDF at uniform u steps, interpolated linearly (O(1) sampling)
 };
 
 // Per-pixel accumulator for one pixel's samples (owned by the one task that renders the pixel).

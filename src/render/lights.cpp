@@ -80,7 +80,9 @@ void LightSet::update() {
     power[k] = kPi * luminance(m.emissive_factor) * m.emissive_strength * area * (m.double_sided ? 2.0f : 1.0f);
   }
   if (env_index_ >= 0)
-    power[env_index_] = 4 * kPi * kPi * scene_radius_ * scene_radius_ * environment_.mean_luminance();
+    // Irradiance pi L on a disc of the scene's radius (one side), not pbrt's full-sphere 4 pi^2 r^2 L: in
+    // studio scenes most of the environment is hidden by the backdrop, and this only steers variance.
+    power[env_index_] = kPi * kPi * scene_radius_ * scene_radius_ * environment_.mean_luminance();
   select_ = Distribution1D(power);
 }
 
@@ -148,6 +150,7 @@ Imath::V3f LightSet::emitted(int inst, const SurfacePoint& sp, const Imath::V3f&
   const Material& m = material_of(g, inst);
   if (!m.is_emissive()) return {0, 0, 0};
   if (!m.double_sided && sp.ng.dot(wo) <= 0) return {0, 0, 0};
+  if (m.emissive_texture < 0) return m.emissive_factor * m.emissive_strength;  // no texture: constant
   const SurfaceSample s = evaluate_material(m, g.textures, sp.uv, sp.n, sp.tangent, sp.ng, wo);
   return s.emission;
 }

@@ -100,7 +100,7 @@ Renderer::Renderer(const SceneGeometry& geometry, const RenderParts& parts)
       env_desc = rig.environment;
       have_env = true;
     }
-    if (rig.cyclorama) {
+    if (rig.cyclorama && parts.lights.studio_backdrop) {
       append_cyclorama(m.geometry);
       m.flags.push_back(InstanceFlags{});
     }

@@ -26,11 +26,30 @@ uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed) {
   return reverse_bits(laine_karras_permutation(reverse_bits(x), seed));
 }
 
+namespace {
+// Byte tables of the second Sobol dimension's generator matrix: the product with a 32-bit index is
+// the XOR of four lookups (the shuffled index uses all 32 bits, so the bit loop would run 32 times).
+struct SobolDim1Tables {
+  uint32_t t[4][256];
+  SobolDim1Tables() {
+    uint32_t dir[32];
+    uint32_t v = 1U << 31;
+    for (int b = 0; b < 32; ++b, v ^= v >> 1) dir[b] = v;
+    for (int byte = 0; byte < 4; ++byte)
+      for (uint32_t x = 0; x < 256; ++x) {
+        uint32_t r = 0;
+        for (int b = 0; b < 8; ++b)
+          if (x & (1U << b)) r ^= dir[8 * byte + b];
+        t[byte][x] = r;
+      }
+  }
+};
+const SobolDim1Tables kSobolDim1;
+}  // namespace
+
 uint32_t sobol_dim1(uint32_t index) {
-  uint32_t v = 1U << 31, r = 0;
-  for (; index; index >>= 1, v ^= v >> 1)
-    if (index & 1U) r ^= v;
-  return r;
+  return kSobolDim1.t[0][index & 0xFFU] ^ kSobolDim1.t[1][(index >> 8) & 0xFFU] ^
+         kSobolDim1.t[2][(index >> 16) & 0xFFU] ^ kSobolDim1.t[3][index >> 24];
 }
 
 Imath::V2f PixelSampler::next_2d() {
