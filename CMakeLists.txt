@@ -65,7 +65,7 @@ endfunction()
 # Dependency direction (DESIGN.md): decode uses math only, never motion or render.
 gt_module(hand   Imath::Imath)
 gt_module(motion gt_hand nlohmann_json::nlohmann_json)
-gt_module(decode Imath::Imath)
+gt_module(decode Imath::Imath nlohmann_json::nlohmann_json)
 gt_module(render gt_hand embree TBB::tbb OpenImageIO::OpenImageIO Imath::Imath)
 gt_module(io     gt_hand gt_motion gt_render TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
                  OpenImageIO::OpenImageIO OpenEXR::OpenEXR)

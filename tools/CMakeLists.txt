@@ -8,3 +8,8 @@ foreach(_t IN LISTS _tools)
   target_link_libraries(${_n} PRIVATE gt_io gt_render gt_motion gt_decode gt_hand CLI11::CLI11 TBB::tbb)
 endforeach()
 find_package(benchmark CONFIG QUIET)
+# bench_decode (decoder timing) uses Google Benchmark and reads models/decoding.json from the source tree.
+if(TARGET bench_decode)
+  target_link_libraries(bench_decode PRIVATE benchmark::benchmark)
+  target_compile_definitions(bench_decode PRIVATE GT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -1,0 +1,147 @@
+// Angle recovery from landmark positions (paper sections 2 and 4; hand-kinematics.md sections 8-9).
+// Each chain (thumb CMC->MCP->IP->tip, finger MCP->PIP->DIP->tip) is read against a base direction m and a
+// palmar normal n: the first bone gives spread (rotation about n) then flexion A (about the spread-turned
+// lateral axis), the next bones give hinge flexions B and C about that same axis. This is the inverse of
+// the spread-then-flex forward kinematics the render side uses, so exact poses come back exactly.
+#include "decode/hand_shape.h"
+
+#include <cmath>
+
+namespace gt::decode {
+namespace {
+
+using Imath::V3d;
+
+constexpr double kPi = 3.14159265358979323846;
+
+bool normalise(V3d& v) {
+  const double len = v.length();
+  if (!(len > 1e-12)) return false;
+  v /= len;
+  return true;
+}
+
+double wrap(double a) {
+  while (a > kPi) a -= 2 * kPi;
+  while (a < -kPi) a += 2 * kPi;
+  return a;
+}
+
+// One chain read against base direction m and palmar normal n (both unit, orthogonal).
+FingerShape read_chain(const V3d& base, const V3d& p1, const V3d& p2, const V3d& p3, const V3d& m, const V3d& n) {
+  FingerShape s;
+  V3d u1 = p1 - base, u2 = p2 - p1, u3 = p3 - p2;
+  if (!normalise(u1) || !normalise(u2) || !normalise(u3)) return s;
+  const V3d lateral = m.cross(n);  // + radial; flexion about it turns m towards n
+  const V3d q = u1 - n * u1.dot(n);
+  if (q.length() > 1e-9) s.spread = std::atan2(q.dot(lateral), q.dot(m));
+  // A against the spread-turned base direction q/|q|: atan2(u1.n, |q|) stays well defined as A nears 90 deg.
+  s.flex[0] = std::atan2(u1.dot(n), q.length());
+  // B and C: the hinge angle between consecutive bones, signed by the finger's lateral axis. Taking the
+  // magnitude from the full cross product keeps a curled finger's angles stable when its spread (and with
+  // it the spread-turned axis) is lost in tracker noise; exact poses with |spread| < 90 deg come back exactly.
+  auto hinge = [&](const V3d& a, const V3d& b) {
+    const V3d c = a.cross(b);
+    const double angle = std::atan2(c.length(), a.dot(b));
+    return c.dot(lateral) < 0 ? -angle : angle;
+  };
+  s.flex[1] = hinge(u1, u2);
+  s.flex[2] = hinge(u2, u3);
+  // A joint folded flat back on its parent reads near +-180 deg; no joint hyperextends past -90 deg
+  // (hand-kinematics.md section 4), so anything beyond that is flexion that wrapped around.
+  for (double& a : s.flex)
+    if (a < -kPi / 2) a += 2 * kPi;
+  return s;
+}
+
+// Direction angle in the palm plane, + radial from +y.
+double plane_angle(const V3d& v) { return std::atan2(v.x, v.y); }
+
+}  // namespace
+
+PalmFrame palm_frame(const Landmarks& p) {
+  PalmFrame f;
+  f.origin = p[kWristLandmark];
+  double size = 0;
+  for (int finger = 1; finger < kFingers; ++finger) size += (p[chain_landmark(finger, 0)] - f.origin).length();
+  size /= 4;
+  V3d d = p[chain_landmark(2, 0)] - f.origin;
+  V3d a = p[chain_landmark(1, 0)] - p[chain_landmark(4, 0)];
+  if (!(size > 1e-12) || !std::isfinite(size) || !normalise(d)) return f;
+  V3d r = a - d * a.dot(d);
+  if (!normalise(r) || r.length() < 0.5) return f;
+  f.radial = r;
+  f.distal = d;
+  f.palmar = r.cross(d);
+  f.size = size;
+  f.valid = true;
+  // Handedness (which side is palmar): the thumb's CMC, MCP and IP sit palmar of the knuckle plane in
+  // every pose, and curled fingers bend palmar. Sum both cues; a negative sum means a mirrored hand.
+  const Landmarks local = to_palm_frame(p, f);
+  double cue = 0;
+  for (int k = 0; k < 3; ++k) cue += local[chain_landmark(0, k)].z;
+  for (int finger = 1; finger < kFingers; ++finger)
+    cue += 0.5 * (local[tip_landmark(finger)].z - local[chain_landmark(finger, 0)].z);
+  if (cue < 0) {
+    f.mirrored = true;
+    f.palmar = -f.palmar;
+  }
+  return f;
+}
+
+Landmarks to_palm_frame(const Landmarks& p, const PalmFrame& f) {
+  Landmarks out;
+  const double inv = 1.0 / f.size;
+  for (int i = 0; i < kLandmarks; ++i) {
+    const V3d v = p[i] - f.origin;
+    out[i] = V3d(v.dot(f.radial), v.dot(f.distal), v.dot(f.palmar)) * inv;
+  }
+  return out;
+}
+
+HandShape hand_shape(const Landmarks& points) {
+  HandShape h;
+  h.frame = palm_frame(points);
+  if (!h.frame.valid) return h;
+  const Landmarks p = to_palm_frame(points, h.frame);
+  const V3d z(0, 0, 1);
+  for (int finger = 1; finger < kFingers; ++finger) {
+    const V3d& base = p[chain_landmark(finger, 0)];
+    V3d m = base;  // metacarpal direction: wrist to knuckle (the tracker gives no metacarpal base)
+    if (!normalise(m)) return h;
+    V3d n = z - m * z.dot(m);
+    if (!normalise(n)) return h;
+    h.fingers[finger] = read_chain(base, p[chain_landmark(finger, 1)], p[chain_landmark(finger, 2)],
+                                   p[tip_landmark(finger)], m, n);
+  }
+  // Thumb: landmark 0 is the wrist centre, not the thumb's base (section 9), so its rest ray is fixed in the
+  // palm frame instead: 45 deg radial of the index metacarpal in the palm plane, bending across the palm
+  // (palmar normal tilted 45 deg towards the ulnar side: the thumb's axial rotation, section 6).
+  {
+    V3d idx(p[chain_landmark(1, 0)].x, p[chain_landmark(1, 0)].y, 0);
+    if (!normalise(idx)) return h;
+    const double c = std::cos(kPi / 4), s = std::sin(kPi / 4);
+    const V3d m(idx.x * c + idx.y * s, -idx.x * s + idx.y * c, 0);
+    const V3d ulnar = z.cross(m);
+    const V3d n = (z + ulnar).normalized();
+    h.fingers[0] = read_chain(p[chain_landmark(0, 0)], p[chain_landmark(0, 1)], p[chain_landmark(0, 2)],
+                              p[tip_landmark(0)], m, n);
+  }
+  for (int finger = 0; finger < kFingers; ++finger) {
+    const auto& f = h.fingers[finger].flex;
+    h.fingers[finger].curl = finger == 0 ? f[1] + f[2] : f[0] + f[1] + f[2];
+  }
+  // Neighbour-relative spread (section 9) between the fingers' proximal phalanges. The thumb (MCP -> tip)
+  // is measured against the index metacarpal ray instead: the thumb matters most when the index is curled,
+  // and a curled proximal phalanx projects onto the palm plane as a few noisy millimetres.
+  std::array<double, kFingers> dir{};
+  for (int finger = 1; finger < kFingers; ++finger)
+    dir[finger] = plane_angle(p[chain_landmark(finger, 1)] - p[chain_landmark(finger, 0)]);
+  for (int finger = 1; finger + 1 < kFingers; ++finger) h.gap[finger] = wrap(dir[finger] - dir[finger + 1]);
+  h.gap[0] = wrap(plane_angle(p[tip_landmark(0)] - p[chain_landmark(0, 1)]) - plane_angle(p[chain_landmark(1, 0)]));
+  h.pinch = (p[tip_landmark(0)] - p[tip_landmark(1)]).length();
+  h.valid = true;
+  return h;
+}
+
+}  // namespace gt::decode

@@ -1,0 +1,53 @@
+// Angles from positions only (paper sections 2 and 4): from 21 landmarks, each finger's three flexion
+// angles (paper joints A, B, C) and its spread (paper R), plus the whole-finger features real trackers need
+// (hand-kinematics.md section 9): curl sums, spread between neighbouring fingers, thumb-index pinch.
+// Everything is measured in a palm frame built from the wrist and knuckles, so it does not depend on the
+// hand's position, rotation, size or side (left hands are mirrored into right hands first).
+#pragma once
+
+#include "decode/landmarks.h"
+#include "decode/landmark_order.h"
+
+#include <Imath/ImathVec.h>
+
+#include <array>
+
+namespace gt::decode {
+
+// The palm frame: origin the wrist, +y towards the middle knuckle, +x radial (towards the index knuckle),
+// +z palmar; unit = the mean wrist-to-knuckle distance of the four fingers.
+struct PalmFrame {
+  Imath::V3d origin{0, 0, 0};
+  Imath::V3d radial{1, 0, 0}, distal{0, 1, 0}, palmar{0, 0, 1};
+  double size = 1.0;     // same units as the landmarks
+  bool mirrored = false; // the landmarks were a left hand (or a mirrored right hand)
+  bool valid = false;    // false when the knuckles are degenerate (coincident or collinear)
+};
+
+// Landmarks -> palm frame. Handedness: a right hand's thumb and curled fingers lie on the palmar side of
+// radial x distal; when they lie on the other side the hand is mirrored (PalmFrame::mirrored).
+PalmFrame palm_frame(const Landmarks& points);
+
+// Landmarks expressed in the palm frame (palm units, mirrored to a right hand when needed).
+Landmarks to_palm_frame(const Landmarks& points, const PalmFrame& frame);
+
+struct FingerShape {
+  std::array<double, 3> flex{0, 0, 0};  // radians, + towards the palm: finger MCP/PIP/DIP, thumb CMC/MCP/IP
+  double spread = 0;                    // radians, + radial, at the base joint (paper R)
+  double curl = 0;                      // radians: fingers A+B+C; thumb B+C (its CMC reads unreliably)
+};
+
+struct HandShape {
+  std::array<FingerShape, kFingers> fingers;
+  // gap[f]: angle in the palm plane from finger f+1's proximal phalanx to finger f's, + when finger f is
+  // radial of f+1 (index-middle, middle-ring, ring-pinky); gap[0] is the thumb (MCP -> tip) against the
+  // index metacarpal ray (wrist -> index knuckle); gap[4] is unused (0).
+  std::array<double, kFingers> gap{0, 0, 0, 0, 0};
+  double pinch = 0;  // thumb tip to index tip distance, palm units
+  PalmFrame frame;
+  bool valid = false;
+};
+
+HandShape hand_shape(const Landmarks& points);
+
+}  // namespace gt::decode

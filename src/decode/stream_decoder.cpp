@@ -1,0 +1,60 @@
+// Streaming decoder: completion detector + snapshot + best fit (paper sections 4-5).
+#include "decode/stream_decoder.h"
+
+#include <cmath>
+#include <utility>
+
+namespace gt::decode {
+namespace {
+
+bool finite(const Landmarks& p) {
+  for (const auto& v : p)
+    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) return false;
+  return true;
+}
+
+void fill(DecodeEvent& e, const BestFit& fit) {
+  e.label = fit.label;
+  e.fingers_matched = fit.fingers_matched;
+  e.finger_error_deg = fit.finger_error_deg;
+}
+
+}  // namespace
+
+StreamDecoder::StreamDecoder(DecodingLibrary lib, DetectorSettings s) : lib_(std::move(lib)), detector_(s) {
+  current_.label = kUnknownGesture;
+  current_.finger_error_deg.fill(std::nan(""));
+}
+
+std::optional<DecodeEvent> StreamDecoder::observe(const Landmarks& positions) {
+  const long long index = observations_++;
+  if (!finite(positions)) return std::nullopt;
+  HandShape shape = hand_shape(positions);
+  if (!shape.valid) return std::nullopt;
+  const CompletionCause cause = detector_.observe(shape);
+  DecodeEvent e = current_;
+  e.snapshot = false;
+  e.cause = CompletionCause::None;
+  e.observation = index;
+  if (cause != CompletionCause::None) {
+    // The joint stopped, turned or changed pace between the previous observation and this one: the previous
+    // shape is the completed gesture (with no hold, this one is already on its way to the next).
+    const HandShape& snap = previous_.valid ? previous_ : shape;
+    fill(e, best_fit(lib_, snap));
+    e.snapshot = true;
+    e.cause = cause;
+  }
+  previous_ = std::move(shape);
+  current_ = e;
+  return e;
+}
+
+DecodeEvent decode_snapshot(const DecodingLibrary& lib, const Landmarks& positions) {
+  DecodeEvent e;
+  e.snapshot = true;
+  const HandShape shape = finite(positions) ? hand_shape(positions) : HandShape{};
+  fill(e, best_fit(lib, shape));
+  return e;
+}
+
+}  // namespace gt::decode

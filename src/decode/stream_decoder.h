@@ -1,0 +1,49 @@
+// The decoder the renderer and the `decode` command drive (paper sections 4-5): one observe() per minor
+// frame with the 21 joint positions (the paper's "only hook"); on a detected completion it takes a snapshot
+// and runs the best fit. It knows nothing of the render library, the sequence or when a gesture ends.
+#pragma once
+
+#include "decode/best_fit.h"
+#include "decode/completion_detector.h"
+#include "decode/decoding_library.h"
+#include "decode/landmarks.h"
+
+#include <array>
+#include <optional>
+#include <string>
+
+namespace gt::decode {
+
+struct DecodeEvent {
+  std::string label;        // best guess, or "unknown"; between snapshots the last snapshot's label
+  int fingers_matched = 0;  // essential fingers of that guess
+  std::array<double, kFingers> finger_error_deg{};  // per finger of that guess, NaN when not compared
+  bool snapshot = false;    // a completion was detected and decoded at this observation
+  CompletionCause cause = CompletionCause::None;
+  long long observation = 0;  // 0-based count of observe() calls
+};
+
+class StreamDecoder {
+ public:
+  explicit StreamDecoder(DecodingLibrary lib, DetectorSettings s = {});
+
+  // One minor frame. Returns nullopt only when the landmarks are unusable (non-finite, or knuckles
+  // degenerate); the observation still counts, and detection resumes with the next usable one.
+  std::optional<DecodeEvent> observe(const Landmarks& positions);
+
+  const std::string& current_label() const { return current_.label; }
+  const DecodeEvent& current() const { return current_; }
+  const DecodingLibrary& library() const { return lib_; }
+
+ private:
+  DecodingLibrary lib_;
+  CompletionDetector detector_;
+  HandShape previous_;
+  DecodeEvent current_;
+  long long observations_ = 0;
+};
+
+// One landmark set decoded as a snapshot, without detection (the `decode --static` path).
+DecodeEvent decode_snapshot(const DecodingLibrary& lib, const Landmarks& positions);
+
+}  // namespace gt::decode

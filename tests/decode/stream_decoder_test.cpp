@@ -1,0 +1,206 @@
+// Completion detection and streaming decoding (paper sections 4-5) on synthetic sequences built with the
+// test FK: random 1000-gesture sequences with the paper's linear timing and with minimum-jerk easing,
+// random hand size, orientation and side, and tracker-like Gaussian noise.
+#include "decode/stream_decoder.h"
+#include "synthetic_hand.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+using namespace gt::decode;
+using namespace gt::decode::test;
+
+namespace {
+
+DecodingLibrary default_library() {
+  return load_decoding_library(std::string(GT_SOURCE_DIR) + "/models/decoding.json");
+}
+
+enum class Timing { Linear, MinimumJerk };
+
+struct SequenceResult {
+  int gestures = 0, decoded = 0, wrong = 0, missed = 0, spurious = 0;
+  int max_late = -1000, max_early = -1000;  // first snapshot frame minus completion frame (late > 0)
+  double mean_offset = 0;
+};
+
+// Runs `count` random gestures (11 render gestures, no immediate repeat) through a StreamDecoder.
+SequenceResult run_sequence(uint64_t seed, int count, Timing timing, int hold, double noise_mm,
+                            DetectorSettings settings) {
+  const auto all = render_gestures();
+  const int kinds = 11;  // the library's own gestures; variations are tested statically
+  StreamDecoder decoder(default_library(), settings);
+  Placement pl;
+  pl.scale = 0.6 + 0.9 * hash_uniform(seed, 0, 90);
+  pl.axis = V3d(hash_gaussian(seed, 0, 91), hash_gaussian(seed, 0, 92), hash_gaussian(seed, 0, 93));
+  pl.angle = 2 * kPi * hash_uniform(seed, 0, 94);
+  pl.mirror = hash_uniform(seed, 0, 95) < 0.5;
+  pl.translate = V3d(0.1, -0.2, 0.5);
+
+  struct Segment {
+    int completion, window_begin, window_end;
+    std::string label, from;
+  };
+  std::vector<Segment> segments;
+  std::vector<std::pair<long long, std::string>> events;
+  long long frame = 0;
+  auto observe = [&](const HandPoseDeg& pose) {
+    Landmarks p = place(pose_landmarks(pose), pl);
+    if (noise_mm > 0) p = add_noise(p, noise_mm * 0.001, seed, uint64_t(frame));
+    const auto e = decoder.observe(p);
+    if (e && e->snapshot) events.emplace_back(frame, e->label);
+    ++frame;
+  };
+  int current = int(hash_uniform(seed, 1, 0) * kinds);
+  observe(all[current].pose);
+  for (int k = 0; k < count; ++k) {
+    int next = int(hash_uniform(seed, k + 2, 0) * (kinds - 1));
+    if (next >= current) ++next;
+    const int s = 8 + int(hash_uniform(seed, k + 2, 1) * 23);  // 8..30 minor frames
+    const long long start = frame;
+    for (int j = 1; j <= s; ++j) {
+      const double t = double(j) / s;
+      observe(lerp_pose(all[current].pose, all[next].pose, timing == Timing::Linear ? t : minimum_jerk(t)));
+    }
+    const int completion = int(frame - 1);
+    for (int h = 0; h < hold; ++h) observe(all[next].pose);
+    segments.push_back({completion, int(start + s / 2), 0, expected_label(all[next].name), all[current].name});
+    current = next;
+  }
+  // The stream goes on after the last gesture (a finger can only be seen to stop by a later observation).
+  for (int h = 0; h < 2; ++h) observe(all[current].pose);
+  for (size_t i = 0; i < segments.size(); ++i)
+    segments[i].window_end = i + 1 < segments.size() ? segments[i + 1].window_begin : int(frame);
+  SequenceResult r;
+  r.gestures = count;
+  size_t e = 0;
+  double offsets = 0;
+  for (const auto& seg : segments) {
+    while (e < events.size() && events[e].first < seg.window_begin) {
+      ++r.spurious;
+      ++e;
+    }
+    bool first = true, ok = false, bad = false;
+    while (e < events.size() && events[e].first < seg.window_end) {
+      if (first) {
+        const int offset = int(events[e].first) - seg.completion;
+        r.max_late = std::max(r.max_late, offset);
+        r.max_early = std::max(r.max_early, -offset);
+        offsets += offset;
+        first = false;
+      }
+      (events[e].second == seg.label ? ok : bad) = true;
+      ++e;
+    }
+    if (first) ++r.missed;
+    if (bad) ++r.wrong;
+    if ((first || bad) && r.missed + r.wrong <= 5)
+      std::printf("  %s: %s -> %s at frame %d\n", first ? "missed" : "wrong", seg.from.c_str(), seg.label.c_str(),
+                  seg.completion);
+    if (ok && !bad) ++r.decoded;
+  }
+  r.mean_offset = offsets / std::max(1, count - r.missed);
+  return r;
+}
+
+void print(const char* name, const SequenceResult& r) {
+  std::printf("[ %s ] %d gestures: %d decoded, %d wrong, %d missed, %d spurious; first snapshot late by <= %d, "
+              "early by <= %d frames, mean offset %.2f\n",
+              name, r.gestures, r.decoded, r.wrong, r.missed, r.spurious, r.max_late, r.max_early, r.mean_offset);
+}
+
+}  // namespace
+
+TEST(StreamDecoder, LinearTimingDecodesEveryGestureWithinOneMinorFrame) {
+  for (uint64_t seed : {1, 2}) {
+    const SequenceResult r = run_sequence(seed, 1000, Timing::Linear, 0, 0, {});
+    print("linear, no hold", r);
+    EXPECT_EQ(r.decoded, 1000);
+    EXPECT_EQ(r.wrong, 0);
+    EXPECT_EQ(r.missed, 0);
+    EXPECT_EQ(r.spurious, 0);
+    EXPECT_LE(r.max_late, 1);
+    EXPECT_LE(r.max_early, 0);
+  }
+}
+
+TEST(StreamDecoder, LinearTimingWithHoldsDecodesEveryGesture) {
+  const SequenceResult r = run_sequence(3, 1000, Timing::Linear, 4, 0, {});
+  print("linear, hold 4", r);
+  EXPECT_EQ(r.decoded, 1000);
+  EXPECT_EQ(r.wrong + r.missed + r.spurious, 0);
+  EXPECT_LE(r.max_late, 1);
+}
+
+TEST(StreamDecoder, MinimumJerkTimingDecodesEveryGesture) {
+  for (int hold : {0, 4}) {
+    const SequenceResult r = run_sequence(4 + hold, 1000, Timing::MinimumJerk, hold, 0, {});
+    print(hold ? "minimum jerk, hold 4" : "minimum jerk, no hold", r);
+    EXPECT_EQ(r.decoded, 1000);
+    EXPECT_EQ(r.wrong + r.missed + r.spurious, 0);
+    // Stops are relative to each joint's peak rate: about 6 % of the movement before completion.
+    EXPECT_LE(r.max_early, 3);
+    EXPECT_LE(r.max_late, 1);
+  }
+}
+
+TEST(StreamDecoder, ReversalWithoutPauseIsDetected) {
+  // The paper's "one, two, one" without pauses: the middle finger opens then closes.
+  const auto g = render_gestures();
+  StreamDecoder d(default_library());
+  std::vector<std::pair<long long, std::string>> events;
+  auto feed = [&](const HandPoseDeg& p) {
+    const auto e = d.observe(pose_landmarks(p));
+    ASSERT_TRUE(e.has_value());
+    if (e->snapshot) events.emplace_back(e->observation, e->label);
+  };
+  feed(g[1].pose);
+  for (int j = 1; j <= 10; ++j) feed(lerp_pose(g[1].pose, g[2].pose, j / 10.0));
+  for (int j = 1; j <= 10; ++j) feed(lerp_pose(g[2].pose, g[1].pose, j / 10.0));
+  for (int j = 0; j < 3; ++j) feed(g[1].pose);
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[0].second, "two");
+  EXPECT_EQ(events[0].first, 11);  // the observation after the turning point (10)
+  EXPECT_EQ(events[1].second, "one");
+  EXPECT_EQ(events[1].first, 21);
+  EXPECT_EQ(d.current_label(), "one");
+}
+
+TEST(StreamDecoder, StillHandTakesNoSnapshotAndBadInputIsSkipped) {
+  StreamDecoder d(default_library());
+  const auto g = render_gestures();
+  for (int i = 0; i < 20; ++i) {
+    const auto e = d.observe(pose_landmarks(g[0].pose));
+    ASSERT_TRUE(e.has_value());
+    EXPECT_FALSE(e->snapshot);
+  }
+  EXPECT_EQ(d.current_label(), kUnknownGesture);
+  Landmarks bad = pose_landmarks(g[0].pose);
+  bad[3].x = std::nan("");
+  EXPECT_FALSE(d.observe(bad).has_value());
+  Landmarks zero;
+  zero.fill(V3d(0, 0, 0));
+  EXPECT_FALSE(d.observe(zero).has_value());
+}
+
+TEST(StreamDecoder, NoisyLandmarksWithSmoothing) {
+  // Tracker-like noise (sigma per coordinate, on a hand of about 190 mm): raised dead band, smoothed rates
+  // (w = 0.15) and the quiet-hand gate. Measured, not perfect (a noise-only joint can still snapshot a hand
+  // that is slowing down): the figures are printed and bounded at what was measured.
+  struct Case {
+    double noise_mm;
+    DetectorSettings settings;
+    double min_decoded, max_wrong;
+  };
+  for (const Case& c : {Case{1, {2.0, 0.3, 0.15, 0.2}, 0.85, 0.12}, Case{2, {2.0, 0.3, 0.15, 0.2}, 0.70, 0.30}}) {
+    const SequenceResult r = run_sequence(11, 300, Timing::Linear, 4, c.noise_mm, c.settings);
+    char name[64];
+    std::snprintf(name, sizeof name, "linear, hold 4, noise %.0f mm", c.noise_mm);
+    print(name, r);
+    EXPECT_GE(r.decoded, c.min_decoded * r.gestures);
+    EXPECT_LE(r.wrong, c.max_wrong * r.gestures);
+  }
+}
