@@ -91,7 +91,7 @@ std::vector<BuiltBone> build_bones(const HandLayout& L) {
         s.base_flare = 1.5; s.head_flare = 1.35;
       } else {
         s.depth_ratio = 0.75; s.palmar_flatten = 0.7; s.condyle_notch = 0.0; s.dorsal_bow = 0.0;
-        s.base_flare = 1.45; s.head_flare = 1.3; s.taper = 0.62; s.head_cap = 1.1; s.base_cap = 0.3;
+        s.base_flare = 1.45; s.head_flare = 1.6; s.taper = 0.62; s.head_cap = 0.9; s.base_cap = 0.3;  // spade tuft
       }
       if (distal) {
         // Tuft ends at the tip joint at most; Buryanov's length where it fits.
@@ -310,7 +310,7 @@ int main(int argc, char** argv) {
   app.add_flag("--check-poses", check, "reload the hand and check fist / tuck / OK poses; exit 1 on failure");
   app.add_option("--preview", preview, "also write a PNG preview of the hand (and backdrop)");
   app.add_option("--preview-pose", preview_pose, "rest, fist, ok, L or five");
-  app.add_option("--preview-view", preview_view, "front (scene camera), close, side or thumb")->check(CLI::IsMember({"front", "close", "side", "thumb"}));
+  app.add_option("--preview-view", preview_view, "front (scene camera), close, finger, side or thumb")->check(CLI::IsMember({"front", "close", "finger", "side", "thumb"}));
   CLI11_PARSE(app, argc, argv);
   params.right = handedness == "right";
   try {
@@ -335,6 +335,7 @@ int main(int argc, char** argv) {
       PreviewCamera cam;
       if (preview_view == "front") items.push_back({&back, Frame{}, {0.35f, 0.35f, 0.35f}});
       if (preview_view == "close") { cam.eye = {0, 0.09, 0.40}; cam.target = {0, 0.085, 0}; cam.vfov_deg = 30; }
+      if (preview_view == "finger") { cam.eye = {0.0, 0.16, 0.12}; cam.target = {0, 0.16, 0}; cam.vfov_deg = 30; }
       if (preview_view == "side") { cam.eye = {0.40, 0.10, 0.05}; cam.target = {0, 0.08, 0.02}; cam.vfov_deg = 24; }
       if (preview_view == "thumb") { cam.eye = {params.right ? -0.30 : 0.30, 0.14, 0.30}; cam.target = {0, 0.08, 0.02}; cam.vfov_deg = 24; }
       for (const auto& b : bones)

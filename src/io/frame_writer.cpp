@@ -135,6 +135,9 @@ void write_exr(const render::FrameBuffers& f, const FrameMetadata& meta, const E
   for (size_t i = 0; i < n; ++i) {
     unsigned char* p = packed.data() + i * kPixelBytes;
     const auto put_half = [&p](float v) {
+      // Keep half channels finite: a firefly above 65504 would become +inf, NaN would poison
+      // compositing filters and compare statistics.
+      v = std::isnan(v) ? 0.0f : std::clamp(v, -65504.0f, 65504.0f);
       const Imath::half h(v);
       const uint16_t bits = h.bits();
       std::memcpy(p, &bits, 2);

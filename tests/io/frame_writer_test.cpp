@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <unistd.h>
 
@@ -151,6 +152,25 @@ TEST(FrameWriter, DeterministicExrIsByteIdenticalAndOmitsWallClock) {
       EXPECT_NEAR(in->spec().get_float_attribute("openexr:dwaCompressionLevel"), 45.0f, 1e-3);
     }
   }
+}
+
+TEST(FrameWriter, ExrHalfChannelsStayFinite) {
+  const fs::path d = fresh_dir("finite");
+  FrameBuffers f = test_film(4, 1);
+  f.rgba[0] = 1.0e6f;
+  f.rgba[1] = std::numeric_limits<float>::infinity();
+  f.rgba[2] = std::numeric_limits<float>::quiet_NaN();
+  f.depth[1] = std::numeric_limits<float>::infinity();
+  write_exr(f, test_meta(), ExrOptions{}, d / "f.exr");
+  auto in = OIIO::ImageInput::open((d / "f.exr").string());
+  ASSERT_TRUE(in);
+  std::vector<float> px(4 * 12);
+  ASSERT_TRUE(in->read_image(0, 0, 0, 12, OIIO::TypeDesc::FLOAT, px.data()));
+  const auto& s = in->spec();
+  EXPECT_EQ(px[s.channelindex("R")], 65504.0f);
+  EXPECT_EQ(px[s.channelindex("G")], 65504.0f);
+  EXPECT_EQ(px[s.channelindex("B")], 0.0f);
+  EXPECT_EQ(px[12 + s.channelindex("Z")], FrameBuffers::kBackgroundDepth);
 }
 
 TEST(FrameWriter, RejectsBadCompressionAndMismatchedBuffers) {
