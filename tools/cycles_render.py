@@ -1,0 +1,241 @@
+# Blender (3.4, headless) side of the export checks and the Cycles benchmark (issue 5): imports a
+# `gesturetrace export` GLB, then either compares joint world positions with `gesturetrace motion --csv`
+# (--import-check) or renders frames with Cycles under settings matched to gesturetrace (--render).
+# Run: blender -b --factory-startup -noaudio -P tools/cycles_render.py -- --import-check FILE.glb --csv M.csv
+#      blender -b --factory-startup -noaudio -P tools/cycles_render.py -- --render FILE.glb --out DIR ...
+import argparse
+import json
+import math
+import os
+import struct
+import sys
+import time
+
+import numpy as np
+
+np.bool = bool  # Debian 12's numpy 1.24 dropped np.bool, which Blender 3.4's glTF importer still uses
+
+import bpy  # noqa: E402
+
+
+def glb_json(path):
+    with open(path, "rb") as f:
+        head = f.read(20)
+        magic, _version, _length, chunk_len, chunk_type = struct.unpack("<4sIIII", head)
+        if magic != b"glTF" or chunk_type != 0x4E4F534A:
+            raise SystemExit(f"{path}: not a GLB with a JSON chunk")
+        return json.loads(f.read(chunk_len))
+
+
+def parse_frames(spec, last):
+    out = []
+    for part in spec.split(","):
+        if "-" in part:
+            a, b = part.split("-")
+            out.extend(range(int(a), int(b) + 1))
+        else:
+            out.append(int(part))
+    return [f for f in out if 1 <= f <= last]
+
+
+def import_glb(path, lighting_mode):
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    scene = bpy.context.scene
+    scene.render.fps = 24
+    scene.render.fps_base = 1.0
+    bpy.ops.import_scene.gltf(filepath=path, convert_lighting_mode=lighting_mode)
+    doc = glb_json(path)
+    extras = doc["scenes"][doc.get("scene", 0)].get("extras", {}).get("gesturetrace", {})
+    fps = float(extras.get("fps", 24))
+    if abs(fps - 24) > 1e-9:  # key times are frame / fps; Blender places keys at time * scene fps
+        scene.render.fps = int(round(fps)) if abs(fps - round(fps)) < 1e-9 else 24
+    scene.frame_start = int(extras.get("frame_start", 1))
+    scene.frame_end = int(extras.get("frame_end", scene.frame_end))
+    return doc, extras
+
+
+def import_check(args):
+    doc, extras = import_glb(args.import_check, "COMPAT")
+    scene = bpy.context.scene
+    want = {}  # (frame, joint) -> glTF world position
+    with open(args.csv) as f:
+        header = f.readline().strip().split(",")
+        col = {name: i for i, name in enumerate(header)}
+        for line in f:
+            c = line.strip().split(",")
+            want[(int(c[col["frame"]]), c[col["joint"]])] = (float(c[col["x"]]), float(c[col["y"]]), float(c[col["z"]]))
+    last = max(fr for fr, _ in want)
+    frames = parse_frames(args.frames, last) if args.frames else list(range(1, last + 1))
+    joints = args.joints.split(",") if args.joints else sorted({j for _, j in want})
+    objects = {o.name: o for o in scene.objects}
+    missing = [j for j in joints if j not in objects]
+    if missing:
+        raise SystemExit(f"import-check: joints missing after import: {missing}")
+    worst, worst_at, count = 0.0, None, 0
+    for fr in frames:
+        scene.frame_set(fr)
+        for j in joints:
+            p = objects[j].matrix_world.translation
+            x, y, z = want[(fr, j)]
+            # glTF +Y up -> Blender +Z up: (x, y, z) -> (x, -z, y)
+            err = math.dist((p.x, p.y, p.z), (x, -z, y))
+            count += 1
+            if err > worst:
+                worst, worst_at = err, (fr, j)
+    result = {"frames": len(frames), "joints": len(joints), "positions": count, "max_error_m": worst,
+              "worst": worst_at, "tolerance_m": args.tolerance,
+              "blender_frame_range": [scene.frame_start, scene.frame_end]}
+    print("IMPORT-CHECK " + json.dumps(result))
+    return 0 if worst <= args.tolerance else 1
+
+
+def lambert_materials(albedo):
+    """Every non-emissive material -> one Diffuse BSDF of the given albedo; emitters -> pure Emission."""
+    for mat in bpy.data.materials:
+        if not mat.use_nodes:
+            continue
+        nt = mat.node_tree
+        strength, color = 0.0, (0, 0, 0, 1)
+        for n in nt.nodes:
+            if n.type == "BSDF_PRINCIPLED":
+                e = n.inputs["Emission"].default_value
+                s = n.inputs["Emission Strength"].default_value
+                if max(e[0], e[1], e[2]) * s > 0:
+                    strength, color = s, (e[0], e[1], e[2], 1)
+            elif n.type == "EMISSION":
+                e = n.inputs["Color"].default_value
+                strength, color = n.inputs["Strength"].default_value, (e[0], e[1], e[2], 1)
+        for n in list(nt.nodes):
+            nt.nodes.remove(n)
+        out = nt.nodes.new("ShaderNodeOutputMaterial")
+        if strength > 0:
+            em = nt.nodes.new("ShaderNodeEmission")
+            em.inputs["Color"].default_value = color
+            em.inputs["Strength"].default_value = strength
+            nt.links.new(em.outputs[0], out.inputs["Surface"])
+        else:
+            d = nt.nodes.new("ShaderNodeBsdfDiffuse")
+            d.inputs["Color"].default_value = (albedo, albedo, albedo, 1)
+            d.inputs["Roughness"].default_value = 0.0  # Lambert
+            nt.links.new(d.outputs[0], out.inputs["Surface"])
+
+
+def setup_world(env):
+    world = bpy.data.worlds.new("gesturetrace-environment")
+    bpy.context.scene.world = world
+    world.use_nodes = True
+    bg = world.node_tree.nodes["Background"]
+    if env.get("type", "constant") == "constant":
+        c = env.get("color", [0, 0, 0])
+        bg.inputs["Color"].default_value = (c[0], c[1], c[2], 1)
+        bg.inputs["Strength"].default_value = float(env.get("strength", 1.0))
+    else:
+        print("cycles_render: environment maps are not carried over; using black", file=sys.stderr)
+        bg.inputs["Strength"].default_value = 0.0
+
+
+def render(args):
+    doc, extras = import_glb(args.render, "COMPAT")
+    scene = bpy.context.scene
+    cam = [o for o in scene.objects if o.type == "CAMERA"]
+    if not cam:
+        raise SystemExit("render: the GLB has no camera")
+    scene.camera = cam[0]
+    for o in scene.objects:
+        if o.type == "LIGHT":
+            o.data.shadow_soft_size = 0.0  # KHR_lights_punctual lights are points
+            if o.data.type == "SPOT":
+                print("cycles_render: spot falloff differs (Blender smoothstep blend vs glTF)", file=sys.stderr)
+        a = o.get("gesturetrace_area_light")
+        if a is not None and not a.get("visible_to_camera", False):
+            o.visible_camera = False
+    if args.lambert:
+        lambert_materials(args.albedo)
+    setup_world(extras.get("environment", {}))
+    w, h = (int(v) for v in args.resolution.lower().split("x"))
+    r = scene.render
+    r.engine = "CYCLES"
+    r.resolution_x, r.resolution_y, r.resolution_percentage = w, h, 100
+    r.threads_mode = "FIXED"
+    r.threads = args.threads
+    r.use_persistent_data = True
+    r.use_motion_blur = False
+    r.film_transparent = False
+    r.filter_size = 1.5  # Blackman-Harris, as gesturetrace
+    c = scene.cycles
+    c.device = "CPU"
+    c.samples = args.spp
+    c.use_adaptive_sampling = False
+    c.use_denoising = False
+    c.seed = args.seed
+    c.use_animated_seed = False
+    c.max_bounces = args.max_depth
+    c.diffuse_bounces = c.glossy_bounces = c.transmission_bounces = args.max_depth
+    c.volume_bounces = 0
+    c.transparent_max_bounces = args.max_depth
+    c.sample_clamp_direct = 0.0
+    c.sample_clamp_indirect = 0.0  # gesturetrace clamp 0 = off (Cycles defaults to 10)
+    c.blur_glossy = 0.0
+    c.light_sampling_threshold = 0.0
+    c.pixel_filter_type = "BLACKMAN_HARRIS"
+    c.filter_width = 1.5
+    c.film_exposure = 1.0  # multiplier 1 = 0 stops
+    scene.view_settings.view_transform = "Standard"
+    scene.view_settings.look = "None"
+    scene.view_settings.exposure = 0.0
+    scene.view_settings.gamma = 1.0
+    r.image_settings.file_format = "OPEN_EXR"
+    r.image_settings.color_depth = "32"
+    r.image_settings.color_mode = "RGBA"
+    r.image_settings.exr_codec = "ZIP"
+    os.makedirs(args.out, exist_ok=True)
+    frames = parse_frames(args.frames, scene.frame_end)
+    times = []
+    for fr in frames:
+        t0 = time.perf_counter()
+        scene.frame_set(fr)
+        r.filepath = os.path.join(args.out, f"frame.{fr:04d}.exr")
+        bpy.ops.render.render(write_still=True)
+        times.append(time.perf_counter() - t0)
+        print(f"CYCLES-FRAME {fr} {times[-1]:.3f}", flush=True)
+    print("CYCLES-RENDER " + json.dumps({"frames": len(frames), "seconds": times, "spp": args.spp,
+                                         "resolution": [w, h], "threads": args.threads}))
+    return 0
+
+
+def main():
+    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+    ap = argparse.ArgumentParser(prog="cycles_render.py")
+    ap.add_argument("--import-check", metavar="GLB")
+    ap.add_argument("--csv", help="gesturetrace motion SCENE --csv output (world metres, glTF axes)")
+    ap.add_argument("--frames", help="e.g. 1-24 or 1,12,24 (default: all)")
+    ap.add_argument("--joints", help="comma list of WebXR joint names (default: all in the CSV)")
+    ap.add_argument("--tolerance", type=float, default=1e-3)
+    ap.add_argument("--render", metavar="GLB")
+    ap.add_argument("--out")
+    ap.add_argument("--resolution", default="640x480")
+    ap.add_argument("--spp", type=int, default=16)
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--max-depth", type=int, default=8)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--lambert", action="store_true", help="Diffuse BSDF of --albedo on every non-emissive surface")
+    ap.add_argument("--albedo", type=float, default=0.8)
+    args = ap.parse_args(argv)
+    if args.import_check:
+        if not args.csv:
+            ap.error("--import-check needs --csv")
+        return import_check(args)
+    if args.render:
+        if not args.out:
+            ap.error("--render needs --out")
+        return render(args)
+    ap.error("give --import-check or --render")
+
+
+if __name__ == "__main__":
+    try:
+        code = main()
+    except SystemExit as e:
+        code = e.code if isinstance(e.code, int) else (print(e.code, file=sys.stderr) or 2)
+    sys.stdout.flush()
+    os._exit(code or 0)

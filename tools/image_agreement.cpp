@@ -1,0 +1,81 @@
+// image_agreement A.exr B.exr: how closely two renders of the same frame agree (issue 5 benchmark: each
+// renderer against its own high-sample reference, and gesturetrace against Blender Cycles). Prints one
+// JSON line: RMSE, RMSE relative to B's mean, mean relative luminance difference, mean levels and ratio.
+// Images are read as linear float RGB with OpenImageIO (channels looked up by name, alpha ignored).
+#include <OpenImageIO/imagebuf.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace {
+
+bool read_rgb(const std::string& path, int& w, int& h, std::vector<float>& rgb) {
+  OIIO::ImageBuf buf(path);
+  if (!buf.read(0, 0, true, OIIO::TypeDesc::FLOAT)) {
+    std::fprintf(stderr, "image_agreement: %s: %s\n", path.c_str(), buf.geterror().c_str());
+    return false;
+  }
+  const OIIO::ImageSpec& spec = buf.spec();
+  int ch[3];
+  const char* names[3] = {"R", "G", "B"};
+  for (int c = 0; c < 3; ++c) {
+    ch[c] = spec.channelindex(names[c]);
+    if (ch[c] < 0) {
+      std::fprintf(stderr, "image_agreement: %s has no channel %s\n", path.c_str(), names[c]);
+      return false;
+    }
+  }
+  w = spec.width;
+  h = spec.height;
+  std::vector<float> all(static_cast<size_t>(w) * h * spec.nchannels);
+  buf.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, all.data());
+  rgb.resize(static_cast<size_t>(w) * h * 3);
+  for (size_t p = 0; p < static_cast<size_t>(w) * h; ++p)
+    for (int c = 0; c < 3; ++c) rgb[3 * p + c] = all[p * spec.nchannels + ch[c]];
+  return true;
+}
+
+double luminance(const float* c) { return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: image_agreement A.exr B.exr   (B is the reference for relative numbers)\n");
+    return 2;
+  }
+  int wa, ha, wb, hb;
+  std::vector<float> a, b;
+  if (!read_rgb(argv[1], wa, ha, a) || !read_rgb(argv[2], wb, hb, b)) return 4;
+  if (wa != wb || ha != hb) {
+    std::fprintf(stderr, "image_agreement: sizes differ (%dx%d vs %dx%d)\n", wa, ha, wb, hb);
+    return 3;
+  }
+  const size_t n = static_cast<size_t>(wa) * ha;
+  double se = 0, sum_a = 0, sum_b = 0, rel = 0;
+  size_t finite = 0;
+  for (size_t p = 0; p < n; ++p) {
+    const float* pa = &a[3 * p];
+    const float* pb = &b[3 * p];
+    bool ok = true;
+    for (int c = 0; c < 3; ++c) ok &= std::isfinite(pa[c]) && std::isfinite(pb[c]);
+    if (!ok) continue;
+    ++finite;
+    for (int c = 0; c < 3; ++c) se += double(pa[c] - pb[c]) * (pa[c] - pb[c]);
+    const double la = luminance(pa), lb = luminance(pb);
+    sum_a += la;
+    sum_b += lb;
+    // Symmetric relative difference with a floor so black background pixels do not dominate.
+    rel += std::abs(la - lb) / std::max(0.5 * (la + lb), 0.01);
+  }
+  const double rmse = std::sqrt(se / (3.0 * std::max<size_t>(finite, 1)));
+  const double mean_a = sum_a / std::max<size_t>(finite, 1), mean_b = sum_b / std::max<size_t>(finite, 1);
+  std::printf("{\"a\": \"%s\", \"b\": \"%s\", \"rmse\": %.6g, \"rel_rmse\": %.6g, \"mean_rel_diff\": %.6g, "
+              "\"mean_a\": %.6g, \"mean_b\": %.6g, \"mean_ratio\": %.6g, \"nonfinite\": %zu}\n",
+              argv[1], argv[2], rmse, rmse / std::max(mean_b, 1e-12), rel / std::max<size_t>(finite, 1), mean_a, mean_b,
+              mean_a / std::max(mean_b, 1e-12), n - finite);
+  return 0;
+}
