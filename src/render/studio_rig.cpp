@@ -14,7 +14,7 @@ StudioRig default_studio_rig() {
   key.look_at = {0.0f, 0.09f, 0.0f};
   key.size = {0.5f, 0.5f};
   key.color = {1.0f, 0.88f, 0.74f};
-  key.intensity = 5.0f;
+  key.intensity = 6.5f;
   rig.areas.push_back(key);
   AreaLightDesc fill;
   fill.name = "studio-fill";
