@@ -4,7 +4,8 @@
 # bit-identical to a single-machine render, a failing chunk makes --wait exit non-zero, and resubmitting
 # renders only the missing frames. Args: $1 gesturetrace binary, $2 source dir, $3 build dir.
 # Exit 77 (skip) if it cannot run here: not root, no namespaces, Slurm/munge not installable.
-# GT_FARM_SCENE overrides the scene (default: first scenes/*.json with at least 20 frames).
+# GT_FARM_SCENE overrides the scene (default: scenes/benchmark.json, else the first scenes/*.json with
+# at least 20 frames); frames 1-24 at most.
 set -u
 bin=$1 src=$2 build=$3
 # --reproducible: no wall-clock metadata (render time, date) in the files, so they can compare byte for byte.
@@ -57,13 +58,14 @@ frame_count() { local r; r=$("$bin" render "$1" --list-frames 2>/dev/null | tr -
                 [[ $r =~ ^1-([0-9]+)$ ]] && echo "${BASH_REMATCH[1]}"; }
 scene=${GT_FARM_SCENE:-}
 if [ -z "$scene" ]; then
-  for s in "$src"/scenes/*.json; do
+  for s in "$src"/scenes/benchmark.json "$src"/scenes/*.json; do
     n=$(frame_count "$s") && [ "$n" -ge 20 ] && { scene=$s; break; }
   done
   [ -n "$scene" ] || { log "SKIP: no scenes/*.json with at least 20 frames"; exit 77; }
 fi
 n=$(frame_count "$scene") || fail "'$bin render $scene --list-frames' did not print 1-N"
 [ "$n" -ge 20 ] || fail "scene $scene has only $n frames, need 20"
+[ "$n" -le 24 ] || n=24   # frames 1-24 of a longer sequence keep the test short
 log "scene $scene, frames 1-$n, chunks of $chunk, render args ${render_args[*]}"
 
 source "$src/tests/farm/one_node_cluster.sh" || fail "missing tests/farm/one_node_cluster.sh"
@@ -102,14 +104,14 @@ same_as_ref() {  # $1 = folder: exactly the reference's files (frames, sidecars)
 }
 
 # dry-run prints the array over first frames with step = chunk and submits nothing
-dry=$("$script" "$scene" -o "$T/dry" --chunk $chunk --gesturetrace "$bin" --dry-run "${render_args[@]}") \
+dry=$("$script" "$scene" -o "$T/dry" --frames "1-$n" --chunk $chunk --gesturetrace "$bin" --dry-run "${render_args[@]}") \
   || fail "--dry-run failed"
 grep -q -- "--array=1-$n:$chunk" <<< "$dry" || fail "--dry-run lacks --array=1-$n:$chunk: $dry"
 [ ! -e "$T/dry" ] || fail "--dry-run created its output folder"
 
 # ---- 1: chunked farm render == single-machine render ----
 t0=$(date +%s.%N)
-"$script" "$scene" -o "$T/out" --chunk $chunk --cpus-per-task 1 --wait --gesturetrace "$bin" \
+"$script" "$scene" -o "$T/out" --frames "1-$n" --chunk $chunk --cpus-per-task 1 --wait --gesturetrace "$bin" \
   "${render_args[@]}" > "$T/log/farm1.out" 2>&1 || fail "farm render failed: $(cat "$T/log/farm1.out")"
 t1=$(date +%s.%N)
 msg=$(same_as_ref "$T/out") || fail "farm render: $msg"
@@ -121,7 +123,7 @@ log "farm render: $n frames in $tasks tasks, $(awk -v a=$t0 -v b=$t1 'BEGIN{prin
 # Frame 8's final path is a directory, so the renderer's rename onto it fails (chunk 7-12).
 bad=${names[7]}
 mkdir -p "$T/out2/$bad"
-"$script" "$scene" -o "$T/out2" --chunk $chunk --cpus-per-task 1 --wait --gesturetrace "$bin" \
+"$script" "$scene" -o "$T/out2" --frames "1-$n" --chunk $chunk --cpus-per-task 1 --wait --gesturetrace "$bin" \
   "${render_args[@]}" > "$T/log/farm2.out" 2>&1
 rc=$?
 [ $rc = 1 ] || fail "--wait with a failing frame exited $rc, expected 1: $(cat "$T/log/farm2.out")"
@@ -132,12 +134,12 @@ log "failing chunk reported, --wait exited 1"
 # ---- 3: resubmitting the same command renders only what is missing ----
 rmdir "$T/out2/$bad"
 before=$(cd "$T/out2" && for f in "${names[@]}"; do [ -f "$f" ] && stat -c '%n %i %Y' "$f"; done)
-"$script" "$scene" -o "$T/out2" --chunk $chunk --cpus-per-task 1 --wait --gesturetrace "$bin" \
+"$script" "$scene" -o "$T/out2" --frames "1-$n" --chunk $chunk --cpus-per-task 1 --wait --gesturetrace "$bin" \
   "${render_args[@]}" > "$T/log/farm3.out" 2>&1 || fail "resubmit failed: $(cat "$T/log/farm3.out")"
 msg=$(same_as_ref "$T/out2") || fail "after resubmit: $msg"
 after=$(cd "$T/out2" && while read -r f _; do stat -c '%n %i %Y' "$f"; done <<< "$before")
 [ "$before" = "$after" ] || fail "resubmit rewrote frames that already existed"
 log "resubmit rendered only the missing frames; all $n identical to the reference"
-"$script" "$scene" -o "$T/out2" --gesturetrace "$bin" --check >/dev/null || fail "--check reports missing frames"
+"$script" "$scene" -o "$T/out2" --frames "1-$n" --gesturetrace "$bin" --check >/dev/null || fail "--check reports missing frames"
 log "PASS"
 exit 0
