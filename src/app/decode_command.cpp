@@ -22,12 +22,26 @@ namespace {
 
 struct DecodeOptions {
   std::string input;
-  std::string library = "models/decoding.json";
+  std::string library;  // empty: the shipped models/decoding.json (default_library)
   std::string output;  // empty: stdout
   std::string aspect;  // "W/H" or a number; empty: coordinates already isotropic
   bool static_rows = false;
   decode::DetectorSettings detector;
 };
+
+// The shipped library, found from the working directory (a checkout) or, failing that, beside the
+// executable (build/gesturetrace -> models/decoding.json), so `decode FILE` works from anywhere.
+std::string default_library() {
+  const std::string rel = "models/decoding.json";
+  std::error_code ec;
+  if (std::filesystem::exists(rel, ec)) return rel;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    for (const auto& cand : {exe.parent_path().parent_path() / rel, exe.parent_path().parent_path().parent_path() / rel})
+      if (std::filesystem::exists(cand, ec)) return cand.string();
+  }
+  return rel;
+}
 
 double parse_aspect(const std::string& text) {
   double w = 0, h = 1;
@@ -76,7 +90,7 @@ const char* cause_name(decode::CompletionCause c) {
 }
 
 void run_decode(const DecodeOptions& opt) {
-  const decode::DecodingLibrary lib = decode::load_decoding_library(opt.library);
+  const decode::DecodingLibrary lib = decode::load_decoding_library(opt.library.empty() ? default_library() : opt.library);
   const double aspect = opt.aspect.empty() ? 1.0 : parse_aspect(opt.aspect);
   std::ifstream in(opt.input, std::ios::binary);
   if (!in) throw InputError(opt.input, "", "cannot open landmark file");
@@ -154,7 +168,7 @@ void add_decode_command(CLI::App& app, int& exit_code) {
   cmd->add_option("FILE", opt->input, "landmark CSV")->required();
   cmd->add_flag("--static", opt->static_rows, "every row is a snapshot (no completion detection)");
   cmd->add_option("--aspect", opt->aspect, "image width/height for normalised image landmarks, e.g. 16/9");
-  cmd->add_option("--library", opt->library, "decoding library JSON")->capture_default_str();
+  cmd->add_option("--library", opt->library, "decoding library JSON (default: the shipped models/decoding.json)");
   cmd->add_option("-o,--output", opt->output, "output CSV (default: standard output)");
   cmd->add_option("--moving-deg", opt->detector.moving_deg_per_frame,
                   "dead band: a joint moves above this many degrees per row")->capture_default_str();
