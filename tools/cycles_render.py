@@ -89,8 +89,9 @@ def import_check(args):
     return 0 if worst <= args.tolerance else 1
 
 
-def lambert_materials(albedo):
-    """Every non-emissive material -> one Diffuse BSDF of the given albedo; emitters -> pure Emission."""
+def lambert_materials(albedo, clay=False):
+    """Every non-emissive material -> one Diffuse BSDF of the given albedo (or, with clay, a Principled BSDF
+    like gesturetrace's white-clay: dielectric, roughness 0.6); emitters -> pure Emission."""
     for mat in bpy.data.materials:
         if not mat.use_nodes:
             continue
@@ -113,6 +114,13 @@ def lambert_materials(albedo):
             em.inputs["Color"].default_value = color
             em.inputs["Strength"].default_value = strength
             nt.links.new(em.outputs[0], out.inputs["Surface"])
+        elif clay:
+            d = nt.nodes.new("ShaderNodeBsdfPrincipled")
+            d.inputs["Base Color"].default_value = (albedo, albedo, albedo, 1)
+            d.inputs["Roughness"].default_value = 0.6
+            d.inputs["Metallic"].default_value = 0.0
+            d.inputs["Specular"].default_value = 0.5  # F0 = 0.04, IOR 1.5
+            nt.links.new(d.outputs[0], out.inputs["Surface"])
         else:
             d = nt.nodes.new("ShaderNodeBsdfDiffuse")
             d.inputs["Color"].default_value = (albedo, albedo, albedo, 1)
@@ -149,8 +157,8 @@ def render(args):
         a = o.get("gesturetrace_area_light")
         if a is not None and not a.get("visible_to_camera", False):
             o.visible_camera = False
-    if args.lambert:
-        lambert_materials(args.albedo)
+    if args.lambert or args.clay:
+        lambert_materials(args.albedo, clay=args.clay)
     setup_world(extras.get("environment", {}))
     w, h = (int(v) for v in args.resolution.lower().split("x"))
     r = scene.render
@@ -219,6 +227,7 @@ def main():
     ap.add_argument("--max-depth", type=int, default=8)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--lambert", action="store_true", help="Diffuse BSDF of --albedo on every non-emissive surface")
+    ap.add_argument("--clay", action="store_true", help="Principled BSDF like gesturetrace's white-clay on every surface")
     ap.add_argument("--albedo", type=float, default=0.8)
     args = ap.parse_args(argv)
     if args.import_check:
