@@ -32,16 +32,38 @@ void fsync_path(const fs::path& p, bool directory) {
   if (rc != 0 && !(directory && (err == EINVAL || err == EROFS))) throw std::runtime_error(std::strerror(err));
 }
 
-// Parses ".<name>.tmp.<digits>" and returns the pid, or -1 if the name is not one of ours.
-long temp_owner_pid(const std::string& name) {
-  if (name.size() < 2 || name[0] != '.') return -1;
+// The host part of temporary names: on a folder shared by farm nodes, pids are only meaningful on the
+// host that owns them, so each process only ever judges its own host's temporaries.
+std::string this_host() {
+  char buf[256] = {};
+  if (::gethostname(buf, sizeof buf - 1) != 0 || buf[0] == '\0') return "localhost";
+  std::string h(buf);
+  for (char& c : h)
+    if (c == '/' || c == '.') c = '_';  // keep it one path component, no ambiguity with ".tmp."
+  return h;
+}
+
+struct TempOwner {
+  std::string host;  // empty: an old-style name without a host (treated as this host's)
+  long pid = -1;     // -1: not one of our temporaries
+};
+
+// Parses ".<name>.tmp.<host>-<digits>" (or the older ".<name>.tmp.<digits>").
+TempOwner temp_owner(const std::string& name) {
+  TempOwner none;
+  if (name.size() < 2 || name[0] != '.') return none;
   const size_t at = name.rfind(kTempMarker);
-  if (at == std::string::npos || at == 0) return -1;
-  const std::string digits = name.substr(at + std::strlen(kTempMarker));
-  if (digits.empty() || digits.size() > 10) return -1;
+  if (at == std::string::npos || at == 0) return none;
+  const std::string tail = name.substr(at + std::strlen(kTempMarker));
+  const size_t dash = tail.rfind('-');
+  const std::string digits = dash == std::string::npos ? tail : tail.substr(dash + 1);
+  if (digits.empty() || digits.size() > 10) return none;
   for (char c : digits)
-    if (c < '0' || c > '9') return -1;
-  return std::stol(digits);
+    if (c < '0' || c > '9') return none;
+  TempOwner owner;
+  owner.host = dash == std::string::npos ? "" : tail.substr(0, dash);
+  owner.pid = std::stol(digits);
+  return owner;
 }
 
 bool process_is_running(long pid) {
@@ -55,9 +77,12 @@ int remove_in(const fs::path& folder, StrayScope scope) {
   if (!fs::is_directory(folder, ec)) return 0;
   int removed = 0;
   const long self = static_cast<long>(::getpid());
+  const std::string host = this_host();
   for (const auto& entry : fs::directory_iterator(folder, ec)) {
-    const long pid = temp_owner_pid(entry.path().filename().string());
-    if (pid < 0 || !entry.is_regular_file(ec)) continue;
+    const TempOwner owner = temp_owner(entry.path().filename().string());
+    if (owner.pid < 0 || !entry.is_regular_file(ec)) continue;
+    if (!owner.host.empty() && owner.host != host) continue;  // another node's: its liveness is unknown here
+    const long pid = owner.pid;
     const bool ours = pid == self;
     const bool stray = scope == StrayScope::kThisProcess ? ours : (ours || !process_is_running(pid));
     if (stray && fs::remove(entry.path(), ec)) ++removed;
@@ -72,6 +97,8 @@ fs::path temp_path_for(const fs::path& final_path) {
   std::string name(1, '.');
   name += final_path.filename().string();
   name += kTempMarker;
+  name += this_host();
+  name += '-';
   name += std::to_string(::getpid());
   return final_path.parent_path() / name;
 }

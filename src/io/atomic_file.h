@@ -1,5 +1,5 @@
 // Atomic output files: every frame, sidecar and golden is written to a temporary name in the same
-// folder (".<name>.tmp.<pid>"), flushed to disk, then renamed over the final name, so a crash or
+// folder (".<name>.tmp.<host>-<pid>"), flushed to disk, then renamed over the final name, so a crash or
 // SIGINT never leaves a half-written final file (DESIGN.md "Errors"; Blender farm resume practice).
 #pragma once
 
@@ -9,7 +9,8 @@
 
 namespace gt::io {
 
-// ".<filename>.tmp.<pid>" beside final_path, for the calling process.
+// ".<filename>.tmp.<host>-<pid>" beside final_path, for the calling process (the host keeps farm
+// nodes sharing a folder from judging each other's temporaries).
 std::filesystem::path temp_path_for(const std::filesystem::path& final_path);
 
 // Calls write_temp(temp_path) to produce the file's content at the temporary name, then fsyncs the
@@ -26,9 +27,9 @@ void write_text_atomically(const std::filesystem::path& final_path, const std::s
 // Which stray temporaries remove_stray_temp_files deletes.
 enum class StrayScope {
   kThisProcess,   // ".*.tmp.<getpid()>": safe at any time, e.g. after SIGINT
-  kDeadProcesses  // any ".*.tmp.<pid>" whose pid is not a running process on this host: for startup.
+  kDeadProcesses  // any of this host's ".*.tmp.<host>-<pid>" whose pid is not running: for startup.
                   // Temporaries of live processes (a concurrent farm chunk writing the same folder)
-                  // are kept. On a folder shared between hosts, pids of other hosts may look dead.
+                  // and of other hosts sharing the folder are kept.
 };
 
 // Removes stray temporaries in folder (not recursive, also its ".labels/" subfolder). Returns the

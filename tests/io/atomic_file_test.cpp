@@ -34,7 +34,23 @@ std::string read_all(const fs::path& p) {
 }  // namespace
 
 TEST(AtomicFile, TempNameIsHiddenBesideFinal) {
-  EXPECT_EQ(temp_path_for("/a/b/c.0001.exr"), fs::path("/a/b/.c.0001.exr.tmp." + std::to_string(::getpid())));
+  const std::string t = temp_path_for("/a/b/c.0001.exr").string();
+  const std::string prefix = "/a/b/.c.0001.exr.tmp.", suffix = "-" + std::to_string(::getpid());
+  ASSERT_EQ(t.rfind(prefix, 0), 0u) << t;
+  ASSERT_GT(t.size(), prefix.size() + suffix.size()) << "carries a host name: " << t;
+  EXPECT_EQ(t.substr(t.size() - suffix.size()), suffix) << t;
+}
+
+TEST(AtomicFile, OtherHostsTemporariesAreNeverJudged) {
+  // Farm nodes share the output folder; a pid from another host says nothing about liveness here.
+  const fs::path d = fresh_dir("hosts");
+  const std::string mine = temp_path_for(d / "x.exr").filename().string();        // ".x.exr.tmp.<host>-<pid>"
+  const std::string host = mine.substr(std::string(".x.exr.tmp.").size(), mine.rfind('-') - std::string(".x.exr.tmp.").size());
+  std::ofstream(d / (".a.exr.tmp." + host + "-999999999")) << "x";
+  std::ofstream(d / ".b.exr.tmp.some-other-node-999999999") << "x";
+  EXPECT_EQ(remove_stray_temp_files(d, StrayScope::kDeadProcesses), 1);
+  EXPECT_FALSE(fs::exists(d / (".a.exr.tmp." + host + "-999999999")));
+  EXPECT_TRUE(fs::exists(d / ".b.exr.tmp.some-other-node-999999999"));
 }
 
 TEST(AtomicFile, WritesAndReplaces) {
