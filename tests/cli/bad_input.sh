@@ -1,0 +1,237 @@
+#!/usr/bin/env bash
+# Bad input to every input path of gesturetrace (issue 6): each case must exit with code 2, print
+# exactly one line on stderr that names the file and field (or line) at fault, and write nothing to
+# the output folder. Cases are a table: name | expected stderr fragment | command (run by eval).
+#   tests/cli/bad_input.sh GESTURETRACE SOURCE_DIR BUILD_DIR
+set -uo pipefail
+bin=$1 src=$(cd "$2" && pwd)
+work=$(mktemp -d /tmp/gt-bad-input.XXXXXX)
+mounted=""
+cleanup() { [ -n "$mounted" ] && umount "$mounted" 2>/dev/null; rm -rf "$work"; }
+trap cleanup EXIT
+M=$src/models
+# Small hands keep every case fast: the skeleton-only and one-triangle glTFs of the fuzz corpus.
+H=$src/tests/fuzz/corpus/gltf
+W=$work
+failures=0 cases=0
+
+# --- fixtures ---------------------------------------------------------------------------------
+# A valid scene to start from, and a helper that writes a variant: scene NAME 'JSON'.
+base_seq='"sequence": {"gestures": ["fist", "one"], "minor_frames": 2, "hold_frames": 0}'
+scene() { printf '%s\n' "$2" >"$W/$1.json"; }
+ok_hand="\"hand\": \"$H/hand-one-triangle.gltf\", \"gestures\": \"$M/gestures.json\""
+scene good "{$ok_hand, \"decoding\": \"$M/decoding.json\", $base_seq, \"render\": {\"resolution\": [16, 12], \"spp\": 1}}"
+
+scene malformed "{$ok_hand, $base_seq"
+scene wrong_type "{\"hand\": 5, \"gestures\": \"$M/gestures.json\", $base_seq}"
+scene huge_number "{$ok_hand, $base_seq, \"camera\": {\"position\": [0, 1e999, 0.45], \"look_at\": [0, 0.09, 0]}}"
+scene unknown_key "{$ok_hand, $base_seq, \"outptu\": {}}"
+scene missing_hand "{\"gestures\": \"$M/gestures.json\", $base_seq}"
+scene missing_sequence "{$ok_hand}"
+scene hand_not_found "{\"hand\": \"$W/nope.glb\", \"gestures\": \"$M/gestures.json\", $base_seq}"
+scene unknown_gesture "{$ok_hand, \"sequence\": {\"gestures\": [\"fist\", \"wave\"]}}"
+scene zero_minor "{$ok_hand, \"sequence\": {\"gestures\": [\"fist\", \"one\"], \"minor_frames\": 0}}"
+scene negative_hold "{$ok_hand, \"sequence\": {\"gestures\": [\"fist\", \"one\"], \"hold_frames\": -3}}"
+scene too_long "{$ok_hand, \"sequence\": {\"random\": {\"count\": 1000000}, \"minor_frames\": 1000000}}"
+scene bad_prop "{$ok_hand, $base_seq, \"props\": [{\"gltf\": \"$M/backdrop.glb\", \"scale\": -1}]}"
+scene bad_output_format "{$ok_hand, $base_seq, \"output\": {\"format\": \"tiff\"}}"
+scene bad_spp_scene "{$ok_hand, $base_seq, \"render\": {\"spp\": 0}}"
+scene bad_resolution_scene "{$ok_hand, $base_seq, \"render\": {\"resolution\": [100000, 100000]}}"
+scene string_spp "{$ok_hand, $base_seq, \"render\": {\"spp\": \"many\"}}"
+
+# Gesture libraries.
+printf '{"gestures": [' >"$W/gestures-malformed.json"
+python3 - "$M/gestures.json" "$W" <<'PY'
+import json, sys, copy
+lib = json.load(open(sys.argv[1])); w = sys.argv[2]
+def dump(name, doc): open(f"{w}/{name}.json", "w").write(json.dumps(doc))
+d = copy.deepcopy(lib); d["gestures"][1]["fingers"]["index"]["flex_deg"][0] = 400; dump("gestures-range", d)
+d = copy.deepcopy(lib); del d["gestures"][1]["fingers"]["ring"]; dump("gestures-missing-finger", d)
+d = copy.deepcopy(lib); d["gestures"][1]["fingers"]["index"]["flex_deg"] = [1, 2]; dump("gestures-arity", d)
+d = copy.deepcopy(lib); d["gestures"][1]["fingers"]["index"]["spread_deg"] = "wide"; dump("gestures-type", d)
+d = copy.deepcopy(lib); d["gestures"][2]["name"] = d["gestures"][1]["name"]; dump("gestures-duplicate", d)
+d = copy.deepcopy(lib); d["gestures"][1]["colour"] = "red"; dump("gestures-unknown-key", d)
+PY
+# The huge number has to be spliced as text: JSON writers refuse to produce 1e999.
+sed 's/"spread_deg": \([-0-9.e]*\)/"spread_deg": 1e999/' "$M/gestures.json" >"$W/gestures-huge.json"
+for g in malformed range missing-finger arity type duplicate unknown-key huge; do
+  scene "lib_$g" "{\"hand\": \"$H/hand-skeleton.gltf\", \"gestures\": \"$W/gestures-$g.json\", $base_seq}"
+done
+
+# Decoding libraries (read by render for labels and by decode).
+python3 - "$M/decoding.json" "$W" <<'PY'
+import json, sys, copy
+lib = json.load(open(sys.argv[1])); w = sys.argv[2]
+def dump(name, doc): open(f"{w}/{name}.json", "w").write(json.dumps(doc))
+d = copy.deepcopy(lib); d["gestures"][0]["tolerance_deg"] = "loose"; dump("decoding-type", d)
+d = copy.deepcopy(lib); d["gestures"][0]["essential"]["thumbb"] = {"curl_deg": 0}; dump("decoding-finger", d)
+d = copy.deepcopy(lib); d["gestures"][0]["essential"] = {}; dump("decoding-empty", d)
+PY
+printf '{"gestures": [}' >"$W/decoding-malformed.json"
+scene dec_type "{$ok_hand, \"decoding\": \"$W/decoding-type.json\", $base_seq}"
+
+# glTF / GLB hand models, made from the small fuzz-corpus hands.
+python3 - "$H" "$W" <<'PY'
+import copy, json, struct, sys
+h, w = sys.argv[1], sys.argv[2]
+glb = open(f"{h}/prop-triangle-light.glb", "rb").read()
+open(f"{w}/truncated.glb", "wb").write(glb[: len(glb) // 2])
+open(f"{w}/wrong-magic.glb", "wb").write(b"gLTF" + glb[4:])
+doc = json.load(open(f"{h}/hand-one-triangle.gltf"))
+def gltf(d, name): open(f"{w}/{name}.gltf", "w").write(json.dumps(d))
+joint = next(i for i, x in enumerate(doc["nodes"]) if x.get("name") == "index-finger-phalanx-proximal")
+d = copy.deepcopy(doc); d["buffers"] = [{"byteLength": d["buffers"][0]["byteLength"], "uri": "missing.bin"}]; gltf(d, "missing-buffer")
+d = copy.deepcopy(doc); d["nodes"][joint]["scale"] = [0, 0, 0]; gltf(d, "singular")
+d = copy.deepcopy(doc); d["nodes"][joint]["name"] = "index-finger-knuckle"; gltf(d, "missing-joint")
+d = copy.deepcopy(doc); d["accessors"][0]["count"] = 4000000000; gltf(d, "huge-count")
+d = copy.deepcopy(doc); d["nodes"][joint]["rotation"] = [0, 0, 0, 0]; gltf(d, "zero-quaternion")
+d = copy.deepcopy(doc); d["nodes"][joint]["translation"] = [0, "NaN", 0]; gltf(d, "nan-translation")
+d = copy.deepcopy(doc); d["nodes"][joint]["matrix"] = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0]; gltf(d, "projective")
+text = json.dumps(doc).replace('"translation": [', '"translation": [1e999, ', 1)
+open(f"{w}/huge-translation.gltf", "w").write(text)
+PY
+for g in truncated.glb wrong-magic.glb missing-buffer.gltf singular.gltf missing-joint.gltf huge-count.gltf \
+         zero-quaternion.gltf nan-translation.gltf projective.gltf huge-translation.gltf; do
+  scene "gltf_${g%.*}" "{\"hand\": \"$W/$g\", \"gestures\": \"$M/gestures.json\", $base_seq}"
+done
+
+# Landmark CSV (decode).
+hdr="x0,y0,z0$(for i in $(seq 1 20); do printf ',x%d,y%d,z%d' $i $i $i; done)"
+row() { python3 -c "print(','.join(['0.5']*63))"; }
+good_row=$(row)
+printf '%s\n%s\n%s\n' "$hdr" "$good_row" "${good_row%,*}" >"$W/ragged.csv"
+printf '%s\n%s\n%s\n' "$hdr" "$good_row" "abc,${good_row#*,}" >"$W/nonnumber.csv"
+printf '%s\n%s\n%s\n' "$hdr" "$good_row" "nan,${good_row#*,}" >"$W/nan.csv"
+printf '%s\n%s\n' "$hdr" "${good_row%,*}" | cut -d, -f1-30 >"$W/few.csv"
+printf '%s\n%s\n' "$hdr" "1e999,${good_row#*,}" >"$W/huge.csv"
+printf '%s\n' "$hdr" "$good_row" >"$W/good.csv"
+
+# A regular file where the output folder's parent should be.
+: >"$W/plainfile"
+
+# --- the table --------------------------------------------------------------------------------
+# name | fragment the single stderr line must contain | command
+cases_table=$(cat <<EOT
+scene malformed JSON         | malformed.json: line                          | render $W/malformed.json -o $W/out
+scene wrong type             | wrong_type.json: /hand                        | render $W/wrong_type.json -o $W/out
+scene 1e999 number           | huge_number.json: line 1                      | render $W/huge_number.json -o $W/out
+scene unknown key            | unknown_key.json: /outptu                     | render $W/unknown_key.json -o $W/out
+scene missing hand           | missing_hand.json: /hand                      | render $W/missing_hand.json -o $W/out
+scene missing sequence       | missing_sequence.json: /sequence              | render $W/missing_sequence.json -o $W/out
+scene hand file not found    | nope.glb                                      | render $W/hand_not_found.json -o $W/out
+scene unknown gesture        | /sequence/gestures/1                          | render $W/unknown_gesture.json -o $W/out
+scene minor_frames 0         | zero_minor.json: /sequence/minor_frames       | render $W/zero_minor.json -o $W/out
+scene hold_frames -3         | negative_hold.json: /sequence/hold_frames     | render $W/negative_hold.json -o $W/out
+scene 10^12 frames           | too_long.json: /sequence                      | render $W/too_long.json -o $W/out
+scene prop scale -1          | bad_prop.json: /props/0/scale                 | render $W/bad_prop.json -o $W/out
+scene output format          | bad_output_format.json: /output/format        | render $W/bad_output_format.json -o $W/out
+scene render spp 0           | bad_spp_scene.json: /render/spp               | render $W/bad_spp_scene.json -o $W/out
+scene render resolution      | bad_resolution_scene.json: /render/resolution | render $W/bad_resolution_scene.json -o $W/out
+scene render spp string      | string_spp.json: /render/spp                  | render $W/string_spp.json -o $W/out
+motion on bad scene          | missing_hand.json: /hand                      | motion $W/missing_hand.json --csv $W/out.csv
+gestures malformed           | gestures-malformed.json: line                 | render $W/lib_malformed.json -o $W/out
+gestures angle out of range  | gestures-range.json: /gestures/1/fingers/index/flex_deg/0 | render $W/lib_range.json -o $W/out
+gestures missing finger      | gestures-missing-finger.json: /gestures/1/fingers/ring | render $W/lib_missing-finger.json -o $W/out
+gestures flex arity          | gestures-arity.json: /gestures/1/fingers/index/flex_deg | render $W/lib_arity.json -o $W/out
+gestures spread type         | gestures-type.json: /gestures/1/fingers/index/spread_deg | render $W/lib_type.json -o $W/out
+gestures duplicate name      | gestures-duplicate.json: /gestures/2/name     | render $W/lib_duplicate.json -o $W/out
+gestures unknown key         | gestures-unknown-key.json: /gestures/1/colour | render $W/lib_unknown-key.json -o $W/out
+gestures 1e999               | gestures-huge.json: line                      | render $W/lib_huge.json -o $W/out
+decoding type (render)       | decoding-type.json: /gestures/0/tolerance_deg | render $W/dec_type.json -o $W/out
+decoding type (decode)       | decoding-type.json: /gestures/0/tolerance_deg | decode $W/good.csv --library $W/decoding-type.json -o $W/out.csv
+decoding unknown finger      | decoding-finger.json: /gestures/0/essential/thumbb | decode $W/good.csv --library $W/decoding-finger.json -o $W/out.csv
+decoding no essential finger | decoding-empty.json: /gestures/0/essential    | decode $W/good.csv --library $W/decoding-empty.json -o $W/out.csv
+decoding malformed           | decoding-malformed.json                       | decode $W/good.csv --library $W/decoding-malformed.json -o $W/out.csv
+glb truncated                | truncated.glb                                 | render $W/gltf_truncated.json -o $W/out
+glb wrong magic              | wrong-magic.glb                               | render $W/gltf_wrong-magic.json -o $W/out
+gltf missing buffer          | missing-buffer.gltf                           | render $W/gltf_missing-buffer.json -o $W/out
+glb singular joint transform | singular.gltf: /nodes/                        | render $W/gltf_singular.json -o $W/out
+glb missing WebXR joint      | missing-joint.gltf: /nodes                    | render $W/gltf_missing-joint.json -o $W/out
+glb huge accessor count      | huge-count.gltf                               | render $W/gltf_huge-count.json -o $W/out
+glb zero quaternion          | zero-quaternion.gltf: /nodes/                  | render $W/gltf_zero-quaternion.json -o $W/out
+glb NaN translation          | nan-translation.gltf                          | render $W/gltf_nan-translation.json -o $W/out
+gltf projective matrix       | projective.gltf: /nodes                       | render $W/gltf_projective.json -o $W/out
+gltf 1e999 translation       | huge-translation.gltf                         | render $W/gltf_huge-translation.json -o $W/out
+csv ragged row               | ragged.csv: line 3                            | decode $W/ragged.csv -o $W/out.csv
+csv non-number               | nonnumber.csv: line 3                         | decode $W/nonnumber.csv -o $W/out.csv
+csv NaN                      | nan.csv: line 3                               | decode $W/nan.csv -o $W/out.csv
+csv too few columns          | few.csv: line 1                               | decode $W/few.csv -o $W/out.csv
+csv 1e999                    | huge.csv: line 2                              | decode $W/huge.csv -o $W/out.csv
+csv missing file             | $W/absent.csv                                 | decode $W/absent.csv -o $W/out.csv
+cli spp 0                    | --spp                                         | render $W/good.json -o $W/out --spp 0
+cli spp -4                   | --spp                                         | render $W/good.json -o $W/out --spp -4
+cli resolution 100000x100000 | --resolution                                  | render $W/good.json -o $W/out --resolution 100000x100000
+cli resolution 0x10          | --resolution                                  | render $W/good.json -o $W/out --resolution 0x10
+cli resolution text          | --resolution                                  | render $W/good.json -o $W/out --resolution big
+cli frames 0                 | --frames                                      | render $W/good.json -o $W/out --frames 0
+cli frames reversed          | --frames                                      | render $W/good.json -o $W/out --frames 3-1
+cli frames past end          | --frames                                      | render $W/good.json -o $W/out --frames 1-999
+cli frames text              | --frames                                      | render $W/good.json -o $W/out --frames one
+cli threads -1               | --threads                                     | render $W/good.json -o $W/out --threads -1
+cli scene missing            | absent.json                                   | render $W/absent.json -o $W/out
+cli output under a file      | $W/plainfile/out                              | render $W/good.json -o $W/plainfile/out
+cli output under /proc       | /proc/version/x                               | render $W/good.json -o /proc/version/x
+cli decode smoothing 0       | --smoothing                                   | decode $W/good.csv --smoothing 0 -o $W/out.csv
+cli decode aspect            | --aspect                                      | decode $W/good.csv --aspect 16/0 -o $W/out.csv
+decode output /dev/full      | /dev/full                                     | decode $W/good.csv -o /dev/full
+motion /dev/full             | --csv                                         | motion $W/good.json --csv /dev/full
+motion stdout to /dev/full   | --csv                                         | motion $W/good.json --csv - >/dev/full
+EOT
+)
+
+run_case() {  # name fragment command...; asserts exit 2, one stderr line with fragment, no output
+  local name=$1 fragment=$2 cmd=$3
+  cases=$((cases + 1))
+  rm -rf "$W/out" "$W/out.csv"
+  eval "\"$bin\" $cmd" >"$W/stdout" 2>"$W/stderr" </dev/null
+  local rc=$? lines why=""
+  lines=$(wc -l <"$W/stderr")
+  [ "$rc" -eq 2 ] || why="exit code $rc, expected 2"
+  [ -z "$why" ] && [ "$lines" -ne 1 ] && why="$lines lines on stderr, expected 1"
+  [ -z "$why" ] && ! grep -qF -- "$fragment" "$W/stderr" && why="stderr lacks '$fragment'"
+  if [ -z "$why" ] && { [ -e "$W/out.csv" ] || { [ -d "$W/out" ] && [ -n "$(ls -A "$W/out")" ]; }; }; then
+    why="output written"
+  fi
+  if [ -n "$why" ]; then
+    failures=$((failures + 1))
+    echo "FAIL: $name: $why"
+    echo "  command: gesturetrace $cmd"
+    sed 's/^/  stderr: /' "$W/stderr" | head -5
+  else
+    echo "ok: $name: $(cat "$W/stderr")"
+  fi
+}
+
+while IFS= read -r line; do
+  [ -z "$line" ] && continue
+  name=$(echo "${line%%|*}" | sed 's/ *$//')
+  rest=${line#*|}
+  fragment=$(echo "${rest%%|*}" | sed 's/^ *//; s/ *$//')
+  cmd=$(echo "${rest#*|}" | sed 's/^ *//')
+  run_case "$name" "$fragment" "$cmd"
+done <<<"$cases_table"
+
+# --- full disk --------------------------------------------------------------------------------
+# A tmpfs too small for one frame (root only): the frame fails (exit 1, README "Exit codes"), its
+# message names the frame file, and neither a final-named frame nor a temporary is left behind.
+if [ "$(id -u)" -eq 0 ] && mkdir -p "$W/full" && mount -t tmpfs -o size=64k tmpfs "$W/full" 2>/dev/null; then
+  mounted="$W/full"
+  cases=$((cases + 1))
+  "$bin" render "$W/good.json" -o "$W/full/frames" --frames 1 --resolution 320x240 --format exr \
+    >"$W/stdout" 2>"$W/stderr" </dev/null
+  rc=$?
+  left=$(find "$W/full/frames" -name 'frame.*' -o -name '.*.tmp.*' 2>/dev/null | grep -v labels || true)
+  if [ "$rc" -ne 1 ] || ! grep -q "frame 1 failed: .*frame.0001.exr" "$W/stderr" || [ -n "$left" ]; then
+    failures=$((failures + 1))
+    echo "FAIL: full disk: exit $rc, files left: [$left]"
+    sed 's/^/  stderr: /' "$W/stderr" | head -5
+  else
+    echo "ok: full disk (tmpfs 64k): exit 1, $(grep failed "$W/stderr")"
+  fi
+  umount "$W/full" && mounted=""
+else
+  echo "skip: full-disk tmpfs case (needs root and mount)"
+fi
+
+echo "bad_input: $cases cases, $failures failed"
+[ "$failures" -eq 0 ]
