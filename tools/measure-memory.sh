@@ -42,7 +42,8 @@ sample=/work/shared/data/mediapipe-hands/image_landmarks.csv
 [ -f "$sample" ] || sample=tests/fuzz/corpus/landmark_csv/image_landmarks.csv
 tail -n +2 "$sample" | cut -d, -f3- >"$work/rows"
 for n in 10000 1000000; do
-  { head -1 "$sample" | cut -d, -f3-; yes "$(cat "$work/rows")" | head -n "$n"; } |
+  # (yes ends by SIGPIPE when head has enough: not a failure under pipefail)
+  { head -1 "$sample" | cut -d, -f3-; { yes "$(cat "$work/rows")" || true; } | head -n "$n"; } |
     /usr/bin/time -v "$bin" decode /dev/stdin --library models/decoding.json -o /dev/null 2>"$work/decode-$n.log" ||
     { tail -3 "$work/decode-$n.log"; exit 1; }
   rss[decode$n]=$(peak_kb "$work/decode-$n.log")

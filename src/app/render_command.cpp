@@ -124,6 +124,7 @@ int run_render(const RenderOptions& opt) {
   const std::vector<FrameLabel> labels = decode_sequence(*scene, todo.back());
   const render::SceneGeometry geometry = load_scene_geometry(*scene);
   render::Renderer renderer(geometry, parts);
+  renderer.set_cancel_flag(&g_interrupted);
   Imath::M44d w2c, w2ndc;
   camera_matrices(parts.camera, settings.width, settings.height, w2c, w2ndc);
 

@@ -38,6 +38,7 @@ struct Renderer::Impl {
   std::unique_ptr<FilterSampler> filter;
   std::vector<std::vector<Imath::M44d>> transforms;
   std::atomic<uint64_t> rays{0};
+  const std::atomic<bool>* cancel = nullptr;  // set_cancel_flag
 
   Impl(const SceneGeometry& g, const RenderParts& parts) : settings(parts.settings), geometry(g) {}
 };
@@ -153,6 +154,8 @@ void Renderer::set_instance_transforms(const std::vector<std::vector<Imath::M44d
   m.lights->update();
 }
 
+void Renderer::set_cancel_flag(const std::atomic<bool>* flag) { impl_->cancel = flag; }
+
 void Renderer::render(int frame, FrameBuffers& fb) {
   Impl& m = *impl_;
   const RenderSettings& s = m.settings;
@@ -170,6 +173,7 @@ void Renderer::render(int frame, FrameBuffers& fb) {
     const int x1 = std::min(x0 + tile, s.width), y1 = std::min(y0 + tile, s.height);
     uint64_t rays = 0;
     for (int y = y0; y < y1; ++y) {
+      if (m.cancel && m.cancel->load(std::memory_order_relaxed)) return;  // checked per tile row
       for (int x = x0; x < x1; ++x) {
         PixelAccumulator acc;
         for (int i = 0; i < s.spp; ++i) {

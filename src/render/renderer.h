@@ -10,6 +10,7 @@
 
 #include <Imath/ImathMatrix.h>
 
+#include <atomic>
 #include <memory>
 #include <vector>
 
@@ -41,6 +42,10 @@ class Renderer {
 
   // Renders frame `frame` (its number enters the sample hashes) into fb (resized to the resolution).
   void render(int frame, FrameBuffers& fb);
+
+  // While *flag is true, render() starts no further tile row and returns early, leaving fb incomplete
+  // (SIGINT/SIGTERM in the render command: stop within a second, whatever the resolution). nullptr = never.
+  void set_cancel_flag(const std::atomic<bool>* flag);
 
   // Rays traced by the last render() (camera + extension + shadow), for benchmarks.
   uint64_t last_ray_count() const;

@@ -1,0 +1,118 @@
+#!/usr/bin/env bash
+# Interruption and resume (issue 6): a short render is killed many times with a random signal (INT,
+# TERM or KILL) after a random delay. After every kill each final-named frame must be byte-identical
+# to an uninterrupted reference render (--reproducible), and after INT/TERM the exit code is 130, the
+# process stopped within a second of the signal and no temporary file is left. Finally
+# --skip-existing completes the range: frames and the labels sidecar cmp-equal the reference and
+# idiff finds identical pixels. A last case interrupts a slow frame mid-render (per-tile cancel).
+#   tests/cli/interrupt_resume.sh GESTURETRACE SOURCE_DIR BUILD_DIR [RUNS]
+set -uo pipefail
+bin=$1 src=$2
+runs=${4:-20}
+work=$(mktemp -d /tmp/gt-interrupt.XXXXXX)
+trap 'rm -rf "$work"' EXIT
+M=$src/models
+fail() { echo "FAIL: $*"; exit 1; }
+now() { date +%s.%N; }
+
+cat >"$work/scene.json" <<EOT
+{"hand": "$M/hand-bones.glb", "gestures": "$M/gestures.json", "decoding": "$M/decoding.json",
+ "sequence": {"gestures": ["fist", "one", "two", "three"], "minor_frames": 3, "hold_frames": 1},
+ "camera": {"position": [0, 0.12, 0.45], "look_at": [0, 0.09, 0], "fov_deg": 35},
+ "render": {"resolution": [48, 32], "spp": 2, "max_depth": 3, "seed": 1, "shutter": 0.5}}
+EOT
+args=(--resolution 48x32 --spp 2 --reproducible --threads 2)
+
+t0=$(now)
+"$bin" --version >/dev/null
+t_boot=$(echo "$(now) - $t0" | bc)  # process start-up alone (dynamic loading): long on a loaded machine
+t0=$(now)
+"$bin" render "$work/scene.json" -o "$work/ref" "${args[@]}" 2>"$work/ref.log" || fail "reference render: $(tail -1 "$work/ref.log")"
+t_ref=$(echo "$(now) - $t0" | bc)
+frames=$(ls "$work/ref" | grep -c '^frame\.[0-9]*\.exr$')
+[ "$frames" -ge 10 ] || fail "reference has $frames frames"
+[ -s "$work/ref/labels.csv" ] && [ -s "$work/ref/labels.json" ] || fail "reference lacks the labels sidecar"
+# Keep the whole test near 90 s even on a slow (sanitizer) build: at most ~60 s of interrupted runs.
+fit=$(echo "60 / ($t_ref + 0.5)" | bc)
+[ "$fit" -lt "$runs" ] && runs=$(( fit > 5 ? fit : 5 ))
+echo "reference: $frames frames in ${t_ref} s (start-up ${t_boot} s); $runs interrupted runs"
+
+check_finals() {  # every final-named file in out equals the reference
+  local f
+  for f in "$work/out"/frame.*.exr "$work/out"/labels.csv "$work/out"/labels.json; do
+    [ -e "$f" ] || continue
+    cmp -s "$f" "$work/ref/$(basename "$f")" || fail "run $1 ($2): $(basename "$f") differs from the reference (incomplete final file?)"
+  done
+}
+temps() { find "$work/out" -name '.*.tmp.*' 2>/dev/null; }
+
+signals=(INT TERM KILL)
+max_stop=0 n_int=0 n_kill=0 n_done=0 n_early=0
+RANDOM=${GT_TEST_SEED:-6}
+for i in $(seq 1 "$runs"); do
+  sig=${signals[$((RANDOM % 3))]}
+  # A delay over the whole run, from while the scene loads to after the last frame. Not shorter than
+  # 0.3 s: before main() installs its handlers (dynamic loading) a signal has its default effect.
+  delay=$(echo "scale=3; 0.3 + $t_boot / 2 + ($t_ref - $t_boot / 2) * ($RANDOM % 1100) / 1000" | bc)
+  extra=()
+  [ $((RANDOM % 2)) -eq 0 ] && extra=(--skip-existing)
+  "$bin" render "$work/scene.json" -o "$work/out" "${args[@]}" "${extra[@]}" >/dev/null 2>"$work/run.log" &
+  pid=$!
+  sleep "$delay"
+  ts=$(now)
+  kill -s "$sig" "$pid" 2>/dev/null
+  wait "$pid" 2>/dev/null
+  rc=$?
+  stop=$(echo "$(now) - $ts" | bc)
+  case "$rc" in
+    0) n_done=$((n_done + 1)) ;;  # finished before the signal arrived
+    130) [ "$sig" != KILL ] || fail "run $i: exit 130 after KILL"
+         n_int=$((n_int + 1))
+         (( $(echo "$stop > $max_stop" | bc) )) && max_stop=$stop
+         (( $(echo "$stop < 1.0" | bc) )) || fail "run $i: took ${stop} s to stop after SIG$sig"
+         [ -z "$(temps)" ] || fail "run $i: temporaries left after SIG$sig: $(temps)" ;;
+    137) [ "$sig" = KILL ] || fail "run $i: killed by SIGKILL? rc 137 after SIG$sig"
+         n_kill=$((n_kill + 1)) ;;
+    143) # SIGTERM while the dynamic loader still runs (before main installs the handler; seconds on a
+         # loaded machine): the default action, and nothing can have been written yet.
+         [ "$sig" = TERM ] || fail "run $i: rc 143 after SIG$sig"
+         [ -z "$(temps)" ] || fail "run $i: temporaries left after an early SIGTERM: $(temps)"
+         n_early=$((n_early + 1)) ;;
+    *) fail "run $i: SIG$sig after ${delay} s gave exit code $rc: $(tail -2 "$work/run.log")" ;;
+  esac
+  check_finals "$i" "SIG$sig after ${delay} s"
+done
+echo "runs: $runs ($n_int stopped by INT/TERM with exit 130, max ${max_stop} s to stop; $n_kill by KILL; $n_early TERM before main; $n_done finished first)"
+
+"$bin" render "$work/scene.json" -o "$work/out" "${args[@]}" --skip-existing >/dev/null 2>"$work/resume.log" ||
+  fail "resume: $(tail -1 "$work/resume.log")"
+for f in $(cd "$work/ref" && ls frame.*.exr labels.csv labels.json); do
+  cmp -s "$work/out/$f" "$work/ref/$f" || fail "after resume $f differs from the reference"
+done
+[ "$(ls "$work/out" | grep -c '^frame\.[0-9]*\.exr$')" -eq "$frames" ] || fail "resume left a different frame count"
+[ -z "$(temps)" ] || fail "temporaries left after resume: $(temps)"
+if command -v idiff >/dev/null 2>&1; then
+  for f in "$work/ref"/frame.*.exr; do
+    idiff -q -fail 0 -warn 0 "$f" "$work/out/$(basename "$f")" >/dev/null 2>&1 || fail "idiff: $(basename "$f") pixels differ"
+  done
+fi
+echo "resume: $frames frames and labels.csv/json byte-identical to the uninterrupted render"
+
+# A frame that takes several seconds: SIGINT in the middle of it must stop within a second (the
+# renderer checks the flag per tile) and leave neither the frame nor a temporary.
+"$bin" render "$work/scene.json" -o "$work/slow" --resolution 480x320 --spp 256 --frames 5 --threads 2 \
+  >/dev/null 2>"$work/slow.log" &
+pid=$!
+# After start-up: a background job of a script inherits SIGINT ignored until main() installs the
+# handler, so an earlier INT would be lost and the frame would run to the end.
+sleep "$(echo "$t_boot * 1.5 + 1.5" | bc)"
+ts=$(now)
+kill -s INT "$pid"
+wait "$pid"
+rc=$?
+stop=$(echo "$(now) - $ts" | bc)
+[ "$rc" -eq 130 ] || fail "slow frame: exit $rc after SIGINT, expected 130: $(tail -1 "$work/slow.log")"
+(( $(echo "$stop < 1.0" | bc) )) || fail "slow frame: ${stop} s to stop after SIGINT (per-tile cancel missing?)"
+[ ! -e "$work/slow/frame.0005.exr" ] || fail "slow frame: an interrupted frame was written"
+[ -z "$(find "$work/slow" -name '.*.tmp.*')" ] || fail "slow frame: temporaries left"
+echo "slow frame: SIGINT mid-frame stopped in ${stop} s, exit 130, nothing written"
