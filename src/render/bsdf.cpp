@@ -115,6 +115,17 @@ float lookup2(const std::array<float, kMuRes * kRRes>& a, float mu, float r) {
   return (1 - fx) * ((1 - fy) * v00 + fy * v01) + fx * ((1 - fy) * v10 + fy * v11);
 }
 
+// lookup2 of both tables at one (mu, r): the same arithmetic, the weights computed once.
+void lookup2_pair(const AlbedoTables& t, float mu, float r, float& ea, float& eb) {
+  const float x = std::sqrt(std::clamp(mu, 0.0f, 1.0f)) * (kMuRes - 1);
+  const float y = std::clamp(r, 0.0f, 1.0f) * (kRRes - 1);
+  const int x0 = std::min(static_cast<int>(x), kMuRes - 2), y0 = std::min(static_cast<int>(y), kRRes - 2);
+  const float fx = x - x0, fy = y - y0;
+  const int i00 = x0 * kRRes + y0, i10 = (x0 + 1) * kRRes + y0;
+  ea = (1 - fx) * ((1 - fy) * t.ea[i00] + fy * t.ea[i00 + 1]) + fx * ((1 - fy) * t.ea[i10] + fy * t.ea[i10 + 1]);
+  eb = (1 - fx) * ((1 - fy) * t.eb[i00] + fy * t.eb[i00 + 1]) + fx * ((1 - fy) * t.eb[i10] + fy * t.eb[i10 + 1]);
+}
+
 float lookup1(const std::array<float, kRRes>& a, float r) {
   const float y = std::clamp(r, 0.0f, 1.0f) * (kRRes - 1);
   const int y0 = std::min(static_cast<int>(y), kRRes - 2);
@@ -140,9 +151,7 @@ float ggx_directional_albedo(float mu, float alpha) {
 
 float ggx_average_albedo(float alpha) { return lookup1(tables().ea_avg, std::sqrt(std::max(alpha, ggx::kMinAlpha))); }
 
-float Bsdf::spec_albedo_dielectric(float mu) const {
-  const AlbedoTables& t = tables();
-  const float ea = lookup2(t.ea, mu, table_r_), eb = lookup2(t.eb, mu, table_r_);
+float Bsdf::spec_albedo_dielectric(float ea, float eb) const {
   float e = kDielectricF0 * ea + (1.0f - kDielectricF0) * eb;
   if (ms_) {
     const float f_avg = kDielectricF0 + (1.0f - kDielectricF0) / 21.0f;
@@ -177,9 +186,9 @@ Bsdf::Bsdf(const SurfaceSample& s, const V3f& wo, bool multiple_scattering) : s_
 
   const AlbedoTables& t = tables();
   const float mu_o = wo_local_.z;
-  e_o_ = lookup2(t.ea, mu_o, table_r_);
+  float eb_o;
+  lookup2_pair(t, mu_o, table_r_, e_o_, eb_o);
   e_avg_ = lookup1(t.ea_avg, table_r_);
-  const float eb_o = lookup2(t.eb, mu_o, table_r_);
   if (ms_ && 1.0f - e_avg_ > 1.0e-4f) {
     // Kulla-Conty Fresnel factor per channel; F_avg of Schlick is F0 + (1 - F0) / 21.
     for (int c = 0; c < 3; ++c) {
@@ -189,7 +198,7 @@ Bsdf::Bsdf(const SurfaceSample& s, const V3f& wo, bool multiple_scattering) : s_
   } else {
     ms_color_ = V3f(0.0f);
   }
-  ed_o_ = spec_albedo_dielectric(mu_o);
+  ed_o_ = spec_albedo_dielectric(e_o_, eb_o);
   {
     const float f_avg = kDielectricF0 + (1.0f - kDielectricF0) / 21.0f;
     float e = kDielectricF0 * lookup1(t.ea_avg, table_r_) + (1.0f - kDielectricF0) * lookup1(t.eb_avg, table_r_);
@@ -215,6 +224,19 @@ V3f Bsdf::eval(const V3f& wi) const {
   if (wi.dot(ng_) <= 0.0f) return V3f(0.0f);
   const V3f l(wi.dot(t_), wi.dot(b_), wi.dot(n_));
   if (l.z <= 0.0f) return V3f(0.0f);
+  return eval_local(l);
+}
+
+V3f Bsdf::eval(const V3f& wi, float& pdf_out) const {
+  pdf_out = 0.0f;
+  if (wi.dot(ng_) <= 0.0f) return V3f(0.0f);
+  const V3f l(wi.dot(t_), wi.dot(b_), wi.dot(n_));
+  if (l.z <= 0.0f) return V3f(0.0f);
+  pdf_out = pdf_local(l);
+  return eval_local(l);
+}
+
+V3f Bsdf::eval_local(const V3f& l) const {
   const V3f& o = wo_local_;
   V3f result(0.0f);
   // Single-scattering specular: F D G2 / (4 cos_o cos_i), times cos_i.
@@ -226,12 +248,12 @@ V3f Bsdf::eval(const V3f& wi) const {
     if (d > 0.0f) result += schlick(f0_, o.dot(h)) * (d * ggx::G2(o, l, alpha_) / (4.0f * o.z));
   }
   const float cos_pi = l.z / ggx::kPi;
-  if (ms_color_ != V3f(0.0f)) {
-    const float e_i = lookup2(tables().ea, l.z, table_r_);
-    result += ms_color_ * ((1.0f - e_o_) * (1.0f - e_i) / (1.0f - e_avg_) * cos_pi);
-  }
-  if (diffuse_color_ != V3f(0.0f)) {
-    const float ed_i = spec_albedo_dielectric(l.z);
+  const bool ms = ms_color_ != V3f(0.0f), diffuse = diffuse_color_ != V3f(0.0f);
+  float e_i = 0.0f, eb_i = 0.0f;
+  if (ms || diffuse) lookup2_pair(tables(), l.z, table_r_, e_i, eb_i);
+  if (ms) result += ms_color_ * ((1.0f - e_o_) * (1.0f - e_i) / (1.0f - e_avg_) * cos_pi);
+  if (diffuse) {
+    const float ed_i = spec_albedo_dielectric(e_i, eb_i);
     result += diffuse_color_ * ((1.0f - ed_o_) * (1.0f - ed_i) / (1.0f - ed_avg_) * cos_pi);
   }
   return result;
@@ -241,6 +263,10 @@ float Bsdf::pdf(const V3f& wi) const {
   if (wi.dot(ng_) <= 0.0f) return 0.0f;
   const V3f l(wi.dot(t_), wi.dot(b_), wi.dot(n_));
   if (l.z <= 0.0f) return 0.0f;
+  return pdf_local(l);
+}
+
+float Bsdf::pdf_local(const V3f& l) const {
   float p = 0.0f;
   if (spec_weight_ > 0.0f) p += spec_weight_ * ggx::reflected_pdf(wo_local_, l, alpha_);
   if (spec_weight_ < 1.0f) p += (1.0f - spec_weight_) * l.z / ggx::kPi;
@@ -258,11 +284,12 @@ bool Bsdf::sample(float u_lobe, const Imath::V2f& u, BsdfSample& out) const {
   }
   if (l.z <= 0.0f) return false;
   const V3f wi = (l.x * t_ + l.y * b_ + l.z * n_).normalized();
-  const float p = pdf(wi);
+  float p;
+  const V3f f = eval(wi, p);  // one local-frame projection for both
   if (!(p > 0.0f)) return false;
   out.wi = wi;
   out.pdf = p;
-  out.weight = eval(wi) / p;
+  out.weight = f / p;
   return true;
 }
 

@@ -23,6 +23,8 @@ class Bsdf {
 
   // f(wo, wi) * |cos theta_i| (zero below the geometric horizon).
   Imath::V3f eval(const Imath::V3f& wi) const;
+  // eval(wi) and pdf(wi) together (the same values, one projection into the shading frame).
+  Imath::V3f eval(const Imath::V3f& wi, float& pdf_out) const;
   // Solid-angle density with which sample() returns wi.
   float pdf(const Imath::V3f& wi) const;
   // u_lobe picks the lobe, u the direction; false if no valid direction (weight zero).
@@ -49,7 +51,9 @@ class Bsdf {
   float table_r_ = 0.0f;                   // sqrt(alpha): the tables' roughness coordinate
   bool ms_ = true;
 
-  float spec_albedo_dielectric(float mu) const;
+  float spec_albedo_dielectric(float ea, float eb) const;  // from Ea, Eb looked up at one mu
+  Imath::V3f eval_local(const Imath::V3f& l) const;  // l: wi in the shading frame, l.z > 0, above ng
+  float pdf_local(const Imath::V3f& l) const;
 };
 
 // Single-scattering GGX directional albedo for Fresnel = 1 (the Kulla-Conty E(mu)), from the table

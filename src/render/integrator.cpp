@@ -70,6 +70,9 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  RTCIntersectContext shadow_ctx;
+  rtcInitIntersectContext(&shadow_ctx);
+  shadow_ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
 
   // Weight of emission found by BSDF sampling (the light-sampling side uses the complement).
   auto mis_for_bsdf_hit = [&](float bsdf_pdf, float light_pdf) {
@@ -154,21 +157,19 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
     LightSample ls;
     if (lights_.sample(sp.p, u_pick.x, u_light, time, ls) &&
         (ls.delta || settings_.strategy != SamplingStrategy::BsdfOnly)) {
-      const Imath::V3f f = bsdf.eval(ls.wi);
+      float bsdf_pdf;
+      const Imath::V3f f = bsdf.eval(ls.wi, bsdf_pdf);
       if (f.x > 0 || f.y > 0 || f.z > 0) {
         const Imath::V3f so = offset_origin(sp.p, sp.ng, ls.wi);
         RTCRay shadow;
         const float tfar = std::isinf(ls.distance) ? kInf : ls.distance * (1.0f - 1e-4f);
         init_ray(shadow, so, ls.wi, 0.0f, tfar, time);
-        RTCIntersectContext sctx;
-        rtcInitIntersectContext(&sctx);
-        sctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-        rtcOccluded1(scene_.top(), &sctx, &shadow);
+        rtcOccluded1(scene_.top(), &shadow_ctx, &shadow);
         ++result.rays;
         if (shadow.tfar >= 0) {
           const float w = (ls.delta || settings_.strategy == SamplingStrategy::LightsOnly)
                               ? 1.0f
-                              : power_heuristic(ls.pdf, bsdf.pdf(ls.wi));
+                              : power_heuristic(ls.pdf, bsdf_pdf);
           const Imath::V3f c = beta * f * ls.radiance * (w / ls.pdf);
           L += depth == 0 ? c : clamped(c, settings_.clamp);
         }

@@ -3,13 +3,7 @@
 
 namespace gt::render {
 
-uint32_t reverse_bits(uint32_t x) {
-  x = ((x >> 1) & 0x55555555U) | ((x & 0x55555555U) << 1);
-  x = ((x >> 2) & 0x33333333U) | ((x & 0x33333333U) << 2);
-  x = ((x >> 4) & 0x0F0F0F0FU) | ((x & 0x0F0F0F0FU) << 4);
-  x = ((x >> 8) & 0x00FF00FFU) | ((x & 0x00FF00FFU) << 8);
-  return (x >> 16) | (x << 16);
-}
+uint32_t reverse_bits(uint32_t x) { return reverse_bits_inline(x); }
 
 namespace {
 uint32_t laine_karras_permutation(uint32_t x, uint32_t seed) {
@@ -23,14 +17,17 @@ uint32_t laine_karras_permutation(uint32_t x, uint32_t seed) {
 }  // namespace
 
 uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed) {
-  return reverse_bits(laine_karras_permutation(reverse_bits(x), seed));
+  return reverse_bits_inline(laine_karras_permutation(reverse_bits_inline(x), seed));
 }
 
 namespace {
 // Byte tables of the second Sobol dimension's generator matrix: the product with a 32-bit index is
 // the XOR of four lookups (the shuffled index uses all 32 bits, so the bit loop would run 32 times).
+// `rev` holds the same tables bit-reversed: reversal is linear over XOR, so reverse(sobol_dim1(i)) is the
+// XOR of four reversed entries, which saves next_2d one reversal.
 struct SobolDim1Tables {
   uint32_t t[4][256];
+  uint32_t rev[4][256];
   SobolDim1Tables() {
     uint32_t dir[32];
     uint32_t v = 1U << 31;
@@ -41,6 +38,7 @@ struct SobolDim1Tables {
         for (int b = 0; b < 8; ++b)
           if (x & (1U << b)) r ^= dir[8 * byte + b];
         t[byte][x] = r;
+        rev[byte][x] = reverse_bits_inline(r);
       }
   }
 };
@@ -52,11 +50,19 @@ uint32_t sobol_dim1(uint32_t index) {
          kSobolDim1.t[2][(index >> 16) & 0xFFU] ^ kSobolDim1.t[3][index >> 24];
 }
 
+static uint32_t sobol_dim1_reversed(uint32_t index) {
+  return kSobolDim1.rev[0][index & 0xFFU] ^ kSobolDim1.rev[1][(index >> 8) & 0xFFU] ^
+         kSobolDim1.rev[2][(index >> 16) & 0xFFU] ^ kSobolDim1.rev[3][index >> 24];
+}
+
 Imath::V2f PixelSampler::next_2d() {
+  // Same values as nested_uniform_scramble(index_, seed), nested_uniform_scramble(reverse_bits(shuffled),
+  // seed_1), nested_uniform_scramble(sobol_dim1(shuffled), seed_2) (Burley listing 4) with the
+  // reversals that cancel removed: reversed_index_ is reverse_bits(index_), fixed per sample.
   const uint32_t seed = hash_combine(pixel_seed_, pair_++);
-  const uint32_t shuffled = nested_uniform_scramble(index_, seed);
-  const uint32_t x = nested_uniform_scramble(reverse_bits(shuffled), hash_combine(seed, 1));
-  const uint32_t y = nested_uniform_scramble(sobol_dim1(shuffled), hash_combine(seed, 2));
+  const uint32_t shuffled = reverse_bits_inline(laine_karras_permutation(reversed_index_, seed));
+  const uint32_t x = reverse_bits_inline(laine_karras_permutation(shuffled, hash_combine(seed, 1)));
+  const uint32_t y = reverse_bits_inline(laine_karras_permutation(sobol_dim1_reversed(shuffled), hash_combine(seed, 2)));
   // 24 bits so the float is exactly representable and strictly below 1.
   constexpr float k = 1.0f / 16777216.0f;
   return {static_cast<float>(x >> 8) * k, static_cast<float>(y >> 8) * k};

@@ -20,6 +20,13 @@ inline uint32_t hash_u32(uint32_t x) {  // lowbias32 (Chris Wellons)
 }
 inline uint32_t hash_combine(uint32_t seed, uint32_t v) { return hash_u32(seed ^ (v + 0x9e3779b9U + (seed << 6) + (seed >> 2))); }
 
+// Byte swap plus three swap steps inside the bytes (the sampler's hot path reverses 3 times per pair).
+inline uint32_t reverse_bits_inline(uint32_t x) {
+  x = __builtin_bswap32(x);
+  x = ((x >> 1) & 0x55555555U) | ((x & 0x55555555U) << 1);
+  x = ((x >> 2) & 0x33333333U) | ((x & 0x33333333U) << 2);
+  return ((x >> 4) & 0x0F0F0F0FU) | ((x & 0x0F0F0F0FU) << 4);
+}
 uint32_t reverse_bits(uint32_t x);
 uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed);  // Owen scramble of a base-2 fixed-point value
 uint32_t sobol_dim1(uint32_t index);                          // second Sobol dimension (first = bit reversal)
@@ -29,7 +36,7 @@ class PixelSampler {
  public:
   PixelSampler(uint32_t seed, uint32_t frame, uint32_t pixel_x, uint32_t pixel_y, uint32_t sample_index)
       : pixel_seed_(hash_combine(hash_combine(hash_combine(hash_u32(seed), frame), pixel_x), pixel_y)),
-        index_(sample_index) {}
+        reversed_index_(reverse_bits_inline(sample_index)) {}
 
   // Jump to a fixed dimension (e.g. per bounce) so later dimensions do not depend on earlier branches.
   void set_dimension(uint32_t pair) { pair_ = pair; }
@@ -38,7 +45,7 @@ class PixelSampler {
 
  private:
   uint32_t pixel_seed_;
-  uint32_t index_;
+  uint32_t reversed_index_;  // reverse_bits(sample index): the shuffle scrambles the reversed index
   uint32_t pair_ = 0;
 };
 
