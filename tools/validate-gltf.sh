@@ -42,12 +42,16 @@ if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
 fi
 
 cache="${GT_NODE_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/gesturetrace/node}"
+mkdir -p "$cache"
+# Two tests may call this at once on a new machine: one installs, the other waits for it.
+exec 8>"$cache/.install.lock"
+flock -w 600 8 || skip "timed out waiting for another gltf-validator install"
 if [ ! -f "$cache/node_modules/gltf-validator/package.json" ]; then
-  mkdir -p "$cache"
   echo "validate-gltf: installing gltf-validator@$VALIDATOR_VERSION into $cache" >&2
   npm install --prefix "$cache" --no-audit --no-fund --no-save "gltf-validator@$VALIDATOR_VERSION" >&2 ||
     skip "npm could not install gltf-validator (no registry access?)"
 fi
+flock -u 8
 
 NODE_PATH="$cache/node_modules" GT_STRICT="$strict" node - "${files[@]}" <<'EOF'
 const fs = require('fs');
