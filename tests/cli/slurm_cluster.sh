@@ -79,7 +79,11 @@ on_exit() {
   exit $rc
 }
 trap on_exit EXIT
-farm_cluster_start "$T" 2 || fail "cluster did not start"
+farm_cluster_start "$T" 2 || {
+  rc=$?
+  if [ "$rc" = 77 ]; then echo "slurm_cluster: SKIP: slurmd needs a cgroup file system and this machine has none"; exit 77; fi
+  fail "cluster did not start"
+}
 log "cluster up: $(timeout 5 sinfo -h -o '%P %D nodes %c CPUs %t')"
 
 # ---- reference: the whole sequence on one machine, outside Slurm ----

@@ -29,6 +29,14 @@ farm_cluster_start() {
   export SLURM_CONF="$T/slurm.conf"
   slurmctld -D -i > "$T/log/slurmctld.out" 2>&1 &
   farm_cluster_pids+=($!)
+  # slurmd initialises its cgroup plugin even with proctrack/linuxproc; a chroot or container without
+  # /sys/fs/cgroup (a brand-new root file system, not a booted machine) gets one mounted here, in this
+  # test's own mount namespace.
+  if ! grep -q ' /sys/fs/cgroup ' /proc/mounts; then
+    mkdir -p /sys/fs/cgroup 2>/dev/null
+    mount -t cgroup2 cgroup2 /sys/fs/cgroup 2>/dev/null ||
+      echo "note: no cgroup file system and none could be mounted" >&2
+  fi
   slurmd -D > "$T/log/slurmd.out" 2>&1 &
   farm_cluster_pids+=($!)
   for _ in $(seq 60); do
@@ -37,6 +45,8 @@ farm_cluster_start() {
     sleep 0.5
   done
   echo "node gtfarm never became idle (state '${state:-none}')" >&2
+  # No cgroup file system at all (a chroot that cannot mount one): the machine cannot host slurmd.
+  if grep -q 'No filesystem mounted on /sys/fs/cgroup' "$T/log/slurmd.log" 2>/dev/null; then return 77; fi
   return 1
 }
 
