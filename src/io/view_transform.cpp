@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "common/input_error.h"
+#include "render/sampler.h"  // render::hash_u32, the one integer hash of the project
 
 namespace gt::io {
 
@@ -57,21 +58,9 @@ uint8_t quantize8(float v) {
   return static_cast<uint8_t>(std::lround(std::clamp(std::isfinite(v) ? v : 0.0f, 0.0f, 1.0f) * 255.0f));
 }
 
-namespace {
-// 32-bit integer hash (Chris Wellons' "lowbias32"): well mixed, cheap.
-uint32_t hash32(uint32_t x) {
-  x ^= x >> 16;
-  x *= 0x7feb352dU;
-  x ^= x >> 15;
-  x *= 0x846ca68bU;
-  x ^= x >> 16;
-  return x;
-}
-}  // namespace
-
 uint8_t quantize8_dithered(float v, int x, int y, int channel) {
   const float c = std::clamp(std::isfinite(v) ? v : 0.0f, 0.0f, 1.0f);
-  const uint32_t h = hash32(static_cast<uint32_t>(x) * 0x9E3779B1U ^ hash32(static_cast<uint32_t>(y) * 0x85EBCA77U +
+  const uint32_t h = render::hash_u32(static_cast<uint32_t>(x) * 0x9E3779B1U ^ render::hash_u32(static_cast<uint32_t>(y) * 0x85EBCA77U +
                                                                               static_cast<uint32_t>(channel)));
   // Two uniforms from one hash -> triangular distribution on (-1, 1) LSB.
   const float u1 = static_cast<float>(h & 0xFFFFu) / 65536.0f;

@@ -38,6 +38,21 @@ StudioRig default_studio_rig() {
   return rig;
 }
 
+namespace {
+// Adds a static (world-space) mesh with its own material; returns the new instance's index.
+int append_static_mesh(SceneGeometry& g, Mesh m, const Material& mat) {
+  m.material = static_cast<int>(g.materials.size());
+  g.materials.push_back(mat);
+  MeshInstance inst;
+  inst.mesh = static_cast<int>(g.meshes.size());
+  inst.joint = -1;
+  inst.node_name = m.name;
+  g.meshes.push_back(std::move(m));
+  g.instances.push_back(inst);
+  return static_cast<int>(g.instances.size()) - 1;
+}
+}  // namespace
+
 int append_area_light(SceneGeometry& g, const AreaLightDesc& a) {
   Imath::V3f n = a.look_at - a.position;
   n = n.length() > 0 ? n.normalized() : Imath::V3f(0, -1, 0);
@@ -60,15 +75,7 @@ int append_area_light(SceneGeometry& g, const AreaLightDesc& a) {
   mat.emissive_factor = a.color;
   mat.emissive_strength = a.intensity;
   mat.double_sided = a.two_sided;
-  m.material = static_cast<int>(g.materials.size());
-  g.materials.push_back(mat);
-  MeshInstance inst;
-  inst.mesh = static_cast<int>(g.meshes.size());
-  inst.joint = -1;
-  inst.node_name = m.name;
-  g.meshes.push_back(std::move(m));
-  g.instances.push_back(inst);
-  return static_cast<int>(g.instances.size()) - 1;
+  return append_static_mesh(g, std::move(m), mat);
 }
 
 int append_cyclorama(SceneGeometry& g) {
@@ -104,15 +111,7 @@ int append_cyclorama(SceneGeometry& g) {
   mat.base_color_factor = {0.42f, 0.42f, 0.43f, 1};
   mat.metallic_factor = 0;
   mat.roughness_factor = 0.85f;
-  m.material = static_cast<int>(g.materials.size());
-  g.materials.push_back(mat);
-  MeshInstance inst;
-  inst.mesh = static_cast<int>(g.meshes.size());
-  inst.joint = -1;
-  inst.node_name = m.name;
-  g.meshes.push_back(std::move(m));
-  g.instances.push_back(inst);
-  return static_cast<int>(g.instances.size()) - 1;
+  return append_static_mesh(g, std::move(m), mat);
 }
 
 }  // namespace gt::render
