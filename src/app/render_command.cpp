@@ -50,6 +50,10 @@ struct RenderOptions {
   bool reproducible = false;
   std::string view;
   std::string material_override;
+  double adaptive_threshold = 0;
+  bool adaptive_given = false;
+  int adaptive_min_spp = 0;
+  bool adaptive_min_given = false;
 };
 
 void parse_resolution(const std::string& text, render::RenderSettings& s) {
@@ -79,6 +83,16 @@ int run_render(const RenderOptions& opt) {
     if (opt.spp < 1 || opt.spp > 1 << 20)
       throw InputError("", "--spp", "expected 1 .. 1048576 samples per pixel, got " + std::to_string(opt.spp));
     settings.spp = opt.spp;
+  }
+  if (opt.adaptive_given) {
+    if (!(opt.adaptive_threshold >= 0 && opt.adaptive_threshold <= 1))
+      throw InputError("", "--adaptive", "expected a noise threshold 0 (off) .. 1 in display units, e.g. 0.004");
+    settings.adaptive_threshold = static_cast<float>(opt.adaptive_threshold);
+  }
+  if (opt.adaptive_min_given) {
+    if (opt.adaptive_min_spp < 2 || opt.adaptive_min_spp > 1 << 20)
+      throw InputError("", "--adaptive-min-spp", "expected 2 .. 1048576 samples, got " + std::to_string(opt.adaptive_min_spp));
+    settings.adaptive_min_spp = opt.adaptive_min_spp;
   }
   if (!opt.resolution.empty()) parse_resolution(opt.resolution, settings);
   if (opt.threads < 0 || opt.threads > 1024) throw InputError("", "--threads", "expected 0 (all cores) .. 1024");
@@ -144,6 +158,9 @@ int run_render(const RenderOptions& opt) {
       meta.world_to_camera = w2c;
       meta.world_to_ndc = w2ndc;
       meta.spp = settings.spp;
+      meta.adaptive_threshold = settings.adaptive_threshold;
+      meta.mean_spp = static_cast<double>(renderer.last_sample_count()) /
+                      (static_cast<double>(settings.width) * settings.height);
       meta.seed = settings.seed;
       meta.render_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       writer.write(fb, meta);
@@ -179,6 +196,11 @@ void add_render_command(CLI::App& app, int& exit_code) {
   cmd->add_option("-o,--output", opt->out, "output folder (default: the scene's output.folder)");
   cmd->add_option("--frames", opt->frames, "frames: N, A-B, A-BxS or A-B:S, comma lists (default: all)");
   cmd->add_option("--spp", opt->spp, "samples per pixel (overrides the scene)");
+  cmd->add_option("--adaptive", opt->adaptive_threshold,
+                  "adaptive sampling: stop a pixel when its display-value standard error is below this (e.g. "
+                  "0.004; 0 = off; --spp is then the maximum)");
+  cmd->add_option("--adaptive-min-spp", opt->adaptive_min_spp,
+                  "samples before a pixel may stop (default max(16, 4 sqrt(spp)))");
   cmd->add_option("--resolution", opt->resolution, "WxH (overrides the scene)");
   cmd->add_option("--threads", opt->threads, "worker threads, 0 = all cores (output is identical for any count)");
   cmd->add_option("--format", opt->format, "exr or png (overrides the scene)")->check(CLI::IsMember({"exr", "png"}));
@@ -191,6 +213,8 @@ void add_render_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--list-frames", opt->list_frames, "print the sequence's frame range and exit");
   cmd->callback([opt, cmd, &exit_code]() {
     opt->spp_given = cmd->count("--spp") > 0;
+    opt->adaptive_given = cmd->count("--adaptive") > 0;
+    opt->adaptive_min_given = cmd->count("--adaptive-min-spp") > 0;
     exit_code = run_render(*opt);
   });
 }

@@ -49,7 +49,7 @@ namespace {
 void check_film(const render::FrameBuffers& f, const fs::path& path) {
   const size_t n = static_cast<size_t>(std::max(f.width, 0)) * static_cast<size_t>(std::max(f.height, 0));
   if (f.width <= 0 || f.height <= 0 || f.rgba.size() != 4 * n || f.depth.size() != n || f.normal.size() != 3 * n ||
-      f.albedo.size() != 3 * n || f.bone_id.size() != n) {
+      f.albedo.size() != 3 * n || f.bone_id.size() != n || f.variance.size() != 3 * n || f.samples.size() != n) {
     throw std::runtime_error(path.string() + ": cannot write: frame buffers are empty or their sizes disagree with " +
                              std::to_string(f.width) + "x" + std::to_string(f.height));
   }
@@ -78,6 +78,8 @@ void add_common_metadata(OIIO::ImageSpec& spec, const FrameMetadata& meta, bool 
   spec.attribute("gt:gesture", meta.gesture);
   spec.attribute("gt:decoded_label", meta.decoded_label);
   spec.attribute("gt:spp", meta.spp);
+  spec.attribute("gt:adaptive_threshold", meta.adaptive_threshold);
+  if (meta.mean_spp >= 0.0) spec.attribute("gt:mean_spp", static_cast<float>(meta.mean_spp));
   // EXR has no 64-bit integer attribute; seeds that fit stay ints, larger ones are written as text.
   if (meta.seed <= static_cast<uint64_t>(std::numeric_limits<int>::max()))
     spec.attribute("gt:seed", static_cast<int>(meta.seed));
@@ -113,11 +115,14 @@ void write_exr(const render::FrameBuffers& f, const FrameMetadata& meta, const E
   check_film(f, path);
   validate_exr_compression(opt.compression);
   using OIIO::TypeDesc;
-  OIIO::ImageSpec spec(f.width, f.height, 12, TypeDesc::HALF);
-  spec.channelnames = {"R", "G", "B", "A", "Z", "N.X", "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B", "boneid.id"};
-  spec.channelformats = {TypeDesc::HALF,  TypeDesc::HALF, TypeDesc::HALF, TypeDesc::HALF,
-                         TypeDesc::FLOAT, TypeDesc::HALF, TypeDesc::HALF, TypeDesc::HALF,
-                         TypeDesc::HALF,  TypeDesc::HALF, TypeDesc::HALF, TypeDesc::UINT};
+  OIIO::ImageSpec spec(f.width, f.height, 16, TypeDesc::HALF);
+  spec.channelnames = {"R",        "G",        "B",        "A",         "Z",          "N.X",
+                       "N.Y",      "N.Z",      "albedo.R", "albedo.G",  "albedo.B",   "boneid.id",
+                       "variance.R", "variance.G", "variance.B", "samples.count"};
+  spec.channelformats = {TypeDesc::HALF,  TypeDesc::HALF,  TypeDesc::HALF,  TypeDesc::HALF,
+                         TypeDesc::FLOAT, TypeDesc::HALF,  TypeDesc::HALF,  TypeDesc::HALF,
+                         TypeDesc::HALF,  TypeDesc::HALF,  TypeDesc::HALF,  TypeDesc::UINT,
+                         TypeDesc::FLOAT, TypeDesc::FLOAT, TypeDesc::FLOAT, TypeDesc::UINT};
   spec.alpha_channel = 3;
   spec.z_channel = 4;
   spec.attribute("compression", opt.compression);
@@ -127,9 +132,9 @@ void write_exr(const render::FrameBuffers& f, const FrameMetadata& meta, const E
   spec.attribute("worldToCamera", TypeDesc::TypeMatrix44, &w2c);
   spec.attribute("worldToNDC", TypeDesc::TypeMatrix44, &w2n);
 
-  // Natively packed pixels: 4 half + 1 float + 6 half + 1 uint32 = 28 bytes. Written with
-  // TypeDesc::UNKNOWN so OIIO does no conversion (float into a UINT channel would be normalised).
-  constexpr size_t kPixelBytes = 4 * 2 + 4 + 6 * 2 + 4;
+  // Natively packed pixels: 4 half + 1 float + 6 half + 1 uint32 + 3 float + 1 uint32 = 44 bytes. Written
+  // with TypeDesc::UNKNOWN so OIIO does no conversion (float into a UINT channel would be normalised).
+  constexpr size_t kPixelBytes = 4 * 2 + 4 + 6 * 2 + 4 + 3 * 4 + 4;
   const size_t n = static_cast<size_t>(f.width) * static_cast<size_t>(f.height);
   std::vector<unsigned char> packed(n * kPixelBytes);
   for (size_t i = 0; i < n; ++i) {
@@ -152,6 +157,15 @@ void write_exr(const render::FrameBuffers& f, const FrameMetadata& meta, const E
     for (int c = 0; c < 3; ++c) put_half(f.albedo[3 * i + c]);
     const uint32_t id = f.bone_id[i];
     std::memcpy(p, &id, 4);
+    p += 4;
+    for (int c = 0; c < 3; ++c) {
+      float v = f.variance[3 * i + c];
+      if (!std::isfinite(v)) v = 0.0f;
+      std::memcpy(p, &v, 4);
+      p += 4;
+    }
+    const uint32_t count = f.samples[i];
+    std::memcpy(p, &count, 4);
   }
   write_file_atomically(path, [&](const fs::path& temp) {
     write_with_oiio(path, temp, spec, TypeDesc::UNKNOWN, packed.data());

@@ -31,7 +31,9 @@ struct FrameMetadata {
   std::string decoded_label;  // decoder's current label ("" if none yet)
   Imath::M44d world_to_camera;  // Imath row-vector convention (p_cam = p_world * M), as OpenEXR's
   Imath::M44d world_to_ndc;     // worldToCamera / worldToNDC standard attributes expect
-  int spp = 0;
+  int spp = 0;                    // maximum samples per pixel
+  float adaptive_threshold = 0;   // 0: every pixel took spp samples
+  double mean_spp = -1.0;         // samples actually taken per pixel on average; < 0 = unknown (not written)
   uint64_t seed = 0;
   double render_seconds = -1.0;  // wall-clock render time; < 0 = unknown (not written)
   std::string software = "gesturetrace";

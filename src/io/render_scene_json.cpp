@@ -267,7 +267,8 @@ void parse_render(const Reader& r, const json& j, render::RenderSettings& s, ren
   const std::string p = "/render";
   r.require_object(j, p);
   r.only_keys(j, p, {"resolution", "spp", "max_depth", "seed", "shutter", "motion_steps", "filter",
-                     "filter_radius_px", "clamp", "transparent", "material_override", "studio_backdrop"});
+                     "filter_radius_px", "clamp", "transparent", "material_override", "studio_backdrop",
+                     "adaptive"});
   if (j.contains("resolution")) {
     const json& res = j["resolution"];
     if (!res.is_array() || res.size() != 2) r.fail(p + "/resolution", "expected [width, height] in pixels");
@@ -296,6 +297,20 @@ void parse_render(const Reader& r, const json& j, render::RenderSettings& s, ren
   if (j.contains("material_override")) {
     const json& m = j["material_override"];
     s.material_override = m.is_null() ? "" : r.choice(m, p + "/material_override", {"white-clay"});
+  }
+  if (j.contains("adaptive")) {
+    // "adaptive": false | null | {"threshold": 0.004, "min_spp": 32}
+    const json& a = j["adaptive"];
+    const std::string ap = p + "/adaptive";
+    if (a.is_null() || (a.is_boolean() && !a.get<bool>())) {
+      s.adaptive_threshold = 0;
+    } else {
+      if (!a.is_object()) r.fail(ap, "expected false, null or {\"threshold\": T, \"min_spp\": N}");
+      r.only_keys(a, ap, {"threshold", "min_spp"});
+      if (!a.contains("threshold")) r.fail(ap + "/threshold", "missing: the display-value noise threshold, e.g. 0.004");
+      s.adaptive_threshold = static_cast<float>(r.number(a["threshold"], ap + "/threshold", 0, 1));
+      if (a.contains("min_spp")) s.adaptive_min_spp = static_cast<int>(r.integer(a["min_spp"], ap + "/min_spp", 2, 1 << 20));
+    }
   }
   if (j.contains("studio_backdrop")) rig.studio_backdrop = r.boolean(j["studio_backdrop"], p + "/studio_backdrop");
 }

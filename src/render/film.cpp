@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace gt::render {
 
@@ -12,6 +13,13 @@ namespace {
 constexpr int kTableSize = 512;
 constexpr int kInverseSize = 4096;
 constexpr float kPi = 3.14159265358979f;
+constexpr double kLumR = 0.2126, kLumG = 0.7152, kLumB = 0.0722;  // Rec.709 luminance
+}
+
+int adaptive_min_samples(const RenderSettings& s) {
+  if (!(s.adaptive_threshold > 0)) return s.spp;
+  const int automatic = std::max(16, static_cast<int>(std::ceil(4.0 * std::sqrt(static_cast<double>(s.spp)))));
+  return std::clamp(s.adaptive_min_spp > 0 ? s.adaptive_min_spp : automatic, 2, std::max(2, s.spp));
 }
 
 FilterSampler::FilterSampler(PixelFilter filter, float radius_px) : filter_(filter), radius_(radius_px) {
@@ -64,6 +72,11 @@ void PixelAccumulator::add(const Imath::V3f& radiance, float coverage, bool hit,
   rgb[0] += radiance.x;
   rgb[1] += radiance.y;
   rgb[2] += radiance.z;
+  rgb_sq[0] += static_cast<double>(radiance.x) * radiance.x;
+  rgb_sq[1] += static_cast<double>(radiance.y) * radiance.y;
+  rgb_sq[2] += static_cast<double>(radiance.z) * radiance.z;
+  const double y = kLumR * radiance.x + kLumG * radiance.y + kLumB * radiance.z;
+  lum_sq += y * y;
   alpha += coverage;
   if (hit) {
     normal[0] += normal_w.x;
@@ -81,6 +94,15 @@ void PixelAccumulator::add(const Imath::V3f& radiance, float coverage, bool hit,
   ++samples;
 }
 
+double PixelAccumulator::display_standard_error() const {
+  if (samples < 2) return std::numeric_limits<double>::infinity();
+  const double n = samples;
+  const double mean = (kLumR * rgb[0] + kLumG * rgb[1] + kLumB * rgb[2]) / n;
+  const double var = std::max(0.0, (lum_sq - n * mean * mean) / (n - 1));  // unbiased sample variance
+  const double slope = (1.0 / 2.2) * std::pow(std::max(mean, 1e-3), 1.0 / 2.2 - 1.0);
+  return slope * std::sqrt(var / n);
+}
+
 void PixelAccumulator::write(FrameBuffers& fb, int x, int y, bool opaque_alpha) const {
   const size_t p = static_cast<size_t>(y) * fb.width + x;
   const double inv = samples > 0 ? 1.0 / samples : 0.0;
@@ -93,6 +115,12 @@ void PixelAccumulator::write(FrameBuffers& fb, int x, int y, bool opaque_alpha) 
   }
   fb.depth[p] = depth;
   fb.bone_id[p] = bone_id;
+  fb.samples[p] = static_cast<uint32_t>(samples);
+  for (int c = 0; c < 3; ++c) {
+    const double n = samples, mean = rgb[c] * inv;
+    fb.variance[3 * p + c] = samples > 1 ? static_cast<float>(std::max(0.0, (rgb_sq[c] - n * mean * mean) / (n - 1)) / n)
+                                         : 0.0f;
+  }
 }
 
 }  // namespace gt::render

@@ -35,6 +35,8 @@ class FilterSampler {
 // Per-pixel accumulator for one pixel's samples (owned by the one task that renders the pixel).
 struct PixelAccumulator {
   double rgb[3] = {0, 0, 0};
+  double rgb_sq[3] = {0, 0, 0};   // sums of squares, for the variance of the mean
+  double lum_sq = 0;              // sum of squared Rec.709 luminance (adaptive sampling)
   double alpha = 0;
   double normal[3] = {0, 0, 0};
   double albedo[3] = {0, 0, 0};
@@ -46,6 +48,9 @@ struct PixelAccumulator {
   // One camera sample: radiance, coverage, first-hit data (hit false = background).
   void add(const Imath::V3f& radiance, float coverage, bool hit, const Imath::V3f& normal_w,
            const Imath::V3f& albedo_c, float depth_m, uint32_t bone, float offset2);
+  // Standard error of the mean luminance, carried to display values by the slope of Y^(1/2.2) at the
+  // mean (Y floored at 1e-3 so black pixels do not need infinite precision). Infinite below 2 samples.
+  double display_standard_error() const;
   // Writes the mean into pixel (x, y) of fb (already sized).
   void write(FrameBuffers& fb, int x, int y, bool opaque_alpha) const;
 };

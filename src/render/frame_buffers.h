@@ -18,6 +18,8 @@ struct FrameBuffers {
   std::vector<float> normal;      // 3 per pixel: world-space shading normal of the first hit, 0 for background
   std::vector<float> albedo;      // 3 per pixel: base colour of the first hit, 0 for background
   std::vector<uint32_t> bone_id;  // 1 per pixel: 0 = background/prop, 1 + WebXR joint index of the bone hit
+  std::vector<float> variance;    // 3 per pixel: estimated variance of the pixel's RGB mean (sample variance / n)
+  std::vector<uint32_t> samples;  // 1 per pixel: camera samples taken (spp unless adaptive sampling stopped early)
 
   static constexpr float kBackgroundDepth = 1.0e10f;
 
@@ -30,6 +32,8 @@ struct FrameBuffers {
     normal.assign(3 * n, 0.0f);
     albedo.assign(3 * n, 0.0f);
     bone_id.assign(n, 0u);
+    variance.assign(3 * n, 0.0f);
+    samples.assign(n, 0u);
   }
 };
 

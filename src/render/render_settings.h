@@ -33,7 +33,16 @@ struct RenderSettings {
   int threads = 0;             // 0 = all cores (TBB default)
   int tile_size = 16;
   SamplingStrategy strategy = SamplingStrategy::Mis;
+  // Adaptive sampling (off when 0): a pixel stops taking samples once the standard error of its mean,
+  // carried to display values by the sRGB-like slope d(Y^(1/2.2))/dY at its mean luminance Y, is below
+  // this threshold (0..1 display scale; 0.004 is about 1/255). spp stays the maximum. Checked after
+  // adaptive_min_spp samples (0 = automatic: max(16, 4 sqrt(spp)), at most spp) and every 8 after.
+  float adaptive_threshold = 0.0f;
+  int adaptive_min_spp = 0;
 };
+
+// The number of samples after which adaptive sampling starts testing a pixel (spp when it is off).
+int adaptive_min_samples(const RenderSettings& s);
 
 struct RenderParts {
   CameraDesc camera;

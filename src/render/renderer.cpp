@@ -21,6 +21,7 @@
 #include <xmmintrin.h>
 
 #include <atomic>
+#include <cmath>
 #include <stdexcept>
 
 namespace gt::render {
@@ -38,6 +39,7 @@ struct Renderer::Impl {
   std::unique_ptr<FilterSampler> filter;
   std::vector<std::vector<Imath::M44d>> transforms;
   std::atomic<uint64_t> rays{0};
+  std::atomic<uint64_t> samples{0};
   const std::atomic<bool>* cancel = nullptr;  // set_cancel_flag
 
   Impl(const SceneGeometry& g, const RenderParts& parts) : settings(parts.settings), geometry(g) {}
@@ -71,6 +73,8 @@ Renderer::Renderer(const SceneGeometry& geometry, const RenderParts& parts)
   const RenderSettings& s = m.settings;
   if (s.width <= 0 || s.height <= 0 || s.spp <= 0 || s.max_depth < 0)
     throw std::invalid_argument("Renderer: resolution, spp must be positive and max_depth >= 0");
+  if (!(s.adaptive_threshold >= 0) || !std::isfinite(s.adaptive_threshold) || s.adaptive_min_spp < 0)
+    throw std::invalid_argument("Renderer: adaptive_threshold must be finite and >= 0, adaptive_min_spp >= 0");
   m.caller_instances = static_cast<int>(m.geometry.instances.size());
   if (s.material_override == "white-clay") {
     // Emitters keep their material so glTF emissive props still light the scene.
@@ -135,6 +139,7 @@ Renderer::~Renderer() = default;
 const RenderSettings& Renderer::settings() const { return impl_->settings; }
 int Renderer::instance_count() const { return impl_->caller_instances; }
 uint64_t Renderer::last_ray_count() const { return impl_->rays.load(); }
+uint64_t Renderer::last_sample_count() const { return impl_->samples.load(); }
 
 std::vector<double> Renderer::motion_step_frame_offsets(const RenderSettings& s) {
   if (s.shutter <= 0 || s.motion_steps <= 1) return {0.0};
@@ -164,19 +169,28 @@ void Renderer::render(int frame, FrameBuffers& fb) {
   const int tiles_x = (s.width + tile - 1) / tile, tiles_y = (s.height + tile - 1) / tile;
   const PathIntegrator integrator(*m.scene, *m.lights, m.environment, m.flags, s);
   const bool motion = s.shutter > 0;
+  const bool adaptive = s.adaptive_threshold > 0;
+  const int min_spp = adaptive_min_samples(s);
+  constexpr int kAdaptiveStep = 8;
   m.rays.store(0);
+  m.samples.store(0);
 
   auto render_tile = [&](int t) {
     _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
     _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
     const int x0 = (t % tiles_x) * tile, y0 = (t / tiles_x) * tile;
     const int x1 = std::min(x0 + tile, s.width), y1 = std::min(y0 + tile, s.height);
-    uint64_t rays = 0;
+    uint64_t rays = 0, samples = 0;
     for (int y = y0; y < y1; ++y) {
       if (m.cancel && m.cancel->load(std::memory_order_relaxed)) return;  // checked per tile row
       for (int x = x0; x < x1; ++x) {
         PixelAccumulator acc;
         for (int i = 0; i < s.spp; ++i) {
+          // Adaptive sampling: the decision uses only this pixel's own samples, so it is the same for
+          // any thread count, tile order or frame range.
+          if (adaptive && i >= min_spp && (i - min_spp) % kAdaptiveStep == 0 &&
+              acc.display_standard_error() < s.adaptive_threshold)
+            break;
           PixelSampler sampler(s.seed, static_cast<uint32_t>(frame), static_cast<uint32_t>(x),
                                static_cast<uint32_t>(y), static_cast<uint32_t>(i));
           const Imath::V2f off = m.filter->sample(sampler.next_2d());
@@ -192,9 +206,11 @@ void Renderer::render(int frame, FrameBuffers& fb) {
           acc.add(L, r.hit ? 1.0f : 0.0f, r.hit, r.normal, r.albedo, r.depth, r.bone_id, off.length2());
         }
         acc.write(fb, x, y, !s.transparent);
+        samples += static_cast<uint64_t>(acc.samples);
       }
     }
     m.rays.fetch_add(rays);
+    m.samples.fetch_add(samples);
   };
 
   auto run = [&] {

@@ -49,6 +49,8 @@ class Renderer {
 
   // Rays traced by the last render() (camera + extension + shadow), for benchmarks.
   uint64_t last_ray_count() const;
+  // Camera samples taken in the last render() (width x height x spp unless adaptive sampling stopped pixels).
+  uint64_t last_sample_count() const;
 
  private:
   struct Impl;

@@ -38,6 +38,8 @@ scene bad_output_format "{$ok_hand, $base_seq, \"output\": {\"format\": \"tiff\"
 scene bad_spp_scene "{$ok_hand, $base_seq, \"render\": {\"spp\": 0}}"
 scene bad_resolution_scene "{$ok_hand, $base_seq, \"render\": {\"resolution\": [100000, 100000]}}"
 scene string_spp "{$ok_hand, $base_seq, \"render\": {\"spp\": \"many\"}}"
+scene adaptive_neg "{$ok_hand, $base_seq, \"render\": {\"adaptive\": {\"threshold\": -0.01}}}"
+scene adaptive_nothr "{$ok_hand, $base_seq, \"render\": {\"adaptive\": {\"min_spp\": 8}}}"
 
 # Gesture libraries.
 printf '{"gestures": [' >"$W/gestures-malformed.json"
@@ -128,6 +130,8 @@ scene output format          | bad_output_format.json: /output/format        | r
 scene render spp 0           | bad_spp_scene.json: /render/spp               | render $W/bad_spp_scene.json -o $W/out
 scene render resolution      | bad_resolution_scene.json: /render/resolution | render $W/bad_resolution_scene.json -o $W/out
 scene render spp string      | string_spp.json: /render/spp                  | render $W/string_spp.json -o $W/out
+scene adaptive threshold < 0 | adaptive_neg.json: /render/adaptive/threshold | render $W/adaptive_neg.json -o $W/out
+scene adaptive no threshold  | adaptive_nothr.json: /render/adaptive/threshold | render $W/adaptive_nothr.json -o $W/out
 motion on bad scene          | missing_hand.json: /hand                      | motion $W/missing_hand.json --csv $W/out.csv
 gestures malformed           | gestures-malformed.json: line                 | render $W/lib_malformed.json -o $W/out
 gestures angle out of range  | gestures-range.json: /gestures/1/fingers/index/flex_deg/0 | render $W/lib_range.json -o $W/out
@@ -160,6 +164,8 @@ csv 1e999                    | huge.csv: line 2                              | d
 csv missing file             | $W/absent.csv                                 | decode $W/absent.csv -o $W/out.csv
 cli spp 0                    | --spp                                         | render $W/good.json -o $W/out --spp 0
 cli spp -4                   | --spp                                         | render $W/good.json -o $W/out --spp -4
+cli adaptive -1              | --adaptive                                    | render $W/good.json -o $W/out --adaptive -1
+cli adaptive min spp 1       | --adaptive-min-spp                            | render $W/good.json -o $W/out --adaptive 0.01 --adaptive-min-spp 1
 cli resolution 100000x100000 | --resolution                                  | render $W/good.json -o $W/out --resolution 100000x100000
 cli resolution 0x10          | --resolution                                  | render $W/good.json -o $W/out --resolution 0x10
 cli resolution text          | --resolution                                  | render $W/good.json -o $W/out --resolution big

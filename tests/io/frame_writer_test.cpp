@@ -48,6 +48,8 @@ FrameBuffers test_film(int w = 40, int h = 24) {
         for (int c = 0; c < 3; ++c) f.albedo[3 * i + c] = 0.2f * (c + 1);
         f.bone_id[i] = 1 + static_cast<uint32_t>((x + y) % 26);  // 1..26, as 1 + WebXR index
       }
+      for (int c = 0; c < 3; ++c) f.variance[3 * i + c] = 1e-7f * static_cast<float>(1 + x + 40 * y + c);
+      f.samples[i] = 16 + static_cast<uint32_t>((3 * x + y) % 49);
     }
   f.bone_id[0] = 7;
   return f;
@@ -78,12 +80,14 @@ TEST(FrameWriter, ExrRoundTripChannelsTypesIdsDepthMetadata) {
   auto in = OIIO::ImageInput::open(p.string());
   ASSERT_TRUE(in) << OIIO::geterror();
   const OIIO::ImageSpec& s = in->spec();
-  ASSERT_EQ(s.nchannels, 12);
+  ASSERT_EQ(s.nchannels, 16);
   const std::map<std::string, OIIO::TypeDesc> expected = {
       {"R", OIIO::TypeDesc::HALF},        {"G", OIIO::TypeDesc::HALF},        {"B", OIIO::TypeDesc::HALF},
       {"A", OIIO::TypeDesc::HALF},        {"Z", OIIO::TypeDesc::FLOAT},       {"N.X", OIIO::TypeDesc::HALF},
       {"N.Y", OIIO::TypeDesc::HALF},      {"N.Z", OIIO::TypeDesc::HALF},      {"albedo.R", OIIO::TypeDesc::HALF},
-      {"albedo.G", OIIO::TypeDesc::HALF}, {"albedo.B", OIIO::TypeDesc::HALF}, {"boneid.id", OIIO::TypeDesc::UINT}};
+      {"albedo.G", OIIO::TypeDesc::HALF}, {"albedo.B", OIIO::TypeDesc::HALF}, {"boneid.id", OIIO::TypeDesc::UINT},
+      {"variance.R", OIIO::TypeDesc::FLOAT}, {"variance.G", OIIO::TypeDesc::FLOAT},
+      {"variance.B", OIIO::TypeDesc::FLOAT}, {"samples.count", OIIO::TypeDesc::UINT}};
   for (const auto& [name, type] : expected) {
     const int c = s.channelindex(name);
     ASSERT_GE(c, 0) << name;
@@ -101,6 +105,14 @@ TEST(FrameWriter, ExrRoundTripChannelsTypesIdsDepthMetadata) {
   std::vector<uint32_t> ids(n);
   read_channel("boneid.id", OIIO::TypeDesc::UINT, ids.data());
   EXPECT_EQ(ids, f.bone_id) << "ids must be exact (not normalised)";
+  std::vector<uint32_t> counts(n);
+  read_channel("samples.count", OIIO::TypeDesc::UINT, counts.data());
+  EXPECT_EQ(counts, f.samples) << "sample counts must be exact";
+  for (int c = 0; c < 3; ++c) {
+    std::vector<float> var(n);
+    read_channel(std::string("variance.") + "RGB"[c], OIIO::TypeDesc::FLOAT, var.data());
+    for (size_t i = 0; i < n; ++i) ASSERT_EQ(var[i], f.variance[3 * i + c]) << "variance is full float";
+  }
 
   std::vector<float> z(n), r(n), a(n), nz(n);
   read_channel("Z", OIIO::TypeDesc::FLOAT, z.data());
@@ -119,6 +131,8 @@ TEST(FrameWriter, ExrRoundTripChannelsTypesIdsDepthMetadata) {
   EXPECT_EQ(s.get_string_attribute("gt:gesture"), "one -> two");
   EXPECT_EQ(s.get_string_attribute("gt:decoded_label"), "one");
   EXPECT_EQ(s.get_int_attribute("gt:spp"), 64);
+  EXPECT_EQ(s.get_float_attribute("gt:adaptive_threshold", -1.0f), 0.0f);
+  EXPECT_EQ(s.get_float_attribute("gt:mean_spp", -1.0f), -1.0f) << "unknown mean spp is not written";
   EXPECT_EQ(s.get_int_attribute("gt:seed"), 1);
   EXPECT_EQ(s.get_string_attribute("Software"), "gesturetrace 0.1.0");
   EXPECT_NEAR(s.get_float_attribute("gt:render_seconds"), 3.25f, 1e-6);
