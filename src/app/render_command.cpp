@@ -54,6 +54,7 @@ struct RenderOptions {
   bool adaptive_given = false;
   int adaptive_min_spp = 0;
   bool adaptive_min_given = false;
+  bool noise_aovs = false;
 };
 
 void parse_resolution(const std::string& text, render::RenderSettings& s) {
@@ -114,6 +115,7 @@ int run_render(const RenderOptions& opt) {
   oo.format = io::parse_image_format(out.format, opt.format.empty() ? scene->path : "", opt.format.empty() ? "/output/format" : "--format");
   oo.exr.compression = out.compression == "dwaa" ? "dwaa:45" : out.compression;
   oo.exr.deterministic_metadata = opt.reproducible;
+  oo.exr.noise_aovs = out.noise_aovs || opt.noise_aovs;
   oo.png.bits = out.png_bits;
   oo.png.view = io::parse_view_transform(out.view);
   oo.png.exposure_stops = static_cast<float>(out.exposure);
@@ -207,6 +209,7 @@ void add_render_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--view", opt->view, "PNG view transform: srgb or filmic")->check(CLI::IsMember({"srgb", "filmic"}));
   cmd->add_option("--material-override", opt->material_override, "white-clay: one material on every mesh");
   cmd->add_flag("--skip-existing", opt->skip_existing, "keep frames already complete in the folder (resume)");
+  cmd->add_flag("--noise-aovs", opt->noise_aovs, "EXR: also write variance.R/G/B and samples.count per pixel");
   cmd->add_flag("--no-labels", opt->no_labels, "do not burn the decoded label into PNG frames");
   cmd->add_flag("--reproducible", opt->reproducible,
                 "omit wall-clock metadata (render time, date) so reruns give byte-identical files");

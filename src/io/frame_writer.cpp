@@ -115,14 +115,18 @@ void write_exr(const render::FrameBuffers& f, const FrameMetadata& meta, const E
   check_film(f, path);
   validate_exr_compression(opt.compression);
   using OIIO::TypeDesc;
-  OIIO::ImageSpec spec(f.width, f.height, 16, TypeDesc::HALF);
-  spec.channelnames = {"R",        "G",        "B",        "A",         "Z",          "N.X",
-                       "N.Y",      "N.Z",      "albedo.R", "albedo.G",  "albedo.B",   "boneid.id",
-                       "variance.R", "variance.G", "variance.B", "samples.count"};
-  spec.channelformats = {TypeDesc::HALF,  TypeDesc::HALF,  TypeDesc::HALF,  TypeDesc::HALF,
-                         TypeDesc::FLOAT, TypeDesc::HALF,  TypeDesc::HALF,  TypeDesc::HALF,
-                         TypeDesc::HALF,  TypeDesc::HALF,  TypeDesc::HALF,  TypeDesc::UINT,
-                         TypeDesc::FLOAT, TypeDesc::FLOAT, TypeDesc::FLOAT, TypeDesc::UINT};
+  std::vector<std::string> names = {"R",   "G",   "B",        "A",        "Z",        "N.X",
+                                    "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B", "boneid.id"};
+  std::vector<TypeDesc> formats = {TypeDesc::HALF, TypeDesc::HALF, TypeDesc::HALF, TypeDesc::HALF,
+                                   TypeDesc::FLOAT, TypeDesc::HALF, TypeDesc::HALF, TypeDesc::HALF,
+                                   TypeDesc::HALF, TypeDesc::HALF, TypeDesc::HALF, TypeDesc::UINT};
+  if (opt.noise_aovs) {
+    names.insert(names.end(), {"variance.R", "variance.G", "variance.B", "samples.count"});
+    formats.insert(formats.end(), {TypeDesc::FLOAT, TypeDesc::FLOAT, TypeDesc::FLOAT, TypeDesc::UINT});
+  }
+  OIIO::ImageSpec spec(f.width, f.height, static_cast<int>(names.size()), TypeDesc::HALF);
+  spec.channelnames = names;
+  spec.channelformats = formats;
   spec.alpha_channel = 3;
   spec.z_channel = 4;
   spec.attribute("compression", opt.compression);
@@ -132,9 +136,10 @@ void write_exr(const render::FrameBuffers& f, const FrameMetadata& meta, const E
   spec.attribute("worldToCamera", TypeDesc::TypeMatrix44, &w2c);
   spec.attribute("worldToNDC", TypeDesc::TypeMatrix44, &w2n);
 
-  // Natively packed pixels: 4 half + 1 float + 6 half + 1 uint32 + 3 float + 1 uint32 = 44 bytes. Written
-  // with TypeDesc::UNKNOWN so OIIO does no conversion (float into a UINT channel would be normalised).
-  constexpr size_t kPixelBytes = 4 * 2 + 4 + 6 * 2 + 4 + 3 * 4 + 4;
+  // Natively packed pixels: 4 half + 1 float + 6 half + 1 uint32 = 28 bytes (+ 3 float + 1 uint32 with the
+  // noise AOVs). Written with TypeDesc::UNKNOWN so OIIO does no conversion (float into a UINT channel would
+  // be normalised).
+  const size_t kPixelBytes = 4 * 2 + 4 + 6 * 2 + 4 + (opt.noise_aovs ? 3 * 4 + 4 : 0);
   const size_t n = static_cast<size_t>(f.width) * static_cast<size_t>(f.height);
   std::vector<unsigned char> packed(n * kPixelBytes);
   for (size_t i = 0; i < n; ++i) {
@@ -158,6 +163,7 @@ void write_exr(const render::FrameBuffers& f, const FrameMetadata& meta, const E
     const uint32_t id = f.bone_id[i];
     std::memcpy(p, &id, 4);
     p += 4;
+    if (!opt.noise_aovs) continue;
     for (int c = 0; c < 3; ++c) {
       float v = f.variance[3 * i + c];
       if (!std::isfinite(v)) v = 0.0f;

@@ -45,6 +45,9 @@ struct ExrOptions {
   std::string compression = "zip";
   // Omit wall-clock values (DateTime, render time) so identical pixels give byte-identical files.
   bool deterministic_metadata = false;
+  // Also write variance.R/G/B (float) and samples.count (uint): the noise of each pixel, for noise-aware
+  // comparisons and adaptive-sampling diagnostics. Off by default: noisy floats double the file size.
+  bool noise_aovs = false;
 };
 // Validates an EXR compression name; throws InputError(file, where, ...) naming the accepted ones.
 void validate_exr_compression(const std::string& compression, const std::string& file = "",

@@ -48,7 +48,7 @@ OutputSettings parse_output(const nlohmann::json& doc, const std::string& file) 
   const auto& j = doc["output"];
   const std::string p = "/output";
   if (!j.is_object()) throw InputError(file, p, "expected an object");
-  reject_unknown_keys(j, {"folder", "name", "format", "png_bits", "view", "exposure", "compression", "labels"}, file, p);
+  reject_unknown_keys(j, {"folder", "name", "format", "png_bits", "view", "exposure", "compression", "labels", "noise_aovs"}, file, p);
   if (j.contains("folder")) o.folder = resolve_relative(file, require_string(j, "folder", file, p));
   if (j.contains("name")) o.name = require_string(j, "name", file, p);
   if (o.name.find('/') != std::string::npos) throw InputError(file, p + "/name", "a file name, not a path");
@@ -78,6 +78,10 @@ OutputSettings parse_output(const nlohmann::json& doc, const std::string& file) 
   if (j.contains("labels")) {
     if (!j["labels"].is_boolean()) throw InputError(file, p + "/labels", "expected true or false");
     o.burn_labels = j["labels"].get<bool>();
+  }
+  if (j.contains("noise_aovs")) {
+    if (!j["noise_aovs"].is_boolean()) throw InputError(file, p + "/noise_aovs", "expected true or false");
+    o.noise_aovs = j["noise_aovs"].get<bool>();
   }
   return o;
 }

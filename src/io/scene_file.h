@@ -24,6 +24,7 @@ struct OutputSettings {
   std::string view = "srgb";          // PNG view transform: srgb | filmic
   double exposure = 0.0;              // stops, PNG only
   std::string compression = "zip";    // EXR: zip | dwaa
+  bool noise_aovs = false;             // EXR: also write variance.RGB and samples.count
   bool burn_labels = true;            // decoded label drawn below the hand in PNG frames
 };
 

@@ -75,7 +75,9 @@ TEST(FrameWriter, ExrRoundTripChannelsTypesIdsDepthMetadata) {
   const fs::path d = fresh_dir("exr");
   const FrameBuffers f = test_film();
   const fs::path p = d / "t.0017.exr";
-  write_exr(f, test_meta(), ExrOptions{}, p);
+  ExrOptions opt;
+  opt.noise_aovs = true;
+  write_exr(f, test_meta(), opt, p);
 
   auto in = OIIO::ImageInput::open(p.string());
   ASSERT_TRUE(in) << OIIO::geterror();
@@ -145,6 +147,17 @@ TEST(FrameWriter, ExrRoundTripChannelsTypesIdsDepthMetadata) {
   EXPECT_FLOAT_EQ(m[14], -0.45f);
   EXPECT_FLOAT_EQ(static_cast<const float*>(w2n->data())[11], 1.0f);
   EXPECT_FALSE(fs::exists(d / (".t.0017.exr.tmp." + std::to_string(::getpid()))));
+}
+
+TEST(FrameWriter, NoiseAovsAreOptIn) {
+  const fs::path d = fresh_dir("noise");
+  write_exr(test_film(), test_meta(), ExrOptions{}, d / "plain.exr");
+  auto in = OIIO::ImageInput::open((d / "plain.exr").string());
+  ASSERT_TRUE(in);
+  EXPECT_EQ(in->spec().nchannels, 12);
+  EXPECT_LT(in->spec().channelindex("variance.R"), 0);
+  EXPECT_LT(in->spec().channelindex("samples.count"), 0);
+  EXPECT_GE(in->spec().channelindex("boneid.id"), 0);
 }
 
 TEST(FrameWriter, DeterministicExrIsByteIdenticalAndOmitsWallClock) {
