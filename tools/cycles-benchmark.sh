@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # gesturetrace vs Blender Cycles on the SAME exported animation (issue 5): wall time per frame and image
 # agreement (each renderer against a 16x-spp reference of its own; the two renderers against each other
-# on a Lambertian version of the scene with identical lights). Prints a Markdown table; raw numbers in
-# OUT/results.json. Usage:
+# on a Lambertian version of the scene with identical lights), then at EQUAL QUALITY: Cycles at --eq-spp
+# (fixed, no adaptive sampling) against gesturetrace with adaptive sampling at the largest noise threshold
+# whose error against its own reference is no worse than Cycles' against its own (both metrics), timed
+# over the whole sequence. Prints Markdown tables; raw numbers in OUT/results.json. Usage:
 #   tools/cycles-benchmark.sh [--build DIR] [--out DIR] [--scene FILE] [--spp N] [--frames 1-24]
 #                             [--ref-frames 1,12] [--ref-factor 16] [--threads 2] [--resolution 640x480]
+#                             [--eq-spp 16 (0 = skip)] [--eq-ref-spp 256] [--eq-min-spp 8]
 set -euo pipefail
 
 here="$(cd "$(dirname "$0")/.." && pwd)"
@@ -17,6 +20,9 @@ ref_frames="1,12"
 ref_factor=16
 threads=2
 resolution="640x480"
+eq_spp=16
+eq_ref_spp=256
+eq_min_spp=0  # 0: eq_spp / 2
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --build) build="$2"; shift 2 ;;
@@ -28,7 +34,10 @@ while [[ $# -gt 0 ]]; do
     --ref-factor) ref_factor="$2"; shift 2 ;;
     --threads) threads="$2"; shift 2 ;;
     --resolution) resolution="$2"; shift 2 ;;
-    -h|--help) sed -n 2,8p "$0"; exit 0 ;;
+    --eq-spp) eq_spp="$2"; shift 2 ;;
+    --eq-ref-spp) eq_ref_spp="$2"; shift 2 ;;
+    --eq-min-spp) eq_min_spp="$2"; shift 2 ;;
+    -h|--help) sed -n 2,11p "$0"; exit 0 ;;
     *) echo "cycles-benchmark: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -45,6 +54,7 @@ log="$out/log.txt"
 ref_spp=$((spp * ref_factor))
 max_depth=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1])).get('render',{}).get('max_depth',8))" "$scene")
 seed=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1])).get('render',{}).get('seed',1))" "$scene")
+ref_seed=$((seed + 7919))  # references use other sample sets: a test image must not share samples with its reference
 glb="$out/benchmark.glb"
 "$gt" export "$scene" -o "$glb" --resolution "$resolution" 2>>"$log"
 
@@ -79,13 +89,13 @@ cy_render cycles-startup 1 1
 gt_render gt "$spp" "$frames"
 cy_render cycles "$spp" "$frames"
 # Untimed renders (references, Lambertian versions): one gesturetrace and one Blender job side by side.
-( gt_render gt-ref "$ref_spp" "$ref_frames"
+( gt_render gt-ref "$ref_spp" "$ref_frames" --seed "$ref_seed"
   gt_render gt-lambert "$spp" "$ref_frames" --material-override white-clay
-  gt_render gt-lambert-ref "$ref_spp" "$ref_frames" --material-override white-clay ) &
+  gt_render gt-lambert-ref "$ref_spp" "$ref_frames" --material-override white-clay --seed "$ref_seed" ) &
 gt_job=$!
-cy_render cycles-ref "$ref_spp" "$ref_frames"
+cy_render cycles-ref "$ref_spp" "$ref_frames" --seed "$ref_seed"
 cy_render cycles-lambert "$spp" "$ref_frames" --lambert --albedo 0.8
-cy_render cycles-lambert-ref "$ref_spp" "$ref_frames" --lambert --albedo 0.8
+cy_render cycles-lambert-ref "$ref_spp" "$ref_frames" --lambert --albedo 0.8 --seed "$ref_seed"
 wait "$gt_job"
 
 # Image agreement per key frame. gesturetrace names frames by the scene's output.name pattern.
@@ -107,6 +117,55 @@ for f in "${keys[@]}"; do
     echo "{\"label\": \"$label\", \"frame\": $f, \"m\": $("$agree" "$fa" "$fb")}" >>"$out/agreement.jsonl"
   done
 done
+
+# --- Equal quality ------------------------------------------------------------------------------
+# Mean over the key frames of one image_agreement metric of A against B (gt or cy frame naming each).
+metric() {  # a kind_a b kind_b key
+  local a="$1" ka="$2" b="$3" kb="$4" key="$5" f fa fb vals=()
+  for f in "${keys[@]}"; do
+    if [[ "$ka" == gt ]]; then fa=$(gt_frame "$a" "$f"); else fa=$(cy_frame "$a" "$f"); fi
+    if [[ "$kb" == gt ]]; then fb=$(gt_frame "$b" "$f"); else fb=$(cy_frame "$b" "$f"); fi
+    vals+=("$("$agree" "$fa" "$fb" | "$py" -c "import json,sys; print(json.load(sys.stdin)['$key'])")")
+  done
+  "$py" -c "import sys; v=[float(x) for x in sys.argv[1:]]; print(sum(v)/len(v))" "${vals[@]}"
+}
+eq_row() {  # label spp threshold name_of_gt_or_cycles_render kind reference
+  local r d
+  r=$(metric "$4" "$5" "$6" "$5" rel_rmse)
+  d=$(metric "$4" "$5" "$6" "$5" mean_rel_diff)
+  echo "{\"label\": \"$1\", \"spp\": $2, \"threshold\": $3, \"rel_rmse\": $r, \"mean_rel_diff\": $d}" >>"$out/equal-quality.jsonl"
+  echo "$r $d"
+}
+: >"$out/equal-quality.jsonl"
+if [[ "$eq_spp" -gt 0 ]]; then
+  echo "cycles-benchmark: equal quality: Cycles $eq_spp spp vs gesturetrace adaptive (references $eq_ref_spp spp)" >&2
+  ( gt_render gt-eq-ref "$eq_ref_spp" "$ref_frames" --seed "$ref_seed" ) &
+  gt_job=$!
+  cy_render cycles-eq-ref "$eq_ref_spp" "$ref_frames" --seed "$ref_seed"
+  wait "$gt_job"
+  cy_render cycles-eq "$eq_spp" "$frames"
+  read -r cy_rmse cy_mrd < <(eq_row cycles "$eq_spp" 0 cycles-eq cy cycles-eq-ref)
+  # gesturetrace at Cycles' spp without adaptive sampling: the same-spp noise at this level.
+  gt_render gt-eq-fixed "$eq_spp" "$ref_frames"
+  eq_row gt-fixed "$eq_spp" 0 gt-eq-fixed gt gt-eq-ref >/dev/null
+  # The largest threshold (fewest samples) that matches Cycles' error on both metrics; max spp 4x Cycles'.
+  eq_max=$((eq_spp * 4))
+  [[ "$eq_min_spp" -gt 0 ]] || eq_min_spp=$(( eq_spp / 2 > 2 ? eq_spp / 2 : 2 ))
+  chosen=""
+  for t in 0.05 0.035 0.025 0.018 0.013 0.009 0.0065 0.0045; do
+    gt_render "gt-eq-cal-$t" "$eq_max" "$ref_frames" --adaptive "$t" --adaptive-min-spp "$eq_min_spp"
+    read -r r d < <(eq_row gt-adaptive "$eq_max" "$t" "gt-eq-cal-$t" gt gt-eq-ref)
+    if "$py" -c "import sys; a=[float(x) for x in sys.argv[1:]]; sys.exit(0 if a[0] <= a[2] and a[1] <= a[3] else 1)" \
+         "$r" "$d" "$cy_rmse" "$cy_mrd"; then
+      chosen="$t"
+      break
+    fi
+  done
+  if [[ -n "$chosen" ]]; then
+    gt_render gt-eq "$eq_max" "$frames" --adaptive "$chosen" --adaptive-min-spp "$eq_min_spp"
+    echo "{\"label\": \"chosen\", \"spp\": $eq_max, \"min_spp\": $eq_min_spp, \"threshold\": $chosen}" >>"$out/equal-quality.jsonl"
+  fi
+fi
 
 "$py" - "$out" "$spp" "$ref_spp" "$resolution" "$threads" <<'EOF'
 import json, re, sys, os, statistics as st
@@ -130,6 +189,12 @@ res_ = {"spp": int(spp), "ref_spp": int(ref_spp), "resolution": res, "threads": 
         "gt_cpu_s": cpu("gt"), "cycles_cpu_s": cpu("cycles"), "gt_startup_cpu_s": cpu("gt-startup"),
         "cycles_startup_cpu_s": cpu("cycles-startup"), "load_average": os.getloadavg(),
         "agreement": agg}
+eqrows = [json.loads(l) for l in open(f"{out}/equal-quality.jsonl")]
+res_["equal_quality"] = eqrows
+chosen = [r for r in eqrows if r["label"] == "chosen"]
+if chosen:
+    res_["gt_eq_frame_s"] = gt_times("gt-eq"); res_["cycles_eq_frame_s"] = cy_times("cycles-eq")
+    res_["gt_eq_cpu_s"] = cpu("gt-eq"); res_["cycles_eq_cpu_s"] = cpu("cycles-eq")
 json.dump(res_, open(f"{out}/results.json", "w"), indent=1)
 print(f"| {res}, {spp} spp, {threads} threads, {len(gt)} frames | gesturetrace | Blender Cycles 3.4 |")
 print("|---|---|---|")
@@ -149,4 +214,25 @@ print(f"| Lambertian, gesturetrace vs Cycles at {ref_spp} spp: mean rel. diff | 
 print(f"| Lambertian, gesturetrace vs Cycles at {ref_spp} spp: rel. RMSE | {mean('lambert-gt-vs-cycles','rel_rmse'):.4f} | |")
 print(f"| Lambertian, mean level ratio gesturetrace / Cycles | {mean('lambert-gt-vs-cycles','mean_ratio'):.4f} | |")
 print(f"| Lambertian, gesturetrace vs Cycles at {spp} spp: mean rel. diff | {mean('lambert-gt-vs-cycles-lowspp','mean_rel_diff'):.4f} | |")
+if eqrows:
+    cyr = next(r for r in eqrows if r["label"] == "cycles")
+    fixed = next(r for r in eqrows if r["label"] == "gt-fixed")
+    print()
+    print(f"| equal quality, {res}, {threads} threads | gesturetrace | Blender Cycles 3.4 |")
+    print("|---|---|---|")
+    for r in eqrows:
+        if r["label"] == "gt-adaptive":
+            print(f"| calibration (key frames): adaptive {r['threshold']}, max {r['spp']} spp: rel. RMSE / mean rel. diff | {r['rel_rmse']:.4f} / {r['mean_rel_diff']:.4f} | |")
+    print(f"| fixed {fixed['spp']} spp: rel. RMSE / mean rel. diff vs own reference | {fixed['rel_rmse']:.4f} / {fixed['mean_rel_diff']:.4f} | {cyr['rel_rmse']:.4f} / {cyr['mean_rel_diff']:.4f} |")
+    if chosen:
+        c = chosen[0]
+        cal = next(r for r in eqrows if r["label"] == "gt-adaptive" and r["threshold"] == c["threshold"])
+        ge, ce = gt_times("gt-eq"), cy_times("cycles-eq")
+        print(f"| settings ({len(ge)} frames) | adaptive {c['threshold']}, {c['min_spp']}-{c['spp']} spp | {cyr['spp']} spp fixed |")
+        print(f"| rel. RMSE / mean rel. diff vs own reference | {cal['rel_rmse']:.4f} / {cal['mean_rel_diff']:.4f} | {cyr['rel_rmse']:.4f} / {cyr['mean_rel_diff']:.4f} |")
+        print(f"| mean wall s/frame (render loop) | {st.mean(ge):.2f} | {st.mean(ce):.2f} |")
+        print(f"| whole process CPU s / frame | {cpu('gt-eq')/len(ge):.2f} | {cpu('cycles-eq')/len(ce):.2f} |")
+        print(f"| ratio Cycles / gesturetrace at equal quality | wall {st.mean(ce)/st.mean(ge):.2f}, CPU {(cpu('cycles-eq')/len(ce))/(cpu('gt-eq')/len(ge)):.2f} | |")
+    else:
+        print("| no adaptive threshold down to 0.0045 matched Cycles' error | | |")
 EOF

@@ -55,6 +55,8 @@ struct RenderOptions {
   int adaptive_min_spp = 0;
   bool adaptive_min_given = false;
   bool noise_aovs = false;
+  long long seed = 0;
+  bool seed_given = false;
 };
 
 void parse_resolution(const std::string& text, render::RenderSettings& s) {
@@ -84,6 +86,11 @@ int run_render(const RenderOptions& opt) {
     if (opt.spp < 1 || opt.spp > 1 << 20)
       throw InputError("", "--spp", "expected 1 .. 1048576 samples per pixel, got " + std::to_string(opt.spp));
     settings.spp = opt.spp;
+  }
+  if (opt.seed_given) {
+    if (opt.seed < 0 || opt.seed > 4294967295LL)
+      throw InputError("", "--seed", "expected 0 .. 4294967295, got " + std::to_string(opt.seed));
+    settings.seed = static_cast<uint32_t>(opt.seed);
   }
   if (opt.adaptive_given) {
     if (!(opt.adaptive_threshold >= 0 && opt.adaptive_threshold <= 1))
@@ -198,6 +205,7 @@ void add_render_command(CLI::App& app, int& exit_code) {
   cmd->add_option("-o,--output", opt->out, "output folder (default: the scene's output.folder)");
   cmd->add_option("--frames", opt->frames, "frames: N, A-B, A-BxS or A-B:S, comma lists (default: all)");
   cmd->add_option("--spp", opt->spp, "samples per pixel (overrides the scene)");
+  cmd->add_option("--seed", opt->seed, "sampler seed (overrides the scene's render.seed)");
   cmd->add_option("--adaptive", opt->adaptive_threshold,
                   "adaptive sampling: stop a pixel when its display-value standard error is below this (e.g. "
                   "0.004; 0 = off; --spp is then the maximum)");
@@ -217,6 +225,7 @@ void add_render_command(CLI::App& app, int& exit_code) {
   cmd->callback([opt, cmd, &exit_code]() {
     opt->spp_given = cmd->count("--spp") > 0;
     opt->adaptive_given = cmd->count("--adaptive") > 0;
+    opt->seed_given = cmd->count("--seed") > 0;
     opt->adaptive_min_given = cmd->count("--adaptive-min-spp") > 0;
     exit_code = run_render(*opt);
   });

@@ -164,6 +164,7 @@ csv 1e999                    | huge.csv: line 2                              | d
 csv missing file             | $W/absent.csv                                 | decode $W/absent.csv -o $W/out.csv
 cli spp 0                    | --spp                                         | render $W/good.json -o $W/out --spp 0
 cli spp -4                   | --spp                                         | render $W/good.json -o $W/out --spp -4
+cli seed -1                  | --seed                                        | render $W/good.json -o $W/out --seed -1
 cli adaptive -1              | --adaptive                                    | render $W/good.json -o $W/out --adaptive -1
 cli adaptive min spp 1       | --adaptive-min-spp                            | render $W/good.json -o $W/out --adaptive 0.01 --adaptive-min-spp 1
 cli resolution 100000x100000 | --resolution                                  | render $W/good.json -o $W/out --resolution 100000x100000
