@@ -120,6 +120,24 @@ TracingScene::TracingScene(const EmbreeDevice& device, const SceneGeometry& geom
     rtcCommitScene(scene.get());
     device.check(("building BVH of mesh '" + mesh.name + "'").c_str());
     mesh_scenes_.push_back(std::move(scene));
+
+    ShadingMesh sm;
+    sm.normals = mesh.normals.size() == mesh.positions.size();
+    const bool has_material = mesh.material >= 0 && mesh.material < static_cast<int>(geometry.materials.size());
+    const Material* mat = has_material ? &geometry.materials[mesh.material] : nullptr;
+    const bool textured = mat && (mat->base_color_texture >= 0 || mat->metallic_roughness_texture >= 0 ||
+                                  mat->normal_texture >= 0 || mat->emissive_texture >= 0);
+    sm.uvs = textured && mesh.uvs.size() == mesh.positions.size();
+    sm.tangents = mat && mat->normal_texture >= 0 && mesh.tangents.size() == mesh.positions.size();
+    sm.tri.resize(mesh.indices.size() * 6);
+    for (size_t k = 0; k < mesh.indices.size(); ++k) {
+      const uint32_t idx = mesh.indices[k];
+      float* d = &sm.tri[6 * k];
+      const Imath::V3f& p = mesh.positions[idx];
+      const Imath::V3f n = sm.normals ? mesh.normals[idx] : Imath::V3f(0, 0, 0);
+      d[0] = p.x, d[1] = p.y, d[2] = p.z, d[3] = n.x, d[4] = n.y, d[5] = n.z;
+    }
+    shading_.push_back(std::move(sm));
   }
 
   top_ = EmbreeScene(rtcNewScene(dev));
@@ -199,23 +217,14 @@ Affine3f TracingScene::instance_transform(int inst, float time) const {
   return a;
 }
 
-float TracingScene::object_area(int mesh, unsigned prim) const {
-  const Mesh& m = geometry_.meshes[mesh];
-  const Imath::V3f& a = m.positions[m.indices[3 * prim]];
-  const Imath::V3f& b = m.positions[m.indices[3 * prim + 1]];
-  const Imath::V3f& c = m.positions[m.indices[3 * prim + 2]];
-  return 0.5f * (b - a).cross(c - a).length();
-}
 
 SurfacePoint TracingScene::surface_point(int inst, unsigned prim, float b1, float b2, float time) const {
   const MeshInstance& mi = geometry_.instances[inst];
-  const Mesh& m = geometry_.meshes[mi.mesh];
+  const ShadingMesh& sm = shading_[mi.mesh];
   const Affine3f xf = instance_transform(inst, time);
-  const uint32_t i0 = m.indices[3 * prim], i1 = m.indices[3 * prim + 1], i2 = m.indices[3 * prim + 2];
+  const float* t = &sm.tri[18 * static_cast<size_t>(prim)];
   const float b0 = 1.0f - b1 - b2;
-  const Imath::V3f& p0 = m.positions[i0];
-  const Imath::V3f& p1 = m.positions[i1];
-  const Imath::V3f& p2 = m.positions[i2];
+  const Imath::V3f p0(t[0], t[1], t[2]), p1(t[6], t[7], t[8]), p2(t[12], t[13], t[14]);
   SurfacePoint sp;
   sp.p = xf.point(p0 * b0 + p1 * b1 + p2 * b2);
   const Imath::V3f ng_obj = (p1 - p0).cross(p2 - p0);
@@ -224,17 +233,21 @@ SurfacePoint TracingScene::surface_point(int inst, unsigned prim, float b1, floa
   const float world_len = ng.length();
   sp.area_scale = obj_len > 0 ? world_len / obj_len : 1.0f;
   sp.ng = world_len > 0 ? ng / world_len : Imath::V3f(0, 0, 1);
-  if (m.normals.size() == m.positions.size()) {
-    Imath::V3f n = xf.normal(m.normals[i0] * b0 + m.normals[i1] * b1 + m.normals[i2] * b2);
+  if (sm.normals) {
+    const Imath::V3f n0(t[3], t[4], t[5]), n1(t[9], t[10], t[11]), n2(t[15], t[16], t[17]);
+    Imath::V3f n = xf.normal(n0 * b0 + n1 * b1 + n2 * b2);
     const float len = n.length();
     sp.n = len > 0 ? n / len : sp.ng;
   } else {
     sp.n = sp.ng;
   }
-  if (m.uvs.size() == m.positions.size()) sp.uv = m.uvs[i0] * b0 + m.uvs[i1] * b1 + m.uvs[i2] * b2;
-  if (m.tangents.size() == m.positions.size()) {
-    const Imath::V4f t = m.tangents[i0] * b0 + m.tangents[i1] * b1 + m.tangents[i2] * b2;
-    Imath::V3f tw = xf.vector(Imath::V3f(t.x, t.y, t.z));
+  if (!sm.uvs && !sm.tangents) return sp;  // the material reads neither (no textures)
+  const Mesh& m = geometry_.meshes[mi.mesh];
+  const uint32_t i0 = m.indices[3 * prim], i1 = m.indices[3 * prim + 1], i2 = m.indices[3 * prim + 2];
+  if (sm.uvs) sp.uv = m.uvs[i0] * b0 + m.uvs[i1] * b1 + m.uvs[i2] * b2;
+  if (sm.tangents) {
+    const Imath::V4f tg = m.tangents[i0] * b0 + m.tangents[i1] * b1 + m.tangents[i2] * b2;
+    Imath::V3f tw = xf.vector(Imath::V3f(tg.x, tg.y, tg.z));
     const float len = tw.length();
     if (len > 0) {
       tw /= len;
@@ -242,6 +255,12 @@ SurfacePoint TracingScene::surface_point(int inst, unsigned prim, float b1, floa
     }
   }
   return sp;
+}
+
+float TracingScene::object_area(int mesh, unsigned prim) const {
+  const float* t = &shading_[mesh].tri[18 * static_cast<size_t>(prim)];
+  const Imath::V3f a(t[0], t[1], t[2]), b(t[6], t[7], t[8]), c(t[12], t[13], t[14]);
+  return 0.5f * (b - a).cross(c - a).length();
 }
 
 }  // namespace gt::render

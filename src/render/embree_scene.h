@@ -80,6 +80,14 @@ class TracingScene {
   std::vector<EmbreeGeometry> instances_;
   std::vector<int> steps_;
   std::vector<Affine3f> static_xf_;  // valid when steps_ == 1
+  // Per mesh, what surface_point reads at a hit, laid out for few cache misses: per triangle its three
+  // vertices' positions and normals (18 floats, so one hit touches one or two cache lines instead of
+  // the index, position and normal arrays), and whether the material reads UVs / tangents at all.
+  struct ShadingMesh {
+    std::vector<float> tri;  // 18 per triangle: p0 n0 p1 n1 p2 n2 (n = 0 when the mesh has no normals)
+    bool normals = false, uvs = false, tangents = false;
+  };
+  std::vector<ShadingMesh> shading_;
   EmbreeScene top_;
 };
 
