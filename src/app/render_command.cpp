@@ -140,6 +140,8 @@ int run_render(const RenderOptions& opt) {
   for (int f : frames)
     if (opt.skip_existing && writer.exists(f)) progress.frame_skipped(f);
   if (todo.empty()) {
+    // Nothing to render, but a run killed before its last merge left labels.csv/json behind the rows.
+    if (!sidecar.rows().empty()) sidecar.rebuild();
     progress.finish();
     return kExitOk;
   }
@@ -153,6 +155,23 @@ int run_render(const RenderOptions& opt) {
 
   int failed = 0;
   render::FrameBuffers fb;
+  // labels.csv/json are merged from the per-frame rows at most every few seconds and at the end, so a
+  // 2000-frame run does not re-read every row after every frame. The rows are the truth: any later run
+  // (or a kill before the final merge) rebuilds the merged files from them.
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point last_merge = Clock::now();
+  bool merge_pending = false;
+  auto merge_labels = [&] {
+    if (!merge_pending) return;
+    try {
+      sidecar.rebuild();
+      merge_pending = false;
+    } catch (const std::exception& e) {
+      ++failed;
+      progress.message(std::string("labels: ") + e.what());
+    }
+    last_merge = Clock::now();
+  };
   for (int f : todo) {
     if (g_interrupted.load()) break;
     const auto t0 = std::chrono::steady_clock::now();
@@ -180,13 +199,16 @@ int run_render(const RenderOptions& opt) {
       row.decoded_label = labels[f].label;
       row.snapshot = labels[f].snapshot;
       row.fingers_matched = labels[f].fingers_matched;
-      sidecar.record(row);
+      sidecar.record(row, /*rebuild_merged=*/false);
+      merge_pending = true;
+      if (Clock::now() - last_merge > std::chrono::seconds(5)) merge_labels();
       progress.frame_done(f, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     } catch (const std::exception& e) {
       ++failed;
       progress.message("frame " + std::to_string(f) + " failed: " + e.what());
     }
   }
+  merge_labels();
   progress.finish();
   if (g_interrupted.load()) {
     io::remove_stray_temp_files(writer.folder(), io::StrayScope::kThisProcess);

@@ -100,12 +100,12 @@ std::string labels_csv(const std::vector<LabelRow>& rows) {
   return s;
 }
 
-void LabelsSidecar::record(const LabelRow& row) const {
+void LabelsSidecar::record(const LabelRow& row, bool rebuild_merged) const {
   std::error_code ec;
   fs::create_directories(folder_ / ".labels", ec);
   if (ec) throw std::runtime_error((folder_ / ".labels").string() + ": cannot create: " + ec.message());
   write_text_atomically(row_path(row.frame), to_json(row).dump(1) + "\n");
-  rebuild();
+  if (rebuild_merged) rebuild();
 }
 
 std::vector<LabelRow> LabelsSidecar::rows() const {

@@ -24,8 +24,10 @@ class LabelsSidecar {
  public:
   explicit LabelsSidecar(std::filesystem::path folder);
 
-  // Writes .labels/<frame>.json atomically, then rebuild(). Re-recording a frame replaces its row.
-  void record(const LabelRow& row) const;
+  // Writes .labels/<frame>.json atomically, then (if rebuild_merged) rebuild(). Re-recording a frame
+  // replaces its row. A long run passes false for most frames and rebuilds now and then and at the end:
+  // rebuild() reads every row, so rebuilding after each frame makes a run O(frames^2).
+  void record(const LabelRow& row, bool rebuild_merged = true) const;
 
   // Rewrites labels.csv and labels.json atomically from every row in .labels/, sorted by frame.
   // Holds an flock on .labels/.lock so concurrent workers on one folder cannot lose each other's rows.
