@@ -65,6 +65,20 @@ TEST(LabelsSidecar, OrderAndRunSplitDoNotChangeBytes) {
   EXPECT_EQ(read_all(b / "labels.csv"), csv);
 }
 
+// Deferred merging (the render command merges every few seconds): rows recorded without a merge leave
+// the merged files untouched until rebuild(), which then gives the bytes of merging after every row.
+TEST(LabelsSidecar, DeferredMergeGivesTheSameBytes) {
+  const auto rows = sample_rows();
+  const fs::path a = fresh_dir("eager"), b = fresh_dir("deferred");
+  for (const auto& r : rows) LabelsSidecar(a).record(r);
+  for (const auto& r : rows) LabelsSidecar(b).record(r, /*rebuild_merged=*/false);
+  EXPECT_FALSE(fs::exists(b / "labels.csv"));
+  EXPECT_EQ(LabelsSidecar(b).rows(), rows);
+  LabelsSidecar(b).rebuild();
+  EXPECT_EQ(read_all(a / "labels.csv"), read_all(b / "labels.csv"));
+  EXPECT_EQ(read_all(a / "labels.json"), read_all(b / "labels.json"));
+}
+
 TEST(LabelsSidecar, CsvLayoutAndQuoting) {
   LabelRow r;
   r.frame = 3;
