@@ -293,6 +293,14 @@ bool Bsdf::sample(float u_lobe, const Imath::V2f& u, BsdfSample& out) const {
   return true;
 }
 
+bool Bsdf::sample(const Imath::V2f& u, BsdfSample& out) const {
+  constexpr float kBelowOne = 0.99999994f;
+  float x;
+  if (u.x < spec_weight_) x = u.x / spec_weight_;
+  else x = spec_weight_ < 1.0f ? (u.x - spec_weight_) / (1.0f - spec_weight_) : 0.0f;
+  return sample(u.x, Imath::V2f(std::clamp(x, 0.0f, kBelowOne), u.y), out);
+}
+
 V3f Bsdf::albedo() const {
   const float m = std::clamp(s_.metallic, 0.0f, 1.0f);
   const float eb_o = lookup2(tables().eb, wo_local_.z, table_r_);

@@ -29,6 +29,10 @@ class Bsdf {
   float pdf(const Imath::V3f& wi) const;
   // u_lobe picks the lobe, u the direction; false if no valid direction (weight zero).
   bool sample(float u_lobe, const Imath::V2f& u, BsdfSample& out) const;
+  // The same distribution from one 2-D point: u.x picks the lobe and, rescaled within the lobe's share,
+  // becomes the first coordinate of the direction sample (Cycles and pbrt-v4 reuse the lobe choice the
+  // same way), so a stratified point set stays stratified within each lobe.
+  bool sample(const Imath::V2f& u, BsdfSample& out) const;
 
   // Hemispherical albedo estimate used for the albedo AOV (base colour for dielectrics).
   Imath::V3f albedo() const;

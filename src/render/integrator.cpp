@@ -147,15 +147,16 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
     }
     if (fl.terminates_paths || depth + 1 > settings_.max_depth) break;
 
-    sampler.set_dimension(3 + 4 * static_cast<uint32_t>(depth));
-    const Imath::V2f u_pick = sampler.next_2d();  // x: light selection, y: BSDF lobe
+    // Three pairs per vertex. The light and the BSDF lobe are each picked by the first coordinate of
+    // their pair, which is then rescaled and reused (LightSet::sample, Bsdf::sample with one 2-D point).
+    sampler.set_dimension(3 + 3 * static_cast<uint32_t>(depth));
     const Imath::V2f u_light = sampler.next_2d();
     const Imath::V2f u_bsdf = sampler.next_2d();
     const Imath::V2f u_rr = sampler.next_2d();
 
     // Next-event estimation.
     LightSample ls;
-    if (lights_.sample(sp.p, u_pick.x, u_light, time, ls) &&
+    if (lights_.sample(sp.p, u_light, time, ls) &&
         (ls.delta || settings_.strategy != SamplingStrategy::BsdfOnly)) {
       float bsdf_pdf;
       const Imath::V3f f = bsdf.eval(ls.wi, bsdf_pdf);
@@ -178,7 +179,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
 
     // BSDF sampling for the next vertex.
     BsdfSample bs;
-    if (!bsdf.sample(u_pick.y, u_bsdf, bs) || !(bs.pdf > 0)) break;
+    if (!bsdf.sample(u_bsdf, bs) || !(bs.pdf > 0)) break;
     beta *= bs.weight;
     if (!(max_component(beta) > 0) || !std::isfinite(beta.x + beta.y + beta.z)) break;
     prev_bsdf_pdf = bs.pdf;

@@ -145,6 +145,13 @@ bool LightSet::sample(const Imath::V3f& p, float u_select, const Imath::V2f& u, 
   return out.radiance.x > 0 || out.radiance.y > 0 || out.radiance.z > 0;
 }
 
+bool LightSet::sample(const Imath::V3f& p, const Imath::V2f& u, float time, LightSample& out) const {
+  if (count_ == 0) return false;
+  float pmf, x;
+  select_.sample_discrete(u.x, &pmf, &x);
+  return sample(p, u.x, Imath::V2f(x, u.y), time, out);
+}
+
 Imath::V3f LightSet::emitted(int inst, const SurfacePoint& sp, const Imath::V3f& wo) const {
   const SceneGeometry& g = scene_.geometry();
   const Material& m = material_of(g, inst);

@@ -75,9 +75,9 @@ TEST(AdaptiveSampling, OffTakesEverySampleAndReportsVariance) {
 // The variance AOV is the i.i.d. estimate s^2 / n of the variance of the pixel mean. Calibration: a
 // 1-spp pixel IS one sample, so two independent 1-spp renders (different seeds) must differ by
 // E[(a - b)^2] = 2 sigma^2, with sigma^2 = n x AOV of a 64-spp render: within 15% summed over all pixels
-// and channels (measured ~1.0). Owen-scrambled Sobol converges faster than i.i.d. sampling, so for
+// and channels (measured 1.00). Owen-scrambled Sobol converges faster than i.i.d. sampling, so for
 // many samples the AOV is an upper bound: at 32 spp the measured squared difference is at most 1.1 x
-// the prediction (measured 0.11: the real error is about a third of the AOV's standard error).
+// the prediction (measured 0.108: the real error is about a third of the AOV's standard error).
 double squared_difference(const FrameBuffers& a, const FrameBuffers& b) {
   double s = 0;
   for (size_t i = 0; i < a.samples.size(); ++i)

@@ -163,7 +163,8 @@ struct ChiSquareResult {
   double mass;  // integral of pdf over the sphere
 };
 
-ChiSquareResult chi_square(const Bsdf& bsdf, const Binning& bin, int samples, uint32_t seed) {
+// one_point: sample with Bsdf::sample(V2f) (the lobe choice rescaled and reused), as the integrator does.
+ChiSquareResult chi_square(const Bsdf& bsdf, const Binning& bin, int samples, uint32_t seed, bool one_point = false) {
   const int n = bin.nx * bin.ny;
   std::vector<double> observed(n, 0.0), expected(n, 0.0);
   const double dx = (bin.x1 - bin.x0) / bin.nx, dy = (bin.y1 - bin.y0) / bin.ny;
@@ -172,7 +173,7 @@ ChiSquareResult chi_square(const Bsdf& bsdf, const Binning& bin, int samples, ui
     const float ul = rng.next();
     const Imath::V2f u(rng.next(), rng.next());
     BsdfSample s;
-    if (!bsdf.sample(ul, u, s)) continue;
+    if (!(one_point ? bsdf.sample(Imath::V2f(ul, u.y), s) : bsdf.sample(ul, u, s))) continue;
     double x, y;
     bin.to_xy(s.wi, x, y);
     const int ix = std::clamp(int((x - bin.x0) / dx), 0, bin.nx - 1);
@@ -253,6 +254,28 @@ TEST(BsdfChiSquare, SampleMatchesPdf) {
     }
   }
   std::printf("chi2: %d tests, Sidak threshold %.2e, smallest p %.4f\n", tests, alpha, min_p);
+}
+
+// The 2-D form that reuses the rescaled lobe choice must draw the same distribution: the configurations
+// that mix a specular and a diffuse lobe, both binnings, Sidak-corrected.
+TEST(BsdfChiSquare, OnePointSampleMatchesPdf) {
+  const auto& configs = chi_square_configs();
+  std::vector<size_t> mixed;
+  for (size_t k = 0; k < configs.size(); ++k)
+    if (configs[k].metallic < 1.0f) mixed.push_back(k);
+  ASSERT_GE(mixed.size(), 4u);
+  const double alpha = 1.0 - std::pow(1.0 - 0.01, 1.0 / (2.0 * mixed.size()));
+  for (size_t k : mixed) {
+    const Config& c = configs[k];
+    const Bsdf bsdf = make_bsdf(c);
+    const V3f wo = wo_of(c.theta_o_deg);
+    const V3f mirror(-wo.x, -wo.y, wo.z);
+    for (const Binning& bin : {cos_phi_binning(), log_polar_binning(mirror)}) {
+      const ChiSquareResult r = chi_square(bsdf, bin, 1000000, 777u + static_cast<uint32_t>(k), true);
+      EXPECT_FALSE(r.sampled_where_pdf_zero) << describe(c);
+      EXPECT_GT(r.p_value, alpha) << bin.name << " " << describe(c);
+    }
+  }
 }
 
 // A deliberately wrong pdf must be detected, or the test above proves nothing.
