@@ -14,6 +14,12 @@ constexpr int kTableSize = 512;
 constexpr int kInverseSize = 4096;
 constexpr float kPi = 3.14159265358979f;
 constexpr double kLumR = 0.2126, kLumG = 0.7152, kLumB = 0.0722;  // Rec.709 luminance
+
+// Unbiased sample variance of n >= 2 values from their sum and sum of squares (never negative).
+double sample_variance(double sum, double sum_sq, double n) {
+  const double mean = sum / n;
+  return std::max(0.0, (sum_sq - n * mean * mean) / (n - 1));
+}
 }
 
 int adaptive_min_samples(const RenderSettings& s) {
@@ -97,8 +103,9 @@ void PixelAccumulator::add(const Imath::V3f& radiance, float coverage, bool hit,
 double PixelAccumulator::display_standard_error() const {
   if (samples < 2) return std::numeric_limits<double>::infinity();
   const double n = samples;
-  const double mean = (kLumR * rgb[0] + kLumG * rgb[1] + kLumB * rgb[2]) / n;
-  const double var = std::max(0.0, (lum_sq - n * mean * mean) / (n - 1));  // unbiased sample variance
+  const double sum = kLumR * rgb[0] + kLumG * rgb[1] + kLumB * rgb[2];
+  const double mean = sum / n;
+  const double var = sample_variance(sum, lum_sq, n);
   const double slope = (1.0 / 2.2) * std::pow(std::max(mean, 1e-3), 1.0 / 2.2 - 1.0);
   return slope * std::sqrt(var / n);
 }
@@ -116,11 +123,8 @@ void PixelAccumulator::write(FrameBuffers& fb, int x, int y, bool opaque_alpha) 
   fb.depth[p] = depth;
   fb.bone_id[p] = bone_id;
   fb.samples[p] = static_cast<uint32_t>(samples);
-  for (int c = 0; c < 3; ++c) {
-    const double n = samples, mean = rgb[c] * inv;
-    fb.variance[3 * p + c] = samples > 1 ? static_cast<float>(std::max(0.0, (rgb_sq[c] - n * mean * mean) / (n - 1)) / n)
-                                         : 0.0f;
-  }
+  for (int c = 0; c < 3; ++c)
+    fb.variance[3 * p + c] = samples > 1 ? static_cast<float>(sample_variance(rgb[c], rgb_sq[c], samples) / samples) : 0.0f;
 }
 
 }  // namespace gt::render

@@ -90,6 +90,18 @@ bool LightSet::sample(const Imath::V3f& p, float u_select, const Imath::V2f& u, 
   if (count_ == 0) return false;
   float pmf;
   const int k = select_.sample_discrete(u_select, &pmf);
+  return sample_chosen(k, pmf, p, u, time, out);
+}
+
+bool LightSet::sample(const Imath::V3f& p, const Imath::V2f& u, float time, LightSample& out) const {
+  if (count_ == 0) return false;
+  float pmf, x;
+  const int k = select_.sample_discrete(u.x, &pmf, &x);
+  return sample_chosen(k, pmf, p, Imath::V2f(x, u.y), time, out);
+}
+
+bool LightSet::sample_chosen(int k, float pmf, const Imath::V3f& p, const Imath::V2f& u, float time,
+                             LightSample& out) const {
   if (!(pmf > 0)) return false;
   if (k < tri_begin_) {
     const PunctualLight& l = punctual_[k];
@@ -143,13 +155,6 @@ bool LightSet::sample(const Imath::V3f& p, float u_select, const Imath::V2f& u, 
   out.radiance = emitted(inst, sp, -out.wi);
   out.pdf = pmf * d2 / (area * cos_l);
   return out.radiance.x > 0 || out.radiance.y > 0 || out.radiance.z > 0;
-}
-
-bool LightSet::sample(const Imath::V3f& p, const Imath::V2f& u, float time, LightSample& out) const {
-  if (count_ == 0) return false;
-  float pmf, x;
-  select_.sample_discrete(u.x, &pmf, &x);
-  return sample(p, u.x, Imath::V2f(x, u.y), time, out);
 }
 
 Imath::V3f LightSet::emitted(int inst, const SurfacePoint& sp, const Imath::V3f& wo) const {

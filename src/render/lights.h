@@ -49,6 +49,8 @@ class LightSet {
   float pdf_environment(const Imath::V3f& dir) const;
 
  private:
+  // Light k, chosen with probability pmf, sampled at u from point p.
+  bool sample_chosen(int k, float pmf, const Imath::V3f& p, const Imath::V2f& u, float time, LightSample& out) const;
   const TracingScene& scene_;
   std::vector<PunctualLight> punctual_;
   const Environment& environment_;

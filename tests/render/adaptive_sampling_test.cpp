@@ -15,12 +15,6 @@ namespace {
 
 using namespace testing;
 
-Imath::M44d translate(double x, double y, double z) {
-  Imath::M44d m;
-  m.setTranslation(Imath::V3d(x, y, z));
-  return m;
-}
-
 // A diffuse sphere on a floor, lit by a small area light (noisy soft shadow) and a dim environment.
 SceneGeometry lit_scene() {
   SceneGeometry g;

@@ -14,12 +14,6 @@ namespace {
 using namespace testing;
 constexpr double kPi = 3.14159265358979;
 
-Imath::M44d translate(double x, double y, double z) {
-  Imath::M44d m;
-  m.setTranslation(Imath::V3d(x, y, z));
-  return m;
-}
-
 // Albedo-1 objects (two intersecting spheres on a two-sided floor) in a constant environment L:
 // every pixel must read L. Tolerance 1.5% on the image mean (64 spp x 1024 px; energy conservation of
 // the Bsdf is exact by construction, Kulla-Conty compensated).

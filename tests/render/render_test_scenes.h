@@ -78,6 +78,12 @@ inline Material diffuse(float albedo, float roughness = 1.0f) {
   return mat;
 }
 
+inline Imath::M44d translate(double x, double y, double z) {
+  Imath::M44d m;
+  m.setTranslation(Imath::V3d(x, y, z));
+  return m;
+}
+
 // Adds mesh with material and one static instance at `world`; returns the instance index.
 inline int add_object(SceneGeometry& g, Mesh mesh, const Material& mat, const Imath::M44d& world = Imath::M44d(),
                       int joint = -1) {
