@@ -119,20 +119,18 @@ for f in "${keys[@]}"; do
 done
 
 # --- Equal quality ------------------------------------------------------------------------------
-# Mean over the key frames of one image_agreement metric of A against B (gt or cy frame naming each).
-metric() {  # a kind_a b kind_b key
-  local a="$1" ka="$2" b="$3" kb="$4" key="$5" f fa fb vals=()
+# "rel_rmse mean_rel_diff" of render A against reference B, each the mean over the key frames (one
+# image_agreement run per frame); kind gt or cy picks the frame naming of both.
+metrics() {  # a b kind
+  local f fa fb
   for f in "${keys[@]}"; do
-    if [[ "$ka" == gt ]]; then fa=$(gt_frame "$a" "$f"); else fa=$(cy_frame "$a" "$f"); fi
-    if [[ "$kb" == gt ]]; then fb=$(gt_frame "$b" "$f"); else fb=$(cy_frame "$b" "$f"); fi
-    vals+=("$("$agree" "$fa" "$fb" | "$py" -c "import json,sys; print(json.load(sys.stdin)['$key'])")")
-  done
-  "$py" -c "import sys; v=[float(x) for x in sys.argv[1:]]; print(sum(v)/len(v))" "${vals[@]}"
+    if [[ "$3" == gt ]]; then fa=$(gt_frame "$1" "$f"); fb=$(gt_frame "$2" "$f"); else fa=$(cy_frame "$1" "$f"); fb=$(cy_frame "$2" "$f"); fi
+    "$agree" "$fa" "$fb"
+  done | "$py" -c "import json,sys; r=[json.loads(l) for l in sys.stdin]; print(*(sum(x[k] for x in r)/len(r) for k in ('rel_rmse','mean_rel_diff')))"
 }
-eq_row() {  # label spp threshold name_of_gt_or_cycles_render kind reference
+eq_row() {  # label spp threshold render kind reference
   local r d
-  r=$(metric "$4" "$5" "$6" "$5" rel_rmse)
-  d=$(metric "$4" "$5" "$6" "$5" mean_rel_diff)
+  read -r r d < <(metrics "$4" "$6" "$5")
   echo "{\"label\": \"$1\", \"spp\": $2, \"threshold\": $3, \"rel_rmse\": $r, \"mean_rel_diff\": $d}" >>"$out/equal-quality.jsonl"
   echo "$r $d"
 }
