@@ -2,6 +2,7 @@
 // renderer against its own high-sample reference, and gesturetrace against Blender Cycles). Prints one
 // JSON line: RMSE, RMSE relative to B's mean, mean relative luminance difference, mean levels and ratio.
 // Images are read as linear float RGB with OpenImageIO (channels looked up by name, alpha ignored).
+// --roi X0,Y0,X1,Y1 restricts every number to the pixels x0 <= x < x1, y0 <= y < y1 (e.g. a flat lit wall).
 #include <OpenImageIO/imagebuf.h>
 
 #include <algorithm>
@@ -43,8 +44,17 @@ double luminance(const float* c) { return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722
 }  // namespace
 
 int main(int argc, char** argv) {
+  int roi[4] = {0, 0, -1, -1};
+  if (argc == 5 && std::string(argv[3]) == "--roi") {
+    if (std::sscanf(argv[4], "%d,%d,%d,%d", &roi[0], &roi[1], &roi[2], &roi[3]) != 4 || roi[0] < 0 || roi[1] < 0 ||
+        roi[2] <= roi[0] || roi[3] <= roi[1]) {
+      std::fprintf(stderr, "image_agreement: --roi wants X0,Y0,X1,Y1 with X0 < X1, Y0 < Y1, got '%s'\n", argv[4]);
+      return 2;
+    }
+    argc = 3;
+  }
   if (argc != 3) {
-    std::fprintf(stderr, "usage: image_agreement A.exr B.exr   (B is the reference for relative numbers)\n");
+    std::fprintf(stderr, "usage: image_agreement A.exr B.exr [--roi X0,Y0,X1,Y1]   (B is the reference for relative numbers)\n");
     return 2;
   }
   int wa, ha, wb, hb;
@@ -54,10 +64,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "image_agreement: sizes differ (%dx%d vs %dx%d)\n", wa, ha, wb, hb);
     return 3;
   }
-  const size_t n = static_cast<size_t>(wa) * ha;
+  if (roi[2] < 0) roi[2] = wa, roi[3] = ha;
+  if (roi[2] > wa || roi[3] > ha) {
+    std::fprintf(stderr, "image_agreement: --roi reaches past the %dx%d image\n", wa, ha);
+    return 2;
+  }
+  const size_t n = static_cast<size_t>(roi[2] - roi[0]) * (roi[3] - roi[1]);
   double se = 0, sum_a = 0, sum_b = 0, rel = 0;
   size_t finite = 0;
-  for (size_t p = 0; p < n; ++p) {
+  for (size_t k = 0; k < n; ++k) {
+    const size_t rw = static_cast<size_t>(roi[2] - roi[0]);
+    const size_t p = (roi[1] + k / rw) * static_cast<size_t>(wa) + roi[0] + k % rw;
     const float* pa = &a[3 * p];
     const float* pb = &b[3 * p];
     bool ok = true;

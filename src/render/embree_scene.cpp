@@ -257,6 +257,12 @@ SurfacePoint TracingScene::surface_point(int inst, unsigned prim, float b1, floa
   return sp;
 }
 
+void TracingScene::triangle_vertices(int inst, unsigned prim, float time, Imath::V3f out[3]) const {
+  const Affine3f xf = instance_transform(inst, time);
+  const float* t = &shading_[geometry_.instances[inst].mesh].tri[18 * static_cast<size_t>(prim)];
+  for (int k = 0; k < 3; ++k) out[k] = xf.point(Imath::V3f(t[6 * k], t[6 * k + 1], t[6 * k + 2]));
+}
+
 float TracingScene::object_area(int mesh, unsigned prim) const {
   const float* t = &shading_[mesh].tri[18 * static_cast<size_t>(prim)];
   const Imath::V3f a(t[0], t[1], t[2]), b(t[6], t[7], t[8]), c(t[12], t[13], t[14]);

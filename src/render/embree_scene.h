@@ -70,6 +70,8 @@ class TracingScene {
   Affine3f instance_transform(int inst, float time) const;
   // World surface data of triangle prim of instance inst at barycentrics (b1, b2) (Embree's u, v).
   SurfacePoint surface_point(int inst, unsigned prim, float b1, float b2, float time) const;
+  // World positions of triangle prim's vertices at ray time.
+  void triangle_vertices(int inst, unsigned prim, float time, Imath::V3f out[3]) const;
   // Object-space area of one triangle.
   float object_area(int mesh, unsigned prim) const;
 

@@ -128,7 +128,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
         if (depth == 0) {
           L += Le;
         } else {
-          const float w = mis_for_bsdf_hit(prev_bsdf_pdf, lights_.pdf_emitter(inst, prim, prev_p, sp));
+          const float w = mis_for_bsdf_hit(prev_bsdf_pdf, lights_.pdf_emitter(inst, prim, prev_p, sp, time));
           L += clamped(beta * Le * w, settings_.clamp);
         }
       }

@@ -3,6 +3,7 @@
 #include "render/lights.h"
 
 #include "render/material.h"
+#include "render/spherical_triangle.h"
 
 #include <algorithm>
 #include <cmath>
@@ -140,8 +141,24 @@ bool LightSet::sample_chosen(int k, float pmf, const Imath::V3f& p, const Imath:
   }
   const int inst = tri_instance_[k - tri_begin_];
   const unsigned prim = tri_prim_[k - tri_begin_];
-  const float su = std::sqrt(u.x);
-  const float b1 = u.y * su, b2 = su * (1.0f - u.y);
+  Imath::V3f v[3];
+  scene_.triangle_vertices(inst, prim, time, v);
+  const SphericalTriangle st = spherical_triangle(p, v[0], v[1], v[2]);
+  float b1, b2;
+  if (st.usable) {
+    // Solid-angle sampling: the direction, then the triangle point it sees (Moller-Trumbore).
+    const Imath::V3f w = sample_spherical_triangle(st, u);
+    const Imath::V3f e1 = v[1] - v[0], e2 = v[2] - v[0], pv = w.cross(e2);
+    const float det = e1.dot(pv);
+    if (!(std::abs(det) > 0)) return false;
+    const Imath::V3f tv = p - v[0], qv = tv.cross(e1);
+    b1 = std::clamp(tv.dot(pv) / det, 0.0f, 1.0f);
+    b2 = std::clamp(w.dot(qv) / det, 0.0f, 1.0f - b1);
+  } else {
+    const float su = std::sqrt(u.x);
+    b1 = u.y * su;
+    b2 = su * (1.0f - u.y);
+  }
   const SurfacePoint sp = scene_.surface_point(inst, prim, b1, b2, time);
   const Imath::V3f d = sp.p - p;
   const float d2 = d.length2();
@@ -153,7 +170,7 @@ bool LightSet::sample_chosen(int k, float pmf, const Imath::V3f& p, const Imath:
   const float area = scene_.object_area(scene_.geometry().instances[inst].mesh, prim) * sp.area_scale;
   if (!(cos_l > 0) || !(area > 0)) return false;
   out.radiance = emitted(inst, sp, -out.wi);
-  out.pdf = pmf * d2 / (area * cos_l);
+  out.pdf = st.usable ? pmf / st.solid_angle : pmf * d2 / (area * cos_l);
   return out.radiance.x > 0 || out.radiance.y > 0 || out.radiance.z > 0;
 }
 
@@ -167,10 +184,14 @@ Imath::V3f LightSet::emitted(int inst, const SurfacePoint& sp, const Imath::V3f&
   return s.emission;
 }
 
-float LightSet::pdf_emitter(int inst, unsigned prim, const Imath::V3f& from, const SurfacePoint& sp) const {
+float LightSet::pdf_emitter(int inst, unsigned prim, const Imath::V3f& from, const SurfacePoint& sp, float time) const {
   const int base = tri_base_[inst];
   if (base < 0) return 0.0f;
   const float pmf = select_.pmf(base + static_cast<int>(prim));
+  Imath::V3f v[3];
+  scene_.triangle_vertices(inst, prim, time, v);
+  const SphericalTriangle st = spherical_triangle(from, v[0], v[1], v[2]);
+  if (st.usable) return pmf / st.solid_angle;
   const Imath::V3f d = sp.p - from;
   const float d2 = d.length2();
   const float cos_l = std::abs(sp.ng.dot(d)) / std::sqrt(d2);

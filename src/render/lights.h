@@ -1,6 +1,7 @@
 // The scene's light sources and their sampling for next-event estimation: KHR_lights_punctual point,
 // spot (glTF smooth cone falloff and range window) and directional lights, emissive triangles of any
-// instance (area lights, sampled uniformly by area at the ray time), and the environment. One light is
+// instance (area lights: by solid angle where a triangle subtends a usable one, else uniformly by area, at
+// the ray time), and the environment. One light is
 // picked per shading point by a power-proportional distribution (pbrt-v4 PowerLightSampler).
 // Photometric glTF units are used as scene-linear radiometric values: 1 cd -> radiant intensity 1,
 // 1 lux -> irradiance 1 (as glTF viewers do); emission is radiance.
@@ -43,8 +44,9 @@ class LightSet {
   bool is_emitter(int inst) const { return tri_base_[inst] >= 0; }
   // Radiance emitted toward wo (unit, away from the surface) from a surface point of an emitter instance.
   Imath::V3f emitted(int inst, const SurfacePoint& sp, const Imath::V3f& wo) const;
-  // Solid-angle pdf with which sample() from point `from` would have chosen this emitter point.
-  float pdf_emitter(int inst, unsigned prim, const Imath::V3f& from, const SurfacePoint& sp) const;
+  // Solid-angle pdf with which sample() from point `from` at ray time `time` would have chosen this
+  // emitter point.
+  float pdf_emitter(int inst, unsigned prim, const Imath::V3f& from, const SurfacePoint& sp, float time) const;
   // Solid-angle pdf with which sample() would have chosen direction dir toward the environment.
   float pdf_environment(const Imath::V3f& dir) const;
 
