@@ -180,6 +180,7 @@ Bsdf::Bsdf(const SurfaceSample& s, const V3f& wo, bool multiple_scattering) : s_
   const float roughness = std::clamp(s.roughness, 0.0f, 1.0f);
   alpha_ = std::max(ggx::kMinAlpha, roughness * roughness);
   table_r_ = std::sqrt(alpha_);
+  lambda_o_ = ggx::lambda(wo_local_, alpha_);
   V3f base(std::clamp(s.base_color.x, 0.0f, 1.0f), std::clamp(s.base_color.y, 0.0f, 1.0f),
            std::clamp(s.base_color.z, 0.0f, 1.0f));
   f0_ = V3f(kDielectricF0) * (1.0f - metallic) + base * metallic;
@@ -232,20 +233,28 @@ V3f Bsdf::eval(const V3f& wi, float& pdf_out) const {
   if (wi.dot(ng_) <= 0.0f) return V3f(0.0f);
   const V3f l(wi.dot(t_), wi.dot(b_), wi.dot(n_));
   if (l.z <= 0.0f) return V3f(0.0f);
-  pdf_out = pdf_local(l);
-  return eval_local(l);
+  return eval_local(l, &pdf_out);
 }
 
-V3f Bsdf::eval_local(const V3f& l) const {
+V3f Bsdf::eval_local(const V3f& l, float* pdf_out) const {
   const V3f& o = wo_local_;
   V3f result(0.0f);
   // Single-scattering specular: F D G2 / (4 cos_o cos_i), times cos_i.
   V3f h = o + l;
   const float hl = h.length();
+  float d = 0.0f;
   if (hl > 0.0f) {
     h /= hl;
-    const float d = ggx::D(h, alpha_);
-    if (d > 0.0f) result += schlick(f0_, o.dot(h)) * (d * ggx::G2(o, l, alpha_) / (4.0f * o.z));
+    d = ggx::D(h, alpha_);
+    if (d > 0.0f)
+      result += schlick(f0_, o.dot(h)) * (d * (1.0f / (1.0f + lambda_o_ + ggx::lambda(l, alpha_))) / (4.0f * o.z));
+  }
+  if (pdf_out) {
+    // pdf_local() with the half vector's D reused: G1(wo) D(m) / (4 wo.z) for the specular lobe.
+    float p = 0.0f;
+    if (spec_weight_ > 0.0f) p += spec_weight_ * ((1.0f / (1.0f + lambda_o_)) * d / (4.0f * o.z));
+    if (spec_weight_ < 1.0f) p += (1.0f - spec_weight_) * l.z / ggx::kPi;
+    *pdf_out = p;
   }
   const float cos_pi = l.z / ggx::kPi;
   const bool ms = ms_color_ != V3f(0.0f), diffuse = diffuse_color_ != V3f(0.0f);

@@ -53,10 +53,13 @@ class Bsdf {
   float e_o_ = 1.0f, e_avg_ = 1.0f;        // single-scatter GGX albedo (F = 1) at wo, cosine average
   float ed_o_ = 0.0f, ed_avg_ = 0.0f;      // dielectric specular albedo seen by the diffuse layer
   float table_r_ = 0.0f;                   // sqrt(alpha): the tables' roughness coordinate
+  float lambda_o_ = 0.0f;                  // Smith Lambda(wo), shared by G2 and the VNDF pdf
   bool ms_ = true;
 
   float spec_albedo_dielectric(float ea, float eb) const;  // from Ea, Eb looked up at one mu
-  Imath::V3f eval_local(const Imath::V3f& l) const;  // l: wi in the shading frame, l.z > 0, above ng
+  // l: wi in the shading frame, l.z > 0, above ng. With pdf_out, also the sampling density (the half
+  // vector and D are shared; the same values as pdf_local).
+  Imath::V3f eval_local(const Imath::V3f& l, float* pdf_out = nullptr) const;
   float pdf_local(const Imath::V3f& l) const;
 };
 

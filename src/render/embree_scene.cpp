@@ -1,5 +1,6 @@
-// Two-level Embree scene: per-mesh BVHs built once, per-frame instance transforms with quaternion motion
-// blur (Embree 3 rtcSetGeometryTransformQuaternion, as Cycles uses for moving instances).
+// Embree scene: per-mesh BVHs built once for moving instances (quaternion motion blur, Embree 3
+// rtcSetGeometryTransformQuaternion, as Cycles uses for moving instances); still instances flattened
+// into the top scene per frame.
 #include "render/embree_scene.h"
 
 #include <cmath>
@@ -141,12 +142,15 @@ TracingScene::TracingScene(const EmbreeDevice& device, const SceneGeometry& geom
   }
 
   top_ = EmbreeScene(rtcNewScene(dev));
-  rtcSetSceneBuildQuality(top_.get(), RTC_BUILD_QUALITY_LOW);
-  rtcSetSceneFlags(top_.get(), RTC_SCENE_FLAG_DYNAMIC);
+  // Rebuilt every frame; medium quality: a HIGH build of the flattened hand costs more than it saves.
+  rtcSetSceneBuildQuality(top_.get(), RTC_BUILD_QUALITY_MEDIUM);
   const size_t n = geometry.instances.size();
   instances_.reserve(n);
+  flat_.resize(n);
+  attached_flat_.assign(n, 0);
   steps_.assign(n, 1);
   static_xf_.assign(n, Affine3f{});
+  static_cof_.assign(n, Affine3f{});
   for (size_t i = 0; i < n; ++i) {
     const MeshInstance& mi = geometry.instances[i];
     if (mi.mesh < 0 || mi.mesh >= static_cast<int>(mesh_scenes_.size()))
@@ -173,6 +177,16 @@ void TracingScene::set_instance_transforms(const std::vector<std::vector<Imath::
     if (steps.empty() || steps.size() > 129)
       throw std::invalid_argument("set_instance_transforms: instance " + std::to_string(i) + " has " +
                                   std::to_string(steps.size()) + " time steps (1..129 allowed)");
+    steps_[i] = static_cast<int>(steps.size());
+    if (steps.size() == 1) {
+      set_flat(i, steps[0]);
+      continue;
+    }
+    if (attached_flat_[i]) {
+      rtcDetachGeometry(top_.get(), static_cast<unsigned>(i));
+      rtcAttachGeometryByID(top_.get(), instances_[i].get(), static_cast<unsigned>(i));
+      attached_flat_[i] = 0;
+    }
     RTCGeometry g = instances_[i].get();
     rtcSetGeometryTimeStepCount(g, static_cast<unsigned>(steps.size()));
     float prev[4] = {1, 0, 0, 0};
@@ -193,13 +207,52 @@ void TracingScene::set_instance_transforms(const std::vector<std::vector<Imath::
       rtcSetGeometryTransformQuaternion(g, static_cast<unsigned>(s), &q);
     }
     rtcCommitGeometry(g);
-    steps_[i] = static_cast<int>(steps.size());
   }
   rtcCommitScene(top_.get());
   device_.check("committing instance transforms");
-  for (size_t i = 0; i < instances_.size(); ++i)
-    if (steps_[i] == 1)
-      rtcGetGeometryTransform(instances_[i].get(), 0.0f, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, static_xf_[i].m);
+}
+
+void TracingScene::set_flat(size_t i, const Imath::M44d& world) {
+  // The same float matrix Embree would use for an instance, so both kinds place vertices alike.
+  const RTCQuaternionDecomposition q = decompose_transform(world);
+  RTCGeometry inst = instances_[i].get();
+  rtcSetGeometryTimeStepCount(inst, 1);
+  rtcSetGeometryTransformQuaternion(inst, 0, &q);
+  rtcCommitGeometry(inst);
+  rtcGetGeometryTransform(inst, 0.0f, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, static_xf_[i].m);
+  const Affine3f& xf = static_xf_[i];
+  for (int k = 0; k < 3; ++k) {
+    Imath::V3f e(0, 0, 0);
+    e[k] = 1;
+    const Imath::V3f col = xf.normal(e);
+    static_cof_[i].m[3 * k] = col.x, static_cof_[i].m[3 * k + 1] = col.y, static_cof_[i].m[3 * k + 2] = col.z;
+  }
+  const Mesh& mesh = geometry_.meshes[geometry_.instances[i].mesh];
+  if (!flat_[i].get()) {
+    RTCDevice dev = device_.get();
+    EmbreeGeometry tri(rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE));
+    rtcSetNewGeometryBuffer(tri.get(), RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                            mesh.positions.size());
+    auto* ix = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(tri.get(), RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                              3 * sizeof(uint32_t), mesh.indices.size() / 3));
+    std::copy(mesh.indices.begin(), mesh.indices.end(), ix);
+    flat_[i] = std::move(tri);
+  }
+  RTCGeometry tri = flat_[i].get();
+  auto* v = static_cast<float*>(rtcGetGeometryBufferData(tri, RTC_BUFFER_TYPE_VERTEX, 0));
+  for (size_t k = 0; k < mesh.positions.size(); ++k) {
+    const Imath::V3f w = xf.point(mesh.positions[k]);
+    v[3 * k + 0] = w.x;
+    v[3 * k + 1] = w.y;
+    v[3 * k + 2] = w.z;
+  }
+  rtcUpdateGeometryBuffer(tri, RTC_BUFFER_TYPE_VERTEX, 0);
+  rtcCommitGeometry(tri);
+  if (!attached_flat_[i]) {
+    rtcDetachGeometry(top_.get(), static_cast<unsigned>(i));
+    rtcAttachGeometryByID(top_.get(), tri, static_cast<unsigned>(i));
+    attached_flat_[i] = 1;
+  }
 }
 
 Imath::Box3f TracingScene::bounds() const {
@@ -221,7 +274,10 @@ Affine3f TracingScene::instance_transform(int inst, float time) const {
 SurfacePoint TracingScene::surface_point(int inst, unsigned prim, float b1, float b2, float time) const {
   const MeshInstance& mi = geometry_.instances[inst];
   const ShadingMesh& sm = shading_[mi.mesh];
+  const bool still = steps_[inst] == 1;
   const Affine3f xf = instance_transform(inst, time);
+  // Normals: the cofactor matrix, cached for still instances (cof.vector(n) equals xf.normal(n)).
+  const auto normal = [&](const Imath::V3f& n) { return still ? static_cof_[inst].vector(n) : xf.normal(n); };
   const float* t = &sm.tri[18 * static_cast<size_t>(prim)];
   const float b0 = 1.0f - b1 - b2;
   const Imath::V3f p0(t[0], t[1], t[2]), p1(t[6], t[7], t[8]), p2(t[12], t[13], t[14]);
@@ -229,13 +285,13 @@ SurfacePoint TracingScene::surface_point(int inst, unsigned prim, float b1, floa
   sp.p = xf.point(p0 * b0 + p1 * b1 + p2 * b2);
   const Imath::V3f ng_obj = (p1 - p0).cross(p2 - p0);
   const float obj_len = ng_obj.length();
-  Imath::V3f ng = xf.normal(ng_obj);
+  Imath::V3f ng = normal(ng_obj);
   const float world_len = ng.length();
   sp.area_scale = obj_len > 0 ? world_len / obj_len : 1.0f;
   sp.ng = world_len > 0 ? ng / world_len : Imath::V3f(0, 0, 1);
   if (sm.normals) {
     const Imath::V3f n0(t[3], t[4], t[5]), n1(t[9], t[10], t[11]), n2(t[15], t[16], t[17]);
-    Imath::V3f n = xf.normal(n0 * b0 + n1 * b1 + n2 * b2);
+    Imath::V3f n = normal(n0 * b0 + n1 * b1 + n2 * b2);
     const float len = n.length();
     sp.n = len > 0 ? n / len : sp.ng;
   } else {

@@ -1,7 +1,11 @@
-// The two-level Embree scene for rigid bones (rendering-practice.md "Embree 3.13 for animated rigid
-// bones"): one RTCScene per mesh built once with RTC_BUILD_QUALITY_HIGH, one instance per MeshInstance in a
-// dynamic low-quality top scene recommitted per frame, with quaternion-decomposed motion steps over the
-// shutter. Hit data is object space; surface_point() brings it to world space at the ray time.
+// The Embree scene for rigid bones (rendering-practice.md "Embree 3.13 for animated rigid bones"). An
+// instance that moves during the shutter is an Embree instance of its mesh's BVH (built once, quality
+// HIGH) with quaternion-decomposed motion steps. An instance that holds still for the frame is flattened:
+// its triangles, transformed to world space, go straight into the top scene, which is rebuilt per frame
+// (medium quality, ~20 ms for the 54k-triangle hand). Bone bounds overlap at every joint, so a two-level
+// BVH visits several instances per ray; one level traces the benchmark's incoherent rays ~2x faster.
+// Either way geometry ID i (flat) or instance ID i is instance i: hit_instance() reads it.
+// surface_point() rebuilds world data from the object-space mesh at the ray time for both kinds.
 #pragma once
 
 #include "render/embree_device.h"
@@ -60,6 +64,10 @@ class TracingScene {
   void set_instance_transforms(const std::vector<std::vector<Imath::M44d>>& per_instance_steps);
 
   RTCScene top() const { return top_.get(); }
+  // The instance index of an Embree hit in top() (flattened or instanced).
+  static int hit_instance(const RTCHit& h) {
+    return static_cast<int>(h.instID[0] != RTC_INVALID_GEOMETRY_ID ? h.instID[0] : h.geomID);
+  }
   const SceneGeometry& geometry() const { return geometry_; }
   int instance_count() const { return static_cast<int>(geometry_.instances.size()); }
   bool instance_moves(int inst) const { return steps_[inst] > 1; }
@@ -76,12 +84,17 @@ class TracingScene {
   float object_area(int mesh, unsigned prim) const;
 
  private:
+  void set_flat(size_t i, const Imath::M44d& world);  // instance i holds still: world-space triangles
+
   const EmbreeDevice& device_;
   const SceneGeometry& geometry_;
   std::vector<EmbreeScene> mesh_scenes_;
   std::vector<EmbreeGeometry> instances_;
+  std::vector<EmbreeGeometry> flat_;   // world-space copy of an instance's triangles, made on first use
+  std::vector<char> attached_flat_;    // per instance: 1 = flat geometry attached as ID i, 0 = instance
   std::vector<int> steps_;
   std::vector<Affine3f> static_xf_;  // valid when steps_ == 1
+  std::vector<Affine3f> static_cof_;  // its cofactor matrix (normal transform), same layout, no translation
   // Per mesh, what surface_point reads at a hit, laid out for few cache misses: per triangle its three
   // vertices' positions and normals (18 floats, so one hit touches one or two cache lines instead of
   // the index, position and normal arrays), and whether the material reads UVs / tangents at all.

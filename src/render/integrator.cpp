@@ -109,7 +109,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
       }
       break;
     }
-    const int inst = static_cast<int>(rh.hit.instID[0]);
+    const int inst = TracingScene::hit_instance(rh.hit);
     const InstanceFlags& fl = flags_[inst];
     if (depth == 0 && !fl.camera_visible && passes < 8) {
       // Camera rays pass through studio lights: continue from the same origin past this hit.

@@ -185,14 +185,16 @@ void Renderer::render(int frame, FrameBuffers& fb) {
       if (m.cancel && m.cancel->load(std::memory_order_relaxed)) return;  // checked per tile row
       for (int x = x0; x < x1; ++x) {
         PixelAccumulator acc;
+        // Pairs 0-2 camera, then 3 per vertex (integrator.cpp).
+        const PixelSeeds seeds(s.seed, static_cast<uint32_t>(frame), static_cast<uint32_t>(x), static_cast<uint32_t>(y),
+                               static_cast<uint32_t>(6 + 3 * std::max(0, s.max_depth)));
         for (int i = 0; i < s.spp; ++i) {
           // Adaptive sampling: the decision uses only this pixel's own samples, so it is the same for
           // any thread count, tile order or frame range.
           if (adaptive && i >= min_spp && (i - min_spp) % kAdaptiveStep == 0 &&
               acc.display_standard_error() < s.adaptive_threshold)
             break;
-          PixelSampler sampler(s.seed, static_cast<uint32_t>(frame), static_cast<uint32_t>(x),
-                               static_cast<uint32_t>(y), static_cast<uint32_t>(i));
+          PixelSampler sampler(seeds, static_cast<uint32_t>(i));
           const Imath::V2f off = m.filter->sample(sampler.next_2d());
           const Imath::V2f lens = sampler.next_2d();
           const float time = motion ? sampler.next_1d() : 0.5f;

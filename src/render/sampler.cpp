@@ -55,14 +55,33 @@ static uint32_t sobol_dim1_reversed(uint32_t index) {
          kSobolDim1.rev[2][(index >> 16) & 0xFFU] ^ kSobolDim1.rev[3][index >> 24];
 }
 
+PixelSeeds::PixelSeeds(uint32_t seed, uint32_t frame, uint32_t pixel_x, uint32_t pixel_y, uint32_t pairs)
+    : pixel_(pixel_seed(seed, frame, pixel_x, pixel_y)), count_(pairs < kMaxPairs ? pairs : kMaxPairs) {
+  for (uint32_t k = 0; k < count_; ++k) {
+    const uint32_t s = hash_combine(pixel_, k);
+    s_[k][0] = s;
+    s_[k][1] = hash_combine(s, 1);
+    s_[k][2] = hash_combine(s, 2);
+  }
+}
+
 Imath::V2f PixelSampler::next_2d() {
   // Same values as nested_uniform_scramble(index_, seed), nested_uniform_scramble(reverse_bits(shuffled),
   // seed_1), nested_uniform_scramble(sobol_dim1(shuffled), seed_2) (Burley listing 4) with the
   // reversals that cancel removed: reversed_index_ is reverse_bits(index_), fixed per sample.
-  const uint32_t seed = hash_combine(pixel_seed_, pair_++);
+  uint32_t seed, seed_x, seed_y;
+  if (seeds_ && pair_ < seeds_->count()) {
+    const uint32_t* k = seeds_->pair(pair_);
+    seed = k[0], seed_x = k[1], seed_y = k[2];
+  } else {
+    seed = hash_combine(pixel_seed_, pair_);
+    seed_x = hash_combine(seed, 1);
+    seed_y = hash_combine(seed, 2);
+  }
+  ++pair_;
   const uint32_t shuffled = reverse_bits_inline(laine_karras_permutation(reversed_index_, seed));
-  const uint32_t x = reverse_bits_inline(laine_karras_permutation(shuffled, hash_combine(seed, 1)));
-  const uint32_t y = reverse_bits_inline(laine_karras_permutation(sobol_dim1_reversed(shuffled), hash_combine(seed, 2)));
+  const uint32_t x = reverse_bits_inline(laine_karras_permutation(shuffled, seed_x));
+  const uint32_t y = reverse_bits_inline(laine_karras_permutation(sobol_dim1_reversed(shuffled), seed_y));
   // 24 bits so the float is exactly representable and strictly below 1.
   constexpr float k = 1.0f / 16777216.0f;
   return {static_cast<float>(x >> 8) * k, static_cast<float>(y >> 8) * k};

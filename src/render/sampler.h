@@ -31,12 +31,35 @@ uint32_t reverse_bits(uint32_t x);
 uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed);  // Owen scramble of a base-2 fixed-point value
 uint32_t sobol_dim1(uint32_t index);                          // second Sobol dimension (first = bit reversal)
 
+inline uint32_t pixel_seed(uint32_t seed, uint32_t frame, uint32_t pixel_x, uint32_t pixel_y) {
+  return hash_combine(hash_combine(hash_combine(hash_u32(seed), frame), pixel_x), pixel_y);
+}
+
+// The per-pair scramble seeds of one pixel: they do not depend on the sample index, so the renderer
+// computes them once per pixel instead of once per sample (3 hashes per pair). Pairs past `pairs` are
+// hashed on the fly; the values are the same either way.
+class PixelSeeds {
+ public:
+  static constexpr uint32_t kMaxPairs = 32;
+  PixelSeeds(uint32_t seed, uint32_t frame, uint32_t pixel_x, uint32_t pixel_y, uint32_t pairs);
+  uint32_t pixel() const { return pixel_; }
+  uint32_t count() const { return count_; }
+  const uint32_t* pair(uint32_t k) const { return s_[k]; }  // shuffle, x and y scramble seeds; k < count()
+
+ private:
+  uint32_t pixel_;
+  uint32_t count_;
+  uint32_t s_[kMaxPairs][3];
+};
+
 // One path's sample stream. Dimensions are consumed in pairs; each pair has its own shuffle and scramble.
 class PixelSampler {
  public:
   PixelSampler(uint32_t seed, uint32_t frame, uint32_t pixel_x, uint32_t pixel_y, uint32_t sample_index)
-      : pixel_seed_(hash_combine(hash_combine(hash_combine(hash_u32(seed), frame), pixel_x), pixel_y)),
-        reversed_index_(reverse_bits_inline(sample_index)) {}
+      : pixel_seed_(pixel_seed(seed, frame, pixel_x, pixel_y)), reversed_index_(reverse_bits_inline(sample_index)) {}
+  // The same stream with the pixel's seeds precomputed (seeds must outlive the sampler).
+  PixelSampler(const PixelSeeds& seeds, uint32_t sample_index)
+      : pixel_seed_(seeds.pixel()), reversed_index_(reverse_bits_inline(sample_index)), seeds_(&seeds) {}
 
   // Jump to a fixed dimension (e.g. per bounce) so later dimensions do not depend on earlier branches.
   void set_dimension(uint32_t pair) { pair_ = pair; }
@@ -47,6 +70,7 @@ class PixelSampler {
   uint32_t pixel_seed_;
   uint32_t reversed_index_;  // reverse_bits(sample index): the shuffle scrambles the reversed index
   uint32_t pair_ = 0;
+  const PixelSeeds* seeds_ = nullptr;
 };
 
 }  // namespace gt::render

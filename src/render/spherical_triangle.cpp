@@ -1,5 +1,6 @@
-// Arvo (1995) section 4, with the interior angles from the great-circle normals computed by a
-// cancellation-free formula.
+// Arvo (1995) section 4. The solid angle comes from the Van Oosterom-Strackee formula (one atan2) and
+// the angle at a only as its cosine and sine (from the great-circle normals), so a light sample costs one
+// atan2 and one sincos instead of three asin and two sincos.
 #include "render/spherical_triangle.h"
 
 #include <algorithm>
@@ -9,13 +10,6 @@ namespace gt::render {
 
 namespace {
 using Imath::V3f;
-constexpr float kPi = 3.14159265358979323846f;
-
-// Angle between two unit vectors, accurate near 0 and pi (unlike acos of the dot product).
-float angle_between(const V3f& x, const V3f& y) {
-  if (x.dot(y) < 0) return kPi - 2.0f * std::asin(std::min(1.0f, (x + y).length() * 0.5f));
-  return 2.0f * std::asin(std::min(1.0f, (y - x).length() * 0.5f));
-}
 
 // Unit component of v orthogonal to unit w (zero if v is parallel to w).
 V3f orthogonal_unit(const V3f& v, const V3f& w) {
@@ -33,26 +27,27 @@ SphericalTriangle spherical_triangle(const V3f& p, const V3f& v0, const V3f& v1,
   t.a = d0 / l0;
   t.b = d1 / l1;
   t.c = d2 / l2;
-  V3f n_ab = t.a.cross(t.b), n_bc = t.b.cross(t.c), n_ca = t.c.cross(t.a);
-  const float la = n_ab.length(), lb = n_bc.length(), lc = n_ca.length();
-  if (!(la > 0) || !(lb > 0) || !(lc > 0)) return t;  // two directions coincide: degenerate
-  n_ab /= la;
-  n_bc /= lb;
-  n_ca /= lc;
-  // Interior angle at each vertex: between the planes of its two sides.
-  t.alpha = angle_between(n_ab, -n_ca);
-  const float beta = angle_between(n_bc, -n_ab);
-  const float gamma = angle_between(n_ca, -n_bc);
-  t.solid_angle = std::max(0.0f, t.alpha + beta + gamma - kPi);
-  t.usable = t.solid_angle >= kMinSphericalTriangle && t.solid_angle <= kMaxSphericalTriangle;
+  // Great-circle normals of the sides at a; the angle between them is alpha.
+  V3f n_ab = t.a.cross(t.b), n_ac = t.a.cross(t.c);
+  const float lab = n_ab.length(), lac = n_ac.length();
+  if (!(lab > 0) || !(lac > 0)) return t;  // two directions coincide: degenerate
+  n_ab /= lab;
+  n_ac /= lac;
+  t.cos_alpha = std::clamp(n_ab.dot(n_ac), -1.0f, 1.0f);
+  t.sin_alpha = std::min(1.0f, n_ab.cross(n_ac).length());
+  const float triple = std::abs(t.a.dot(t.b.cross(t.c)));
+  t.solid_angle = 2.0f * std::atan2(triple, 1.0f + t.a.dot(t.b) + t.b.dot(t.c) + t.c.dot(t.a));
+  t.usable = t.solid_angle >= kMinSphericalTriangle && t.solid_angle <= kMaxSphericalTriangle &&
+             t.sin_alpha > 0;
   return t;
 }
 
 V3f sample_spherical_triangle(const SphericalTriangle& t, const Imath::V2f& u) {
   // Area of the sub-triangle (a, b, c') to hit, then the vertex c' on the arc a-c that gives it.
   const float area = u.x * t.solid_angle;
-  const float s = std::sin(area - t.alpha), c = std::cos(area - t.alpha);
-  const float cos_alpha = std::cos(t.alpha), sin_alpha = std::sin(t.alpha);
+  const float cos_alpha = t.cos_alpha, sin_alpha = t.sin_alpha;
+  const float sa = std::sin(area), ca = std::cos(area);
+  const float s = sa * cos_alpha - ca * sin_alpha, c = ca * cos_alpha + sa * sin_alpha;  // of area - alpha
   const float uu = c - cos_alpha;
   const float vv = s + sin_alpha * t.a.dot(t.b);  // a.b = cos of the side opposite c
   const float denom = (vv * s + uu * c) * sin_alpha;

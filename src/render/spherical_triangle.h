@@ -16,7 +16,8 @@ inline constexpr float kMaxSphericalTriangle = 6.22f;
 
 struct SphericalTriangle {
   Imath::V3f a, b, c;            // unit directions from the point to the vertices
-  float alpha = 0, solid_angle = 0;  // interior angle at a; area on the unit sphere (steradians)
+  float cos_alpha = 1, sin_alpha = 0;  // interior angle alpha at a
+  float solid_angle = 0;         // area on the unit sphere (steradians)
   bool usable = false;           // solid angle inside [kMinSphericalTriangle, kMaxSphericalTriangle]
 };
 

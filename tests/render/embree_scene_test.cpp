@@ -77,7 +77,7 @@ TEST(EmbreeScene, SurfacePointIsWorldSpace) {
   rtcInitIntersectContext(&ctx);
   rtcIntersect1(scene.top(), &ctx, &rh);
   ASSERT_NE(rh.hit.geomID, RTC_INVALID_GEOMETRY_ID);
-  EXPECT_EQ(rh.hit.instID[0], 0u);
+  EXPECT_EQ(TracingScene::hit_instance(rh.hit), 0);
   EXPECT_NEAR(rh.ray.tfar, 2.0f, 1e-5f);
 }
 

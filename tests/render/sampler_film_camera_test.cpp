@@ -25,6 +25,20 @@ TEST(Sampler, IsPureFunctionOfItsInputs) {
   }
 }
 
+// Precomputed per-pixel seeds give the same stream as hashing per sample, also past the cached pairs
+// and after set_dimension jumps.
+TEST(Sampler, PrecomputedPixelSeedsGiveTheSameValues) {
+  const PixelSeeds seeds(9, 4, 123, 77, 5);
+  for (uint32_t i = 0; i < 16; ++i) {
+    PixelSampler hashed(9, 4, 123, 77, i), cached(seeds, i);
+    for (int k = 0; k < 8; ++k) EXPECT_EQ(hashed.next_2d(), cached.next_2d()) << "sample " << i << " pair " << k;
+    hashed.set_dimension(2);
+    cached.set_dimension(2);
+    EXPECT_EQ(hashed.next_2d(), cached.next_2d());
+  }
+  EXPECT_EQ(PixelSeeds(1, 0, 0, 0, 1000).count(), PixelSeeds::kMaxPairs);
+}
+
 // Owen-scrambled Sobol (0,2)-sequence: the first 2^m points of every dimension pair put exactly one
 // point into each of the 2^m elementary intervals of every shape (here 1 x 2^m, 2^m x 1, 2^(m/2) square).
 TEST(Sampler, FirstPowerOfTwoPointsAreStratified) {

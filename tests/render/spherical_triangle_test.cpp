@@ -173,7 +173,7 @@ TEST(SphericalTriangle, LightSamplePdfMatchesPdfEmitter) {
         ++misses;
         continue;
       }
-      const int hit_inst = static_cast<int>(rh.hit.instID[0]);
+      const int hit_inst = TracingScene::hit_instance(rh.hit);
       const SurfacePoint sp = scene.surface_point(hit_inst, rh.hit.primID, rh.hit.u, rh.hit.v, 0.5f);
       // On the shared diagonal the ray may report the other triangle, whose pdf differs: rare too.
       if (std::abs(lights.pdf_emitter(hit_inst, rh.hit.primID, from, sp, 0.5f) - ls.pdf) > 2e-3f * ls.pdf) ++misses;
