@@ -57,6 +57,7 @@ struct RenderOptions {
   bool noise_aovs = false;
   long long seed = 0;
   bool seed_given = false;
+  std::string light_sampling;
 };
 
 void parse_resolution(const std::string& text, render::RenderSettings& s) {
@@ -102,12 +103,13 @@ int run_render(const RenderOptions& opt) {
       throw InputError("", "--adaptive-min-spp", "expected 2 .. 1048576 samples, got " + std::to_string(opt.adaptive_min_spp));
     settings.adaptive_min_spp = opt.adaptive_min_spp;
   }
+  if (!opt.light_sampling.empty()) settings.sample_all_lights = opt.light_sampling == "all";
   if (!opt.resolution.empty()) parse_resolution(opt.resolution, settings);
   if (opt.threads < 0 || opt.threads > 1024) throw InputError("", "--threads", "expected 0 (all cores) .. 1024");
   settings.threads = opt.threads;
   if (!opt.material_override.empty()) {
-    if (opt.material_override != "white-clay")
-      throw InputError("", "--material-override", "expected white-clay");
+    if (opt.material_override != "white-clay" && opt.material_override != "lambert")
+      throw InputError("", "--material-override", "expected white-clay or lambert");
     settings.material_override = opt.material_override;
   }
   const std::vector<int> frames = io::parse_frame_spec(opt.frames.empty() ? "1-" + std::to_string(n) : opt.frames, 1, n);
@@ -233,11 +235,15 @@ void add_render_command(CLI::App& app, int& exit_code) {
                   "0.004; 0 = off; --spp is then the maximum)");
   cmd->add_option("--adaptive-min-spp", opt->adaptive_min_spp,
                   "samples before a pixel may stop (default max(16, 4 sqrt(spp)))");
+  cmd->add_option("--light-sampling", opt->light_sampling,
+                  "next-event estimation: all = one sample of every light group per vertex (up to 8 groups), "
+                  "one = pick one light by power (overrides the scene's render.light_sampling)")
+      ->check(CLI::IsMember({"all", "one"}));
   cmd->add_option("--resolution", opt->resolution, "WxH (overrides the scene)");
   cmd->add_option("--threads", opt->threads, "worker threads, 0 = all cores (output is identical for any count)");
   cmd->add_option("--format", opt->format, "exr or png (overrides the scene)")->check(CLI::IsMember({"exr", "png"}));
   cmd->add_option("--view", opt->view, "PNG view transform: srgb or filmic")->check(CLI::IsMember({"srgb", "filmic"}));
-  cmd->add_option("--material-override", opt->material_override, "white-clay: one material on every mesh");
+  cmd->add_option("--material-override", opt->material_override, "white-clay (0.8, roughness 0.6) or lambert (0.8, no specular): one material on every mesh");
   cmd->add_flag("--skip-existing", opt->skip_existing, "keep frames already complete in the folder (resume)");
   cmd->add_flag("--noise-aovs", opt->noise_aovs, "EXR: also write variance.R/G/B and samples.count per pixel");
   cmd->add_flag("--no-labels", opt->no_labels, "do not burn the decoded label into PNG frames");

@@ -1,5 +1,5 @@
 // glTF 2.0 loader for the renderer (Khronos glTF 2.0 spec sections 3.5-3.11; KHR_lights_punctual;
-// KHR_materials_emissive_strength). Every accessor is bounds-checked against its buffer view and buffer
+// KHR_materials_emissive_strength; KHR_materials_specular's specularFactor). Every accessor is bounds-checked against its buffer view and buffer
 // before a byte is read, so truncated or hostile files end in an InputError naming the JSON pointer.
 #include "io/gltf_scene.h"
 
@@ -347,6 +347,16 @@ class SceneBuilder {
         if (!s.IsNumber() || !finite(s.GetNumberAsDouble()) || s.GetNumberAsDouble() < 0.0)
           throw InputError(path_, ew, "expected a number >= 0");
         out.emissive_strength = static_cast<float>(s.GetNumberAsDouble());
+      }
+    }
+    if (auto it = m.extensions.find("KHR_materials_specular"); it != m.extensions.end()) {
+      const std::string sw = w + "/extensions/KHR_materials_specular/specularFactor";
+      if (it->second.Has("specularFactor")) {
+        const tinygltf::Value& s = it->second.Get("specularFactor");
+        if (!s.IsNumber() || !finite(s.GetNumberAsDouble()) || s.GetNumberAsDouble() < 0.0 ||
+            s.GetNumberAsDouble() > 1.0)
+          throw InputError(path_, sw, "expected a number in 0 .. 1");
+        out.specular_factor = static_cast<float>(s.GetNumberAsDouble());
       }
     }
     out.double_sided = m.doubleSided;

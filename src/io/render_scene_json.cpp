@@ -268,7 +268,7 @@ void parse_render(const Reader& r, const json& j, render::RenderSettings& s, ren
   r.require_object(j, p);
   r.only_keys(j, p, {"resolution", "spp", "max_depth", "seed", "shutter", "motion_steps", "filter",
                      "filter_radius_px", "clamp", "transparent", "material_override", "studio_backdrop",
-                     "adaptive"});
+                     "adaptive", "light_sampling"});
   if (j.contains("resolution")) {
     const json& res = j["resolution"];
     if (!res.is_array() || res.size() != 2) r.fail(p + "/resolution", "expected [width, height] in pixels");
@@ -294,9 +294,11 @@ void parse_render(const Reader& r, const json& j, render::RenderSettings& s, ren
     else s.clamp = static_cast<float>(r.number(c, p + "/clamp", 0, 1e12));
   }
   if (j.contains("transparent")) s.transparent = r.boolean(j["transparent"], p + "/transparent");
+  if (j.contains("light_sampling"))
+    s.sample_all_lights = r.choice(j["light_sampling"], p + "/light_sampling", {"all", "one"}) == "all";
   if (j.contains("material_override")) {
     const json& m = j["material_override"];
-    s.material_override = m.is_null() ? "" : r.choice(m, p + "/material_override", {"white-clay"});
+    s.material_override = m.is_null() ? "" : r.choice(m, p + "/material_override", {"white-clay", "lambert"});
   }
   if (j.contains("adaptive")) {
     // "adaptive": false | null | {"threshold": 0.004, "min_spp": 32}

@@ -135,10 +135,10 @@ float lookup1(const std::array<float, kRRes>& a, float r) {
 
 float luminance(const V3f& c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
 
-V3f schlick(const V3f& f0, float c) {
+V3f schlick(const V3f& f0, const V3f& f90w, float c) {
   const float q = std::clamp(1.0f - c, 0.0f, 1.0f), q2 = q * q;
   const float s = q2 * q2 * q;
-  return f0 + (V3f(1.0f) - f0) * s;
+  return f0 + f90w * s;
 }
 
 constexpr float kDielectricF0 = 0.04f;  // ior 1.5, glTF
@@ -152,9 +152,9 @@ float ggx_directional_albedo(float mu, float alpha) {
 float ggx_average_albedo(float alpha) { return lookup1(tables().ea_avg, std::sqrt(std::max(alpha, ggx::kMinAlpha))); }
 
 float Bsdf::spec_albedo_dielectric(float ea, float eb) const {
-  float e = kDielectricF0 * ea + (1.0f - kDielectricF0) * eb;
+  float e = dielectric_f0_ * ea + dielectric_f90w_ * eb;
   if (ms_) {
-    const float f_avg = kDielectricF0 + (1.0f - kDielectricF0) / 21.0f;
+    const float f_avg = dielectric_f0_ + dielectric_f90w_ / 21.0f;
     const float f_ms = f_avg * f_avg * e_avg_ / (1.0f - f_avg * (1.0f - e_avg_));
     e += f_ms * (1.0f - ea);
   }
@@ -183,7 +183,11 @@ Bsdf::Bsdf(const SurfaceSample& s, const V3f& wo, bool multiple_scattering) : s_
   lambda_o_ = ggx::lambda(wo_local_, alpha_);
   V3f base(std::clamp(s.base_color.x, 0.0f, 1.0f), std::clamp(s.base_color.y, 0.0f, 1.0f),
            std::clamp(s.base_color.z, 0.0f, 1.0f));
-  f0_ = V3f(kDielectricF0) * (1.0f - metallic) + base * metallic;
+  const float specular = std::clamp(s.specular, 0.0f, 1.0f);
+  dielectric_f0_ = kDielectricF0 * specular;
+  dielectric_f90w_ = (1.0f - kDielectricF0) * specular;
+  f0_ = V3f(dielectric_f0_) * (1.0f - metallic) + base * metallic;
+  f90w_ = V3f(dielectric_f90w_) * (1.0f - metallic) + (V3f(1.0f) - base) * metallic;
 
   const AlbedoTables& t = tables();
   const float mu_o = wo_local_.z;
@@ -193,7 +197,7 @@ Bsdf::Bsdf(const SurfaceSample& s, const V3f& wo, bool multiple_scattering) : s_
   if (ms_ && 1.0f - e_avg_ > 1.0e-4f) {
     // Kulla-Conty Fresnel factor per channel; F_avg of Schlick is F0 + (1 - F0) / 21.
     for (int c = 0; c < 3; ++c) {
-      const float f_avg = f0_[c] + (1.0f - f0_[c]) / 21.0f;
+      const float f_avg = f0_[c] + f90w_[c] / 21.0f;
       ms_color_[c] = f_avg * f_avg * e_avg_ / (1.0f - f_avg * (1.0f - e_avg_));
     }
   } else {
@@ -201,15 +205,15 @@ Bsdf::Bsdf(const SurfaceSample& s, const V3f& wo, bool multiple_scattering) : s_
   }
   ed_o_ = spec_albedo_dielectric(e_o_, eb_o);
   {
-    const float f_avg = kDielectricF0 + (1.0f - kDielectricF0) / 21.0f;
-    float e = kDielectricF0 * lookup1(t.ea_avg, table_r_) + (1.0f - kDielectricF0) * lookup1(t.eb_avg, table_r_);
+    const float f_avg = dielectric_f0_ + dielectric_f90w_ / 21.0f;
+    float e = dielectric_f0_ * lookup1(t.ea_avg, table_r_) + dielectric_f90w_ * lookup1(t.eb_avg, table_r_);
     if (ms_) e += f_avg * f_avg * e_avg_ / (1.0f - f_avg * (1.0f - e_avg_)) * (1.0f - e_avg_);
     ed_avg_ = std::clamp(e, 0.0f, 1.0f - 1.0e-4f);
   }
   diffuse_color_ = base * (1.0f - metallic);
 
   // Lobe selection in proportion to each lobe's albedo at wo, so eval / pdf stays near the albedo.
-  const V3f spec_ss = f0_ * (e_o_ - eb_o) + V3f(eb_o);
+  const V3f spec_ss = f0_ * e_o_ + f90w_ * eb_o;
   const float w_spec = luminance(spec_ss);
   const float w_cos = luminance(ms_color_) * (1.0f - e_o_) + luminance(diffuse_color_) * (1.0f - ed_o_);
   if (w_cos <= 0.0f) {
@@ -247,7 +251,7 @@ V3f Bsdf::eval_local(const V3f& l, float* pdf_out) const {
     h /= hl;
     d = ggx::D(h, alpha_);
     if (d > 0.0f)
-      result += schlick(f0_, o.dot(h)) * (d * (1.0f / (1.0f + lambda_o_ + ggx::lambda(l, alpha_))) / (4.0f * o.z));
+      result += schlick(f0_, f90w_, o.dot(h)) * (d * (1.0f / (1.0f + lambda_o_ + ggx::lambda(l, alpha_))) / (4.0f * o.z));
   }
   if (pdf_out) {
     // pdf_local() with the half vector's D reused: G1(wo) D(m) / (4 wo.z) for the specular lobe.
@@ -313,7 +317,7 @@ bool Bsdf::sample(const Imath::V2f& u, BsdfSample& out) const {
 V3f Bsdf::albedo() const {
   const float m = std::clamp(s_.metallic, 0.0f, 1.0f);
   const float eb_o = lookup2(tables().eb, wo_local_.z, table_r_);
-  const V3f metal = f0_ * (e_o_ - eb_o) + V3f(eb_o) + ms_color_ * (1.0f - e_o_);
+  const V3f metal = f0_ * e_o_ + f90w_ * eb_o + ms_color_ * (1.0f - e_o_);
   return diffuse_color_ + metal * m;
 }
 

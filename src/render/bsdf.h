@@ -48,6 +48,9 @@ class Bsdf {
   Imath::V3f ng_{0, 0, 1};
   Imath::V3f wo_local_{0, 0, 1};
   Imath::V3f f0_{0.04f, 0.04f, 0.04f};
+  Imath::V3f f90w_{0.96f, 0.96f, 0.96f};  // Fresnel F = f0 + f90w (1 - cos)^5 (Schlick; f90w = 1 - f0 unless
+                                          // KHR_materials_specular scales the dielectric part)
+  float dielectric_f0_ = 0.04f, dielectric_f90w_ = 0.96f;  // the dielectric layer's terms (specular-scaled)
   Imath::V3f ms_color_{0, 0, 0};
   Imath::V3f diffuse_color_{0, 0, 0};
   float e_o_ = 1.0f, e_avg_ = 1.0f;        // single-scatter GGX albedo (F = 1) at wo, cosine average

@@ -85,6 +85,8 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
   Imath::V3f L(0, 0, 0), beta(1, 1, 1);
   Imath::V3f org = origin, dir = dir0;
   float prev_bsdf_pdf = 0.0f;
+  bool prev_split = false;  // the previous vertex sampled every light group (changes the light pdf)
+  const int split_groups = settings_.sample_all_lights ? lights_.split_groups() : 0;
   Imath::V3f prev_p = origin;
   float tnear = 0.0f;
   int passes = 0;
@@ -103,7 +105,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
       } else {
         const Imath::V3f Le = environment_.eval(dir);
         if (Le.x > 0 || Le.y > 0 || Le.z > 0) {
-          const float w = mis_for_bsdf_hit(prev_bsdf_pdf, lights_.pdf_environment(dir));
+          const float w = mis_for_bsdf_hit(prev_bsdf_pdf, lights_.pdf_environment(dir, prev_split));
           L += clamped(beta * Le * w, settings_.clamp);
         }
       }
@@ -128,7 +130,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
         if (depth == 0) {
           L += Le;
         } else {
-          const float w = mis_for_bsdf_hit(prev_bsdf_pdf, lights_.pdf_emitter(inst, prim, prev_p, sp, time));
+          const float w = mis_for_bsdf_hit(prev_bsdf_pdf, lights_.pdf_emitter(inst, prim, prev_p, sp, time, prev_split));
           L += clamped(beta * Le * w, settings_.clamp);
         }
       }
@@ -154,27 +156,42 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
     const Imath::V2f u_bsdf = sampler.next_2d();
     const Imath::V2f u_rr = sampler.next_2d();
 
-    // Next-event estimation.
-    LightSample ls;
-    if (lights_.sample(sp.p, u_light, time, ls) &&
-        (ls.delta || settings_.strategy != SamplingStrategy::BsdfOnly)) {
+    // Next-event estimation: one light picked by power, or one sample of every light group (split).
+    auto add_light_sample = [&](const LightSample& ls) {
+      if (!ls.delta && settings_.strategy == SamplingStrategy::BsdfOnly) return;
       float bsdf_pdf;
       const Imath::V3f f = bsdf.eval(ls.wi, bsdf_pdf);
-      if (f.x > 0 || f.y > 0 || f.z > 0) {
-        const Imath::V3f so = offset_origin(sp.p, sp.ng, ls.wi);
-        RTCRay shadow;
-        const float tfar = std::isinf(ls.distance) ? kInf : ls.distance * (1.0f - 1e-4f);
-        init_ray(shadow, so, ls.wi, 0.0f, tfar, time);
-        rtcOccluded1(scene_.top(), &shadow_ctx, &shadow);
-        ++result.rays;
-        if (shadow.tfar >= 0) {
-          const float w = (ls.delta || settings_.strategy == SamplingStrategy::LightsOnly)
-                              ? 1.0f
-                              : power_heuristic(ls.pdf, bsdf_pdf);
-          const Imath::V3f c = beta * f * ls.radiance * (w / ls.pdf);
-          L += depth == 0 ? c : clamped(c, settings_.clamp);
+      if (!(f.x > 0 || f.y > 0 || f.z > 0)) return;
+      const Imath::V3f so = offset_origin(sp.p, sp.ng, ls.wi);
+      RTCRay shadow;
+      const float tfar = std::isinf(ls.distance) ? kInf : ls.distance * (1.0f - 1e-4f);
+      init_ray(shadow, so, ls.wi, 0.0f, tfar, time);
+      rtcOccluded1(scene_.top(), &shadow_ctx, &shadow);
+      ++result.rays;
+      if (!(shadow.tfar >= 0)) return;
+      const float w = (ls.delta || settings_.strategy == SamplingStrategy::LightsOnly)
+                          ? 1.0f
+                          : power_heuristic(ls.pdf, bsdf_pdf);
+      const Imath::V3f c = beta * f * ls.radiance * (w / ls.pdf);
+      L += depth == 0 ? c : clamped(c, settings_.clamp);
+    };
+    const bool split = split_groups > 0;
+    if (split) {
+      // Group 0 uses this vertex's light pair; the others pairs of their own past every vertex's three.
+      const uint32_t extra = 3 + 3 * static_cast<uint32_t>(settings_.max_depth + 1) +
+                             static_cast<uint32_t>(depth) * (LightSet::kMaxSplitGroups - 1);
+      for (int gi = 0; gi < split_groups; ++gi) {
+        Imath::V2f u = u_light;
+        if (gi > 0) {
+          sampler.set_dimension(extra + static_cast<uint32_t>(gi - 1));
+          u = sampler.next_2d();
         }
+        LightSample ls;
+        if (lights_.sample_group(gi, sp.p, u, time, ls)) add_light_sample(ls);
       }
+    } else {
+      LightSample ls;
+      if (lights_.sample(sp.p, u_light, time, ls)) add_light_sample(ls);
     }
 
     // BSDF sampling for the next vertex.
@@ -184,6 +201,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
     if (!(max_component(beta) > 0) || !std::isfinite(beta.x + beta.y + beta.z)) break;
     prev_bsdf_pdf = bs.pdf;
     prev_p = sp.p;
+    prev_split = split;
     ++depth;
     if (depth >= settings_.rr_start_depth) {
       const float q = std::min(1.0f, max_component(beta));

@@ -38,12 +38,16 @@ LightSet::LightSet(const TracingScene& scene, const std::vector<PunctualLight>& 
   tri_begin_ = static_cast<int>(punctual_.size());
   int next = tri_begin_;
   tri_base_.assign(g.instances.size(), -1);
+  inst_group_.assign(g.instances.size(), -1);
+  for (int i = 0; i < tri_begin_; ++i) groups_.push_back(Group{i, i + 1, {}});
   for (size_t i = 0; i < g.instances.size(); ++i) {
     if (!material_of(g, static_cast<int>(i)).is_emissive()) continue;
     const Mesh& mesh = g.meshes[g.instances[i].mesh];
     const unsigned tris = static_cast<unsigned>(mesh.indices.size() / 3);
     if (tris == 0) continue;
     tri_base_[i] = next;
+    inst_group_[i] = static_cast<int>(groups_.size());
+    groups_.push_back(Group{next, next + static_cast<int>(tris), {}});
     for (unsigned t = 0; t < tris; ++t) {
       tri_instance_.push_back(static_cast<int>(i));
       tri_prim_.push_back(t);
@@ -53,6 +57,10 @@ LightSet::LightSet(const TracingScene& scene, const std::vector<PunctualLight>& 
   tri_end_ = next;
   env_index_ = environment_.is_black() ? -1 : next;
   count_ = next + (env_index_ >= 0 ? 1 : 0);
+  // A constant environment is left to BSDF sampling when splitting: uniform sphere samples of it would
+  // get MIS weights near zero against any cosine or glossy lobe, one wasted shadow ray per vertex.
+  env_split_ = env_index_ >= 0 && !environment_.is_constant();
+  if (env_split_) groups_.push_back(Group{env_index_, env_index_ + 1, {}});
   update();
 }
 
@@ -85,6 +93,16 @@ void LightSet::update() {
     // studio scenes most of the environment is hidden by the backdrop, and this only steers variance.
     power[env_index_] = kPi * kPi * scene_radius_ * scene_radius_ * environment_.mean_luminance();
   select_ = Distribution1D(power);
+  for (Group& gr : groups_)
+    gr.within = Distribution1D(std::vector<float>(power.begin() + gr.first, power.begin() + gr.end));
+}
+
+bool LightSet::sample_group(int gi, const Imath::V3f& p, const Imath::V2f& u, float time, LightSample& out) const {
+  const Group& gr = groups_[gi];
+  if (gr.end - gr.first == 1) return sample_chosen(gr.first, 1.0f, p, u, time, out);
+  float pmf, x;
+  const int k = gr.within.sample_discrete(u.x, &pmf, &x);
+  return sample_chosen(gr.first + k, pmf, p, Imath::V2f(x, u.y), time, out);
 }
 
 bool LightSet::sample(const Imath::V3f& p, float u_select, const Imath::V2f& u, float time, LightSample& out) const {
@@ -184,10 +202,12 @@ Imath::V3f LightSet::emitted(int inst, const SurfacePoint& sp, const Imath::V3f&
   return s.emission;
 }
 
-float LightSet::pdf_emitter(int inst, unsigned prim, const Imath::V3f& from, const SurfacePoint& sp, float time) const {
+float LightSet::pdf_emitter(int inst, unsigned prim, const Imath::V3f& from, const SurfacePoint& sp, float time,
+                            bool split) const {
   const int base = tri_base_[inst];
   if (base < 0) return 0.0f;
-  const float pmf = select_.pmf(base + static_cast<int>(prim));
+  const float pmf = split ? groups_[inst_group_[inst]].within.pmf(static_cast<int>(prim))
+                          : select_.pmf(base + static_cast<int>(prim));
   Imath::V3f v[3];
   scene_.triangle_vertices(inst, prim, time, v);
   const SphericalTriangle st = spherical_triangle(from, v[0], v[1], v[2]);
@@ -200,8 +220,9 @@ float LightSet::pdf_emitter(int inst, unsigned prim, const Imath::V3f& from, con
   return pmf * d2 / (area * cos_l);
 }
 
-float LightSet::pdf_environment(const Imath::V3f& dir) const {
+float LightSet::pdf_environment(const Imath::V3f& dir, bool split) const {
   if (env_index_ < 0) return 0.0f;
+  if (split) return env_split_ ? environment_.pdf(dir) : 0.0f;
   return select_.pmf(env_index_) * environment_.pdf(dir);
 }
 

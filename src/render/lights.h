@@ -40,15 +40,28 @@ class LightSet {
   // first coordinate of the point on it (as Cycles does), keeping each light's samples stratified.
   bool sample(const Imath::V3f& p, const Imath::V2f& u, float time, LightSample& out) const;
 
+  // Light splitting (Arnold's "sample every light"; Cycles 2.x branched path tracing): with few lights,
+  // next-event estimation can take one sample of every light group -- each punctual light, each emissive
+  // instance (a triangle of it picked by power), an environment map -- instead of picking one light. That
+  // removes the selection noise, which on a flat wall lit by two lights is most of the direct-light noise:
+  // at 16 spp the stratified pick gives a light 7 or 8 samples, a 9% swing. 0 when there are more groups
+  // than kMaxSplitGroups (then pick one light).
+  static constexpr int kMaxSplitGroups = 8;
+  int split_groups() const { return static_cast<int>(groups_.size()) <= kMaxSplitGroups ? static_cast<int>(groups_.size()) : 0; }
+  // One sample of light group g (out.pdf without any selection between groups).
+  bool sample_group(int g, const Imath::V3f& p, const Imath::V2f& u, float time, LightSample& out) const;
+
   // Is triangle prim of instance inst an emitter? (its mesh has an emissive material)
   bool is_emitter(int inst) const { return tri_base_[inst] >= 0; }
   // Radiance emitted toward wo (unit, away from the surface) from a surface point of an emitter instance.
   Imath::V3f emitted(int inst, const SurfacePoint& sp, const Imath::V3f& wo) const;
-  // Solid-angle pdf with which sample() from point `from` at ray time `time` would have chosen this
-  // emitter point.
-  float pdf_emitter(int inst, unsigned prim, const Imath::V3f& from, const SurfacePoint& sp, float time) const;
-  // Solid-angle pdf with which sample() would have chosen direction dir toward the environment.
-  float pdf_environment(const Imath::V3f& dir) const;
+  // Solid-angle pdf with which sample() (split: sample_group()) from point `from` at ray time `time`
+  // would have chosen this emitter point.
+  float pdf_emitter(int inst, unsigned prim, const Imath::V3f& from, const SurfacePoint& sp, float time,
+                    bool split = false) const;
+  // Solid-angle pdf with which sample() (split: sample_group()) would have chosen direction dir toward
+  // the environment.
+  float pdf_environment(const Imath::V3f& dir, bool split = false) const;
 
  private:
   // Light k, chosen with probability pmf, sampled at u from point p.
@@ -62,6 +75,13 @@ class LightSet {
   int tri_begin_ = 0, tri_end_ = 0, env_index_ = -1, count_ = 0;
   float scene_radius_ = 1.0f;
   Distribution1D select_;
+  struct Group {
+    int first = 0, end = 0;  // light indices [first, end)
+    Distribution1D within;   // by power among them
+  };
+  std::vector<Group> groups_;
+  std::vector<int> inst_group_;  // per instance: its group, -1 if not an emitter
+  bool env_split_ = false;       // the environment is a split group (an environment map)
 };
 
 }  // namespace gt::render

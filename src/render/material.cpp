@@ -23,6 +23,13 @@ Material Material::white_clay() {
   return m;
 }
 
+Material Material::lambert() {
+  Material m = white_clay();
+  m.name = "lambert";
+  m.specular_factor = 0.0f;
+  return m;
+}
+
 namespace {
 
 bool usable(const V3f& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && v.length2() > 1e-20f; }
@@ -46,6 +53,7 @@ SurfaceSample evaluate_material(const Material& m, const std::vector<Texture>& t
   s.base_color = V3f(m.base_color_factor.x * bc.x, m.base_color_factor.y * bc.y, m.base_color_factor.z * bc.z);
   const V4f mr = lookup(textures, m.metallic_roughness_texture, uv);
   s.metallic = std::clamp(m.metallic_factor * mr.z, 0.0f, 1.0f);
+  s.specular = std::clamp(m.specular_factor, 0.0f, 1.0f);
   s.roughness = std::clamp(m.roughness_factor * mr.y, 0.0f, 1.0f);
   if (m.is_emissive()) {
     const V4f e = lookup(textures, m.emissive_texture, uv);

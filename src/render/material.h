@@ -24,10 +24,13 @@ struct Material {
   Imath::V3f emissive_factor{0, 0, 0};
   int emissive_texture = -1;
   float emissive_strength = 1.0f;         // KHR_materials_emissive_strength
+  float specular_factor = 1.0f;           // KHR_materials_specular specularFactor: scales the dielectric
+                                          // Fresnel (0 = no specular layer: a pure Lambertian base)
   bool double_sided = false;
 
   bool is_emissive() const { return emissive_factor.x > 0 || emissive_factor.y > 0 || emissive_factor.z > 0; }
   static Material white_clay();           // base colour 0.8, roughness 0.6, dielectric
+  static Material lambert();              // base colour 0.8, no specular layer: Lambertian (benchmarks)
 };
 
 // A material evaluated at one hit point, in world space.
@@ -35,6 +38,7 @@ struct SurfaceSample {
   Imath::V3f base_color{0.8f, 0.8f, 0.8f};
   float metallic = 0.0f;
   float roughness = 0.5f;
+  float specular = 1.0f;                 // Material::specular_factor
   Imath::V3f emission{0, 0, 0};          // emitted radiance, W / (sr m^2)
   Imath::V3f shading_normal{0, 0, 1};    // unit, after normal mapping, facing the incoming ray's side
   Imath::V3f geometric_normal{0, 0, 1};  // unit, same side as shading_normal

@@ -76,9 +76,9 @@ Renderer::Renderer(const SceneGeometry& geometry, const RenderParts& parts)
   if (!(s.adaptive_threshold >= 0) || !std::isfinite(s.adaptive_threshold) || s.adaptive_min_spp < 0)
     throw std::invalid_argument("Renderer: adaptive_threshold must be finite and >= 0, adaptive_min_spp >= 0");
   m.caller_instances = static_cast<int>(m.geometry.instances.size());
-  if (s.material_override == "white-clay") {
+  if (s.material_override == "white-clay" || s.material_override == "lambert") {
     // Emitters keep their material so glTF emissive props still light the scene.
-    const Material clay = Material::white_clay();
+    const Material clay = s.material_override == "lambert" ? Material::lambert() : Material::white_clay();
     for (Material& mat : m.geometry.materials)
       if (!mat.is_emissive()) mat = clay;
     bool uses_default = false;
@@ -91,7 +91,7 @@ Renderer::Renderer(const SceneGeometry& geometry, const RenderParts& parts)
     }
   } else if (!s.material_override.empty()) {
     throw InputError("", "/render/material_override",
-                     "unknown material override '" + s.material_override + "' (allowed: \"white-clay\", null)");
+                     "unknown material override '" + s.material_override + "' (allowed: \"white-clay\", \"lambert\", null)");
   }
   m.flags.assign(m.geometry.instances.size(), InstanceFlags{});
 
@@ -185,9 +185,10 @@ void Renderer::render(int frame, FrameBuffers& fb) {
       if (m.cancel && m.cancel->load(std::memory_order_relaxed)) return;  // checked per tile row
       for (int x = x0; x < x1; ++x) {
         PixelAccumulator acc;
-        // Pairs 0-2 camera, then 3 per vertex (integrator.cpp).
+        // Pairs 0-2 camera, then 3 per vertex, then the split light samples (integrator.cpp).
         const PixelSeeds seeds(s.seed, static_cast<uint32_t>(frame), static_cast<uint32_t>(x), static_cast<uint32_t>(y),
-                               static_cast<uint32_t>(6 + 3 * std::max(0, s.max_depth)));
+                               static_cast<uint32_t>(6 + 3 * std::max(0, s.max_depth)) +
+                                   (s.sample_all_lights ? 2u * (LightSet::kMaxSplitGroups - 1) : 0u));
         for (int i = 0; i < s.spp; ++i) {
           // Adaptive sampling: the decision uses only this pixel's own samples, so it is the same for
           // any thread count, tile order or frame range.

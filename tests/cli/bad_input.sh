@@ -40,6 +40,8 @@ scene bad_resolution_scene "{$ok_hand, $base_seq, \"render\": {\"resolution\": [
 scene string_spp "{$ok_hand, $base_seq, \"render\": {\"spp\": \"many\"}}"
 scene adaptive_neg "{$ok_hand, $base_seq, \"render\": {\"adaptive\": {\"threshold\": -0.01}}}"
 scene adaptive_nothr "{$ok_hand, $base_seq, \"render\": {\"adaptive\": {\"min_spp\": 8}}}"
+scene light_sampling "{$ok_hand, $base_seq, \"render\": {\"light_sampling\": \"some\"}}"
+scene bad_override "{$ok_hand, $base_seq, \"render\": {\"material_override\": \"chrome\"}}"
 
 # Gesture libraries.
 printf '{"gestures": [' >"$W/gestures-malformed.json"
@@ -132,6 +134,8 @@ scene render resolution      | bad_resolution_scene.json: /render/resolution | r
 scene render spp string      | string_spp.json: /render/spp                  | render $W/string_spp.json -o $W/out
 scene adaptive threshold < 0 | adaptive_neg.json: /render/adaptive/threshold | render $W/adaptive_neg.json -o $W/out
 scene adaptive no threshold  | adaptive_nothr.json: /render/adaptive/threshold | render $W/adaptive_nothr.json -o $W/out
+scene light_sampling value   | light_sampling.json: /render/light_sampling   | render $W/light_sampling.json -o $W/out
+scene material override      | bad_override.json: /render/material_override  | render $W/bad_override.json -o $W/out
 motion on bad scene          | missing_hand.json: /hand                      | motion $W/missing_hand.json --csv $W/out.csv
 gestures malformed           | gestures-malformed.json: line                 | render $W/lib_malformed.json -o $W/out
 gestures angle out of range  | gestures-range.json: /gestures/1/fingers/index/flex_deg/0 | render $W/lib_range.json -o $W/out
@@ -166,6 +170,8 @@ cli spp 0                    | --spp                                         | r
 cli spp -4                   | --spp                                         | render $W/good.json -o $W/out --spp -4
 cli seed -1                  | --seed                                        | render $W/good.json -o $W/out --seed -1
 cli adaptive -1              | --adaptive                                    | render $W/good.json -o $W/out --adaptive -1
+cli light sampling           | --light-sampling                              | render $W/good.json -o $W/out --light-sampling some
+cli material override        | --material-override                           | render $W/good.json -o $W/out --material-override chrome
 cli adaptive min spp 1       | --adaptive-min-spp                            | render $W/good.json -o $W/out --adaptive 0.01 --adaptive-min-spp 1
 cli resolution 100000x100000 | --resolution                                  | render $W/good.json -o $W/out --resolution 100000x100000
 cli resolution 0x10          | --resolution                                  | render $W/good.json -o $W/out --resolution 0x10

@@ -118,7 +118,7 @@ TEST(AdaptiveSampling, NoiselessPixelsStopAtTheMinimum) {
 // estimate; the per-pixel variance estimate from 32+ samples scatters). With the threshold, fewer samples.
 TEST(AdaptiveSampling, StoppedPixelsMeetTheThreshold) {
   const SceneGeometry g = lit_scene();
-  constexpr float kThreshold = 0.01f;
+  constexpr float kThreshold = 0.005f;
   const FrameBuffers test = render(g, lit_parts(512, 3, kThreshold));
   const FrameBuffers ref = render(g, lit_parts(2048, 4, 0));
   auto display = [](double y) { return std::pow(std::max(y, 0.0), 1 / 2.2); };

@@ -411,6 +411,45 @@ TEST(BsdfEnergy, GreyDielectricReflectsLessThanWhite) {
   EXPECT_GT(grey, 0.5f);  // half the diffuse energy plus the specular's few per cent
 }
 
+// KHR_materials_specular specularFactor 0 on a dielectric leaves exactly a Lambertian base (the
+// benchmark's "lambert" override): f cos = base cos / pi everywhere, samples cosine-distributed with
+// weight = base; 0.5 gives half the specular layer's reflectance back to the diffuse base.
+TEST(BsdfSpecularFactor, ZeroIsExactlyLambertian) {
+  Rng rng(5);
+  for (float th : {0.0f, 40.0f, 80.0f}) {
+    SurfaceSample s;
+    s.base_color = V3f(0.8f, 0.5f, 0.2f);
+    s.metallic = 0.0f;
+    s.roughness = 0.6f;
+    s.specular = 0.0f;
+    const Bsdf b(s, wo_of(th));
+    for (int k = 0; k < 200; ++k) {
+      const float ct = rng.next(), phi = 2 * static_cast<float>(kPi) * rng.next();
+      const float st = std::sqrt(1 - ct * ct);
+      const V3f wi(st * std::cos(phi), st * std::sin(phi), ct);
+      float pdf;
+      const V3f f = b.eval(wi, pdf);
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(f[c], s.base_color[c] * ct / kPi, 1e-6) << th;
+      EXPECT_NEAR(pdf, ct / kPi, 1e-6);
+      BsdfSample bs;
+      if (b.sample(Imath::V2f(rng.next(), rng.next()), bs)) {
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(bs.weight[c], s.base_color[c], 1e-4);
+      }
+    }
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(b.albedo()[c], s.base_color[c], 1e-6);
+  }
+  // Half the specular factor: a white dielectric still conserves energy, the specular share halves.
+  for (float spec : {1.0f, 0.5f}) {
+    SurfaceSample s;
+    s.base_color = V3f(1.0f);
+    s.metallic = 0.0f;
+    s.roughness = 0.3f;
+    s.specular = spec;
+    s.shading_normal = s.geometric_normal = V3f(0, 0, 1);
+    EXPECT_NEAR(uniform_albedo(Bsdf(s, wo_of(30)), 600, 2).x, 1.0f, 0.02f) << spec;
+  }
+}
+
 TEST(BsdfReciprocity, FIsSymmetric) {
   Rng rng(42);
   for (float r : {0.05f, 0.3f, 0.7f, 1.0f})

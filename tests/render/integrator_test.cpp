@@ -155,6 +155,52 @@ TEST(Integrator, AreaLightAgreesAcrossStrategiesAndAnalytic) {
   EXPECT_NEAR(fb.rgba[4 * (4 * 9 + 4)], 2.0f, 1e-4f);
 }
 
+// A point light and an area light over a diffuse floor: sampling every light group per vertex and
+// picking one by power are both unbiased (they agree to 1%; analytic irradiance at the centre within 3%:
+// the 9 px see a ~4 x 17 cm patch over which the bulb's irradiance falls by up to 10%), and sampling
+// every light removes the pick's noise: two seeds differ by far less.
+TEST(Integrator, SampleAllLightsAgreesWithPickingOneAndIsQuieter) {
+  SceneGeometry g;
+  add_object(g, make_floor(5.0f), diffuse(0.5f));
+  RenderParts p = basic_parts(9, 9, 32);
+  AreaLightDesc quad;
+  quad.position = {0, 0.5f, 0};
+  quad.look_at = {0, 0, 0};
+  quad.up = {0, 0, -1};
+  quad.size = {0.8f, 0.8f};
+  quad.intensity = 2.0f;
+  p.lights.areas.push_back(quad);
+  PunctualLight bulb;
+  bulb.type = PunctualLight::Type::Point;
+  bulb.position = {0, 0.3f, 0};
+  bulb.intensity = 0.2f;
+  p.lights.punctual.push_back(bulb);
+  p.camera.position = {0, 0.3, 1.2};
+  p.camera.look_at = {0, 0, 0};
+  p.camera.fov_deg = 2;
+  p.settings.max_depth = 1;
+  const double expected = 0.5 / kPi * (irradiance_below_rectangle(2.0, 0.4, 0.4, 0.5) + 0.2 / (0.3 * 0.3));
+  double mean[2], rms_seed_diff[2];
+  for (int mode = 0; mode < 2; ++mode) {
+    p.settings.sample_all_lights = mode == 0;
+    FrameBuffers fb[2];
+    for (int seed = 0; seed < 2; ++seed) {
+      p.settings.seed = 11u + static_cast<uint32_t>(seed);
+      Renderer r(g, p);
+      r.render(0, fb[seed]);
+    }
+    mean[mode] = mean_channel(fb[0], 0, 0, 0, 9, 9);
+    double se = 0;
+    for (int i = 0; i < 81; ++i) se += std::pow(fb[0].rgba[4 * i] - fb[1].rgba[4 * i], 2.0);
+    rms_seed_diff[mode] = std::sqrt(se / 81);
+    EXPECT_NEAR(mean[mode], expected, 0.03 * expected) << (mode == 0 ? "all lights" : "one light");
+  }
+  EXPECT_NEAR(mean[1], mean[0], 0.01 * mean[0]);
+  std::printf("all lights: mean %.4f seed-to-seed rms %.5f; one light: mean %.4f rms %.5f (expected %.4f)\n",
+              mean[0], rms_seed_diff[0], mean[1], rms_seed_diff[1], expected);
+  EXPECT_LT(rms_seed_diff[0], 0.5 * rms_seed_diff[1]);
+}
+
 // The studio rig lights a camera-invisible-light scene without black or blown-out object pixels.
 TEST(Integrator, StudioRigLightsObjectWithoutClipping) {
   SceneGeometry g;
