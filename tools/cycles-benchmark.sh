@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # gesturetrace vs Blender Cycles on the SAME exported animation (issue 5): wall time per frame and image
 # agreement (each renderer against a 16x-spp reference of its own; the two renderers against each other
-# on a Lambertian version of the scene with identical lights), then at EQUAL QUALITY: Cycles at --eq-spp
-# (fixed, no adaptive sampling) against gesturetrace with adaptive sampling at the largest noise threshold
-# whose error against its own reference is no worse than Cycles' against its own (both metrics), timed
-# over the whole sequence. Prints Markdown tables; raw numbers in OUT/results.json. Usage:
+# on a Lambertian version of the scene -- base colour 0.8, no specular layer -- with identical lights),
+# then at EQUAL QUALITY: Cycles at --eq-spp (fixed, no adaptive sampling) against gesturetrace at the
+# fewest samples whose error against its own reference is no worse than Cycles' against its own (both
+# metrics, mean over the key frames): fixed spp (--eq-mode fixed, default) or adaptive sampling at the
+# largest noise threshold (--eq-mode adaptive), timed over the whole sequence. Prints Markdown tables;
+# raw numbers in OUT/results.json. Usage:
 #   tools/cycles-benchmark.sh [--build DIR] [--out DIR] [--scene FILE] [--spp N] [--frames 1-24]
 #                             [--ref-frames 1,12] [--ref-factor 16] [--threads 2] [--resolution 640x480]
-#                             [--eq-spp 16 (0 = skip)] [--eq-ref-spp 256] [--eq-min-spp 8]
+#                             [--eq-spp 16 (0 = skip)] [--eq-ref-spp 256] [--eq-mode fixed|adaptive]
+#                             [--eq-min-spp 8 (adaptive)]
 set -euo pipefail
 
 here="$(cd "$(dirname "$0")/.." && pwd)"
@@ -23,6 +26,7 @@ resolution="640x480"
 eq_spp=16
 eq_ref_spp=256
 eq_min_spp=0  # 0: eq_spp / 2
+eq_mode=fixed
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --build) build="$2"; shift 2 ;;
@@ -37,11 +41,13 @@ while [[ $# -gt 0 ]]; do
     --eq-spp) eq_spp="$2"; shift 2 ;;
     --eq-ref-spp) eq_ref_spp="$2"; shift 2 ;;
     --eq-min-spp) eq_min_spp="$2"; shift 2 ;;
-    -h|--help) sed -n 2,11p "$0"; exit 0 ;;
+    --eq-mode) eq_mode="$2"; shift 2 ;;
+    -h|--help) sed -n 2,14p "$0"; exit 0 ;;
     *) echo "cycles-benchmark: unknown argument $1" >&2; exit 2 ;;
   esac
 done
 
+[[ "$eq_mode" == fixed || "$eq_mode" == adaptive ]] || { echo "cycles-benchmark: --eq-mode wants fixed or adaptive" >&2; exit 2; }
 gt="$build/gesturetrace"
 agree="$build/tools/image_agreement"
 py=/usr/bin/python3  # Debian's python3 (numpy for Blender lives there)
@@ -90,8 +96,8 @@ gt_render gt "$spp" "$frames"
 cy_render cycles "$spp" "$frames"
 # Untimed renders (references, Lambertian versions): one gesturetrace and one Blender job side by side.
 ( gt_render gt-ref "$ref_spp" "$ref_frames" --seed "$ref_seed"
-  gt_render gt-lambert "$spp" "$ref_frames" --material-override white-clay
-  gt_render gt-lambert-ref "$ref_spp" "$ref_frames" --material-override white-clay --seed "$ref_seed" ) &
+  gt_render gt-lambert "$spp" "$ref_frames" --material-override lambert
+  gt_render gt-lambert-ref "$ref_spp" "$ref_frames" --material-override lambert --seed "$ref_seed" ) &
 gt_job=$!
 cy_render cycles-ref "$ref_spp" "$ref_frames" --seed "$ref_seed"
 cy_render cycles-lambert "$spp" "$ref_frames" --lambert --albedo 0.8
@@ -146,22 +152,32 @@ if [[ "$eq_spp" -gt 0 ]]; then
   # gesturetrace at Cycles' spp without adaptive sampling: the same-spp noise at this level.
   gt_render gt-eq-fixed "$eq_spp" "$ref_frames"
   eq_row gt-fixed "$eq_spp" 0 gt-eq-fixed gt gt-eq-ref >/dev/null
-  # The largest threshold (fewest samples) that matches Cycles' error on both metrics; max spp 4x Cycles'.
-  eq_max=$((eq_spp * 4))
-  [[ "$eq_min_spp" -gt 0 ]] || eq_min_spp=$(( eq_spp / 2 > 2 ? eq_spp / 2 : 2 ))
   chosen=""
-  for t in 0.05 0.035 0.025 0.018 0.013 0.009 0.0065 0.0045; do
-    gt_render "gt-eq-cal-$t" "$eq_max" "$ref_frames" --adaptive "$t" --adaptive-min-spp "$eq_min_spp"
-    read -r r d < <(eq_row gt-adaptive "$eq_max" "$t" "gt-eq-cal-$t" gt gt-eq-ref)
-    if "$py" -c "import sys; a=[float(x) for x in sys.argv[1:]]; sys.exit(0 if a[0] <= a[2] and a[1] <= a[3] else 1)" \
-         "$r" "$d" "$cy_rmse" "$cy_mrd"; then
-      chosen="$t"
-      break
+  match() { "$py" -c "import sys; a=[float(x) for x in sys.argv[1:]]; sys.exit(0 if a[0] <= a[2] and a[1] <= a[3] else 1)" "$@"; }
+  if [[ "$eq_mode" == fixed ]]; then
+    # The fewest fixed samples per pixel that match Cycles' error on both metrics.
+    for n in 2 3 4 5 6 8 10 12 16 20 24 32 48 64; do
+      gt_render "gt-eq-cal-$n" "$n" "$ref_frames"
+      read -r r d < <(eq_row gt-fixed-cal "$n" 0 "gt-eq-cal-$n" gt gt-eq-ref)
+      if match "$r" "$d" "$cy_rmse" "$cy_mrd"; then chosen="$n"; break; fi
+    done
+    if [[ -n "$chosen" ]]; then
+      gt_render gt-eq "$chosen" "$frames"
+      echo "{\"label\": \"chosen\", \"mode\": \"fixed\", \"spp\": $chosen, \"threshold\": 0}" >>"$out/equal-quality.jsonl"
     fi
-  done
-  if [[ -n "$chosen" ]]; then
-    gt_render gt-eq "$eq_max" "$frames" --adaptive "$chosen" --adaptive-min-spp "$eq_min_spp"
-    echo "{\"label\": \"chosen\", \"spp\": $eq_max, \"min_spp\": $eq_min_spp, \"threshold\": $chosen}" >>"$out/equal-quality.jsonl"
+  else
+    # The largest threshold (fewest samples) that matches Cycles' error on both metrics; max spp 4x Cycles'.
+    eq_max=$((eq_spp * 4))
+    [[ "$eq_min_spp" -gt 0 ]] || eq_min_spp=$(( eq_spp / 2 > 2 ? eq_spp / 2 : 2 ))
+    for t in 0.05 0.035 0.025 0.018 0.013 0.009 0.0065 0.0045; do
+      gt_render "gt-eq-cal-$t" "$eq_max" "$ref_frames" --adaptive "$t" --adaptive-min-spp "$eq_min_spp"
+      read -r r d < <(eq_row gt-adaptive "$eq_max" "$t" "gt-eq-cal-$t" gt gt-eq-ref)
+      if match "$r" "$d" "$cy_rmse" "$cy_mrd"; then chosen="$t"; break; fi
+    done
+    if [[ -n "$chosen" ]]; then
+      gt_render gt-eq "$eq_max" "$frames" --adaptive "$chosen" --adaptive-min-spp "$eq_min_spp"
+      echo "{\"label\": \"chosen\", \"mode\": \"adaptive\", \"spp\": $eq_max, \"min_spp\": $eq_min_spp, \"threshold\": $chosen}" >>"$out/equal-quality.jsonl"
+    fi
   fi
 fi
 
@@ -221,16 +237,24 @@ if eqrows:
     for r in eqrows:
         if r["label"] == "gt-adaptive":
             print(f"| calibration (key frames): adaptive {r['threshold']}, max {r['spp']} spp: rel. RMSE / mean rel. diff | {r['rel_rmse']:.4f} / {r['mean_rel_diff']:.4f} | |")
+        if r["label"] == "gt-fixed-cal":
+            print(f"| calibration (key frames): {r['spp']} spp: rel. RMSE / mean rel. diff | {r['rel_rmse']:.4f} / {r['mean_rel_diff']:.4f} | |")
     print(f"| fixed {fixed['spp']} spp: rel. RMSE / mean rel. diff vs own reference | {fixed['rel_rmse']:.4f} / {fixed['mean_rel_diff']:.4f} | {cyr['rel_rmse']:.4f} / {cyr['mean_rel_diff']:.4f} |")
     if chosen:
         c = chosen[0]
-        cal = next(r for r in eqrows if r["label"] == "gt-adaptive" and r["threshold"] == c["threshold"])
+        if c["mode"] == "fixed":
+            cal = next(r for r in eqrows if r["label"] == "gt-fixed-cal" and r["spp"] == c["spp"])
+            setting = f"{c['spp']} spp fixed"
+        else:
+            cal = next(r for r in eqrows if r["label"] == "gt-adaptive" and r["threshold"] == c["threshold"])
+            setting = f"adaptive {c['threshold']}, {c['min_spp']}-{c['spp']} spp"
         ge, ce = gt_times("gt-eq"), cy_times("cycles-eq")
-        print(f"| settings ({len(ge)} frames) | adaptive {c['threshold']}, {c['min_spp']}-{c['spp']} spp | {cyr['spp']} spp fixed |")
+        print(f"| settings ({len(ge)} frames) | {setting} | {cyr['spp']} spp fixed |")
         print(f"| rel. RMSE / mean rel. diff vs own reference | {cal['rel_rmse']:.4f} / {cal['mean_rel_diff']:.4f} | {cyr['rel_rmse']:.4f} / {cyr['mean_rel_diff']:.4f} |")
         print(f"| mean wall s/frame (render loop) | {st.mean(ge):.2f} | {st.mean(ce):.2f} |")
+        print(f"| whole process wall s / frame | {wall('gt-eq')/len(ge):.2f} | {wall('cycles-eq')/len(ce):.2f} |")
         print(f"| whole process CPU s / frame | {cpu('gt-eq')/len(ge):.2f} | {cpu('cycles-eq')/len(ce):.2f} |")
-        print(f"| ratio Cycles / gesturetrace at equal quality | wall {st.mean(ce)/st.mean(ge):.2f}, CPU {(cpu('cycles-eq')/len(ce))/(cpu('gt-eq')/len(ge)):.2f} | |")
+        print(f"| ratio Cycles / gesturetrace at equal quality | wall {st.mean(ce)/st.mean(ge):.2f} (whole process {wall('cycles-eq')/wall('gt-eq'):.2f}), CPU {(cpu('cycles-eq')/len(ce))/(cpu('gt-eq')/len(ge)):.2f} | |")
     else:
-        print("| no adaptive threshold down to 0.0045 matched Cycles' error | | |")
+        print("| no gesturetrace setting in the calibration matched Cycles' error | | |")
 EOF
