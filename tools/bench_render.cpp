@@ -241,6 +241,14 @@ int main(int argc, char** argv) {
     std::printf("scene build: %.3f s\n", seconds_since(t_build));
     std::vector<std::vector<Imath::M44d>> xf;
     for (const auto& m : s.world) xf.push_back(shutter > 0 ? std::vector<Imath::M44d>{m, m} : std::vector<Imath::M44d>{m});
+    {
+      // The per-frame scene update alone (transforms, flattened-bone vertex copies, top-level rebuild).
+      constexpr int kUpdates = 20;
+      const auto tu = Clock::now();
+      for (int k = 0; k < kUpdates; ++k) renderer.set_instance_transforms(xf);
+      std::printf("scene update per frame: %.1f ms (%s)\n", seconds_since(tu) / kUpdates * 1e3,
+                  shutter > 0 ? "moving bones: instances" : "still bones: flattened, top level rebuilt");
+    }
     render::FrameBuffers fb;
     double total = 0, cpu_total = 0;
     uint64_t rays = 0;

@@ -93,6 +93,19 @@ void LightSet::update() {
     // studio scenes most of the environment is hidden by the backdrop, and this only steers variance.
     power[env_index_] = kPi * kPi * scene_radius_ * scene_radius_ * environment_.mean_luminance();
   select_ = Distribution1D(power);
+  world_tri_.assign(static_cast<size_t>(tri_end_ - tri_begin_), WorldTriangle{});
+  for (int k = tri_begin_; k < tri_end_; ++k) {
+    const int inst = tri_instance_[k - tri_begin_];
+    if (scene_.instance_moves(inst) || material_of(g, inst).emissive_texture >= 0) continue;
+    WorldTriangle& w = world_tri_[k - tri_begin_];
+    scene_.triangle_vertices(inst, tri_prim_[k - tri_begin_], 0.5f, w.v);
+    const Imath::V3f c = (w.v[1] - w.v[0]).cross(w.v[2] - w.v[0]);
+    const float len = c.length();
+    if (!(len > 0)) continue;
+    w.ng = c / len;
+    w.area = 0.5f * len;
+    w.valid = true;
+  }
   for (Group& gr : groups_)
     gr.within = Distribution1D(std::vector<float>(power.begin() + gr.first, power.begin() + gr.end));
 }
@@ -159,8 +172,10 @@ bool LightSet::sample_chosen(int k, float pmf, const Imath::V3f& p, const Imath:
   }
   const int inst = tri_instance_[k - tri_begin_];
   const unsigned prim = tri_prim_[k - tri_begin_];
-  Imath::V3f v[3];
-  scene_.triangle_vertices(inst, prim, time, v);
+  const WorldTriangle& wt = world_tri_[k - tri_begin_];
+  Imath::V3f vbuf[3];
+  if (!wt.valid) scene_.triangle_vertices(inst, prim, time, vbuf);
+  const Imath::V3f* v = wt.valid ? wt.v : vbuf;
   const SphericalTriangle st = spherical_triangle(p, v[0], v[1], v[2]);
   float b1, b2;
   if (st.usable) {
@@ -177,7 +192,17 @@ bool LightSet::sample_chosen(int k, float pmf, const Imath::V3f& p, const Imath:
     b1 = u.y * su;
     b2 = su * (1.0f - u.y);
   }
-  const SurfacePoint sp = scene_.surface_point(inst, prim, b1, b2, time);
+  SurfacePoint sp;
+  float area;
+  if (wt.valid) {
+    // Constant emission: the point and the normal are all emitted() reads.
+    sp.p = v[0] * (1.0f - b1 - b2) + v[1] * b1 + v[2] * b2;
+    sp.ng = wt.ng;
+    area = wt.area;
+  } else {
+    sp = scene_.surface_point(inst, prim, b1, b2, time);
+    area = scene_.object_area(scene_.geometry().instances[inst].mesh, prim) * sp.area_scale;
+  }
   const Imath::V3f d = sp.p - p;
   const float d2 = d.length2();
   if (!(d2 > 0)) return false;
@@ -185,7 +210,6 @@ bool LightSet::sample_chosen(int k, float pmf, const Imath::V3f& p, const Imath:
   out.wi = d / dist;
   out.distance = dist;
   const float cos_l = std::abs(sp.ng.dot(out.wi));
-  const float area = scene_.object_area(scene_.geometry().instances[inst].mesh, prim) * sp.area_scale;
   if (!(cos_l > 0) || !(area > 0)) return false;
   out.radiance = emitted(inst, sp, -out.wi);
   out.pdf = st.usable ? pmf / st.solid_angle : pmf * d2 / (area * cos_l);
@@ -209,7 +233,7 @@ float LightSet::pdf_emitter(int inst, unsigned prim, const Imath::V3f& from, con
   const float pmf = split ? groups_[inst_group_[inst]].within.pmf(static_cast<int>(prim))
                           : select_.pmf(base + static_cast<int>(prim));
   Imath::V3f v[3];
-  scene_.triangle_vertices(inst, prim, time, v);
+  light_vertices(base + static_cast<int>(prim), time, v);
   const SphericalTriangle st = spherical_triangle(from, v[0], v[1], v[2]);
   if (st.usable) return pmf / st.solid_angle;
   const Imath::V3f d = sp.p - from;
@@ -218,6 +242,15 @@ float LightSet::pdf_emitter(int inst, unsigned prim, const Imath::V3f& from, con
   const float area = scene_.object_area(scene_.geometry().instances[inst].mesh, prim) * sp.area_scale;
   if (!(cos_l > 0) || !(area > 0)) return 0.0f;
   return pmf * d2 / (area * cos_l);
+}
+
+void LightSet::light_vertices(int k, float time, Imath::V3f v[3]) const {
+  const WorldTriangle& w = world_tri_[k - tri_begin_];
+  if (w.valid) {
+    v[0] = w.v[0], v[1] = w.v[1], v[2] = w.v[2];
+    return;
+  }
+  scene_.triangle_vertices(tri_instance_[k - tri_begin_], tri_prim_[k - tri_begin_], time, v);
 }
 
 float LightSet::pdf_environment(const Imath::V3f& dir, bool split) const {

@@ -82,6 +82,17 @@ class LightSet {
   std::vector<Group> groups_;
   std::vector<int> inst_group_;  // per instance: its group, -1 if not an emitter
   bool env_split_ = false;       // the environment is a split group (an environment map)
+  // World-space triangle lights of still, untextured emitters, refreshed by update(): a light sample then
+  // needs no transform and no surface_point() call.
+  struct WorldTriangle {
+    Imath::V3f v[3];
+    Imath::V3f ng{0, 0, 1};  // unit, by winding
+    float area = 0;
+    bool valid = false;
+  };
+  std::vector<WorldTriangle> world_tri_;  // per triangle light
+  // Vertices of triangle light k (cached or transformed at `time`).
+  void light_vertices(int k, float time, Imath::V3f v[3]) const;
 };
 
 }  // namespace gt::render
