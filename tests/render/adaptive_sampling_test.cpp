@@ -26,13 +26,7 @@ SceneGeometry lit_scene() {
 RenderParts lit_parts(int spp, uint32_t seed, float threshold, int threads = 2) {
   RenderParts p = basic_parts(48, 32, spp);
   set_constant_environment(p, 0.05f);
-  AreaLightDesc a;
-  a.position = {0.2f, 0.3f, 0.2f};
-  a.look_at = {0, 0, 0};
-  a.size = {0.1f, 0.1f};
-  a.color = {1, 1, 1};
-  a.intensity = 20;
-  p.lights.areas.push_back(a);
+  p.lights.areas.push_back(area_light({0.2f, 0.3f, 0.2f}, {0, 0, 0}, {0.1f, 0.1f}, 20));
   p.camera.position = {0, 0.15, 0.35};
   p.camera.look_at = {0, 0.04, 0};
   p.camera.fov_deg = 40;

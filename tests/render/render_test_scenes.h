@@ -98,6 +98,19 @@ inline int add_object(SceneGeometry& g, Mesh mesh, const Material& mat, const Im
   return static_cast<int>(g.instances.size()) - 1;
 }
 
+// A white rectangular area light (studio_rig.h append_area_light describes the quad it becomes).
+inline AreaLightDesc area_light(const Imath::V3f& position, const Imath::V3f& look_at, const Imath::V2f& size,
+                                float intensity, const Imath::V3f& up = {0, 1, 0}) {
+  AreaLightDesc a;
+  a.position = position;
+  a.look_at = look_at;
+  a.up = up;
+  a.size = size;
+  a.color = {1, 1, 1};
+  a.intensity = intensity;
+  return a;
+}
+
 // Render parts with explicit (empty) lights, black environment, small image.
 inline RenderParts basic_parts(int w, int h, int spp) {
   RenderParts p;

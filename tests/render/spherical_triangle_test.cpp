@@ -1,13 +1,15 @@
 // Solid-angle sampling of triangles (render/spherical_triangle.h) and its use for emissive triangles in
-// LightSet: the solid angle against the Van Oosterom-Strackee closed form, every sample inside the
-// triangle, uniform density over the solid angle (chi-square over a 16-way subdivision), and the light
-// sample's pdf equal to what pdf_emitter() reports for the same point (the MIS weights depend on it).
+// LightSet: the solid angle against the closed form in double precision and an exact octant, every
+// sample inside the triangle, uniform density over the solid angle (chi-square over a 16-way
+// subdivision), and the light sample's pdf equal to what pdf_emitter() reports for the same point (the
+// MIS weights depend on it).
 #include "render/embree_device.h"
 #include "render/embree_scene.h"
 #include "render/environment.h"
 #include "render/lights.h"
 #include "render/spherical_triangle.h"
 #include "render/studio_rig.h"
+#include "render_test_scenes.h"
 
 #include <gtest/gtest.h>
 
@@ -136,12 +138,7 @@ TEST(SphericalTriangle, DensityIsUniformOverTheSolidAngle) {
 // samples gives the quad's irradiance-free integral: the solid angle times the radiance.
 TEST(SphericalTriangle, LightSamplePdfMatchesPdfEmitter) {
   SceneGeometry g;
-  AreaLightDesc quad;
-  quad.position = {0, 0, 0};
-  quad.look_at = {0, 0, 1};
-  quad.size = {0.4f, 0.4f};
-  quad.color = {1, 1, 1};
-  quad.intensity = 3.0f;
+  AreaLightDesc quad = testing::area_light({0, 0, 0}, {0, 0, 1}, {0.4f, 0.4f}, 3.0f);
   quad.two_sided = true;
   const int inst = append_area_light(g, quad);
   EmbreeDevice device;
