@@ -85,8 +85,10 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
   Imath::V3f L(0, 0, 0), beta(1, 1, 1);
   Imath::V3f org = origin, dir = dir0;
   float prev_bsdf_pdf = 0.0f;
-  bool prev_split = false;  // the previous vertex sampled every light group (changes the light pdf)
   const int split_groups = settings_.sample_all_lights ? lights_.split_groups() : 0;
+  // Every vertex samples every light group (or every vertex picks one): this sets the light pdf that
+  // MIS weighs emission found by BSDF sampling against.
+  const bool split = split_groups > 0;
   Imath::V3f prev_p = origin;
   float tnear = 0.0f;
   int passes = 0;
@@ -105,7 +107,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
       } else {
         const Imath::V3f Le = environment_.eval(dir);
         if (Le.x > 0 || Le.y > 0 || Le.z > 0) {
-          const float w = mis_for_bsdf_hit(prev_bsdf_pdf, lights_.pdf_environment(dir, prev_split));
+          const float w = mis_for_bsdf_hit(prev_bsdf_pdf, lights_.pdf_environment(dir, split));
           L += clamped(beta * Le * w, settings_.clamp);
         }
       }
@@ -130,7 +132,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
         if (depth == 0) {
           L += Le;
         } else {
-          const float w = mis_for_bsdf_hit(prev_bsdf_pdf, lights_.pdf_emitter(inst, prim, prev_p, sp, time, prev_split));
+          const float w = mis_for_bsdf_hit(prev_bsdf_pdf, lights_.pdf_emitter(inst, prim, prev_p, sp, time, split));
           L += clamped(beta * Le * w, settings_.clamp);
         }
       }
@@ -175,7 +177,6 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
       const Imath::V3f c = beta * f * ls.radiance * (w / ls.pdf);
       L += depth == 0 ? c : clamped(c, settings_.clamp);
     };
-    const bool split = split_groups > 0;
     if (split) {
       // Group 0 uses this vertex's light pair; the others pairs of their own past every vertex's three.
       const uint32_t extra = 3 + 3 * static_cast<uint32_t>(settings_.max_depth + 1) +
@@ -201,7 +202,6 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
     if (!(max_component(beta) > 0) || !std::isfinite(beta.x + beta.y + beta.z)) break;
     prev_bsdf_pdf = bs.pdf;
     prev_p = sp.p;
-    prev_split = split;
     ++depth;
     if (depth >= settings_.rr_start_depth) {
       const float q = std::min(1.0f, max_component(beta));

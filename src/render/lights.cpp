@@ -118,13 +118,6 @@ bool LightSet::sample_group(int gi, const Imath::V3f& p, const Imath::V2f& u, fl
   return sample_chosen(gr.first + k, pmf, p, Imath::V2f(x, u.y), time, out);
 }
 
-bool LightSet::sample(const Imath::V3f& p, float u_select, const Imath::V2f& u, float time, LightSample& out) const {
-  if (count_ == 0) return false;
-  float pmf;
-  const int k = select_.sample_discrete(u_select, &pmf);
-  return sample_chosen(k, pmf, p, u, time, out);
-}
-
 bool LightSet::sample(const Imath::V3f& p, const Imath::V2f& u, float time, LightSample& out) const {
   if (count_ == 0) return false;
   float pmf, x;
@@ -173,9 +166,8 @@ bool LightSet::sample_chosen(int k, float pmf, const Imath::V3f& p, const Imath:
   const int inst = tri_instance_[k - tri_begin_];
   const unsigned prim = tri_prim_[k - tri_begin_];
   const WorldTriangle& wt = world_tri_[k - tri_begin_];
-  Imath::V3f vbuf[3];
-  if (!wt.valid) scene_.triangle_vertices(inst, prim, time, vbuf);
-  const Imath::V3f* v = wt.valid ? wt.v : vbuf;
+  Imath::V3f v[3];
+  light_vertices(k, time, v);
   const SphericalTriangle st = spherical_triangle(p, v[0], v[1], v[2]);
   float b1, b2;
   if (st.usable) {

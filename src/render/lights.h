@@ -35,9 +35,9 @@ class LightSet {
   void update();
 
   bool empty() const { return count_ == 0; }
-  bool sample(const Imath::V3f& p, float u_select, const Imath::V2f& u, float time, LightSample& out) const;
-  // The same from one 2-D point: u.x picks the light and, rescaled within the light's share, becomes the
-  // first coordinate of the point on it (as Cycles does), keeping each light's samples stratified.
+  // One light picked by power from one 2-D point: u.x picks the light and, rescaled within the light's
+  // share, becomes the first coordinate of the point on it (as Cycles does), keeping each light's samples
+  // stratified.
   bool sample(const Imath::V3f& p, const Imath::V2f& u, float time, LightSample& out) const;
 
   // Light splitting (Arnold's "sample every light"; Cycles 2.x branched path tracing): with few lights,
