@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Interruption and resume (issue 6): a short render is killed many times with a random signal (INT,
 # TERM or KILL) after a random delay. After every kill each final-named frame must be byte-identical
-# to an uninterrupted reference render (--reproducible), and after INT/TERM the exit code is 130, the
-# process stopped within a second of the signal and no temporary file is left. Finally
+# to an uninterrupted reference render (--reproducible), the labels sidecar must hold a subset of the
+# reference's rows, and after INT/TERM the exit code is 130, the process stopped within a second of the
+# signal and no temporary file is left. Finally
 # --skip-existing completes the range: frames and the labels sidecar cmp-equal the reference and
 # idiff finds identical pixels. A last case interrupts a slow frame mid-render (per-tile cancel).
 #   tests/cli/interrupt_resume.sh GESTURETRACE SOURCE_DIR BUILD_DIR [RUNS]
@@ -14,6 +15,9 @@ trap 'rm -rf "$work"' EXIT
 M=$src/models
 fail() { echo "FAIL: $*"; exit 1; }
 now() { date +%s.%N; }
+# Arithmetic on fractional seconds with awk (POSIX, in every Debian base system; bc is not).
+calc() { awk "BEGIN { print $1 }"; }
+holds() { awk "BEGIN { exit !($1) }"; }
 
 cat >"$work/scene.json" <<EOT
 {"hand": "$M/hand-bones.glb", "gestures": "$M/gestures.json", "decoding": "$M/decoding.json",
@@ -25,24 +29,39 @@ args=(--resolution 48x32 --spp 2 --reproducible --threads 2)
 
 t0=$(now)
 "$bin" --version >/dev/null
-t_boot=$(echo "$(now) - $t0" | bc)  # process start-up alone (dynamic loading): long on a loaded machine
+t_boot=$(calc "$(now) - $t0")  # process start-up alone (dynamic loading): long on a loaded machine
 t0=$(now)
 "$bin" render "$work/scene.json" -o "$work/ref" "${args[@]}" 2>"$work/ref.log" || fail "reference render: $(tail -1 "$work/ref.log")"
-t_ref=$(echo "$(now) - $t0" | bc)
+t_ref=$(calc "$(now) - $t0")
 frames=$(ls "$work/ref" | grep -c '^frame\.[0-9]*\.exr$')
 [ "$frames" -ge 10 ] || fail "reference has $frames frames"
 [ -s "$work/ref/labels.csv" ] && [ -s "$work/ref/labels.json" ] || fail "reference lacks the labels sidecar"
 # Keep the whole test near 90 s even on a slow (sanitizer) build: at most ~60 s of interrupted runs.
-fit=$(echo "60 / ($t_ref + 0.5)" | bc)
+fit=$(calc "int(60 / ($t_ref + 0.5))")
 [ "$fit" -lt "$runs" ] && runs=$(( fit > 5 ? fit : 5 ))
 echo "reference: $frames frames in ${t_ref} s (start-up ${t_boot} s); $runs interrupted runs"
 
-check_finals() {  # every final-named file in out equals the reference
-  local f
-  for f in "$work/out"/frame.*.exr "$work/out"/labels.csv "$work/out"/labels.json; do
+check_finals() {  # every final-named file in out is complete and agrees with the reference
+  local f extra
+  for f in "$work/out"/frame.*.exr; do
     [ -e "$f" ] || continue
     cmp -s "$f" "$work/ref/$(basename "$f")" || fail "run $1 ($2): $(basename "$f") differs from the reference (incomplete final file?)"
   done
+  # labels.csv/json are merged from the frames finished so far (every 5 s and when the run ends, also
+  # after INT/TERM), so an interrupted run's files list a subset of the frames: same header, every row
+  # exactly as in the reference, and a complete JSON array.
+  f="$work/out/labels.csv"
+  if [ -e "$f" ]; then
+    [ "$(head -1 "$f")" = "$(head -1 "$work/ref/labels.csv")" ] || fail "run $1 ($2): labels.csv header differs"
+    extra=$(grep -Fxv -f "$work/ref/labels.csv" "$f")
+    [ -z "$extra" ] || fail "run $1 ($2): labels.csv has rows the reference lacks: $extra"
+  fi
+  f="$work/out/labels.json"
+  if [ -e "$f" ]; then
+    [ "$(tail -1 "$f")" = "]" ] || fail "run $1 ($2): labels.json is not a complete array"
+    extra=$(sed 's/,$//' "$f" | grep -Fxv -f <(sed 's/,$//' "$work/ref/labels.json"))
+    [ -z "$extra" ] || fail "run $1 ($2): labels.json has lines the reference lacks: $extra"
+  fi
 }
 temps() { find "$work/out" -name '.*.tmp.*' 2>/dev/null; }
 
@@ -53,7 +72,7 @@ for i in $(seq 1 "$runs"); do
   sig=${signals[$((RANDOM % 3))]}
   # A delay over the whole run, from while the scene loads to after the last frame. Not shorter than
   # 0.3 s: before main() installs its handlers (dynamic loading) a signal has its default effect.
-  delay=$(echo "scale=3; 0.3 + $t_boot / 2 + ($t_ref - $t_boot / 2) * ($RANDOM % 1100) / 1000" | bc)
+  delay=$(calc "sprintf(\"%.3f\", 0.3 + $t_boot / 2 + ($t_ref - $t_boot / 2) * ($RANDOM % 1100) / 1000)")
   extra=()
   [ $((RANDOM % 2)) -eq 0 ] && extra=(--skip-existing)
   "$bin" render "$work/scene.json" -o "$work/out" "${args[@]}" "${extra[@]}" >/dev/null 2>"$work/run.log" &
@@ -63,13 +82,13 @@ for i in $(seq 1 "$runs"); do
   kill -s "$sig" "$pid" 2>/dev/null
   wait "$pid" 2>/dev/null
   rc=$?
-  stop=$(echo "$(now) - $ts" | bc)
+  stop=$(calc "$(now) - $ts")
   case "$rc" in
     0) n_done=$((n_done + 1)) ;;  # finished before the signal arrived
     130) [ "$sig" != KILL ] || fail "run $i: exit 130 after KILL"
          n_int=$((n_int + 1))
-         (( $(echo "$stop > $max_stop" | bc) )) && max_stop=$stop
-         (( $(echo "$stop < 1.0" | bc) )) || fail "run $i: took ${stop} s to stop after SIG$sig"
+         holds "$stop > $max_stop" && max_stop=$stop
+         holds "$stop < 1.0" || fail "run $i: took ${stop} s to stop after SIG$sig"
          [ -z "$(temps)" ] || fail "run $i: temporaries left after SIG$sig: $(temps)" ;;
     137) [ "$sig" = KILL ] || fail "run $i: killed by SIGKILL? rc 137 after SIG$sig"
          n_kill=$((n_kill + 1)) ;;
@@ -105,14 +124,14 @@ echo "resume: $frames frames and labels.csv/json byte-identical to the uninterru
 pid=$!
 # After start-up: a background job of a script inherits SIGINT ignored until main() installs the
 # handler, so an earlier INT would be lost and the frame would run to the end.
-sleep "$(echo "$t_boot * 1.5 + 1.5" | bc)"
+sleep "$(calc "$t_boot * 1.5 + 1.5")"
 ts=$(now)
 kill -s INT "$pid"
 wait "$pid"
 rc=$?
-stop=$(echo "$(now) - $ts" | bc)
+stop=$(calc "$(now) - $ts")
 [ "$rc" -eq 130 ] || fail "slow frame: exit $rc after SIGINT, expected 130: $(tail -1 "$work/slow.log")"
-(( $(echo "$stop < 1.0" | bc) )) || fail "slow frame: ${stop} s to stop after SIGINT (per-tile cancel missing?)"
+holds "$stop < 1.0" || fail "slow frame: ${stop} s to stop after SIGINT (per-tile cancel missing?)"
 [ ! -e "$work/slow/frame.0005.exr" ] || fail "slow frame: an interrupted frame was written"
 [ -z "$(find "$work/slow" -name '.*.tmp.*')" ] || fail "slow frame: temporaries left"
 echo "slow frame: SIGINT mid-frame stopped in ${stop} s, exit 130, nothing written"
