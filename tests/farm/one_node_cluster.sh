@@ -6,6 +6,28 @@
 
 farm_cluster_pids=()
 
+# slurmd 22.05 initialises a cgroup plugin even with proctrack/linuxproc and task/none, chosen by what
+# /sys/fs/cgroup holds: cgroup2 selects cgroup/v2, which is fatal ("Hybrid mode is not supported") when
+# the process also sits in v1 hierarchies (/proc/self/cgroup lists more than "0::"); a tmpfs selects
+# cgroup/v1, which needs /sys/fs/cgroup/systemd. A one-node test cluster needs no controllers, so in this
+# test's own mount namespace: keep a booted pure-v2 or v1/hybrid layout; otherwise (a chroot without
+# /sys/fs/cgroup, or cgroup2 there on a hybrid host) mount a tmpfs with one controller-less v1 hierarchy,
+# and cgroup2 only if even that cannot be mounted.
+farm_cgroup_layout() {
+  local fs v1
+  fs=$(stat -f -c %T /sys/fs/cgroup 2>/dev/null)
+  v1=$(grep -vc '^0::' /proc/self/cgroup 2>/dev/null)
+  if [ "$fs" = cgroup2fs ] && [ "${v1:-0}" = 0 ]; then return 0; fi
+  if [ "$fs" = tmpfs ] && [ "$(stat -f -c %T /sys/fs/cgroup/systemd 2>/dev/null)" = cgroupfs ]; then return 0; fi
+  mkdir -p /sys/fs/cgroup 2>/dev/null
+  if mount -t tmpfs gt-cgroup /sys/fs/cgroup 2>/dev/null && mkdir -p /sys/fs/cgroup/systemd &&
+     mount -t cgroup -o none,name=systemd gt-cgroup /sys/fs/cgroup/systemd 2>/dev/null; then
+    return 0
+  fi
+  mount -t cgroup2 cgroup2 /sys/fs/cgroup 2>/dev/null ||
+    echo "note: no cgroup file system and none could be mounted" >&2
+}
+
 # farm_cluster_start DIR CPUS: config and state under DIR; exports SLURM_CONF; returns 1 with a message.
 farm_cluster_start() {
   local T=$1 cpus=$2 sock state=""
@@ -29,14 +51,7 @@ farm_cluster_start() {
   export SLURM_CONF="$T/slurm.conf"
   slurmctld -D -i > "$T/log/slurmctld.out" 2>&1 &
   farm_cluster_pids+=($!)
-  # slurmd initialises its cgroup plugin even with proctrack/linuxproc; a chroot or container without
-  # /sys/fs/cgroup (a brand-new root file system, not a booted machine) gets one mounted here, in this
-  # test's own mount namespace.
-  if ! grep -q ' /sys/fs/cgroup ' /proc/mounts; then
-    mkdir -p /sys/fs/cgroup 2>/dev/null
-    mount -t cgroup2 cgroup2 /sys/fs/cgroup 2>/dev/null ||
-      echo "note: no cgroup file system and none could be mounted" >&2
-  fi
+  farm_cgroup_layout
   slurmd -D > "$T/log/slurmd.out" 2>&1 &
   farm_cluster_pids+=($!)
   for _ in $(seq 60); do
