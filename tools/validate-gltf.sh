@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Validate glTF / GLB files with the Khronos glTF-Validator (npm package gltf-validator, JS API
 # validateBytes). Prints each file's report summary and its issues; exits 1 if any file has an error
-# (with --strict, also on warnings), 77 if node/npm are missing and cannot be installed (ctest skip).
+# (with --strict, also on warnings), 77 if node/npm are missing and cannot be installed (ctest skip), or
+# 3 instead of 77 when GT_REQUIRE_VALIDATOR=1 (CI where the npm registry is reachable: no silent skip).
 # The validator is installed once into a cache folder outside the repository:
 #   ${GT_NODE_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/gesturetrace/node}
 # Usage: tools/validate-gltf.sh [--strict] FILE.glb...
@@ -25,7 +26,14 @@ for f in "${files[@]}"; do
   [ -r "$f" ] || { echo "validate-gltf: cannot read $f" >&2; exit 2; }
 done
 
-skip() { echo "SKIP: $*" >&2; exit 77; }
+skip() {
+  if [ "${GT_REQUIRE_VALIDATOR:-0}" = 1 ]; then
+    echo "FAIL: the glTF validator is required (GT_REQUIRE_VALIDATOR=1) but unavailable: $*" >&2
+    exit 3
+  fi
+  echo "SKIP: $*" >&2
+  exit 77
+}
 
 # node and npm: install from Debian if absent and we are root, else skip.
 if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then

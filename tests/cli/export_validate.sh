@@ -2,11 +2,16 @@
 # cli.export_validate: `gesturetrace export` writes a GLB that the Khronos glTF validator accepts with no
 # errors (issue 5), with one animation of 25 LINEAR rotation channels and a key per frame; a bad scene
 # exits 2. Args: $1 gesturetrace binary, $2 source dir, $3 build dir. Skips (77) without the hand model
-# or without the validator (tools/validate-gltf.sh installs npm gltf-validator into a cache).
+# or without the validator (tools/validate-gltf.sh installs npm gltf-validator into a cache); with
+# GT_REQUIRE_VALIDATOR=1 a missing validator fails the test instead.
 set -euo pipefail
 gt="$1"; src="$2"; build="$3"
 [[ -f "$src/models/hand-bones.glb" ]] || { echo "skip: models/hand-bones.glb not generated yet"; exit 77; }
-command -v node >/dev/null || { echo "skip: node not installed"; exit 77; }
+unavailable() {
+  [[ "${GT_REQUIRE_VALIDATOR:-0}" = 1 ]] && { echo "FAIL: $* (GT_REQUIRE_VALIDATOR=1)"; exit 1; }
+  echo "skip: $*"; exit 77
+}
+command -v node >/dev/null || unavailable "node not installed"
 tmp="$(mktemp -d "$build/export-validate.XXXXXX")"
 trap 'rm -rf "$tmp"' EXIT
 
@@ -19,7 +24,7 @@ for scene in counting benchmark; do
   "$src/tools/validate-gltf.sh" --strict "$glb"
   rc=$?
   set -e
-  [[ $rc -eq 77 ]] && { echo "skip: glTF validator unavailable"; exit 77; }
+  [[ $rc -eq 77 ]] && unavailable "glTF validator unavailable"
   [[ $rc -eq 0 ]] || { echo "validator reported errors or warnings for $scene"; exit 1; }
   node - "$glb" "$src/scenes/$scene.json" <<'EOF'
 const [glb, scenePath] = process.argv.slice(2);

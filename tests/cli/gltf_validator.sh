@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # cli.gltf_validator: the Khronos glTF-Validator finds no errors and no warnings in the committed
 # models/hand-bones.glb and models/backdrop.glb, and does report a truncated GLB (so this test can fail).
-# Exits 77 (ctest skip) only when node/npm are unavailable and cannot be installed.
+# Exits 77 (ctest skip) only when node/npm are unavailable and cannot be installed (with
+# GT_REQUIRE_VALIDATOR=1 tools/validate-gltf.sh fails instead).
 # Args: $1 gesturetrace binary (unused), $2 source dir, $3 build dir.
 set -uo pipefail
 src="$2"
