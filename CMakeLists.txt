@@ -62,19 +62,28 @@ function(gt_module name)
   target_link_libraries(gt_${name} PUBLIC ${ARGN})
 endfunction()
 
-# Dependency direction (DESIGN.md): decode uses math only, never motion or render.
-gt_module(hand   Imath::Imath)
-gt_module(motion gt_hand nlohmann_json::nlohmann_json)
-gt_module(decode Imath::Imath nlohmann_json::nlohmann_json)
-gt_module(render gt_hand embree TBB::tbb OpenImageIO::OpenImageIO Imath::Imath)
-gt_module(io     gt_hand gt_motion gt_render TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
-                 OpenImageIO::OpenImageIO OpenEXR::OpenEXR)
+# The module graph (docs/architecture.md; checked by tests/decode/module_boundary_test.cpp): common is
+# used by all; the decoder uses common only (positions in, labels out, paper section 5); render never
+# sees file formats; formats never composes a scene; pipeline composes everything; app parses arguments.
+gt_module(common   Imath::Imath nlohmann_json::nlohmann_json)
+gt_module(hand     gt_common Imath::Imath)
+gt_module(motion   gt_hand gt_common nlohmann_json::nlohmann_json)
+gt_module(decode   gt_common Imath::Imath nlohmann_json::nlohmann_json)
+gt_module(render   gt_hand gt_common embree TBB::tbb OpenImageIO::OpenImageIO Imath::Imath)
+gt_module(formats  gt_render gt_hand gt_common TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
+                   OpenImageIO::OpenImageIO OpenEXR::OpenEXR)
+gt_module(pipeline gt_formats gt_render gt_motion gt_decode gt_hand gt_common TBB::tbb)
 
+# The command: main.cpp over gt_app (the subcommands' argument parsing, also linked by tests/app).
 file(GLOB _app_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/app/*.cpp)
-add_executable(gesturetrace ${_app_src})
+list(REMOVE_ITEM _app_src ${CMAKE_CURRENT_SOURCE_DIR}/src/app/main.cpp)
+add_library(gt_app STATIC ${_app_src})
+target_include_directories(gt_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_options(gt_app PRIVATE ${GT_WARNINGS})
+target_link_libraries(gt_app PUBLIC gt_pipeline CLI11::CLI11 TBB::tbb Threads::Threads)
+add_executable(gesturetrace src/app/main.cpp)
 target_compile_options(gesturetrace PRIVATE ${GT_WARNINGS})
-target_link_libraries(gesturetrace PRIVATE gt_io gt_render gt_motion gt_decode gt_hand CLI11::CLI11 TBB::tbb
-                      Threads::Threads)
+target_link_libraries(gesturetrace PRIVATE gt_app)
 target_compile_definitions(gesturetrace PRIVATE GT_VERSION="${PROJECT_VERSION}")
 
 if(GT_BUILD_TOOLS)

@@ -1,11 +1,17 @@
 # Authoring and benchmark programs; they link the project's libraries rather than re-implement them.
 # Each tools/<name>.cpp becomes build/tools/<name>.
+# Golden-image comparison (Cycles' rule), used by compare_images and the golden tests.
+add_library(gt_golden STATIC ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden_compare.cpp)
+target_include_directories(gt_golden PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(gt_golden PRIVATE ${GT_WARNINGS})
+target_link_libraries(gt_golden PUBLIC gt_formats OpenImageIO::OpenImageIO)
+
 file(GLOB _tools CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(_t IN LISTS _tools)
   get_filename_component(_n ${_t} NAME_WE)
   add_executable(${_n} ${_t})
   target_compile_options(${_n} PRIVATE ${GT_WARNINGS})
-  target_link_libraries(${_n} PRIVATE gt_io gt_render gt_motion gt_decode gt_hand CLI11::CLI11 TBB::tbb)
+  target_link_libraries(${_n} PRIVATE gt_pipeline gt_golden CLI11::CLI11 TBB::tbb)
 endforeach()
 find_package(benchmark CONFIG QUIET)
 # bench_decode (decoder timing) uses Google Benchmark and reads models/decoding.json from the source tree.

@@ -1,12 +1,15 @@
 // bench_render: seconds per frame and rays per second of the path tracer on a posed hand (default
-// models/hand-bones.glb in its rest pose, else a synthetic ellipsoid-bone hand) at 1280x720, beside raw
-// Embree rtcIntersect1 / rtcIntersect8 throughput on the same two-level scene (coherent camera rays
-// and incoherent random rays). Optionally writes the frame as an sRGB PNG to look at.
+// models/hand-bones.glb in its rest pose, else a synthetic ellipsoid-bone hand, or a scene file's frame
+// posed by the pipeline with --scene) at 1280x720, beside raw Embree rtcIntersect1 / rtcIntersect8
+// throughput on the same scene (coherent camera rays and incoherent random rays). Optionally writes the
+// frame as an sRGB PNG to look at.
 #include "hand_model_layout.h"
 
+#include "formats/gltf_scene.h"
+#include "formats/gltf_skeleton.h"
 #include "hand/skeleton.h"
-#include "io/gltf_scene.h"
-#include "io/hand_skeleton_gltf.h"
+#include "pipeline/frame_pose.h"
+#include "pipeline/scene_file.h"
 #include "render/camera.h"
 #include "render/embree_device.h"
 #include "render/embree_scene.h"
@@ -26,6 +29,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 namespace {
 
@@ -66,7 +70,21 @@ struct PosedScene {
   render::SceneGeometry geometry;
   std::vector<Imath::M44d> world;  // per instance
   std::string source;
+  std::optional<render::RenderParts> parts;  // a scene file's camera, lights and settings
 };
+
+// Frame `frame` of a scene file as the render command poses it (pipeline/frame_pose.h), shutter closed.
+PosedScene scene_frame(const std::string& path, int frame) {
+  PosedScene s;
+  const auto scene = pipeline::load_scene(path);
+  s.source = path + " frame " + std::to_string(frame);
+  s.geometry = pipeline::scene_geometry(*scene);
+  render::RenderSettings still = scene->render.settings;
+  still.shutter = 0;
+  for (const auto& steps : pipeline::instance_transforms(*scene, s.geometry, still, frame)) s.world.push_back(steps[0]);
+  s.parts = scene->render;
+  return s;
+}
 
 PosedScene synthetic_hand() {
   PosedScene s;
@@ -98,9 +116,9 @@ PosedScene synthetic_hand() {
 PosedScene gltf_hand(const std::string& path) {
   PosedScene s;
   s.source = path;
-  const tinygltf::Model model = io::load_gltf_model(path);
-  s.geometry = io::load_gltf_geometry(model, path);
-  const io::HandSkeletonGltf hs = io::skeleton_from_gltf(model, path);
+  const tinygltf::Model model = formats::load_gltf_model(path);
+  s.geometry = formats::load_gltf_geometry(model, path);
+  const formats::HandSkeletonGltf hs = formats::skeleton_from_gltf(model, path);
   const BonePose pose = hs.skeleton.rest_pose();
   for (const render::MeshInstance& inst : s.geometry.instances)
     s.world.push_back(inst.joint >= 0 ? inst.offset * pose.world[inst.joint] : inst.offset);
@@ -205,11 +223,13 @@ void raw_embree(const render::SceneGeometry& g, const std::vector<Imath::M44d>& 
 
 int main(int argc, char** argv) {
   CLI::App app{"bench_render: path tracer and raw Embree throughput on a posed hand"};
-  std::string model = "models/hand-bones.glb", png;
-  int width = 1280, height = 720, spp = 16, max_depth = 8, frames = 1, threads = 0;
+  std::string model = "models/hand-bones.glb", scene, png;
+  int width = 1280, height = 720, spp = 16, max_depth = 8, frames = 1, threads = 0, scene_frame_number = 1;
   double shutter = 0.0;
   bool no_raw = false;
   app.add_option("--model", model, "hand glTF (synthetic hand if missing)");
+  app.add_option("--scene", scene, "a scene file instead: its hand and props posed at --scene-frame, its camera and lights");
+  app.add_option("--scene-frame", scene_frame_number, "frame of --scene to pose (default 1)");
   app.add_option("--width", width);
   app.add_option("--height", height);
   app.add_option("--spp", spp);
@@ -224,12 +244,13 @@ int main(int argc, char** argv) {
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
 
   try {
-    PosedScene s = std::filesystem::exists(model) ? gltf_hand(model) : synthetic_hand();
+    PosedScene s = !scene.empty() ? scene_frame(scene, scene_frame_number)
+                   : std::filesystem::exists(model) ? gltf_hand(model) : synthetic_hand();
     size_t tris = 0;
     for (const auto& inst : s.geometry.instances) tris += s.geometry.meshes[inst.mesh].indices.size() / 3;
     std::printf("scene: %s, %zu instances, %zu triangles (+ studio rig)\n", s.source.c_str(),
                 s.geometry.instances.size(), tris);
-    render::RenderParts parts;
+    render::RenderParts parts = s.parts.value_or(render::RenderParts{});
     parts.settings.width = width;
     parts.settings.height = height;
     parts.settings.spp = spp;

@@ -10,12 +10,12 @@
 #include <OpenImageIO/imagebuf.h>
 
 #include "common/input_error.h"
-#include "io/golden_compare.h"
+#include "golden/golden_compare.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Compare a rendered image with a golden reference; exit 0 pass, 1 fail, 2 error."};
   std::string test, reference, diff, variance;
-  gt::io::CompareThresholds t;
+  gt::golden::CompareThresholds t;
   double fail_percent = 1.0, min_pass_percent = 99.75, alpha = 0.01;
   float scale = 10.0f;
   int spp = 0;
@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
         return img;
       };
       const std::vector<std::string> ch = t.channels.empty() ? std::vector<std::string>{"R", "G", "B"} : t.channels;
-      const auto r = gt::io::z_test(load(test), spp, load(reference), load(variance), alpha, min_pass_percent / 100.0, ch);
+      const auto r = gt::golden::z_test(load(test), spp, load(reference), load(variance), alpha, min_pass_percent / 100.0, ch);
       if (!r.comparable) {
         std::printf("fail: %s\n", r.problem.c_str());
         return gt::kExitFrameFailed;
@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
                   100.0 * r.fraction_passed, static_cast<unsigned long long>(r.pixels), min_pass_percent, r.alpha_sidak);
       return r.passed ? gt::kExitOk : gt::kExitFrameFailed;
     }
-    const auto r = gt::io::compare_image_files(test, reference, t, diff, scale);
+    const auto r = gt::golden::compare_image_files(test, reference, t, diff, scale);
     std::printf("%s%s\n", r.summary().c_str(), (!r.passed && !diff.empty() && r.comparable) ? (" diff: " + diff).c_str() : "");
     return r.passed ? gt::kExitOk : gt::kExitFrameFailed;
   } catch (const std::exception& e) {

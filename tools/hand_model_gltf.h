@@ -1,6 +1,6 @@
 // Minimal glTF 2.0 assembly for make_hand_model on top of Debian's compiled tinygltf: one buffer,
 // one bufferView per accessor (4-byte aligned), metallic-roughness materials, named nodes; written as
-// GLB bytes through a temp file and a rename. No timestamps, so equal inputs give equal bytes.
+// GLB bytes (written with formats::write_text_atomically). No timestamps, so equal inputs give equal bytes.
 #pragma once
 
 #include "hand_model_bone_mesh.h"
@@ -131,17 +131,5 @@ class GltfAssembler {
   tinygltf::Model model_;
   std::vector<unsigned char> bin_;
 };
-
-// Write bytes to `path` through `path.tmp` + rename (DESIGN.md: outputs appear atomically).
-inline void write_file_atomically(const std::string& path, const std::string& bytes) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error("cannot open " + tmp + " for writing");
-    f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    if (!f) throw std::runtime_error("cannot write " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp + " to " + path);
-}
 
 }  // namespace gt::handmodel

@@ -1,7 +1,7 @@
 // make_hand_model: writes the default skeletal hand (models/hand-bones.glb) or the studio backdrop
 // (models/backdrop.glb). The node tree is the 25 WebXR joints in rest pose (hand-kinematics.md §1-§2,
 // §6-§7), each bone mesh a "<joint>.bone" child (§3 diameters, Buryanov bone lengths); output is
-// byte-reproducible. --check-poses reloads the file through gt::io::skeleton_from_gltf and checks the
+// byte-reproducible. --check-poses reloads the file through gt::formats::skeleton_from_gltf and checks the
 // fist, tuck and OK poses of §5 with gt::Skeleton; --preview writes a PNG to look at.
 #include "hand_model_bone_mesh.h"
 #include "hand_model_gltf.h"
@@ -9,8 +9,9 @@
 #include "hand_model_preview.h"
 
 #include "hand/skeleton.h"
-#include "io/gltf_scene.h"
-#include "io/hand_skeleton_gltf.h"
+#include "formats/atomic_file.h"
+#include "formats/gltf_scene.h"
+#include "formats/gltf_skeleton.h"
 
 #include <CLI/CLI.hpp>
 
@@ -238,7 +239,7 @@ bool check_poses(const std::string& glb, const HandLayout& L) {
   if (!io.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(glb.data()),
                                static_cast<unsigned>(glb.size())))
     throw std::runtime_error("reloading the GLB failed: " + err);
-  const auto sk = io::skeleton_from_gltf(model, "hand-bones.glb");
+  const auto sk = formats::skeleton_from_gltf(model, "hand-bones.glb");
   bool ok = true;
   auto report = [&](bool pass, const char* what) {
     std::printf("  [%s] %s\n", pass ? "ok" : "FAIL", what);
@@ -283,11 +284,11 @@ bool check_poses(const std::string& glb, const HandLayout& L) {
   std::printf("thumb proximal phalanx vs index proximal phalanx: rest %.1f deg, L pose (+45) %.1f deg\n",
               angle(pos(rp, 3) - pos(rp, 2), pos(rp, 7) - pos(rp, 6)), angle(pos(lp, 3) - pos(lp, 2), pos(lp, 7) - pos(lp, 6)));
   // The renderer's loader must attach every "<joint>.bone" mesh to that joint.
-  const render::SceneGeometry geo = io::load_gltf_geometry(model, "hand-bones.glb");
+  const render::SceneGeometry geo = formats::load_gltf_geometry(model, "hand-bones.glb");
   int attached = 0;
   for (const auto& inst : geo.instances)
     if (inst.joint >= 0 && inst.node_name == std::string(kJointNames[inst.joint]) + ".bone") ++attached;
-  std::printf("gt::io::load_gltf_geometry: %zu meshes, %zu instances, %d attached to their joints, %zu materials\n",
+  std::printf("gt::formats::load_gltf_geometry: %zu meshes, %zu instances, %d attached to their joints, %zu materials\n",
               geo.meshes.size(), geo.instances.size(), attached, geo.materials.size());
   report(attached == 20 && geo.instances.size() == 20, "every bone mesh instance hangs on its own joint");
   return ok;
@@ -316,14 +317,14 @@ int main(int argc, char** argv) {
   try {
     size_t tris = 0;
     if (backdrop) {
-      write_file_atomically(out, backdrop_glb(BackdropSpec{}, &tris));
+      gt::formats::write_text_atomically(out, backdrop_glb(BackdropSpec{}, &tris));
       std::printf("wrote %s: backdrop, %zu triangles\n", out.c_str(), tris);
       return 0;
     }
     const HandLayout layout(params);
     const auto bones = build_bones(layout);
     const std::string glb = hand_glb(layout, bones, &tris);
-    write_file_atomically(out, glb);
+    gt::formats::write_text_atomically(out, glb);
     std::printf("wrote %s: %s hand, HL %.1f mm, HB %.1f mm, %zu bone meshes, %zu triangles, %zu bytes\n", out.c_str(),
                 handedness.c_str(), params.hand_length_mm, params.hand_breadth_mm, bones.size(), tris, glb.size());
     bool ok = true;

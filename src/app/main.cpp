@@ -3,6 +3,7 @@
 // line on stderr and an exit code (README "Exit codes").
 #include "app/commands.h"
 #include "common/input_error.h"
+#include "common/printable.h"
 
 #include <CLI/CLI.hpp>
 
@@ -28,13 +29,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "gesturetrace: " << e.what() << "\n";
+    std::cerr << "gesturetrace: " << gt::printable(e.what()) << "\n";
     return gt::kExitInput;
   } catch (const gt::InputError& e) {
     std::cerr << "gesturetrace: " << e.what() << "\n";
     return gt::kExitInput;
   } catch (const std::exception& e) {
-    std::cerr << "gesturetrace: error: " << e.what() << "\n";
+    std::cerr << "gesturetrace: error: " << gt::printable(e.what()) << "\n";
     return gt::kExitFrameFailed;
   }
   return exit_code;

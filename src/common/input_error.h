@@ -1,6 +1,9 @@
 // Bad input is reported as one line naming where (file, JSON pointer or line, field) and what was
-// expected. Every loader throws InputError; main prints what() and exits with kExitInput.
+// expected. Every loader throws InputError; main prints what() and exits with kExitInput. The message is
+// made printable (common/printable.h): bytes from hostile input cannot break the line or the terminal.
 #pragma once
+
+#include "common/printable.h"
 
 #include <stdexcept>
 #include <string>
@@ -28,7 +31,7 @@ class InputError : public std::runtime_error {
     if (!file.empty()) s += file;
     if (!where.empty()) s += (s.empty() ? "" : ": ") + where;
     s += (s.empty() ? "" : ": ") + what;
-    return s;
+    return printable(s);
   }
   std::string file_, where_;
 };

@@ -3,19 +3,17 @@
 #include "motion/gesture_library.h"
 
 #include "common/input_error.h"
-#include "motion/json_file.h"
+#include "common/json_reader.h"
+#include "common/math.h"
 
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <numbers>
 #include <set>
 #include <sstream>
 
 namespace gt::motion {
 namespace {
-
-constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 // Anatomical ranges (hand-kinematics.md section 4) widened slightly so that published gesture
 // tables and real captured poses fit; thumb spread is relative to the rest pose (about 45 degrees
@@ -28,24 +26,20 @@ const RangeOfMotion kRanges[kFingerCount] = {
     {{-45, 0, -20}, {95, 115, 95}, -30, 30},   // pinky
 };
 
-std::string pointer(const std::string& base, const std::string& key) { return base + "/" + key; }
-
-double read_angle(const nlohmann::json& v, const std::string& file, const std::string& where,
-                  const std::string& gesture) {
-  if (!v.is_number())
-    throw InputError(file, where, "gesture '" + gesture + "': expected a number of degrees, got " + json_type_name(v));
-  const double d = v.get<double>();
-  if (!std::isfinite(d)) throw InputError(file, where, "gesture '" + gesture + "': angle is not finite");
+double read_angle(const json::Value& v, const std::string& gesture) {
+  if (!v.is_number()) v.fail("gesture '" + gesture + "': expected a number of degrees, got " + json::Value::describe(v.raw()));
+  const double d = v.raw().get<double>();
+  if (!std::isfinite(d)) v.fail("gesture '" + gesture + "': angle is not finite");
   return d;
 }
 
-void check_range(double deg, double lo, double hi, const std::string& file, const std::string& where,
-                 const std::string& gesture, const std::string& what) {
+void check_range(double deg, double lo, double hi, const json::Value& v, const std::string& gesture,
+                 const std::string& what) {
   if (deg < lo || deg > hi) {
     std::ostringstream s;
     s << "gesture '" << gesture << "': " << what << " " << deg << " deg is outside its range of motion [" << lo << ", "
       << hi << "]";
-    throw InputError(file, where, s.str());
+    v.fail(s.str());
   }
 }
 
@@ -79,62 +73,64 @@ const Gesture& GestureLibrary::at(const std::string& name, const std::string& wh
 }
 
 GestureLibrary parse_gesture_library(const nlohmann::json& doc, const std::string& file) {
-  if (!doc.is_object() || !doc.contains("gestures"))
-    throw InputError(file, "/", "expected an object with a \"gestures\" array");
-  const auto& arr = doc.at("gestures");
-  if (!arr.is_array()) throw InputError(file, "/gestures", "expected an array of gestures");
-  if (arr.empty()) throw InputError(file, "/gestures", "the library is empty");
-  reject_unknown_keys(doc, {"gestures", "description", "$schema"}, file, "");
+  const json::Value rv = json::root(doc, file);
+  if (!rv.is_object() || !doc.contains("gestures")) rv.fail("expected an object with a \"gestures\" array");
+  json::Object root(rv);
+  root.allow({"description", "$schema"});
+  const json::Value list_value = root.at("gestures", "an array of gestures");
+  if (!list_value.is_array()) list_value.fail("expected an array of gestures");
+  const json::Array list(list_value);
+  if (list.empty()) list.fail("the library is empty");
+  root.finish();
 
   std::vector<Gesture> out;
   std::set<std::string> names;
-  for (size_t i = 0; i < arr.size(); ++i) {
-    const std::string base = "/gestures/" + std::to_string(i);
-    const auto& g = arr[i];
-    if (!g.is_object()) throw InputError(file, base, "expected a gesture object");
-    reject_unknown_keys(g, {"name", "fingers", "description"}, file, base);
-    if (!g.contains("name") || !g["name"].is_string() || g["name"].get<std::string>().empty())
-      throw InputError(file, base + "/name", "expected a non-empty gesture name");
+  for (size_t i = 0; i < list.size(); ++i) {
+    const json::Value gv = list[i];
+    if (!gv.is_object()) gv.fail("expected a gesture object");
+    json::Object g(gv);
+    g.allow({"description"});
+    const std::optional<json::Value> name = g.find("name"), fv = g.find("fingers");
+    g.finish();
     Gesture gesture;
-    gesture.name = g["name"].get<std::string>();
-    if (!names.insert(gesture.name).second)
-      throw InputError(file, base + "/name", "duplicate gesture name '" + gesture.name + "'");
-    if (!g.contains("fingers") || !g["fingers"].is_object())
-      throw InputError(file, base + "/fingers", "gesture '" + gesture.name + "': expected an object of five fingers");
-    const auto& fingers = g["fingers"];
-    for (auto it = fingers.begin(); it != fingers.end(); ++it) {
+    if (!name) throw InputError(file, g.pointer() + "/name", "expected a non-empty gesture name");
+    gesture.name = name->nonempty_string("a non-empty gesture name");
+    if (!names.insert(gesture.name).second) name->fail("duplicate gesture name '" + gesture.name + "'");
+    if (!fv || !fv->is_object())
+      throw InputError(file, g.pointer() + "/fingers", "gesture '" + gesture.name + "': expected an object of five fingers");
+    json::Object fingers(*fv);
+    for (auto it = fv->raw().begin(); it != fv->raw().end(); ++it)
       if (!finger_index(it.key()))
-        throw InputError(file, pointer(base + "/fingers", it.key()),
+        throw InputError(file, fingers.pointer() + "/" + it.key(),
                          "gesture '" + gesture.name + "': unknown finger '" + it.key() +
                              "' (expected thumb, index, middle, ring, pinky)");
-    }
     for (int f = 0; f < kFingerCount; ++f) {
       const std::string fname(kFingerNames[f]);
-      const std::string fbase = pointer(base + "/fingers", fname);
-      const nlohmann::json* fj = nullptr;
-      if (fingers.contains(fname)) fj = &fingers[fname];
-      else if (f == 4 && fingers.contains("little")) fj = &fingers["little"];
-      if (!fj) throw InputError(file, fbase, "gesture '" + gesture.name + "': missing finger '" + fname + "'");
-      if (!fj->is_object()) throw InputError(file, fbase, "gesture '" + gesture.name + "': expected an object");
-      reject_unknown_keys(*fj, {"flex_deg", "spread_deg"}, file, fbase);
-      if (!fj->contains("flex_deg") || !(*fj)["flex_deg"].is_array() || (*fj)["flex_deg"].size() != 3)
-        throw InputError(file, fbase + "/flex_deg",
+      std::optional<json::Value> fj = fingers.find(fname);
+      if (!fj && f == 4) fj = fingers.find("little");
+      fingers.allow({"little"});
+      if (!fj) throw InputError(file, fingers.pointer() + "/" + fname, "gesture '" + gesture.name + "': missing finger '" + fname + "'");
+      if (!fj->is_object()) fj->fail("gesture '" + gesture.name + "': expected an object");
+      json::Object finger(*fj);
+      const std::optional<json::Value> flex = finger.find("flex_deg"), spread = finger.find("spread_deg");
+      finger.finish();
+      if (!flex || !flex->is_array() || flex->raw().size() != 3)
+        throw InputError(file, finger.pointer() + "/flex_deg",
                          "gesture '" + gesture.name + "': expected an array of 3 flexion angles (" +
                              flex_joint_label(f, 0) + ", " + flex_joint_label(f, 1) + ", " + flex_joint_label(f, 2) +
                              ")");
-      if (!fj->contains("spread_deg"))
-        throw InputError(file, fbase + "/spread_deg", "gesture '" + gesture.name + "': missing spread angle");
+      if (!spread) throw InputError(file, finger.pointer() + "/spread_deg", "gesture '" + gesture.name + "': missing spread angle");
       const RangeOfMotion& rom = kRanges[f];
+      const json::Array flex_list(*flex);
       for (int k = 0; k < 3; ++k) {
-        const std::string w = fbase + "/flex_deg/" + std::to_string(k);
-        const double deg = read_angle((*fj)["flex_deg"][k], file, w, gesture.name);
-        check_range(deg, rom.flex_min_deg[k], rom.flex_max_deg[k], file, w, gesture.name,
+        const json::Value a = flex_list[static_cast<size_t>(k)];
+        const double deg = read_angle(a, gesture.name);
+        check_range(deg, rom.flex_min_deg[k], rom.flex_max_deg[k], a, gesture.name,
                     fname + " " + flex_joint_label(f, k) + " flexion");
         gesture.pose.fingers[f].flex_rad[k] = deg * kDegToRad;
       }
-      const double sd = read_angle((*fj)["spread_deg"], file, fbase + "/spread_deg", gesture.name);
-      check_range(sd, rom.spread_min_deg, rom.spread_max_deg, file, fbase + "/spread_deg", gesture.name,
-                  fname + " spread");
+      const double sd = read_angle(*spread, gesture.name);
+      check_range(sd, rom.spread_min_deg, rom.spread_max_deg, *spread, gesture.name, fname + " spread");
       gesture.pose.fingers[f].spread_rad = sd * kDegToRad;
     }
     out.push_back(std::move(gesture));
@@ -143,7 +139,7 @@ GestureLibrary parse_gesture_library(const nlohmann::json& doc, const std::strin
 }
 
 GestureLibrary load_gesture_library(const std::string& path) {
-  return parse_gesture_library(read_json_file(path), path);
+  return parse_gesture_library(json::read_file(path), path);
 }
 
 nlohmann::json gesture_to_json(const Gesture& g) {

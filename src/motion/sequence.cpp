@@ -3,7 +3,7 @@
 #include "motion/sequence.h"
 
 #include "common/input_error.h"
-#include "motion/json_file.h"
+#include "common/printable.h"
 
 #include <nlohmann/json.hpp>
 
@@ -120,101 +120,87 @@ std::vector<int> random_gestures(const std::vector<int>& pool, int count, uint64
 
 namespace {
 
-int read_int(const nlohmann::json& obj, const char* key, int fallback, int min, const std::string& file,
-             const std::string& ptr) {
-  if (!obj.contains(key)) return fallback;
-  const auto& v = obj[key];
-  if (!v.is_number_integer()) throw InputError(file, ptr + "/" + key, "expected an integer");
-  const auto x = v.get<long long>();
-  if (x < min || x > 1000000)
-    throw InputError(file, ptr + "/" + key, "expected an integer in [" + std::to_string(min) + ", 1000000], got " +
-                                                std::to_string(x));
-  return static_cast<int>(x);
+// An optional integer key of `obj` in [min, 1000000] (frame counts), or `fallback`.
+int read_int(json::Object& obj, const char* key, int fallback, int min) {
+  const std::optional<json::Value> v = obj.find(key);
+  if (!v) return fallback;
+  if (!v->raw().is_number_integer()) v->fail("expected an integer");
+  return static_cast<int>(v->integer(min, 1000000));
 }
 
-Timing read_timing(const nlohmann::json& obj, Timing fallback, const std::string& file, const std::string& ptr) {
-  if (!obj.contains("timing")) return fallback;
-  const auto& v = obj["timing"];
-  if (!v.is_string()) throw InputError(file, ptr + "/timing", "expected \"linear\" or \"minimum-jerk\"");
-  const auto t = parse_timing(v.get<std::string>());
-  if (!t)
-    throw InputError(file, ptr + "/timing",
-                     "unknown timing '" + v.get<std::string>() + "' (expected \"linear\" or \"minimum-jerk\")");
-  return *t;
+Timing read_timing(json::Object& obj, Timing fallback) {
+  const std::optional<json::Value> v = obj.find("timing");
+  return v ? v->choice(kTimingNames) : fallback;
 }
 
-int gesture_index(const nlohmann::json& v, const GestureLibrary& library, const std::string& file,
-                  const std::string& ptr) {
-  if (!v.is_string()) throw InputError(file, ptr, "expected a gesture name");
-  const int g = library.index_of(v.get<std::string>());
+int gesture_index(const json::Value& v, const GestureLibrary& library) {
+  if (!v.is_string()) v.fail("expected a gesture name");
+  const std::string name = v.string();
+  const int g = library.index_of(name);
   if (g < 0) {
     std::string known;
     for (const auto& x : library.gestures()) known += (known.empty() ? "" : ", ") + x.name;
-    throw InputError(file, ptr, "unknown gesture '" + v.get<std::string>() + "' (the library " + library.source() +
-                                    " has: " + known + ")");
+    v.fail("unknown gesture " + quote(name) + " (the library " + library.source() + " has: " + known + ")");
   }
   return g;
 }
 
 }  // namespace
 
-Sequence parse_sequence(const nlohmann::json& sec, const GestureLibrary& library, const std::string& file,
-                        const std::string& ptr) {
-  if (!sec.is_object()) throw InputError(file, ptr, "expected a sequence object");
-  reject_unknown_keys(sec, {"gestures", "random", "minor_frames", "hold_frames", "timing"}, file, ptr);
-  const int s = read_int(sec, "minor_frames", 24, 1, file, ptr);
-  const int hold = read_int(sec, "hold_frames", 0, 0, file, ptr);
-  const Timing timing = read_timing(sec, Timing::Linear, file, ptr);
+Sequence parse_sequence(const json::Value& section, const GestureLibrary& library) {
+  if (!section.is_object()) section.fail("expected a sequence object");
+  json::Object sec(section);
+  const int s = read_int(sec, "minor_frames", 24, 1);
+  const int hold = read_int(sec, "hold_frames", 0, 0);
+  const Timing timing = read_timing(sec, Timing::Linear);
+  const std::optional<json::Value> list_value = sec.find("gestures"), random = sec.find("random");
+  sec.finish();
   std::vector<SequenceStep> steps;
-  const bool has_list = sec.contains("gestures"), has_random = sec.contains("random");
-  if (has_list == has_random) throw InputError(file, ptr, "expected exactly one of \"gestures\" or \"random\"");
-  if (has_list) {
-    const auto& list = sec["gestures"];
-    if (!list.is_array() || list.empty()) throw InputError(file, ptr + "/gestures", "expected a non-empty array");
+  if (list_value.has_value() == random.has_value()) section.fail("expected exactly one of \"gestures\" or \"random\"");
+  if (list_value) {
+    if (!list_value->is_array() || list_value->raw().empty()) list_value->fail("expected a non-empty array");
+    const json::Array list(*list_value);
     for (size_t i = 0; i < list.size(); ++i) {
-      const std::string p = ptr + "/gestures/" + std::to_string(i);
-      const auto& e = list[i];
+      const json::Value e = list[i];
       SequenceStep st{0, s, hold, timing};
       if (e.is_object()) {
-        reject_unknown_keys(e, {"gesture", "minor_frames", "hold_frames", "timing"}, file, p);
-        if (!e.contains("gesture")) throw InputError(file, p + "/gesture", "missing gesture name");
-        st.gesture = gesture_index(e["gesture"], library, file, p + "/gesture");
-        st.minor_frames = read_int(e, "minor_frames", s, 1, file, p);
-        st.hold_frames = read_int(e, "hold_frames", hold, 0, file, p);
-        st.timing = read_timing(e, timing, file, p);
+        json::Object step(e);
+        st.gesture = gesture_index(step.at("gesture", "a gesture name"), library);
+        st.minor_frames = read_int(step, "minor_frames", s, 1);
+        st.hold_frames = read_int(step, "hold_frames", hold, 0);
+        st.timing = read_timing(step, timing);
+        step.finish();
       } else {
-        st.gesture = gesture_index(e, library, file, p);
+        st.gesture = gesture_index(e, library);
       }
       steps.push_back(st);
     }
   } else {
-    const auto& r = sec["random"];
-    const std::string p = ptr + "/random";
-    if (!r.is_object()) throw InputError(file, p, "expected {\"count\": N, \"seed\": S}");
-    reject_unknown_keys(r, {"count", "seed", "from"}, file, p);
-    const int count = read_int(r, "count", 0, 1, file, p);
-    if (count < 1) throw InputError(file, p + "/count", "missing gesture count");
+    if (!random->is_object()) random->fail("expected {\"count\": N, \"seed\": S}");
+    json::Object r(*random);
+    const int count = read_int(r, "count", 0, 1);
+    if (count < 1) r.at("count", "the number of gestures");
     uint64_t seed = 1;
-    if (r.contains("seed")) {
-      if (!r["seed"].is_number_unsigned()) throw InputError(file, p + "/seed", "expected a non-negative integer");
-      seed = r["seed"].get<uint64_t>();
+    if (const auto sv = r.find("seed")) {
+      if (!sv->raw().is_number_unsigned()) sv->fail("expected a non-negative integer");
+      seed = sv->raw().get<uint64_t>();
     }
     std::vector<int> pool;
-    if (r.contains("from")) {
-      if (!r["from"].is_array() || r["from"].empty())
-        throw InputError(file, p + "/from", "expected a non-empty array of gesture names");
-      for (size_t i = 0; i < r["from"].size(); ++i)
-        pool.push_back(gesture_index(r["from"][i], library, file, p + "/from/" + std::to_string(i)));
+    if (const auto from = r.find("from")) {
+      if (!from->is_array() || from->raw().empty()) from->fail("expected a non-empty array of gesture names");
+      const json::Array names(*from);
+      for (size_t i = 0; i < names.size(); ++i) pool.push_back(gesture_index(names[i], library));
     } else {
       for (size_t i = 0; i < library.size(); ++i) pool.push_back(static_cast<int>(i));
     }
+    r.finish();
     for (int g : random_gestures(pool, count, seed)) steps.push_back({g, s, hold, timing});
   }
   long long frames = 1;
   for (size_t i = 0; i < steps.size(); ++i) frames += (i > 0 ? steps[i].minor_frames : 0) + steps[i].hold_frames;
   if (frames > kMaxSequenceFrames)
-    throw InputError(file, ptr, "the sequence is " + std::to_string(frames) + " frames long; at most " +
-                                    std::to_string(kMaxSequenceFrames) + " are supported");
+    section.fail("the sequence is " + std::to_string(frames) + " frames long; at most " +
+                 std::to_string(kMaxSequenceFrames) + " are supported");
   return Sequence(&library, std::move(steps));
 }
 

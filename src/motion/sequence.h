@@ -7,7 +7,7 @@
 #include "motion/gesture_library.h"
 #include "motion/timing.h"
 
-#include <nlohmann/json_fwd.hpp>
+#include "common/json_reader.h"
 
 #include <cstdint>
 #include <string>
@@ -69,8 +69,8 @@ HandPose interpolate(const HandPose& from, const HandPose& to, double progress);
 // Scene "sequence" section (README "Scene file"): {"gestures": ["one", {"gesture": "two",
 // "minor_frames": 12, "hold_frames": 0, "timing": "minimum-jerk"}], "minor_frames": 24,
 // "hold_frames": 6, "timing": "linear"} or {"random": {"count": 200, "seed": 7, "from": [names]}, ...}.
-Sequence parse_sequence(const nlohmann::json& section, const GestureLibrary& library, const std::string& file,
-                        const std::string& pointer);
+// Throws InputError(file, JSON pointer, what) on any defect.
+Sequence parse_sequence(const json::Value& section, const GestureLibrary& library);
 
 // `count` gestures drawn uniformly from `pool` (library indices), never the same twice in a row,
 // from a fixed generator so every platform gives the same sequence for a seed.

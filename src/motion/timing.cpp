@@ -18,12 +18,4 @@ double timing_progress(Timing timing, double t) {
   return t;
 }
 
-std::optional<Timing> parse_timing(const std::string& name) {
-  if (name == "linear") return Timing::Linear;
-  if (name == "minimum-jerk") return Timing::MinimumJerk;
-  return std::nullopt;
-}
-
-const char* timing_name(Timing timing) { return timing == Timing::Linear ? "linear" : "minimum-jerk"; }
-
 }  // namespace gt::motion

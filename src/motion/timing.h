@@ -3,16 +3,16 @@
 // Hogan 1985) eases in and out; both map 0 -> 0 and 1 -> 1, so all joints still arrive together.
 #pragma once
 
-#include <optional>
+#include "common/name_table.h"
+
 #include <string>
 
 namespace gt::motion {
 
 enum class Timing { Linear, MinimumJerk };
+inline constexpr NameTable<Timing, 2> kTimingNames{{{"linear", Timing::Linear}, {"minimum-jerk", Timing::MinimumJerk}}};
 
 // Fraction of the way from start to final after `t` of the gesture frame (t in [0, 1], clamped).
 double timing_progress(Timing timing, double t);
-std::optional<Timing> parse_timing(const std::string& name);
-const char* timing_name(Timing timing);
 
 }  // namespace gt::motion

@@ -48,6 +48,11 @@ void Camera::init(const Imath::V3d& pos, const Imath::V3d& fwd, const Imath::V3d
   if (!(right.length() > 1e-9)) throw std::invalid_argument("camera up is parallel to the view direction");
   right.normalize();
   const Imath::V3d true_up = right.cross(fwd);
+  const Imath::M44d cam_to_world(right.x, right.y, right.z, 0, true_up.x, true_up.y, true_up.z, 0, -fwd.x, -fwd.y,
+                                 -fwd.z, 0, pos.x, pos.y, pos.z, 1);
+  world_to_camera_ = cam_to_world.inverse();
+  tan_half_fov_ = std::tan(0.5 * fov_rad);
+  aspect_ratio_ = static_cast<double>(width) / height;
   position_ = Imath::V3f(pos);
   forward_ = Imath::V3f(fwd);
   right_ = Imath::V3f(right);
@@ -59,6 +64,14 @@ void Camera::init(const Imath::V3d& pos, const Imath::V3d& fwd, const Imath::V3d
   focal_length_ = static_cast<float>(0.5 * kFilmBackHeightM / std::tan(0.5 * fov_rad));
   aperture_radius_ = f_stop > 0 ? static_cast<float>(focal_length_ / (2.0 * f_stop)) : 0.0f;
   focus_distance_ = static_cast<float>(focus_m);
+}
+
+Imath::M44d Camera::world_to_ndc() const {
+  const double t = tan_half_fov_, aspect = aspect_ratio_;
+  const double n = 0.01, f = 100.0;
+  const Imath::M44d proj(1.0 / (aspect * t), 0, 0, 0, 0, 1.0 / t, 0, 0, 0, 0, -(f + n) / (f - n), -1, 0, 0,
+                         -2.0 * f * n / (f - n), 0);
+  return world_to_camera_ * proj;
 }
 
 void Camera::generate_ray(float px, float py, const Imath::V2f& lens, Imath::V3f& origin, Imath::V3f& dir) const {

@@ -5,6 +5,7 @@
 
 #include "render/scene_geometry.h"
 
+#include <Imath/ImathMatrix.h>
 #include <Imath/ImathVec.h>
 
 #include <string>
@@ -41,6 +42,12 @@ class Camera {
   float aperture_radius_m() const { return aperture_radius_; }
   float focus_distance_m() const { return focus_distance_; }
 
+  // The camera as OpenEXR's standard attributes describe it (Imath row vectors, p_cam = p_world * M):
+  // world to camera space (looking down -Z, +Y up), and world to NDC [-1, 1]^2 by an OpenGL-style
+  // perspective with near 0.01 m, far 100 m. The same basis generate_ray uses, in double precision.
+  const Imath::M44d& world_to_camera() const { return world_to_camera_; }
+  Imath::M44d world_to_ndc() const;
+
  private:
   void init(const Imath::V3d& pos, const Imath::V3d& fwd, const Imath::V3d& up, double fov_rad, int width,
             int height, double f_stop, double focus_m);
@@ -48,6 +55,8 @@ class Camera {
   float tan_half_y_ = 0.3f, aspect_ = 1.0f;
   float inv_width_ = 1.0f, inv_height_ = 1.0f;
   float focal_length_ = 0.05f, aperture_radius_ = 0.0f, focus_distance_ = 1.0f;
+  Imath::M44d world_to_camera_;
+  double tan_half_fov_ = 0.3, aspect_ratio_ = 1.0;  // double-precision copies for world_to_ndc()
 };
 
 }  // namespace gt::render

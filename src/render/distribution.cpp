@@ -28,7 +28,7 @@ Distribution1D::Distribution1D(const std::vector<float>& weights) : func_(weight
   total_ = static_cast<float>(acc / static_cast<double>(n));
 }
 
-int Distribution1D::sample_discrete(float u, float* pmf, float* u_remapped) const {
+Distribution1D::Discrete Distribution1D::sample_discrete(float u) const {
   const int n = size();
   // Largest i with cdf[i] <= u.
   int i = static_cast<int>(std::upper_bound(cdf_.begin(), cdf_.end(), u) - cdf_.begin()) - 1;
@@ -36,19 +36,16 @@ int Distribution1D::sample_discrete(float u, float* pmf, float* u_remapped) cons
   while (i > 0 && func_[i] == 0) --i;  // never return a zero-weight bin (u at a boundary)
   while (i < n - 1 && func_[i] == 0) ++i;
   const float width = cdf_[i + 1] - cdf_[i];
-  if (pmf) *pmf = width;
-  if (u_remapped) *u_remapped = width > 0 ? std::min((u - cdf_[i]) / width, 0.99999994f) : 0.0f;
-  return i;
+  return {i, width, width > 0 ? std::min((u - cdf_[i]) / width, 0.99999994f) : 0.0f};
 }
 
 float Distribution1D::pmf(int i) const { return (i < 0 || i >= size()) ? 0.0f : cdf_[i + 1] - cdf_[i]; }
 
-float Distribution1D::sample_continuous(float u, float* pdf, int* bin) const {
-  float pmf_i, du;
-  const int i = sample_discrete(u, &pmf_i, &du);
-  if (pdf) *pdf = total_ > 0 ? func_[i] / total_ : 0.0f;
-  if (bin) *bin = i;
-  return std::min((static_cast<float>(i) + du) / static_cast<float>(size()), 0.99999994f);
+Distribution1D::Continuous Distribution1D::sample_continuous(float u) const {
+  const Discrete d = sample_discrete(u);
+  const int i = d.index;
+  return {std::min((static_cast<float>(i) + d.remapped) / static_cast<float>(size()), 0.99999994f),
+          total_ > 0 ? func_[i] / total_ : 0.0f, i};
 }
 
 Distribution2D::Distribution2D(const std::vector<float>& values, int nu, int nv) : nu_(nu), nv_(nv) {
@@ -68,13 +65,10 @@ Distribution2D::Distribution2D(const std::vector<float>& values, int nu, int nv)
   marginal_ = Distribution1D(marg);
 }
 
-Imath::V2f Distribution2D::sample(const Imath::V2f& u, float* pdf) const {
-  float pdf_v, pdf_u;
-  int v_bin;
-  const float v = marginal_.sample_continuous(u.y, &pdf_v, &v_bin);
-  const float uu = rows_[v_bin].sample_continuous(u.x, &pdf_u);
-  if (pdf) *pdf = pdf_v * pdf_u;
-  return {uu, v};
+Distribution2D::Sample Distribution2D::sample(const Imath::V2f& u) const {
+  const Distribution1D::Continuous v = marginal_.sample_continuous(u.y);
+  const Distribution1D::Continuous uu = rows_[v.bin].sample_continuous(u.x);
+  return {{uu.x, v.x}, v.pdf * uu.pdf};
 }
 
 float Distribution2D::pdf(const Imath::V2f& uv) const {

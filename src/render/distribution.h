@@ -17,11 +17,21 @@ class Distribution1D {
   int size() const { return static_cast<int>(func_.size()); }
   float total() const { return total_; }            // sum of weights * (1/size) (the integral over [0,1))
   float weight_sum() const { return total_ * static_cast<float>(func_.size()); }
-  // Discrete: index with probability weight / sum; u_remapped is u rescaled within the bin.
-  int sample_discrete(float u, float* pmf, float* u_remapped = nullptr) const;
+  // Discrete: index with probability weight / sum; remapped is u rescaled within the bin.
+  struct Discrete {
+    int index = 0;
+    float pmf = 0;
+    float remapped = 0;
+  };
+  Discrete sample_discrete(float u) const;
   float pmf(int i) const;
-  // Continuous on [0,1): density pdf with respect to x.
-  float sample_continuous(float u, float* pdf, int* bin = nullptr) const;
+  // Continuous on [0,1): x with density pdf with respect to x, from bin `bin`.
+  struct Continuous {
+    float x = 0;
+    float pdf = 0;
+    int bin = 0;
+  };
+  Continuous sample_continuous(float u) const;
   float func(int i) const { return func_[i]; }
 
  private:
@@ -35,8 +45,12 @@ class Distribution2D {
   Distribution2D() = default;
   // values: nv rows of nu, row-major (row = v).
   Distribution2D(const std::vector<float>& values, int nu, int nv);
-  // Returns (u, v) in [0,1)^2 with density pdf in the unit square.
-  Imath::V2f sample(const Imath::V2f& u, float* pdf) const;
+  // (u, v) in [0,1)^2 with density pdf in the unit square.
+  struct Sample {
+    Imath::V2f uv{0, 0};
+    float pdf = 0;
+  };
+  Sample sample(const Imath::V2f& u) const;
   float pdf(const Imath::V2f& uv) const;
   bool empty() const { return rows_.empty(); }
 

@@ -3,6 +3,8 @@
 // into the top scene per frame.
 #include "render/embree_scene.h"
 
+#include <Imath/ImathMatrixAlgo.h>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -43,36 +45,10 @@ RTCQuaternionDecomposition decompose_transform(const Imath::M44d& M) {
     q2 = -q2;
     r22 = -r22;
   }
-  // Rotation matrix R with columns q0, q1, q2 (column-vector convention): R(i, j) = qj[i].
-  const double R00 = q0.x, R10 = q0.y, R20 = q0.z, R01 = q1.x, R11 = q1.y, R21 = q1.z, R02 = q2.x, R12 = q2.y,
-               R22 = q2.z;
-  double w, x, y, z;
-  const double tr = R00 + R11 + R22;
-  if (tr > 0) {
-    const double s = std::sqrt(tr + 1.0) * 2;
-    w = 0.25 * s;
-    x = (R21 - R12) / s;
-    y = (R02 - R20) / s;
-    z = (R10 - R01) / s;
-  } else if (R00 > R11 && R00 > R22) {
-    const double s = std::sqrt(1.0 + R00 - R11 - R22) * 2;
-    w = (R21 - R12) / s;
-    x = 0.25 * s;
-    y = (R01 + R10) / s;
-    z = (R02 + R20) / s;
-  } else if (R11 > R22) {
-    const double s = std::sqrt(1.0 + R11 - R00 - R22) * 2;
-    w = (R02 - R20) / s;
-    x = (R01 + R10) / s;
-    y = 0.25 * s;
-    z = (R12 + R21) / s;
-  } else {
-    const double s = std::sqrt(1.0 + R22 - R00 - R11) * 2;
-    w = (R10 - R01) / s;
-    x = (R02 + R20) / s;
-    y = (R12 + R21) / s;
-    z = 0.25 * s;
-  }
+  // The rotation's rows are q0, q1, q2 (row vectors, as M): Imath's extraction (Shoemake).
+  const Imath::M44d rotation(q0.x, q0.y, q0.z, 0, q1.x, q1.y, q1.z, 0, q2.x, q2.y, q2.z, 0, 0, 0, 0, 1);
+  const Imath::Quatd r = Imath::extractQuat(rotation);
+  const double w = r.r, x = r.v.x, y = r.v.y, z = r.v.z;
   const double len = std::sqrt(w * w + x * x + y * y + z * z);
   q.quaternion_r = static_cast<float>(w / len);
   q.quaternion_i = static_cast<float>(x / len);
@@ -253,6 +229,46 @@ void TracingScene::set_flat(size_t i, const Imath::M44d& world) {
     rtcAttachGeometryByID(top_.get(), tri, static_cast<unsigned>(i));
     attached_flat_[i] = 1;
   }
+}
+
+namespace {
+void init_ray(RTCRay& r, const Ray& ray) {
+  r.org_x = ray.org.x;
+  r.org_y = ray.org.y;
+  r.org_z = ray.org.z;
+  r.dir_x = ray.dir.x;
+  r.dir_y = ray.dir.y;
+  r.dir_z = ray.dir.z;
+  r.tnear = ray.tnear;
+  r.tfar = ray.tfar;
+  r.time = ray.time;
+  r.mask = 0xFFFFFFFFu;
+  r.id = 0;
+  r.flags = 0;
+}
+}  // namespace
+
+std::optional<Hit> TracingScene::intersect(const Ray& ray, bool coherent) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  RTCRayHit rh;
+  init_ray(rh.ray, ray);
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(top_.get(), &ctx, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  return Hit{hit_instance(rh.hit), rh.hit.primID, rh.hit.u, rh.hit.v, rh.ray.tfar};
+}
+
+bool TracingScene::occluded(const Ray& ray) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  RTCRay r;
+  init_ray(r, ray);
+  rtcOccluded1(top_.get(), &ctx, &r);
+  return !(r.tfar >= 0);
 }
 
 Imath::Box3f TracingScene::bounds() const {

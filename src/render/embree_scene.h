@@ -17,6 +17,8 @@
 
 #include <embree3/rtcore.h>
 
+#include <limits>
+#include <optional>
 #include <vector>
 
 namespace gt::render {
@@ -44,6 +46,24 @@ struct Affine3f {
 // positive determinant; a mirror goes into a negative scale_z).
 RTCQuaternionDecomposition decompose_transform(const Imath::M44d& M);
 
+// A ray for TracingScene: origin, unit direction, the interval (tnear, tfar) and the time in [0, 1]
+// over the shutter.
+struct Ray {
+  Imath::V3f org{0, 0, 0};
+  Imath::V3f dir{0, 0, 1};
+  float tnear = 0.0f;
+  float tfar = std::numeric_limits<float>::infinity();
+  float time = 0.5f;
+};
+
+// The closest hit of a ray: which instance and triangle, Embree's barycentrics (u, v) and the distance.
+struct Hit {
+  int instance = -1;
+  unsigned prim = 0;
+  float u = 0, v = 0;
+  float t = 0;
+};
+
 struct SurfacePoint {
   Imath::V3f p{0, 0, 0};      // world position
   Imath::V3f ng{0, 0, 1};     // world geometric normal, unit, by the triangle's winding (front side)
@@ -63,6 +83,12 @@ class TracingScene {
   // static). Commits the top scene. Throws std::invalid_argument on size mismatch or 0 / >129 steps.
   void set_instance_transforms(const std::vector<std::vector<Imath::M44d>>& per_instance_steps);
 
+  // The closest hit in (tnear, tfar), or nothing. `coherent` marks camera rays (a traversal hint).
+  std::optional<Hit> intersect(const Ray& ray, bool coherent = false) const;
+  // Whether anything lies in (tnear, tfar): shadow rays.
+  bool occluded(const Ray& ray) const;
+
+  // The Embree scene, for benchmarks that measure Embree itself (tools/bench_render).
   RTCScene top() const { return top_.get(); }
   // The instance index of an Embree hit in top() (flattened or instanced).
   static int hit_instance(const RTCHit& h) {

@@ -103,27 +103,24 @@ Imath::V3f Environment::eval(const Imath::V3f& dir) const {
   return texel(x, y) * strength_;
 }
 
-Imath::V3f Environment::sample(const Imath::V2f& u, Imath::V3f& dir, float& pdf) const {
-  if (black_) {
-    pdf = 0;
-    return {0, 0, 0};
-  }
+EnvironmentSample Environment::sample(const Imath::V2f& u) const {
+  EnvironmentSample s;
+  if (black_) return s;
   if (is_constant()) {
     const float z = 1 - 2 * u.x, r = std::sqrt(std::max(0.0f, 1 - z * z)), phi = 2 * kPi * u.y;
-    dir = Imath::V3f(r * std::cos(phi), r * std::sin(phi), z);
-    pdf = 1.0f / (4 * kPi);
-    return color_ * strength_;
+    s.dir = Imath::V3f(r * std::cos(phi), r * std::sin(phi), z);
+    s.pdf = 1.0f / (4 * kPi);
+    s.radiance = color_ * strength_;
+    return s;
   }
-  float map_pdf;
-  const Imath::V2f uv = dist_.sample(u, &map_pdf);
+  const Distribution2D::Sample m = dist_.sample(u);
+  const Imath::V2f uv = m.uv;
   const float sin_theta = std::sin(uv.y * kPi);
-  if (!(map_pdf > 0) || !(sin_theta > 0)) {
-    pdf = 0;
-    return {0, 0, 0};
-  }
-  dir = uv_to_dir(uv);
-  pdf = map_pdf / (2 * kPi * kPi * sin_theta);
-  return eval(dir);
+  if (!(m.pdf > 0) || !(sin_theta > 0)) return s;
+  s.dir = uv_to_dir(uv);
+  s.pdf = m.pdf / (2 * kPi * kPi * sin_theta);
+  s.radiance = eval(s.dir);
+  return s;
 }
 
 float Environment::pdf(const Imath::V3f& dir) const {

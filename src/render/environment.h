@@ -23,6 +23,12 @@ struct EnvironmentDesc {
   float rotation_deg = 0.0f;
 };
 
+struct EnvironmentSample {
+  Imath::V3f radiance{0, 0, 0};
+  Imath::V3f dir{0, 0, 1};  // unit, toward the environment
+  float pdf = 0;            // solid angle; 0 = no sample
+};
+
 class Environment {
  public:
   Environment() = default;  // black
@@ -34,8 +40,8 @@ class Environment {
   bool is_black() const { return black_; }
   bool is_constant() const { return map_.width == 0; }
   Imath::V3f eval(const Imath::V3f& dir) const;  // radiance arriving from direction dir (unit)
-  // Importance-samples a direction toward the environment; returns radiance, solid-angle pdf.
-  Imath::V3f sample(const Imath::V2f& u, Imath::V3f& dir, float& pdf) const;
+  // Importance-samples a direction toward the environment.
+  EnvironmentSample sample(const Imath::V2f& u) const;
   float pdf(const Imath::V3f& dir) const;
   // Mean radiance luminance over the sphere (for light selection by power).
   float mean_luminance() const { return mean_luminance_; }

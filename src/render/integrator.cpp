@@ -4,8 +4,6 @@
 #include "render/bsdf.h"
 #include "render/material.h"
 
-#include <embree3/rtcore.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -36,21 +34,6 @@ inline Imath::V3f offset_origin(const Imath::V3f& p, const Imath::V3f& ng, const
   return ng.dot(dir) >= 0 ? p + ng * eps : p - ng * eps;
 }
 
-inline void init_ray(RTCRay& r, const Imath::V3f& o, const Imath::V3f& d, float tnear, float tfar, float time) {
-  r.org_x = o.x;
-  r.org_y = o.y;
-  r.org_z = o.z;
-  r.dir_x = d.x;
-  r.dir_y = d.y;
-  r.dir_z = d.z;
-  r.tnear = tnear;
-  r.tfar = tfar;
-  r.time = time;
-  r.mask = 0xFFFFFFFFu;
-  r.id = 0;
-  r.flags = 0;
-}
-
 const Material& material_of(const SceneGeometry& g, int inst) {
   static const Material kDefault{};
   const int m = g.meshes[g.instances[inst].mesh].material;
@@ -67,12 +50,6 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
                                  const Imath::V3f& forward) const {
   PathResult result;
   const SceneGeometry& g = scene_.geometry();
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  RTCIntersectContext shadow_ctx;
-  rtcInitIntersectContext(&shadow_ctx);
-  shadow_ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
 
   // Weight of emission found by BSDF sampling (the light-sampling side uses the complement).
   auto mis_for_bsdf_hit = [&](float bsdf_pdf, float light_pdf) {
@@ -94,14 +71,11 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
   int passes = 0;
 
   for (int depth = 0;; ) {
-    RTCRayHit rh;
-    init_ray(rh.ray, org, dir, tnear, kInf, time);
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(scene_.top(), &ctx, &rh);
+    // Camera rays (depth 0, also past camera-invisible lights) are coherent, the rest are not.
+    const std::optional<Hit> hit = scene_.intersect(Ray{org, dir, tnear, kInf, time}, depth == 0);
     ++result.rays;
 
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+    if (!hit) {
       if (depth == 0) {
         if (!settings_.transparent) L += environment_.eval(dir);
       } else {
@@ -113,17 +87,17 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
       }
       break;
     }
-    const int inst = TracingScene::hit_instance(rh.hit);
+    const int inst = hit->instance;
     const InstanceFlags& fl = flags_[inst];
     if (depth == 0 && !fl.camera_visible && passes < 8) {
       // Camera rays pass through studio lights: continue from the same origin past this hit.
-      tnear = std::nextafter(rh.ray.tfar, kInf) * 1.0001f;
+      tnear = std::nextafter(hit->t, kInf) * 1.0001f;
       ++passes;
       continue;
     }
     tnear = 0.0f;
-    const unsigned prim = rh.hit.primID;
-    const SurfacePoint sp = scene_.surface_point(inst, prim, rh.hit.u, rh.hit.v, time);
+    const unsigned prim = hit->prim;
+    const SurfacePoint sp = scene_.surface_point(inst, prim, hit->u, hit->v, time);
     const Imath::V3f wo = -dir;
 
     if (lights_.is_emitter(inst)) {
@@ -165,12 +139,10 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
       const Imath::V3f f = bsdf.eval(ls.wi, bsdf_pdf);
       if (!(f.x > 0 || f.y > 0 || f.z > 0)) return;
       const Imath::V3f so = offset_origin(sp.p, sp.ng, ls.wi);
-      RTCRay shadow;
       const float tfar = std::isinf(ls.distance) ? kInf : ls.distance * (1.0f - 1e-4f);
-      init_ray(shadow, so, ls.wi, 0.0f, tfar, time);
-      rtcOccluded1(scene_.top(), &shadow_ctx, &shadow);
+      const bool blocked = scene_.occluded(Ray{so, ls.wi, 0.0f, tfar, time});
       ++result.rays;
-      if (!(shadow.tfar >= 0)) return;
+      if (blocked) return;
       const float w = (ls.delta || settings_.strategy == SamplingStrategy::LightsOnly)
                           ? 1.0f
                           : power_heuristic(ls.pdf, bsdf_pdf);
@@ -187,12 +159,10 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
           sampler.set_dimension(extra + static_cast<uint32_t>(gi - 1));
           u = sampler.next_2d();
         }
-        LightSample ls;
-        if (lights_.sample_group(gi, sp.p, u, time, ls)) add_light_sample(ls);
+        if (const std::optional<LightSample> ls = lights_.sample_group(gi, sp.p, u, time)) add_light_sample(*ls);
       }
-    } else {
-      LightSample ls;
-      if (lights_.sample(sp.p, u_light, time, ls)) add_light_sample(ls);
+    } else if (const std::optional<LightSample> ls = lights_.sample(sp.p, u_light, time)) {
+      add_light_sample(*ls);
     }
 
     // BSDF sampling for the next vertex.
@@ -210,7 +180,6 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
     }
     org = offset_origin(sp.p, sp.ng, bs.wi);
     dir = bs.wi;
-    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
   }
   result.radiance = L;
   return result;

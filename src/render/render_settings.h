@@ -2,6 +2,7 @@
 // what io/render_scene_json parses and the Renderer consumes. Defaults match DESIGN.md's example scene.
 #pragma once
 
+#include "common/name_table.h"
 #include "render/camera.h"
 #include "render/environment.h"
 #include "render/light_desc.h"
@@ -12,6 +13,17 @@
 namespace gt::render {
 
 enum class PixelFilter { BlackmanHarris, Gaussian };
+inline constexpr NameTable<PixelFilter, 2> kPixelFilterNames{
+    {{"blackman-harris", PixelFilter::BlackmanHarris}, {"gaussian", PixelFilter::Gaussian}}};
+
+// One material on every non-emissive mesh: white-clay (0.8 grey, roughness 0.6) or lambert (0.8 grey,
+// no specular layer), for look development and the Lambertian comparison with Cycles.
+enum class MaterialOverride { kNone, kWhiteClay, kLambert };
+inline constexpr NameTable<MaterialOverride, 2> kMaterialOverrideNames{
+    {{"white-clay", MaterialOverride::kWhiteClay}, {"lambert", MaterialOverride::kLambert}}};
+
+// render.light_sampling / --light-sampling: true = "all" (every light group at every vertex).
+inline constexpr NameTable<bool, 2> kLightSamplingNames{{{"all", true}, {"one", false}}};
 
 // Which estimators carry light from non-delta emitters: both with MIS (the default), or one alone
 // (for consistency tests and debugging; delta lights always use light sampling).
@@ -28,7 +40,7 @@ struct RenderSettings {
   float filter_radius_px = 1.5f;
   float clamp = 0.0f;          // max per-sample radiance component of indirect light; 0 = off
   bool transparent = false;    // background alpha 0 and rgb 0 (environment still lights the scene)
-  std::string material_override;  // "", "white-clay" or "lambert"
+  MaterialOverride material_override = MaterialOverride::kNone;
   int rr_start_depth = 3;      // Russian roulette from this path depth on
   // Next-event estimation: true samples every light group at every vertex when there are at most 8
   // (LightSet::split_groups; Arnold's practice), false picks one light by power (pbrt-v4, Cycles).

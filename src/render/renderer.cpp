@@ -76,9 +76,9 @@ Renderer::Renderer(const SceneGeometry& geometry, const RenderParts& parts)
   if (!(s.adaptive_threshold >= 0) || !std::isfinite(s.adaptive_threshold) || s.adaptive_min_spp < 0)
     throw std::invalid_argument("Renderer: adaptive_threshold must be finite and >= 0, adaptive_min_spp >= 0");
   m.caller_instances = static_cast<int>(m.geometry.instances.size());
-  if (s.material_override == "white-clay" || s.material_override == "lambert") {
+  if (s.material_override != MaterialOverride::kNone) {
     // Emitters keep their material so glTF emissive props still light the scene.
-    const Material clay = s.material_override == "lambert" ? Material::lambert() : Material::white_clay();
+    const Material clay = s.material_override == MaterialOverride::kLambert ? Material::lambert() : Material::white_clay();
     for (Material& mat : m.geometry.materials)
       if (!mat.is_emissive()) mat = clay;
     bool uses_default = false;
@@ -89,9 +89,6 @@ Renderer::Renderer(const SceneGeometry& geometry, const RenderParts& parts)
       for (Mesh& mesh : m.geometry.meshes)
         if (mesh.material < 0) mesh.material = idx;
     }
-  } else if (!s.material_override.empty()) {
-    throw InputError("", "/render/material_override",
-                     "unknown material override '" + s.material_override + "' (allowed: \"white-clay\", \"lambert\", null)");
   }
   m.flags.assign(m.geometry.instances.size(), InstanceFlags{});
 
@@ -137,6 +134,7 @@ Renderer::Renderer(const SceneGeometry& geometry, const RenderParts& parts)
 Renderer::~Renderer() = default;
 
 const RenderSettings& Renderer::settings() const { return impl_->settings; }
+const Camera& Renderer::camera() const { return impl_->camera; }
 int Renderer::instance_count() const { return impl_->caller_instances; }
 uint64_t Renderer::last_ray_count() const { return impl_->rays.load(); }
 uint64_t Renderer::last_sample_count() const { return impl_->samples.load(); }

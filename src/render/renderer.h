@@ -29,6 +29,8 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   const RenderSettings& settings() const;
+  // The camera rays come from (scene camera or glTF camera): its matrices are the EXR metadata's.
+  const Camera& camera() const;
   // Number of instances the caller transforms (those of the geometry given to the constructor).
   int instance_count() const;
 

@@ -5,7 +5,7 @@
 #pragma once
 
 #include "render/environment.h"
-#include "render/lights.h"
+#include "render/light_desc.h"
 #include "render/scene_geometry.h"
 
 #include <vector>

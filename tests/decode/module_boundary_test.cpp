@@ -1,11 +1,15 @@
-// The decoder is "math only" (DESIGN.md; paper section 5: its only hook is joint positions): no file in
-// src/decode may include anything from src/motion, src/render, src/io or src/hand. Also keeps the copied
-// landmark constants (decode/landmark_order.h) in step with hand/joints.h by reading its text.
+// The module graph of docs/architecture.md, read from the #include lines of every file under src/: the
+// decoder is "math only" (paper section 5: its only hook is joint positions) and may include nothing
+// but common/; render never sees file formats; formats never composes a scene; only app is above
+// pipeline. Also keeps the copied landmark constants (decode/landmark_order.h) in step with
+// hand/joints.h by reading its text.
 #include "decode/landmark_order.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <map>
+#include <set>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -16,7 +20,7 @@ TEST(ModuleBoundary, DecodeIncludesNoMotionRenderIoOrHand) {
   const fs::path dir = fs::path(GT_SOURCE_DIR) / "src" / "decode";
   ASSERT_TRUE(fs::is_directory(dir));
   const std::regex include(R"(^\s*#\s*include\s*[<"]([^>"]+)[>"])");
-  const std::regex forbidden(R"((^|/)(motion|render|io|hand)/)");
+  const std::regex forbidden(R"((^|/)(motion|render|io|formats|pipeline|app|hand)/)");
   int files = 0, includes = 0;
   for (const auto& entry : fs::directory_iterator(dir)) {
     const auto ext = entry.path().extension();
@@ -36,6 +40,46 @@ TEST(ModuleBoundary, DecodeIncludesNoMotionRenderIoOrHand) {
   }
   EXPECT_GE(files, 10);
   EXPECT_GE(includes, 10);  // the scan really read includes
+}
+
+// Which project modules each module's files may include (its own always).
+TEST(ModuleBoundary, EveryModuleIncludesOnlyWhatItMayUse) {
+  const std::map<std::string, std::set<std::string>> may_use = {
+      {"common", {}},
+      {"hand", {"common"}},
+      {"motion", {"common", "hand"}},
+      {"decode", {"common"}},
+      {"render", {"common", "hand"}},
+      {"formats", {"common", "hand", "render"}},
+      {"pipeline", {"common", "hand", "motion", "decode", "render", "formats"}},
+      {"app", {"common", "hand", "motion", "decode", "render", "formats", "pipeline"}},
+  };
+  const fs::path src = fs::path(GT_SOURCE_DIR) / "src";
+  const std::regex include(R"(^\s*#\s*include\s*"([a-z_]+)/[^"]+")");
+  std::set<std::string> seen_modules;
+  int checked = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(src)) {
+    const auto ext = entry.path().extension();
+    if (ext != ".h" && ext != ".cpp") continue;
+    const std::string module = fs::relative(entry.path(), src).begin()->string();
+    ASSERT_TRUE(may_use.count(module)) << "src/" << module << " is a module the graph does not know";
+    seen_modules.insert(module);
+    std::ifstream in(entry.path());
+    std::string line;
+    int n = 0;
+    while (std::getline(in, line)) {
+      ++n;
+      std::smatch m;
+      if (!std::regex_search(line, m, include)) continue;
+      const std::string target = m[1].str();
+      if (!may_use.count(target)) continue;  // not a project module
+      ++checked;
+      EXPECT_TRUE(target == module || may_use.at(module).count(target))
+          << fs::relative(entry.path(), src).string() << ":" << n << ": " << module << " may not include " << target;
+    }
+  }
+  EXPECT_EQ(seen_modules.size(), may_use.size());
+  EXPECT_GE(checked, 100);  // the scan really read includes
 }
 
 TEST(ModuleBoundary, CopiedJointNamesMatchHandJoints) {

@@ -12,9 +12,9 @@ if(GT_FUZZ)
   # Only the sources the loaders use, compiled with coverage instrumentation: the renderer proper
   # (Embree, integrator) is not input parsing and would only slow the build.
   file(GLOB _slice CONFIGURE_DEPENDS
-       ${PROJECT_SOURCE_DIR}/src/hand/*.cpp ${PROJECT_SOURCE_DIR}/src/motion/*.cpp ${PROJECT_SOURCE_DIR}/src/decode/*.cpp)
-  foreach(_f io/scene_file io/gltf_scene io/hand_skeleton_gltf io/render_scene_json
-             render/scene_geometry render/material render/texture)
+       ${PROJECT_SOURCE_DIR}/src/common/*.cpp ${PROJECT_SOURCE_DIR}/src/hand/*.cpp ${PROJECT_SOURCE_DIR}/src/motion/*.cpp
+       ${PROJECT_SOURCE_DIR}/src/decode/*.cpp ${PROJECT_SOURCE_DIR}/src/formats/gltf_*.cpp)
+  foreach(_f pipeline/scene_file pipeline/render_sections render/scene_geometry render/material render/texture)
     if(EXISTS ${PROJECT_SOURCE_DIR}/src/${_f}.cpp)
       list(APPEND _slice ${PROJECT_SOURCE_DIR}/src/${_f}.cpp)
     endif()
@@ -38,7 +38,7 @@ else()
   foreach(_t IN LISTS GT_FUZZ_TARGETS)
     add_executable(fuzz_replay_${_t} fuzz_${_t}.cpp replay_main.cpp)
     target_compile_options(fuzz_replay_${_t} PRIVATE ${GT_WARNINGS})
-    target_link_libraries(fuzz_replay_${_t} PRIVATE gt_io gt_render gt_motion gt_decode gt_hand)
+    target_link_libraries(fuzz_replay_${_t} PRIVATE gt_pipeline)
     target_compile_definitions(fuzz_replay_${_t} PRIVATE GT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_test(NAME fuzz.replay.${_t}
              COMMAND fuzz_replay_${_t} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${_t} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${_t})

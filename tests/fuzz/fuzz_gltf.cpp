@@ -1,9 +1,9 @@
-// libFuzzer target: glTF/GLB loading as a hand model and as a prop (io::load_gltf_model,
-// io::skeleton_from_gltf, io::load_gltf_geometry; Khronos glTF 2.0). The input is written as .glb
+// libFuzzer target: glTF/GLB loading as a hand model and as a prop (formats::load_gltf_model,
+// formats::skeleton_from_gltf, formats::load_gltf_geometry; Khronos glTF 2.0). The input is written as .glb
 // when it starts with the GLB magic, else as .gltf. Anything but success or gt::InputError is a finding.
 #include "fuzz_input.h"
-#include "io/gltf_scene.h"
-#include "io/hand_skeleton_gltf.h"
+#include "formats/gltf_scene.h"
+#include "formats/gltf_skeleton.h"
 
 #include <cstring>
 
@@ -11,12 +11,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const bool glb = size >= 4 && std::memcmp(data, "glTF", 4) == 0;
   const std::string path = gt::fuzz::write_input(data, size, glb ? "model.glb" : "model.gltf");
   try {
-    const tinygltf::Model model = gt::io::load_gltf_model(path);
+    const tinygltf::Model model = gt::formats::load_gltf_model(path);
     try {
-      (void)gt::io::load_gltf_geometry(model, path);
+      (void)gt::formats::load_gltf_geometry(model, path);
     } catch (const gt::InputError&) {
     }
-    (void)gt::io::skeleton_from_gltf(model, path);
+    (void)gt::formats::skeleton_from_gltf(model, path);
   } catch (const gt::InputError&) {
   }
   return 0;

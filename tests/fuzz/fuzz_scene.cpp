@@ -1,23 +1,16 @@
-// libFuzzer target: the scene file loader (io::load_scene, README "Scene file") and the render
-// sections (io::parse_render_parts), fed bytes as a scene JSON beside a models/ folder. Any outcome
+// libFuzzer target: the scene file loader (pipeline::load_scene, README "Scene file", render sections
+// included), fed bytes as a scene JSON beside a models/ folder. Any outcome
 // but success or gt::InputError (one clear line, exit 2 in the command) is a finding: a crash, a
 // sanitizer report, a hang or another exception type (which the command would report as exit 1).
 #include "fuzz_input.h"
-#include "io/scene_file.h"
-#if __has_include("io/render_scene_json.h")
-#include "io/render_scene_json.h"
-#define GT_FUZZ_RENDER_PARTS 1
-#endif
+#include "pipeline/scene_file.h"
 
 #include <algorithm>
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = gt::fuzz::write_input(data, size, "scenes/input.json");
   try {
-    const auto scene = gt::io::load_scene(path);
-#ifdef GT_FUZZ_RENDER_PARTS
-    (void)gt::io::parse_render_parts(scene->doc, scene->path);
-#endif
+    const auto scene = gt::pipeline::load_scene(path);
     // Evaluate the sequence where a render would: first, last and a fractional (motion blur) time.
     const int n = scene->sequence.frame_count();
     for (int f : {1, std::max(1, n / 2), n}) {

@@ -137,7 +137,10 @@ TEST(GestureLibrary, MalformedFileNamesLineAndColumn) {
 
 TEST(Sequence, SceneSectionErrorsNameTheField) {
   const auto lib = load_gesture_library(GT_SOURCE_DIR "/models/gestures.json");
-  auto parse = [&](const char* text) { return parse_sequence(nlohmann::json::parse(text), lib, "s.json", "/sequence"); };
+  auto parse = [&](const char* text) {
+    const nlohmann::json doc = nlohmann::json::parse(text);
+    return parse_sequence(gt::json::Value(doc, "s.json", "/sequence"), lib);
+  };
   EXPECT_EQ(parse(R"({"gestures": ["one", "two"], "minor_frames": 10, "hold_frames": 2})").frame_count(), 1 + 2 + 10 + 2);
   EXPECT_EQ(parse(R"({"random": {"count": 20, "seed": 3}, "minor_frames": 5})").frame_count(), 1 + 19 * 5);
   auto expect_bad = [&](const char* text, const char* frag) {
@@ -148,10 +151,10 @@ TEST(Sequence, SceneSectionErrorsNameTheField) {
       EXPECT_NE(std::string(e.what()).find(frag), std::string::npos) << e.what();
     }
   };
-  expect_bad(R"({"gestures": ["one", "wave"]})", "/sequence/gestures/1: unknown gesture 'wave'");
+  expect_bad(R"({"gestures": ["one", "wave"]})", "/sequence/gestures/1: unknown gesture \"wave\"");
   expect_bad(R"({"gestures": ["one"], "minor_frames": 0})", "/sequence/minor_frames");
   expect_bad(R"({"gestures": ["one"], "minor_frames": -4})", "/sequence/minor_frames");
-  expect_bad(R"({"gestures": ["one"], "timing": "cubic"})", "unknown timing 'cubic'");
+  expect_bad(R"({"gestures": ["one"], "timing": "cubic"})", "/sequence/timing: expected \"linear\" or \"minimum-jerk\", got string \"cubic\"");
   expect_bad(R"({"gestures": ["one"], "random": {"count": 3}})", "exactly one of");
   expect_bad(R"({"gestures": [{"gesture": "one", "hold_frames": -1}]})", "/sequence/gestures/0/hold_frames");
 }

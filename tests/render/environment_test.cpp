@@ -58,9 +58,9 @@ TEST(Environment, ImportanceAndUniformSamplingAgreeWithExactIntegral) {
   double is = 0, uni = 0, pdf_integral = 0;
   for (int i = 0; i < n; ++i) {
     PixelSampler s(7, 0, 1, 2, static_cast<uint32_t>(i));
-    Imath::V3f dir;
-    float pdf;
-    const Imath::V3f L = env.sample(s.next_2d(), dir, pdf);
+    const EnvironmentSample es = env.sample(s.next_2d());
+    const Imath::V3f L = es.radiance, dir = es.dir;
+    const float pdf = es.pdf;
     ASSERT_GT(pdf, 0);
     EXPECT_NEAR(env.pdf(dir), pdf, 2e-3f * pdf + 1e-6f);
     is += luminance(L) / pdf;

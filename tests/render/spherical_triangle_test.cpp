@@ -153,27 +153,20 @@ TEST(SphericalTriangle, LightSamplePdfMatchesPdfEmitter) {
     int misses = 0;
     constexpr int kN = 100000;
     for (int i = 0; i < kN; ++i) {
-      LightSample ls;
-      ASSERT_TRUE(lights.sample(from, Imath::V2f(u01(rng), u01(rng)), 0.5f, ls));
+      const std::optional<LightSample> sample = lights.sample(from, Imath::V2f(u01(rng), u01(rng)), 0.5f);
+      ASSERT_TRUE(sample);
+      const LightSample& ls = *sample;
       // Find the hit on the quad the way the integrator would (a BSDF ray along ls.wi).
-      RTCRayHit rh{};
-      rh.ray.org_x = from.x, rh.ray.org_y = from.y, rh.ray.org_z = from.z;
-      rh.ray.dir_x = ls.wi.x, rh.ray.dir_y = ls.wi.y, rh.ray.dir_z = ls.wi.z;
-      rh.ray.tnear = 0, rh.ray.tfar = 1e30f, rh.ray.mask = ~0u, rh.ray.time = 0.5f;
-      rh.hit.geomID = rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-      RTCIntersectContext ctx;
-      rtcInitIntersectContext(&ctx);
-      rtcIntersect1(scene.top(), &ctx, &rh);
+      const std::optional<Hit> hit = scene.intersect(Ray{from, ls.wi, 0.0f, 1e30f, 0.5f});
       sum += ls.radiance.x / ls.pdf;
       // A sample on the quad's rim (u near 0 maps to an edge) may graze past it: rare.
-      if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+      if (!hit) {
         ++misses;
         continue;
       }
-      const int hit_inst = TracingScene::hit_instance(rh.hit);
-      const SurfacePoint sp = scene.surface_point(hit_inst, rh.hit.primID, rh.hit.u, rh.hit.v, 0.5f);
+      const SurfacePoint sp = scene.surface_point(hit->instance, hit->prim, hit->u, hit->v, 0.5f);
       // On the shared diagonal the ray may report the other triangle, whose pdf differs: rare too.
-      if (std::abs(lights.pdf_emitter(hit_inst, rh.hit.primID, from, sp, 0.5f) - ls.pdf) > 2e-3f * ls.pdf) ++misses;
+      if (std::abs(lights.pdf_emitter(hit->instance, hit->prim, from, sp, 0.5f) - ls.pdf) > 2e-3f * ls.pdf) ++misses;
     }
     EXPECT_LT(misses, kN / 1000) << "from z " << from.z;
     const V3f c[4] = {{-0.2f, -0.2f, 0}, {0.2f, -0.2f, 0}, {0.2f, 0.2f, 0}, {-0.2f, 0.2f, 0}};

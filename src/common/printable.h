@@ -1,0 +1,21 @@
+// Text from input files, made safe to print in one-line error messages: control bytes, DEL and bytes
+// that are not well-formed UTF-8 become \xNN (so a hostile scene cannot move the cursor, ring the bell
+// or break a log line), and long values are cut with an ellipsis.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+namespace gt {
+
+// `text` with every byte that is a control character (< 0x20), DEL, or not part of well-formed UTF-8
+// (RFC 3629: no overlongs, no surrogates, nothing above U+10FFFF) written as \xNN. Other characters,
+// including backslashes and quotes, pass unchanged: applied to a whole message it only defuses bytes.
+std::string printable(std::string_view text);
+
+// A value quoted for a message: "..." with ", \ and the bytes printable() escapes backslash-escaped,
+// cut after max_chars characters of the input with an ellipsis ("abc…").
+std::string quote(std::string_view text, std::size_t max_chars = 60);
+
+}  // namespace gt

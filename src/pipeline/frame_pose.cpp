@@ -1,0 +1,53 @@
+// Geometry and per-frame instance transforms (pipeline/frame_pose.h): motion model -> skeleton -> bone
+// world transforms at each motion step; bones rotate rigidly about their parent joints.
+#include "pipeline/frame_pose.h"
+
+#include "formats/gltf_scene.h"
+#include "render/renderer.h"
+
+namespace gt::pipeline {
+
+render::SceneGeometry scene_geometry(const Scene& scene) {
+  render::SceneGeometry geo = formats::load_gltf_geometry(scene.hand_model, scene.hand_path);
+  // The loader gives offsets relative to the glTF joint node; the skeleton's joint frames are the same
+  // frames with any scale baked into bone lengths, so carry that difference into the offset.
+  const BonePose rest = scene.hand.skeleton.rest_pose();
+  for (auto& inst : geo.instances) {
+    if (inst.joint < 0) continue;
+    inst.offset = inst.offset * scene.hand.rest_world[inst.joint] * rest.world[inst.joint].inverse();
+  }
+  for (const Prop& prop : scene.props) {
+    render::SceneGeometry pg = formats::load_gltf_geometry(prop.model, prop.path, prop.transform);
+    for (auto& inst : pg.instances) inst.joint = -1;  // a prop is static even if a node carries a joint name
+    geo.append(pg);
+  }
+  return geo;
+}
+
+std::vector<std::vector<Imath::M44d>> instance_transforms(const Scene& scene, const render::SceneGeometry& geo,
+                                                          const render::RenderSettings& settings, int frame) {
+  const std::vector<double> offsets = render::Renderer::motion_step_frame_offsets(settings);
+  std::vector<BonePose> poses;
+  poses.reserve(offsets.size());
+  for (double dt : offsets) poses.push_back(scene.hand.skeleton.solve(scene.sequence.pose(frame + dt)));
+  std::vector<std::vector<Imath::M44d>> out(geo.instances.size());
+  for (size_t i = 0; i < geo.instances.size(); ++i) {
+    const auto& inst = geo.instances[i];
+    if (inst.joint < 0) {
+      out[i] = {inst.offset};
+      continue;
+    }
+    out[i].reserve(poses.size());
+    for (const auto& p : poses) out[i].push_back(inst.offset * p.world[inst.joint]);
+  }
+  return out;
+}
+
+std::string gesture_description(const Scene& scene, int frame) {
+  const motion::FrameState st = scene.sequence.state(frame);
+  const auto& g = scene.library.gestures();
+  if (st.from_gesture == st.to_gesture) return g[st.to_gesture].name;
+  return g[st.from_gesture].name + " -> " + g[st.to_gesture].name;
+}
+
+}  // namespace gt::pipeline

@@ -1,0 +1,157 @@
+// The render job's frame loop (pipeline/render_job.h; DESIGN.md pipeline): for each frame, motion model
+// -> skeleton -> instance transforms over the shutter -> renderer -> frame writer, with the label the
+// decoder read from joint positions alone (paper section 5) and a row in the labels sidecar.
+#include "pipeline/render_job.h"
+
+#include "common/input_error.h"
+#include "formats/atomic_file.h"
+#include "formats/labels_sidecar.h"
+#include "pipeline/frame_labels.h"
+#include "pipeline/frame_pose.h"
+#include "pipeline/frame_spec.h"
+#include "render/renderer.h"
+
+#include <chrono>
+#include <vector>
+
+namespace gt::pipeline {
+
+render::RenderSettings effective_settings(const Scene& scene, const RenderRequest& r) {
+  render::RenderSettings s = scene.render.settings;
+  if (r.spp) s.spp = *r.spp;
+  if (r.seed) s.seed = *r.seed;
+  if (r.adaptive_threshold) s.adaptive_threshold = *r.adaptive_threshold;
+  if (r.adaptive_min_spp) s.adaptive_min_spp = *r.adaptive_min_spp;
+  if (r.sample_all_lights) s.sample_all_lights = *r.sample_all_lights;
+  if (r.width) s.width = *r.width;
+  if (r.height) s.height = *r.height;
+  s.threads = r.threads;
+  if (r.material_override) s.material_override = *r.material_override;
+  return s;
+}
+
+namespace {
+
+formats::OutputOptions output_options(const Scene& scene, const RenderRequest& r) {
+  const OutputSettings& out = scene.output;
+  formats::OutputOptions oo;
+  oo.format = r.format.value_or(out.format);
+  oo.exr.compression = formats::exr_compression_string(out.compression);
+  oo.exr.deterministic_metadata = r.reproducible;
+  oo.exr.noise_aovs = out.noise_aovs || r.noise_aovs;
+  oo.png.bits = out.png_bits;
+  oo.png.view = r.view.value_or(out.view);
+  oo.png.exposure_stops = static_cast<float>(out.exposure);
+  oo.png.burn_label = out.burn_labels && !r.no_labels && scene.decoding.has_value();
+  oo.png.deterministic_metadata = r.reproducible;
+  return oo;
+}
+
+}  // namespace
+
+RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, RenderObserver& observer,
+                             const std::atomic<bool>* cancel) {
+  const auto cancelled = [&] { return cancel && cancel->load(); };
+  const int n = scene.sequence.frame_count();
+  render::RenderParts parts = scene.render;
+  parts.settings = effective_settings(scene, request);
+  const render::RenderSettings& settings = parts.settings;
+  const std::vector<int> frames = parse_frame_spec(request.frames.empty() ? "1-" + std::to_string(n) : request.frames, 1, n);
+
+  const std::string folder = request.output_folder.empty() ? scene.output.folder : request.output_folder;
+  if (folder.empty())
+    throw InputError(scene.path, "/output/folder", "no output folder: give -o DIR or output.folder in the scene");
+  const formats::FrameWriter writer(folder, scene.output.name, output_options(scene, request));
+  formats::remove_stray_temp_files(writer.folder(), formats::StrayScope::kDeadProcesses);
+  const formats::LabelsSidecar sidecar(writer.folder());
+
+  RenderOutcome outcome;
+  outcome.frames_requested = static_cast<int>(frames.size());
+  observer.start(outcome.frames_requested);
+  std::vector<int> todo;
+  for (int f : frames) {
+    if (request.skip_existing && writer.exists(f)) observer.frame_skipped(f);
+    else todo.push_back(f);
+  }
+  if (todo.empty()) {
+    // Nothing to render, but a run killed before its last merge left labels.csv/json behind the rows.
+    if (!sidecar.rows().empty()) sidecar.rebuild();
+    return outcome;
+  }
+
+  // A signal during set-up (BVH builds take a while on a big scene) stops before the next step.
+  const auto stop_early = [&] {
+    outcome.interrupted = cancelled();
+    return outcome.interrupted;
+  };
+  const std::vector<FrameLabel> labels = decode_sequence(scene, todo.back());
+  if (stop_early()) return outcome;
+  const render::SceneGeometry geometry = scene_geometry(scene);
+  render::Renderer renderer(geometry, parts);
+  renderer.set_cancel_flag(cancel);
+  if (stop_early()) return outcome;
+  const Imath::M44d w2c = renderer.camera().world_to_camera(), w2ndc = renderer.camera().world_to_ndc();
+
+  render::FrameBuffers fb;
+  // labels.csv/json are merged from the per-frame rows at most every few seconds and at the end, so a
+  // 2000-frame run does not re-read every row after every frame. The rows are the truth: any later run
+  // (or a kill before the final merge) rebuilds the merged files from them.
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point last_merge = Clock::now();
+  bool merge_pending = false;
+  auto merge_labels = [&] {
+    if (!merge_pending) return;
+    try {
+      sidecar.rebuild();
+      merge_pending = false;
+    } catch (const std::exception& e) {
+      ++outcome.frames_failed;
+      observer.message(std::string("labels: ") + e.what());
+    }
+    last_merge = Clock::now();
+  };
+  for (int f : todo) {
+    if (cancelled()) break;
+    const auto t0 = Clock::now();
+    try {
+      renderer.set_instance_transforms(instance_transforms(scene, geometry, settings, f));
+      renderer.render(f, fb);
+      if (cancelled()) break;
+      formats::FrameMetadata meta;
+      meta.frame = f;
+      meta.gesture = gesture_description(scene, f);
+      meta.decoded_label = labels[f].label;
+      meta.world_to_camera = w2c;
+      meta.world_to_ndc = w2ndc;
+      meta.spp = settings.spp;
+      meta.adaptive_threshold = settings.adaptive_threshold;
+      meta.mean_spp = static_cast<double>(renderer.last_sample_count()) /
+                      (static_cast<double>(settings.width) * settings.height);
+      meta.seed = settings.seed;
+      meta.render_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+      writer.write(fb, meta);
+      formats::LabelRow row;
+      row.frame = f;
+      row.file = writer.file_name(f);
+      row.gesture = meta.gesture;
+      row.decoded_label = labels[f].label;
+      row.snapshot = labels[f].snapshot;
+      row.fingers_matched = labels[f].fingers_matched;
+      sidecar.record(row, /*rebuild_merged=*/false);
+      merge_pending = true;
+      if (Clock::now() - last_merge > std::chrono::seconds(5)) merge_labels();
+      observer.frame_done(f, std::chrono::duration<double>(Clock::now() - t0).count());
+    } catch (const std::exception& e) {
+      ++outcome.frames_failed;
+      observer.message("frame " + std::to_string(f) + " failed: " + e.what());
+    }
+  }
+  merge_labels();
+  if (cancelled()) {
+    formats::remove_stray_temp_files(writer.folder(), formats::StrayScope::kThisProcess);
+    outcome.interrupted = true;
+  }
+  return outcome;
+}
+
+}  // namespace gt::pipeline

@@ -1,0 +1,62 @@
+// One render job (README "Commands", render): a loaded scene, the frames to render, the renderer built
+// once, the decoder's labels, and the frame folder with its labels sidecar. Every frame's pixels depend
+// only on (scene, settings, frame number); frames are written atomically; --skip-existing resumes; a
+// cancel flag (SIGINT/SIGTERM) stops within a tile row and leaves only complete frames.
+#pragma once
+
+#include "formats/frame_writer.h"
+#include "pipeline/scene_file.h"
+#include "render/render_settings.h"
+
+#include <atomic>
+#include <optional>
+#include <string>
+
+namespace gt::pipeline {
+
+// What the command line changes; every unset field keeps the scene's value. Ranges are checked where
+// the values are parsed (CLI11 validators).
+struct RenderRequest {
+  std::string output_folder;  // "" = the scene's output.folder
+  std::string frames;         // --frames spec; "" = every frame
+  std::optional<int> spp;
+  std::optional<uint32_t> seed;
+  std::optional<float> adaptive_threshold;
+  std::optional<int> adaptive_min_spp;
+  std::optional<bool> sample_all_lights;
+  std::optional<int> width, height;
+  int threads = 0;  // 0 = all cores
+  std::optional<formats::ImageFormat> format;
+  std::optional<formats::ViewTransform> view;
+  std::optional<render::MaterialOverride> material_override;
+  bool skip_existing = false;
+  bool no_labels = false;
+  bool reproducible = false;  // no wall-clock metadata: reruns give byte-identical files
+  bool noise_aovs = false;
+};
+
+// Progress of a job, reported from the thread that runs it (the command's progress bar).
+class RenderObserver {
+ public:
+  virtual ~RenderObserver() = default;
+  virtual void start(int /*frames*/) {}                         // frames this run handles (rendered + kept)
+  virtual void frame_skipped(int /*frame*/) {}                  // --skip-existing kept it
+  virtual void frame_done(int /*frame*/, double /*seconds*/) {}  // rendered and written
+  virtual void message(const std::string& /*line*/) {}          // a frame or the sidecar failed
+};
+
+struct RenderOutcome {
+  int frames_requested = 0;
+  int frames_failed = 0;     // could not be rendered or written (the others are complete)
+  bool interrupted = false;  // *cancel became true: temporaries removed, finished frames complete
+};
+
+// The scene's settings with the request applied (what the renderer and the EXR metadata get).
+render::RenderSettings effective_settings(const Scene& scene, const RenderRequest& request);
+
+// Renders the requested frames. Throws InputError for bad requests (frames outside the sequence, no
+// output folder, an unwritable folder) before anything is written.
+RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, RenderObserver& observer,
+                             const std::atomic<bool>* cancel = nullptr);
+
+}  // namespace gt::pipeline

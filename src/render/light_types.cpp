@@ -1,0 +1,231 @@
+// The light types of render/light_types.h (pbrt-v4 sections 12.1-12.6; KHR_lights_punctual spot falloff
+// and range attenuation as in the extension's README; spherical triangles after Arvo 1995).
+#include "render/light_types.h"
+
+#include "common/math.h"
+#include "render/material.h"
+#include "render/spherical_triangle.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace gt::render {
+
+namespace {
+
+constexpr float kPi = kPiF;
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+const Material& material_of(const SceneGeometry& g, int inst) {
+  static const Material kDefault{};
+  const int m = g.meshes[g.instances[inst].mesh].material;
+  return (m >= 0 && m < static_cast<int>(g.materials.size())) ? g.materials[m] : kDefault;
+}
+
+// glTF range window: smooth falloff to zero at `range` (0 = infinite).
+float range_window(float d, float range) {
+  if (range <= 0) return 1.0f;
+  const float r = d / range;
+  return std::clamp(1.0f - r * r * r * r, 0.0f, 1.0f);
+}
+
+PunctualLight normalised(PunctualLight l) {
+  const float len = l.direction.length();
+  l.direction = len > 0 ? l.direction / len : Imath::V3f(0, 0, -1);
+  return l;
+}
+
+// Toward a point light at `position` from p, with the range window; nullopt at the light itself.
+std::optional<LightSample> toward(const PunctualLight& l, const Imath::V3f& p, float pmf, float& atten) {
+  const Imath::V3f d = l.position - p;
+  const float d2 = d.length2();
+  if (!(d2 > 0)) return std::nullopt;
+  const float dist = std::sqrt(d2);
+  LightSample s;
+  s.delta = true;
+  s.pdf = pmf;
+  s.wi = d / dist;
+  s.distance = dist;
+  atten = range_window(dist, l.range) / d2;
+  return s;
+}
+
+}  // namespace
+
+float PointLight::power() const {
+  const float li = luminance(desc_.color) * desc_.intensity;
+  return 4 * kPi * li;
+}
+
+std::optional<LightSample> PointLight::sample(const Imath::V3f& p, float pmf) const {
+  float atten = 0;
+  std::optional<LightSample> s = toward(desc_, p, pmf, atten);
+  if (!s) return s;
+  s->radiance = desc_.color * (desc_.intensity * atten);
+  if (!(atten > 0)) return std::nullopt;
+  return s;
+}
+
+SpotLight::SpotLight(const PunctualLight& desc) : desc_(normalised(desc)) {}
+
+float SpotLight::power() const {
+  const float li = luminance(desc_.color) * desc_.intensity;
+  const float ci = std::cos(desc_.inner_cone_rad), co = std::cos(desc_.outer_cone_rad);
+  return 2 * kPi * li * ((1 - ci) + (ci - co) / 3);
+}
+
+std::optional<LightSample> SpotLight::sample(const Imath::V3f& p, float pmf) const {
+  float atten = 0;
+  std::optional<LightSample> s = toward(desc_, p, pmf, atten);
+  if (!s) return s;
+  const float cos_outer = std::cos(desc_.outer_cone_rad), cos_inner = std::cos(desc_.inner_cone_rad);
+  const float scale = 1.0f / std::max(0.001f, cos_inner - cos_outer);
+  const float cd = desc_.direction.dot(-s->wi);
+  const float a = std::clamp(cd * scale - cos_outer * scale, 0.0f, 1.0f);
+  atten *= a * a;
+  s->radiance = desc_.color * (desc_.intensity * atten);
+  if (!(atten > 0)) return std::nullopt;
+  return s;
+}
+
+DirectionalLight::DirectionalLight(const PunctualLight& desc) : desc_(normalised(desc)) {}
+
+float DirectionalLight::power(float scene_radius) const {
+  return kPi * scene_radius * scene_radius * (luminance(desc_.color) * desc_.intensity);
+}
+
+std::optional<LightSample> DirectionalLight::sample(float pmf) const {
+  LightSample s;
+  s.delta = true;
+  s.pdf = pmf;
+  s.wi = -desc_.direction;
+  s.distance = kInf;
+  s.radiance = desc_.color * desc_.intensity;
+  return s;
+}
+
+void TriangleLight::update(const TracingScene& scene) {
+  world_valid_ = false;
+  if (scene.instance_moves(instance_) || material_of(scene.geometry(), instance_).emissive_texture >= 0) return;
+  scene.triangle_vertices(instance_, prim_, 0.5f, world_);
+  const Imath::V3f c = (world_[1] - world_[0]).cross(world_[2] - world_[0]);
+  const float len = c.length();
+  if (!(len > 0)) return;
+  world_ng_ = c / len;
+  world_area_ = 0.5f * len;
+  world_valid_ = true;
+}
+
+float TriangleLight::power(const TracingScene& scene) const {
+  const SceneGeometry& g = scene.geometry();
+  const Material& m = material_of(g, instance_);
+  const SurfacePoint sp = scene.surface_point(instance_, prim_, 1.0f / 3, 1.0f / 3, 0.5f);
+  const float area = scene.object_area(g.instances[instance_].mesh, prim_) * sp.area_scale;
+  return kPi * luminance(m.emissive_factor) * m.emissive_strength * area * (m.double_sided ? 2.0f : 1.0f);
+}
+
+void TriangleLight::vertices(const TracingScene& scene, float time, Imath::V3f v[3]) const {
+  if (world_valid_) {
+    v[0] = world_[0], v[1] = world_[1], v[2] = world_[2];
+    return;
+  }
+  scene.triangle_vertices(instance_, prim_, time, v);
+}
+
+std::optional<LightSample> TriangleLight::sample(const TracingScene& scene, const Imath::V3f& p, const Imath::V2f& u,
+                                                 float time, float pmf) const {
+  Imath::V3f v[3];
+  vertices(scene, time, v);
+  const SphericalTriangle st = spherical_triangle(p, v[0], v[1], v[2]);
+  float b1, b2;
+  if (st.usable) {
+    // Solid-angle sampling: the direction, then the triangle point it sees (Moller-Trumbore).
+    const Imath::V3f w = sample_spherical_triangle(st, u);
+    const Imath::V3f e1 = v[1] - v[0], e2 = v[2] - v[0], pv = w.cross(e2);
+    const float det = e1.dot(pv);
+    if (!(std::abs(det) > 0)) return std::nullopt;
+    const Imath::V3f tv = p - v[0], qv = tv.cross(e1);
+    b1 = std::clamp(tv.dot(pv) / det, 0.0f, 1.0f);
+    b2 = std::clamp(w.dot(qv) / det, 0.0f, 1.0f - b1);
+  } else {
+    const float su = std::sqrt(u.x);
+    b1 = u.y * su;
+    b2 = su * (1.0f - u.y);
+  }
+  SurfacePoint sp;
+  float area;
+  if (world_valid_) {
+    // Constant emission: the point and the normal are all emitted() reads.
+    sp.p = v[0] * (1.0f - b1 - b2) + v[1] * b1 + v[2] * b2;
+    sp.ng = world_ng_;
+    area = world_area_;
+  } else {
+    sp = scene.surface_point(instance_, prim_, b1, b2, time);
+    area = scene.object_area(scene.geometry().instances[instance_].mesh, prim_) * sp.area_scale;
+  }
+  const Imath::V3f d = sp.p - p;
+  const float d2 = d.length2();
+  if (!(d2 > 0)) return std::nullopt;
+  const float dist = std::sqrt(d2);
+  LightSample s;
+  s.wi = d / dist;
+  s.distance = dist;
+  const float cos_l = std::abs(sp.ng.dot(s.wi));
+  if (!(cos_l > 0) || !(area > 0)) return std::nullopt;
+  s.radiance = emitted(scene, instance_, sp, -s.wi);
+  s.pdf = st.usable ? pmf / st.solid_angle : pmf * d2 / (area * cos_l);
+  if (!(s.radiance.x > 0 || s.radiance.y > 0 || s.radiance.z > 0)) return std::nullopt;
+  return s;
+}
+
+float TriangleLight::pdf(const TracingScene& scene, const Imath::V3f& from, const SurfacePoint& sp, float time,
+                         float pmf) const {
+  Imath::V3f v[3];
+  vertices(scene, time, v);
+  const SphericalTriangle st = spherical_triangle(from, v[0], v[1], v[2]);
+  if (st.usable) return pmf / st.solid_angle;
+  const Imath::V3f d = sp.p - from;
+  const float d2 = d.length2();
+  const float cos_l = std::abs(sp.ng.dot(d)) / std::sqrt(d2);
+  const float area = scene.object_area(scene.geometry().instances[instance_].mesh, prim_) * sp.area_scale;
+  if (!(cos_l > 0) || !(area > 0)) return 0.0f;
+  return pmf * d2 / (area * cos_l);
+}
+
+Imath::V3f TriangleLight::emitted(const TracingScene& scene, int instance, const SurfacePoint& sp, const Imath::V3f& wo) {
+  const SceneGeometry& g = scene.geometry();
+  const Material& m = material_of(g, instance);
+  if (!m.is_emissive()) return {0, 0, 0};
+  if (!m.double_sided && sp.ng.dot(wo) <= 0) return {0, 0, 0};
+  if (m.emissive_texture < 0) return m.emissive_factor * m.emissive_strength;  // no texture: constant
+  const SurfaceSample s = evaluate_material(m, g.textures, sp.uv, sp.n, sp.tangent, sp.ng, wo);
+  return s.emission;
+}
+
+float EnvironmentLight::power(float scene_radius) const {
+  return kPi * kPi * scene_radius * scene_radius * env_->mean_luminance();
+}
+
+std::optional<LightSample> EnvironmentLight::sample(const Imath::V2f& u, float pmf) const {
+  const EnvironmentSample e = env_->sample(u);
+  if (!(e.pdf > 0)) return std::nullopt;
+  LightSample s;
+  s.radiance = e.radiance;
+  s.wi = e.dir;
+  s.distance = kInf;
+  s.pdf = e.pdf * pmf;
+  return s;
+}
+
+float EnvironmentLight::pdf(const Imath::V3f& dir) const { return env_->pdf(dir); }
+
+Light make_punctual_light(const PunctualLight& desc) {
+  switch (desc.type) {
+    case PunctualLight::Type::Spot: return SpotLight(desc);
+    case PunctualLight::Type::Directional: return DirectionalLight(desc);
+    default: return PointLight(normalised(desc));
+  }
+}
+
+}  // namespace gt::render
