@@ -4,6 +4,7 @@
 // throughput on the same scene (coherent camera rays and incoherent random rays). Optionally writes the
 // frame as an sRGB PNG to look at.
 #include "hand_model_layout.h"
+#include "common/math.h"
 
 #include "formats/gltf_scene.h"
 #include "formats/gltf_skeleton.h"
@@ -50,9 +51,9 @@ render::Mesh bone_mesh(double length, double radius) {
   const int rings = 24, seg = 32;
   const float a = static_cast<float>(0.5 * length + 0.6 * radius), r = static_cast<float>(radius);
   for (int i = 0; i <= rings; ++i) {
-    const float th = 3.14159265f * i / rings;
+    const float th = kPiF * i / rings;
     for (int j = 0; j <= seg; ++j) {
-      const float ph = 2 * 3.14159265f * j / seg;
+      const float ph = 2 * kPiF * j / seg;
       const Imath::V3f n(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
       m.positions.push_back({n.x * r, n.y * r, n.z * a - static_cast<float>(0.5 * length)});
       m.normals.push_back(Imath::V3f(n.x / r, n.y / r, n.z / a).normalized());

@@ -4,6 +4,8 @@
 // Every surface is a ring grid with smooth area-weighted normals, TEXCOORD_0 and TANGENT.
 #pragma once
 
+#include "common/math.h"
+
 #include <Imath/ImathVec.h>
 
 #include <cmath>
@@ -131,7 +133,7 @@ inline MeshData make_long_bone(const LongBoneSpec& s, int around = 32, int shaft
   struct Ring { double axial, radius; double head_phi; };
   std::vector<Ring> rings;
   for (int k = 0; k <= cap_rings; ++k) {  // base pole -> base of shaft (quarter ellipse)
-    const double phi = (M_PI / 2) * k / cap_rings;
+    const double phi = (kPi / 2) * k / cap_rings;
     rings.push_back({c0 * (1 - std::cos(phi)), r_base * std::sin(phi), -1});
   }
   for (int k = 1; k < shaft_rings; ++k) {
@@ -139,7 +141,7 @@ inline MeshData make_long_bone(const LongBoneSpec& s, int around = 32, int shaft
     rings.push_back({c0 + shaft_len * u, s.shaft_radius * shaft_scale(u), -1});
   }
   for (int k = 0; k <= cap_rings; ++k) {  // head: join -> pole
-    const double phi = (M_PI / 2) * k / cap_rings;
+    const double phi = (kPi / 2) * k / cap_rings;
     rings.push_back({c0 + shaft_len + c1 * std::sin(phi), r_head * std::cos(phi), phi});
   }
   GridSpec g;
@@ -148,7 +150,7 @@ inline MeshData make_long_bone(const LongBoneSpec& s, int around = 32, int shaft
   g.first_pole = g.last_pole = true;
   return build_grid(g, [&](int r, int c) {
     const Ring& ring = rings[r];
-    const double th = 2 * M_PI * c / around;
+    const double th = 2 * kPi * c / around;
     const double cs = std::cos(th), sn = std::sin(th);
     double x = ring.radius * cs;
     double y = ring.radius * s.depth_ratio * sn * (sn < 0 ? s.palmar_flatten : 1.0);
@@ -159,7 +161,7 @@ inline MeshData make_long_bone(const LongBoneSpec& s, int around = 32, int shaft
       axial -= s.condyle_notch * c1 * std::sin(ring.head_phi) * std::exp(-(lateral / 0.35) * (lateral / 0.35));
     }
     const double u = axial / len;
-    y += s.dorsal_bow * len * std::sin(M_PI * u);
+    y += s.dorsal_bow * len * std::sin(kPi * u);
     return V(x, y, -(s.start + axial));
   });
 }
@@ -173,7 +175,7 @@ inline MeshData make_blob(const std::function<Imath::V3d(const Imath::V3d&)>& pl
   g.cols = around;
   g.first_pole = g.last_pole = true;
   return build_grid(g, [&](int r, int c) {
-    const double phi = M_PI * r / rings, th = 2 * M_PI * c / around;
+    const double phi = kPi * r / rings, th = 2 * kPi * c / around;
     const double lump = 1.0 + 0.07 * std::sin(2 * th + lump_phase) * std::sin(phi) * std::sin(phi) +
                         0.05 * std::cos(3 * phi + 1.7 * lump_phase);
     // Superellipsoid exponent < 1 squares the ellipsoid off: carpals are rounded blocks, not eggs.
@@ -197,7 +199,7 @@ inline MeshData make_cyclorama(const BackdropSpec& b, int cove_segments = 32, in
   for (int k = 0; k < floor_segments; ++k)
     profile.emplace_back(b.z_front + (z_cove - b.z_front) * k / floor_segments, b.floor_y);
   for (int k = 0; k < cove_segments; ++k) {
-    const double a = (M_PI / 2) * k / cove_segments;
+    const double a = (kPi / 2) * k / cove_segments;
     profile.emplace_back(z_cove - b.cove * std::sin(a), y_cove - b.cove * std::cos(a));
   }
   for (int k = 0; k <= wall_segments; ++k)

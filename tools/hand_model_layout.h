@@ -5,6 +5,8 @@
 // used to check fist / tuck / OK poses before the model is written.
 #pragma once
 
+#include "common/math.h"
+
 #include "hand/joints.h"
 
 #include <Imath/ImathVec.h>
@@ -139,7 +141,7 @@ class HandLayout {
     }
 
     // Thumb (§2 MANO CMC placement, §1 Buchholz lengths, §6 pronated frames).
-    const double d2r = M_PI / 180.0;
+    const double d2r = kPi / 180.0;
     const double a = thumb_.mc_radial_deg * d2r, b = thumb_.mc_palmar_deg * d2r;
     const V radial_world = world_dir_from_hand(V(1, 0, 0));
     // Frame along `dir` with +Y turned from dorsal toward radial-outward by `pronation` about the bone.
@@ -189,7 +191,7 @@ using PoseDeg = std::array<FingerDeg, kFingerCount>;
 inline std::array<Frame, kJointCount> solve_pose(const HandLayout& layout, const PoseDeg& pose) {
   const auto& rest = layout.rest();
   const double rs = layout.radial_sign();
-  const double d2r = M_PI / 180.0;
+  const double d2r = kPi / 180.0;
   std::array<Frame, kJointCount> out = rest;
   for (int j = 1; j < kJointCount; ++j) {
     const int p = joint_parent(j);

@@ -3,6 +3,8 @@
 // as PNG with OpenImageIO. Only for looking at the model; the renderer proper is src/render.
 #pragma once
 
+#include "common/math.h"
+
 #include "hand_model_bone_mesh.h"
 #include "hand_model_layout.h"
 
@@ -33,7 +35,7 @@ inline void write_preview_png(const std::string& path, const std::vector<Preview
   const V fwd = (cam.target - cam.eye).normalized();
   const V right = fwd.cross(V(0, 1, 0)).normalized();
   const V up = right.cross(fwd);
-  const double f = 0.5 * cam.height / std::tan(0.5 * cam.vfov_deg * M_PI / 180.0);
+  const double f = 0.5 * cam.height / std::tan(0.5 * cam.vfov_deg * kPi / 180.0);
   const int W = cam.width, H = cam.height;
   std::vector<float> depth(size_t(W) * H, std::numeric_limits<float>::infinity());
   std::vector<float> rgb(size_t(W) * H * 3, 0.0f);

@@ -4,6 +4,7 @@
 // byte-reproducible. --check-poses reloads the file through gt::formats::skeleton_from_gltf and checks the
 // fist, tuck and OK poses of §5 with gt::Skeleton; --preview writes a PNG to look at.
 #include "hand_model_bone_mesh.h"
+#include "common/math.h"
 #include "hand_model_gltf.h"
 #include "hand_model_layout.h"
 #include "hand_model_preview.h"
@@ -125,7 +126,7 @@ std::vector<BuiltBone> build_bones(const HandLayout& L) {
   MeshData carpus;
   int phase = 0;
   for (const Carpal& c : carpals) {
-    const double t = c.tilt_deg * M_PI / 180.0;
+    const double t = c.tilt_deg * kPi / 180.0;
     const Frame& wrist = L.rest()[kWrist];
     carpus.append(make_blob(
         [&](const V& u) {
@@ -223,8 +224,8 @@ PoseDeg named_pose(const std::string& name) {
 HandPose to_hand_pose(const PoseDeg& d) {
   HandPose p;
   for (int f = 0; f < kFingerCount; ++f) {
-    for (int k = 0; k < 3; ++k) p.fingers[f].flex_rad[k] = d[f].flex[k] * M_PI / 180.0;
-    p.fingers[f].spread_rad = d[f].spread * M_PI / 180.0;
+    for (int k = 0; k < 3; ++k) p.fingers[f].flex_rad[k] = d[f].flex[k] * kPi / 180.0;
+    p.fingers[f].spread_rad = d[f].spread * kPi / 180.0;
   }
   return p;
 }
@@ -279,7 +280,7 @@ bool check_poses(const std::string& glb, const HandLayout& L) {
   const double radial = L.params().right ? -1.0 : 1.0;  // world X sign of the thumb side
   report(front > 0.004 && (tt.x * radial) < 0.01, "tuck: thumb tip lies over the curled fingers, in front of them");
   const BonePose lp = sk.skeleton.solve(to_hand_pose(named_pose("L")));
-  auto angle = [](const V& a, const V& b) { return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180 / M_PI; };
+  auto angle = [](const V& a, const V& b) { return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180 / kPi; };
   const BonePose rp = sk.skeleton.rest_pose();
   std::printf("thumb proximal phalanx vs index proximal phalanx: rest %.1f deg, L pose (+45) %.1f deg\n",
               angle(pos(rp, 3) - pos(rp, 2), pos(rp, 7) - pos(rp, 6)), angle(pos(lp, 3) - pos(lp, 2), pos(lp, 7) - pos(lp, 6)));

@@ -4,6 +4,7 @@
 // reciprocal and sums with the specular to exactly the base colour's energy. Sampling: GGX visible normals
 // (Heitz 2018) or cosine-weighted, picked by estimated lobe albedo; pdf() is the exact mixture density.
 #include "render/bsdf.h"
+#include "common/math.h"
 
 #include "render/microfacet.h"
 
@@ -257,10 +258,10 @@ V3f Bsdf::eval_local(const V3f& l, float* pdf_out) const {
     // pdf_local() with the half vector's D reused: G1(wo) D(m) / (4 wo.z) for the specular lobe.
     float p = 0.0f;
     if (spec_weight_ > 0.0f) p += spec_weight_ * ((1.0f / (1.0f + lambda_o_)) * d / (4.0f * o.z));
-    if (spec_weight_ < 1.0f) p += (1.0f - spec_weight_) * l.z / ggx::kPi;
+    if (spec_weight_ < 1.0f) p += (1.0f - spec_weight_) * l.z / kPiF;
     *pdf_out = p;
   }
-  const float cos_pi = l.z / ggx::kPi;
+  const float cos_pi = l.z / kPiF;
   const bool ms = ms_color_ != V3f(0.0f), diffuse = diffuse_color_ != V3f(0.0f);
   float e_i = 0.0f, eb_i = 0.0f;
   if (ms || diffuse) lookup2_pair(tables(), l.z, table_r_, e_i, eb_i);
@@ -282,7 +283,7 @@ float Bsdf::pdf(const V3f& wi) const {
 float Bsdf::pdf_local(const V3f& l) const {
   float p = 0.0f;
   if (spec_weight_ > 0.0f) p += spec_weight_ * ggx::reflected_pdf(wo_local_, l, alpha_);
-  if (spec_weight_ < 1.0f) p += (1.0f - spec_weight_) * l.z / ggx::kPi;
+  if (spec_weight_ < 1.0f) p += (1.0f - spec_weight_) * l.z / kPiF;
   return p;
 }
 
@@ -292,7 +293,7 @@ bool Bsdf::sample(float u_lobe, const Imath::V2f& u, BsdfSample& out) const {
     const V3f m = ggx::sample_visible_normal(wo_local_, alpha_, u.x, u.y);
     l = 2.0f * wo_local_.dot(m) * m - wo_local_;
   } else {
-    const float r = std::sqrt(u.x), phi = 2.0f * ggx::kPi * u.y;
+    const float r = std::sqrt(u.x), phi = 2.0f * kPiF * u.y;
     l = V3f(r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0f, 1.0f - u.x)));
   }
   if (l.z <= 0.0f) return false;

@@ -1,6 +1,8 @@
 // Thin-lens perspective camera (pbrt-v4 section 5.2.3); concentric disc mapping (Shirley-Chiu 1997).
 #include "render/camera.h"
 
+#include "common/math.h"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -10,7 +12,7 @@ namespace {
 Imath::V2f concentric_disc(const Imath::V2f& u) {
   const float x = 2.0f * u.x - 1.0f, y = 2.0f * u.y - 1.0f;
   if (x == 0 && y == 0) return {0, 0};
-  constexpr float kPiOver4 = 0.78539816f;
+  constexpr float kPiOver4 = kPiF / 4;
   float r, theta;
   if (std::abs(x) > std::abs(y)) {
     r = x;
@@ -27,7 +29,7 @@ Camera::Camera(const CameraDesc& d, int width, int height) {
   const Imath::V3d fwd = d.look_at - d.position;
   const double dist = fwd.length();
   if (!(dist > 0)) throw std::invalid_argument("camera look_at equals position");
-  init(d.position, fwd / dist, d.up, d.fov_deg * M_PI / 180.0, width, height, d.f_stop,
+  init(d.position, fwd / dist, d.up, d.fov_deg * kPi / 180.0, width, height, d.f_stop,
        d.focus_m > 0 ? d.focus_m : dist);
 }
 

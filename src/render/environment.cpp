@@ -1,6 +1,7 @@
 // Lat-long environment light with luminance * sin(theta) importance sampling (pbrt-v4 section 12.5.2).
 // Lookups are nearest-texel so the sampled density matches the radiance exactly (piecewise constant).
 #include "render/environment.h"
+#include "common/math.h"
 
 #include "common/input_error.h"
 
@@ -12,12 +13,11 @@
 namespace gt::render {
 
 namespace {
-constexpr float kPi = 3.14159265358979f;
 }
 
 Environment::Environment(const EnvironmentDesc& desc) {
   strength_ = desc.strength;
-  const float rot = desc.rotation_deg * kPi / 180.0f;
+  const float rot = desc.rotation_deg * kPiF / 180.0f;
   rot_cos_ = std::cos(rot);
   rot_sin_ = std::sin(rot);
   if (desc.type == EnvironmentDesc::Type::Constant) {
@@ -45,7 +45,7 @@ Environment::Environment(const EnvironmentDesc& desc) {
 }
 
 Environment::Environment(Texture map, float strength, float rotation_deg) : map_(std::move(map)), strength_(strength) {
-  const float rot = rotation_deg * kPi / 180.0f;
+  const float rot = rotation_deg * kPiF / 180.0f;
   rot_cos_ = std::cos(rot);
   rot_sin_ = std::sin(rot);
   build_distribution();
@@ -63,7 +63,7 @@ void Environment::build_distribution() {
   std::vector<float> weights(static_cast<size_t>(w) * h);
   double lum_sum = 0, weight_sum = 0;
   for (int y = 0; y < h; ++y) {
-    const float sin_theta = std::sin(kPi * (static_cast<float>(y) + 0.5f) / static_cast<float>(h));
+    const float sin_theta = std::sin(kPiF * (static_cast<float>(y) + 0.5f) / static_cast<float>(h));
     for (int x = 0; x < w; ++x) {
       const float l = luminance(texel(x, y));
       weights[static_cast<size_t>(y) * w + x] = l * sin_theta;
@@ -80,14 +80,14 @@ Imath::V2f Environment::dir_to_uv(const Imath::V3f& d) const {
   // Undo the map rotation about +Y.
   const float x = rot_cos_ * d.x - rot_sin_ * d.z;
   const float z = rot_sin_ * d.x + rot_cos_ * d.z;
-  float u = 0.5f + std::atan2(x, -z) / (2 * kPi);
-  float v = std::atan2(std::sqrt(x * x + z * z), d.y) / kPi;  // precise near the poles, unlike acos
+  float u = 0.5f + std::atan2(x, -z) / (2 * kPiF);
+  float v = std::atan2(std::sqrt(x * x + z * z), d.y) / kPiF;  // precise near the poles, unlike acos
   u = u - std::floor(u);
   return {std::min(u, 0.99999994f), std::min(v, 0.99999994f)};
 }
 
 Imath::V3f Environment::uv_to_dir(const Imath::V2f& uv) const {
-  const float phi = (uv.x - 0.5f) * 2 * kPi, theta = uv.y * kPi;
+  const float phi = (uv.x - 0.5f) * 2 * kPiF, theta = uv.y * kPiF;
   const float st = std::sin(theta);
   const float x = st * std::sin(phi), z = -st * std::cos(phi), y = std::cos(theta);
   // Apply the rotation (inverse of dir_to_uv's).
@@ -107,29 +107,29 @@ EnvironmentSample Environment::sample(const Imath::V2f& u) const {
   EnvironmentSample s;
   if (black_) return s;
   if (is_constant()) {
-    const float z = 1 - 2 * u.x, r = std::sqrt(std::max(0.0f, 1 - z * z)), phi = 2 * kPi * u.y;
+    const float z = 1 - 2 * u.x, r = std::sqrt(std::max(0.0f, 1 - z * z)), phi = 2 * kPiF * u.y;
     s.dir = Imath::V3f(r * std::cos(phi), r * std::sin(phi), z);
-    s.pdf = 1.0f / (4 * kPi);
+    s.pdf = 1.0f / (4 * kPiF);
     s.radiance = color_ * strength_;
     return s;
   }
   const Distribution2D::Sample m = dist_.sample(u);
   const Imath::V2f uv = m.uv;
-  const float sin_theta = std::sin(uv.y * kPi);
+  const float sin_theta = std::sin(uv.y * kPiF);
   if (!(m.pdf > 0) || !(sin_theta > 0)) return s;
   s.dir = uv_to_dir(uv);
-  s.pdf = m.pdf / (2 * kPi * kPi * sin_theta);
+  s.pdf = m.pdf / (2 * kPiF * kPiF * sin_theta);
   s.radiance = eval(s.dir);
   return s;
 }
 
 float Environment::pdf(const Imath::V3f& dir) const {
   if (black_) return 0.0f;
-  if (is_constant()) return 1.0f / (4 * kPi);
+  if (is_constant()) return 1.0f / (4 * kPiF);
   const Imath::V2f uv = dir_to_uv(dir);
-  const float sin_theta = std::sin(uv.y * kPi);
+  const float sin_theta = std::sin(uv.y * kPiF);
   if (!(sin_theta > 0)) return 0.0f;
-  return dist_.pdf(uv) / (2 * kPi * kPi * sin_theta);
+  return dist_.pdf(uv) / (2 * kPiF * kPiF * sin_theta);
 }
 
 }  // namespace gt::render

@@ -1,5 +1,6 @@
 // Filter importance sampling and per-pixel accumulation into FrameBuffers (pbrt-v4 section 8.8.3).
 #include "render/film.h"
+#include "common/math.h"
 
 #include "render/render_settings.h"
 
@@ -12,7 +13,6 @@ namespace gt::render {
 namespace {
 constexpr int kTableSize = 512;
 constexpr int kInverseSize = 4096;
-constexpr float kPi = 3.14159265358979f;
 constexpr double kLumR = 0.2126, kLumG = 0.7152, kLumB = 0.0722;  // Rec.709 luminance
 
 // Unbiased sample variance of n >= 2 values from their sum and sum of squares (never negative).
@@ -54,8 +54,8 @@ float FilterSampler::profile(float x) const {
   }
   // Blackman-Harris window over [-radius, radius].
   const float t = (x + radius_) / (2 * radius_);
-  return 0.35875f - 0.48829f * std::cos(2 * kPi * t) + 0.14128f * std::cos(4 * kPi * t) -
-         0.01168f * std::cos(6 * kPi * t);
+  return 0.35875f - 0.48829f * std::cos(2 * kPiF * t) + 0.14128f * std::cos(4 * kPiF * t) -
+         0.01168f * std::cos(6 * kPiF * t);
 }
 
 float FilterSampler::sample_1d(float u) const {

@@ -14,7 +14,6 @@ namespace gt::render {
 
 namespace {
 
-constexpr float kPi = kPiF;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 const Material& material_of(const SceneGeometry& g, int inst) {
@@ -55,7 +54,7 @@ std::optional<LightSample> toward(const PunctualLight& l, const Imath::V3f& p, f
 
 float PointLight::power() const {
   const float li = luminance(desc_.color) * desc_.intensity;
-  return 4 * kPi * li;
+  return 4 * kPiF * li;
 }
 
 std::optional<LightSample> PointLight::sample(const Imath::V3f& p, float pmf) const {
@@ -72,7 +71,7 @@ SpotLight::SpotLight(const PunctualLight& desc) : desc_(normalised(desc)) {}
 float SpotLight::power() const {
   const float li = luminance(desc_.color) * desc_.intensity;
   const float ci = std::cos(desc_.inner_cone_rad), co = std::cos(desc_.outer_cone_rad);
-  return 2 * kPi * li * ((1 - ci) + (ci - co) / 3);
+  return 2 * kPiF * li * ((1 - ci) + (ci - co) / 3);
 }
 
 std::optional<LightSample> SpotLight::sample(const Imath::V3f& p, float pmf) const {
@@ -92,7 +91,7 @@ std::optional<LightSample> SpotLight::sample(const Imath::V3f& p, float pmf) con
 DirectionalLight::DirectionalLight(const PunctualLight& desc) : desc_(normalised(desc)) {}
 
 float DirectionalLight::power(float scene_radius) const {
-  return kPi * scene_radius * scene_radius * (luminance(desc_.color) * desc_.intensity);
+  return kPiF * scene_radius * scene_radius * (luminance(desc_.color) * desc_.intensity);
 }
 
 std::optional<LightSample> DirectionalLight::sample(float pmf) const {
@@ -122,7 +121,7 @@ float TriangleLight::power(const TracingScene& scene) const {
   const Material& m = material_of(g, instance_);
   const SurfacePoint sp = scene.surface_point(instance_, prim_, 1.0f / 3, 1.0f / 3, 0.5f);
   const float area = scene.object_area(g.instances[instance_].mesh, prim_) * sp.area_scale;
-  return kPi * luminance(m.emissive_factor) * m.emissive_strength * area * (m.double_sided ? 2.0f : 1.0f);
+  return kPiF * luminance(m.emissive_factor) * m.emissive_strength * area * (m.double_sided ? 2.0f : 1.0f);
 }
 
 void TriangleLight::vertices(const TracingScene& scene, float time, Imath::V3f v[3]) const {
@@ -204,7 +203,7 @@ Imath::V3f TriangleLight::emitted(const TracingScene& scene, int instance, const
 }
 
 float EnvironmentLight::power(float scene_radius) const {
-  return kPi * kPi * scene_radius * scene_radius * env_->mean_luminance();
+  return kPiF * kPiF * scene_radius * scene_radius * env_->mean_luminance();
 }
 
 std::optional<LightSample> EnvironmentLight::sample(const Imath::V2f& u, float pmf) const {

@@ -3,6 +3,8 @@
 // visible-normal sampling and its density (Heitz 2018, "Sampling the GGX distribution of visible normals").
 #pragma once
 
+#include "common/math.h"
+
 #include <Imath/ImathVec.h>
 
 #include <algorithm>
@@ -10,7 +12,6 @@
 
 namespace gt::render::ggx {
 
-inline constexpr float kPi = 3.14159265358979323846f;
 inline constexpr float kMinAlpha = 1.0e-3f;  // below this D overflows float; still a near-mirror
 
 // Isotropic GGX normal distribution, m in the local frame.
@@ -19,7 +20,7 @@ inline float D(const Imath::V3f& m, float alpha) {
   const float a2 = alpha * alpha;
   const float c2 = m.z * m.z;
   const float t = c2 * (a2 - 1.0f) + 1.0f;
-  return a2 / (kPi * t * t);
+  return a2 / (kPiF * t * t);
 }
 
 // Smith Lambda for direction w (local frame).
@@ -45,7 +46,7 @@ inline Imath::V3f sample_visible_normal(const Imath::V3f& wo, float alpha, float
   const Imath::V3f t1 = lensq > 0.0f ? Imath::V3f(-vh.y, vh.x, 0.0f) / std::sqrt(lensq) : Imath::V3f(1, 0, 0);
   const Imath::V3f t2 = vh.cross(t1);
   const float r = std::sqrt(u1);
-  const float phi = 2.0f * kPi * u2;
+  const float phi = 2.0f * kPiF * u2;
   const float p1 = r * std::cos(phi);
   float p2 = r * std::sin(phi);
   const float s = 0.5f * (1.0f + vh.z);

@@ -2,6 +2,8 @@
 // Values were tuned by rendering the skeletal hand at the origin (renderer helper report).
 #include "render/studio_rig.h"
 
+#include "common/math.h"
+
 #include <cmath>
 
 namespace gt::render {
@@ -87,7 +89,7 @@ int append_cyclorama(SceneGeometry& g) {
   pn.push_back({1, 0});
   constexpr int kArc = 16;
   for (int i = 0; i <= kArc; ++i) {
-    const float a = 0.5f * 3.14159265f * static_cast<float>(i) / kArc;  // 0 = floor, pi/2 = wall
+    const float a = 0.5f * kPiF * static_cast<float>(i) / kArc;  // 0 = floor, pi/2 = wall
     prof.push_back({y0 + r - r * std::cos(a), z_curve - r * std::sin(a)});
     pn.push_back({std::cos(a), std::sin(a)});
   }
