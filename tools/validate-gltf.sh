@@ -56,8 +56,17 @@ exec 8>"$cache/.install.lock"
 flock -w 600 8 || skip "timed out waiting for another gltf-validator install"
 if [ ! -f "$cache/node_modules/gltf-validator/package.json" ]; then
   echo "validate-gltf: installing gltf-validator@$VALIDATOR_VERSION into $cache" >&2
-  npm install --prefix "$cache" --no-audit --no-fund --no-save "gltf-validator@$VALIDATOR_VERSION" >&2 ||
-    skip "npm could not install gltf-validator (no registry access?)"
+  npm_log=$(mktemp)
+  if ! npm install --prefix "$cache" --no-audit --no-fund --no-save "gltf-validator@$VALIDATOR_VERSION" >"$npm_log" 2>&1; then
+    cat "$npm_log" >&2
+    # npm's own error code says why: ECONNREFUSED / ENOTFOUND (no registry), SELF_SIGNED_CERT_IN_CHAIN (a
+    # TLS-intercepting proxy whose CA this machine does not trust), E404, ...
+    code=$(sed -n 's/^npm \(ERR!\|error\) code \(.*\)$/\2/p' "$npm_log" | head -1)
+    rm -f "$npm_log"
+    skip "npm could not install gltf-validator@$VALIDATOR_VERSION (npm error ${code:-unknown}; registry $(npm config get registry 2>/dev/null))"
+  fi
+  cat "$npm_log" >&2
+  rm -f "$npm_log"
 fi
 flock -u 8
 
