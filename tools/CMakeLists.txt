@@ -13,3 +13,7 @@ if(TARGET bench_decode)
   target_link_libraries(bench_decode PRIVATE benchmark::benchmark)
   target_compile_definitions(bench_decode PRIVATE GT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+# eval_decode (decoder accuracy on labelled landmark folders) defaults to models/decoding.json of the source tree.
+if(TARGET eval_decode)
+  target_compile_definitions(eval_decode PRIVATE GT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -37,7 +37,7 @@ CompletionCause CompletionDetector::observe(const HandShape& shape) {
   if (!primed_) {
     for (int j = 0; j < kTrackedJoints; ++j) joints_[j].value = value[j];
     primed_ = true;
-    return CompletionCause::None;
+    return CompletionCause::Start;
   }
   const double moving = settings_.moving_deg_per_frame * kDegToRad;
   const double w = settings_.smoothing;

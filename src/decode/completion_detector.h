@@ -29,7 +29,10 @@ struct DetectorSettings {
 // changed rate abruptly (by over 10 %) while still moving the same way, or a joint started while others
 // moved steadily: with the paper's linear timing this is a gesture boundary that neither stops nor
 // reverses any joint (e.g. four -> OK -> call: every moving joint carries on, the others start).
-enum class CompletionCause { None, Stop, Reversal, SpeedChange };
+// Start: the first observation (issue 16). Before anything moves, the hand shown is a gesture already: the
+// paper's Fig. 1 labels the hand it shows, and a counting demo that opens on a held fist shows "fist" from
+// its first frame. If the hand is in fact mid-movement, the next completion replaces the label.
+enum class CompletionCause { None, Stop, Reversal, SpeedChange, Start };
 
 class CompletionDetector {
  public:

@@ -99,8 +99,16 @@ Landmarks to_palm_frame(const Landmarks& p, const PalmFrame& f) {
   return out;
 }
 
-HandShape hand_shape(const Landmarks& points) {
+bool is_planar(const Landmarks& points) {
+  for (const V3d& v : points)
+    if (v.z != 0) return false;
+  return true;
+}
+
+HandShape hand_shape(const Landmarks& points, const std::optional<V3d>& up) {
   HandShape h;
+  h.planar = is_planar(points);
+  h.up = up;
   h.frame = palm_frame(points);
   if (!h.frame.valid) return h;
   const Landmarks p = to_palm_frame(points, h.frame);
@@ -140,6 +148,16 @@ HandShape hand_shape(const Landmarks& points) {
   for (int finger = 1; finger + 1 < kFingers; ++finger) h.gap[finger] = wrap(dir[finger] - dir[finger + 1]);
   h.gap[0] = wrap(plane_angle(p[tip_landmark(0)] - p[chain_landmark(0, 1)]) - plane_angle(p[chain_landmark(1, 0)]));
   h.pinch = (p[tip_landmark(0)] - p[tip_landmark(1)]).length();
+  std::array<std::array<double, 3>, kFingers> flex_deg{};
+  for (int finger = 0; finger < kFingers; ++finger)
+    for (int k = 0; k < 3; ++k) flex_deg[finger][k] = h.fingers[finger].flex[k] * (180 / kPi);
+  h.states = read_states(p, h.planar, flex_deg);
+  if (!h.states.valid) return h;
+  for (int finger = 0; finger < kFingers; ++finger) {
+    V3d d = points[tip_landmark(finger)] - points[chain_landmark(finger, finger == 0 ? 1 : 0)];
+    if (!normalise(d)) return h;
+    h.direction[finger] = d;
+  }
   h.valid = true;
   return h;
 }

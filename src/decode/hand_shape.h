@@ -5,12 +5,14 @@
 // hand's position, rotation, size or side (left hands are mirrored into right hands first).
 #pragma once
 
+#include "decode/finger_states.h"
 #include "decode/landmarks.h"
 #include "decode/landmark_order.h"
 
 #include <Imath/ImathVec.h>
 
 #include <array>
+#include <optional>
 
 namespace gt::decode {
 
@@ -45,9 +47,21 @@ struct HandShape {
   std::array<double, kFingers> gap{0, 0, 0, 0, 0};
   double pinch = 0;  // thumb tip to index tip distance, palm units
   PalmFrame frame;
+  // Whole-finger and thumb states (finger_states.h). planar: the input had no depth (every z exactly 0, e.g.
+  // 2-D keypoints); the 3-D angles above are then meaningless and only the states are read.
+  StateReading states;
+  bool planar = false;
+  // Each digit's pointing direction (base knuckle -> tip; thumb MCP -> tip) in input coordinates, unit, and
+  // the input's up direction if known (for orientation conditions; none = orientation-free).
+  std::array<Imath::V3d, kFingers> direction{};
+  std::optional<Imath::V3d> up;
   bool valid = false;
 };
 
-HandShape hand_shape(const Landmarks& points);
+// True when the landmarks have no depth: every z is exactly 0 (2-D keypoint files, or 63 columns with z = 0).
+bool is_planar(const Landmarks& points);
+
+// `up`: the input's up direction (unit), when known; orientation conditions never fit without it.
+HandShape hand_shape(const Landmarks& points, const std::optional<Imath::V3d>& up = std::nullopt);
 
 }  // namespace gt::decode

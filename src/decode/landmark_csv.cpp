@@ -12,7 +12,8 @@
 namespace gt::decode {
 namespace {
 
-constexpr int kValues = 3 * kLandmarks;
+constexpr int kValues = 3 * kLandmarks;    // x, y, z per landmark
+constexpr int kValues2d = 2 * kLandmarks;  // x, y per landmark (the keypoint-classifier layout)
 const std::array<const char*, 7> kLongHeader = {"frame", "from_gesture", "to_gesture", "joint", "x", "y", "z"};
 
 bool parse_number(const std::string& s, double& out) {
@@ -25,7 +26,15 @@ bool parse_number(const std::string& s, double& out) {
   return end != begin && *end == '\0' && errno != ERANGE;
 }
 
-std::string value_name(int i) { return std::string(1, "xyz"[i % 3]) + std::to_string(i / 3); }
+std::string value_name(int i, int per_landmark) {
+  return std::string(1, "xyz"[i % per_landmark]) + std::to_string(i / per_landmark);
+}
+
+bool named(const std::vector<std::string>& fields, const char* name) {
+  for (const auto& f : fields)
+    if (f == name) return true;
+  return false;
+}
 
 }  // namespace
 
@@ -39,12 +48,26 @@ LandmarkCsvReader::LandmarkCsvReader(std::istream& in, std::string file) : in_(i
     passthrough_names_ = {"frame", "from_gesture", "to_gesture"};
     return;
   }
-  if (columns_ < size_t(kValues))
-    fail(line_, "too few columns: expected at least 63 (x0,y0,z0 .. x20,y20,z20), got " + std::to_string(columns_));
-  const size_t lead = columns_ - kValues;
-  bool header = false;
+  // Layout: 63 values x0,y0,z0..x20,y20,z20, or the keypoint-classifier's 42 values x0,y0..x20,y20 (no
+  // depth). A header says which by its names (z0 present or not); without one, 63 or more trailing numbers
+  // are 3-D and 42..62 are 2-D (a 2-D file with 21 or more numeric pass-through columns must name them).
+  size_t numeric = 0;
   double v;
-  for (size_t i = lead; i < columns_ && !header; ++i) header = !parse_number(fields_[i], v);
+  while (numeric < columns_ && parse_number(fields_[columns_ - 1 - numeric], v)) ++numeric;
+  const bool header = numeric < size_t(kValues2d);
+  if (columns_ < size_t(kValues2d))
+    fail(line_, "too few columns: expected at least 42 (x0,y0 .. x20,y20) or 63 (x0,y0,z0 .. x20,y20,z20), got " +
+                    std::to_string(columns_));
+  if (header) {
+    values_ = named(fields_, "z0") ? kValues
+              : named(fields_, "x0") ? kValues2d
+              : columns_ >= size_t(kValues) ? kValues : kValues2d;
+  } else {
+    values_ = numeric >= size_t(kValues) ? kValues : kValues2d;
+  }
+  if (columns_ < size_t(values_))
+    fail(line_, "too few columns: expected at least 63 (x0,y0,z0 .. x20,y20,z20), got " + std::to_string(columns_));
+  const size_t lead = columns_ - values_;
   if (header) {
     passthrough_names_.assign(fields_.begin(), fields_.begin() + lead);
   } else {
@@ -95,10 +118,12 @@ bool LandmarkCsvReader::next_wide(LandmarkRow& row) {
   }
   if (fields_.size() != columns_)
     fail(line_, "expected " + std::to_string(columns_) + " columns, got " + std::to_string(fields_.size()));
-  const size_t lead = columns_ - kValues;
+  const size_t lead = columns_ - values_;
+  const int per = values_ / kLandmarks;
   row.line = line_;
   row.passthrough.assign(fields_.begin(), fields_.begin() + lead);
-  for (int i = 0; i < kValues; ++i) row.points[i / 3][i % 3] = number(fields_[lead + i], value_name(i));
+  for (int i = 0; i < kLandmarks; ++i) row.points[i].z = 0;  // 2-D: no depth (the decoder reads it as planar)
+  for (int i = 0; i < values_; ++i) row.points[i / per][i % per] = number(fields_[lead + i], value_name(i, per));
   return true;
 }
 

@@ -1,5 +1,6 @@
 // Streaming reader of landmark CSV files for the decoder (paper section 6 future work: real tracker input).
-// Two layouts: wide, one hand per row, 63 columns x0,y0,z0..x20,y20,z20 in MediaPipe order after optional
+// Two layouts: wide, one hand per row, 63 columns x0,y0,z0..x20,y20,z20 in MediaPipe order (or 42 columns
+// x0,y0..x20,y20 without depth: the MediaPipe "keypoint classifier" CSV, z read as 0) after optional
 // pass-through columns, header optional; long, the `gesturetrace motion` output, header
 // frame,from_gesture,to_gesture,joint,x,y,z[,...], one row per WebXR joint per minor frame (the four finger
 // metacarpal bases have no landmark and are dropped). Constant memory; errors name file and line.
@@ -30,6 +31,7 @@ class LandmarkCsvReader {
   bool next(LandmarkRow& row);
 
   bool long_format() const { return long_format_; }
+  bool planar_layout() const { return values_ == 2 * kLandmarks; }  // 42 values per row, no z
   const std::vector<std::string>& passthrough_names() const { return passthrough_names_; }
 
  private:
@@ -43,6 +45,7 @@ class LandmarkCsvReader {
   std::string file_;
   bool long_format_ = false;
   size_t columns_ = 0;
+  int values_ = 3 * kLandmarks;
   std::vector<std::string> passthrough_names_;
   std::vector<std::string> fields_, pending_;
   bool has_pending_ = false;

@@ -13,15 +13,19 @@ bool finite(const Landmarks& p) {
   return true;
 }
 
-void fill(DecodeEvent& e, const BestFit& fit) {
+void fill(DecodeEvent& e, BestFit fit, const ReadingSettings& r) {
+  apply_min_margin(fit, r.min_margin);
   e.label = fit.label;
+  e.margin = fit.margin;
+  e.runner_up = fit.runner_up;
   e.fingers_matched = fit.fingers_matched;
   e.finger_error_deg = fit.finger_error_deg;
 }
 
 }  // namespace
 
-StreamDecoder::StreamDecoder(DecodingLibrary lib, DetectorSettings s) : lib_(std::move(lib)), detector_(s) {
+StreamDecoder::StreamDecoder(DecodingLibrary lib, DetectorSettings s, ReadingSettings r)
+    : lib_(std::move(lib)), reading_(r), detector_(s) {
   current_.label = kUnknownGesture;
   current_.finger_error_deg.fill(std::nan(""));
 }
@@ -29,7 +33,7 @@ StreamDecoder::StreamDecoder(DecodingLibrary lib, DetectorSettings s) : lib_(std
 std::optional<DecodeEvent> StreamDecoder::observe(const Landmarks& positions) {
   const long long index = observations_++;
   if (!finite(positions)) return std::nullopt;
-  HandShape shape = hand_shape(positions);
+  HandShape shape = hand_shape(positions, reading_.up);
   if (!shape.valid) return std::nullopt;
   const CompletionCause cause = detector_.observe(shape);
   DecodeEvent e = current_;
@@ -40,7 +44,7 @@ std::optional<DecodeEvent> StreamDecoder::observe(const Landmarks& positions) {
     // The joint stopped, turned or changed pace between the previous observation and this one: the previous
     // shape is the completed gesture (with no hold, this one is already on its way to the next).
     const HandShape& snap = previous_.valid ? previous_ : shape;
-    fill(e, best_fit(lib_, snap));
+    fill(e, best_fit(lib_, cause == CompletionCause::Start ? shape : snap), reading_);
     e.snapshot = true;
     e.cause = cause;
   }
@@ -49,11 +53,11 @@ std::optional<DecodeEvent> StreamDecoder::observe(const Landmarks& positions) {
   return e;
 }
 
-DecodeEvent decode_snapshot(const DecodingLibrary& lib, const Landmarks& positions) {
+DecodeEvent decode_snapshot(const DecodingLibrary& lib, const Landmarks& positions, const ReadingSettings& reading) {
   DecodeEvent e;
   e.snapshot = true;
-  const HandShape shape = finite(positions) ? hand_shape(positions) : HandShape{};
-  fill(e, best_fit(lib, shape));
+  const HandShape shape = finite(positions) ? hand_shape(positions, reading.up) : HandShape{};
+  fill(e, best_fit(lib, shape), reading);
   return e;
 }
 

@@ -18,14 +18,24 @@ struct DecodeEvent {
   std::string label;        // best guess, or "unknown"; between snapshots the last snapshot's label
   int fingers_matched = 0;  // essential fingers of that guess
   std::array<double, kFingers> finger_error_deg{};  // per finger of that guess, NaN when not compared
+  double margin = -1;       // confidence of that guess (BestFit::margin; <= 0 for unknown)
+  std::string runner_up;    // the best other answer it does not refine
   bool snapshot = false;    // a completion was detected and decoded at this observation
   CompletionCause cause = CompletionCause::None;
   long long observation = 0;  // 0-based count of observe() calls
 };
 
+// How the decoder reads each snapshot, beyond the library: the input's up direction (orientation conditions;
+// the default is the render side's world +Y, DESIGN.md; image landmarks have y down: (0, -1, 0); nullopt =
+// orientation-free) and --min-margin (weaker answers become unknown).
+struct ReadingSettings {
+  std::optional<Imath::V3d> up = Imath::V3d(0, 1, 0);
+  double min_margin = -1;  // margins are >= -1: no answer is dropped
+};
+
 class StreamDecoder {
  public:
-  explicit StreamDecoder(DecodingLibrary lib, DetectorSettings s = {});
+  explicit StreamDecoder(DecodingLibrary lib, DetectorSettings s = {}, ReadingSettings r = {});
 
   // One minor frame. Returns nullopt only when the landmarks are unusable (non-finite, or knuckles
   // degenerate); the observation still counts, and detection resumes with the next usable one.
@@ -37,13 +47,16 @@ class StreamDecoder {
 
  private:
   DecodingLibrary lib_;
+  ReadingSettings reading_;
   CompletionDetector detector_;
   HandShape previous_;
   DecodeEvent current_;
   long long observations_ = 0;
 };
 
-// One landmark set decoded as a snapshot, without detection (the `decode --static` path).
-DecodeEvent decode_snapshot(const DecodingLibrary& lib, const Landmarks& positions);
+// One landmark set decoded as a snapshot, without detection (the `decode --static` path). The default
+// reading here is orientation-free (no up direction).
+DecodeEvent decode_snapshot(const DecodingLibrary& lib, const Landmarks& positions,
+                            const ReadingSettings& reading = {std::nullopt, -1});
 
 }  // namespace gt::decode

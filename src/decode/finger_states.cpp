@@ -1,0 +1,169 @@
+// Finger and thumb states (see finger_states.h). Every threshold below is a geometric or anatomical
+// boundary, not a value fitted to a data set; each says why. A state is a region bounded by these
+// thresholds; its margin is the signed distance to the region's boundary divided by a stated scale and
+// clipped to [-1, 1], combined with min (and), max (or) and negation (not), so that the regions tile the
+// plane of readings and exactly one state has a margin >= 0.
+#include "decode/finger_states.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gt::decode {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+// --- 3-D fingers: PIP + DIP flexion B + C (hand-kinematics.md section 4) and reach (below) ---
+// PIP + DIP below which a finger is straight: a relaxed extended finger rests at up to about 20-25 deg per
+// joint (with DIP = 2/3 PIP coupling, PIP 30 + DIP 20).
+constexpr double kStraightBendDeg = 50;
+// PIP + DIP from which a finger is fully bent (curled or hooked): about half their combined range
+// (PIP 0-100/110, DIP 0-90), and the middle of the half-curled C/O shapes (PIP ~45-60, DIP ~30-40) and a tight
+// fist (PIP 91-105 + DIP 84-102, SteamVR squeeze pose).
+constexpr double kCurledBendDeg = 100;
+constexpr double kFlexScaleDeg = 30;  // margin 1 = 30 deg inside a boundary: a third of a joint's range
+
+// --- reach, and the 2-D reading from projection invariants ---
+// Under weak perspective (a hand is small against its camera distance) ratios of parallel lengths survive
+// projection: an extended finger is parallel to its metacarpal, so its reach (tip advance past the knuckle
+// along the projected wrist -> knuckle ray, in units of that ray's projected length) is its length ratio
+// (anatomy: index 92 / 90 mm, middle 103 / 95, ring 98 / 83, little 79 / 82, i.e. about 1), whatever the
+// tilt. A curled finger folds its tip back to or behind the knuckle line (reach <= 0); and collinear joints
+// stay collinear in any projection, so the projected bend at PIP + DIP of a straight finger is only noise.
+constexpr double kStraightReach = 0.5;  // half an extended finger's reach: it points on along its metacarpal
+constexpr double kCurledReach = 0.25;   // a quarter: the tip has come back to about the PIP's projected place
+// A tip behind the knuckle line by more than a tenth of the metacarpal (9 mm, half a finger's thickness)
+// cannot end a straight chain (MCP flexion stops at 90 deg): such a finger is curled even when its projected
+// bend is small (a fist seen from the front or back folds its fingers along the line of sight).
+constexpr double kFoldedBackReach = -0.1;
+// Projected PIP + DIP bend below which the chain is straight: a relaxed straight finger's 20-25 deg per joint
+// foreshortened, plus landmark noise on 18-30 mm phalanges (a few mm: about 10 deg).
+constexpr double kStraightBend2dDeg = 35;
+// Projected bend from which PIP + DIP are fully bent (the 3-D threshold less foreshortening of the
+// distal phalanges, which point partly into the image when bent).
+constexpr double kCurledBend2dDeg = 90;
+constexpr double kReachScale = 0.25;
+constexpr double kBend2dScaleDeg = 30;
+
+// --- the thumb (in the palm plane; lengths in wrist -> index knuckle units L ~ 90 mm) ---
+// Touching the index tip: tip landmarks sit at the very ends of the digits, and touching pads (OK, F) leave
+// them up to about two pad lengths (2 x 20 mm) apart; a relaxed open hand keeps them 0.65 L or more apart.
+constexpr double kTouchPinch = 0.45;
+// Out: the thumb points radial of the index metacarpal, i.e. away from the palm (a thumb adducted against
+// the index lies parallel to it, 0 deg; flexed across the palm, negative; thumbs-up, L, call and five open
+// it 20-90 deg, hand-kinematics.md section 5; its rest axis is 45 deg) ...
+constexpr double kOutAngleDeg = 0;
+// ... and its tip stands clear of the index knuckle: a thumb folded alongside the fist (ASL A) ends within
+// about its proximal phalanx length (37 mm = 0.4 L) of that knuckle.
+constexpr double kOutReach = 0.4;
+// Across the palm: the tip has crossed the wrist -> index knuckle line to the ulnar side (over the palm or
+// the fingers); alongside: it stays on the radial side, laid against the index.
+constexpr double kAcrossLateral = 0.0;
+constexpr double kThumbLengthScale = 0.2;  // 18 mm, a fingertip's width
+constexpr double kThumbAngleScaleDeg = 15;
+
+double clip(double m) { return std::clamp(m, -1.0, 1.0); }
+double above(double v, double threshold, double scale) { return clip((v - threshold) / scale); }
+double below(double v, double threshold, double scale) { return clip((threshold - v) / scale); }
+
+using P2 = std::array<double, 2>;
+P2 sub(const P2& a, const P2& b) { return {a[0] - b[0], a[1] - b[1]}; }
+double dot(const P2& a, const P2& b) { return a[0] * b[0] + a[1] * b[1]; }
+double cross(const P2& a, const P2& b) { return a[0] * b[1] - a[1] * b[0]; }
+double length(const P2& a) { return std::hypot(a[0], a[1]); }
+double angle_deg(const P2& a, const P2& b) { return std::atan2(cross(a, b), dot(a, b)) * kRadToDeg; }
+
+// The five regions in the (reach x, bend y) plane, with two reach thresholds (lo < hi) and two bend
+// thresholds: straight: x >= hi, y < bend_lo; knuckle-bent: x < hi, y < bend_lo (a straight chain that does
+// not carry on along its metacarpal: bent at the knuckle, or pointing into or out of the image);
+// half-curled: bend_lo <= y < bend_hi, x >= lo; hooked: y >= bend_hi, x >= lo (fully bent at PIP and DIP
+// with the tip still ahead of the knuckle); curled: x < lo, y >= bend_lo (the tip has come back), or
+// x < back whatever the bend; knuckle-bent is then also x >= back.
+struct Regions {
+  double back, lo, hi, bend_lo, bend_hi, x_scale, y_scale;
+};
+
+void classify(FingerReading& f, double x, const Regions& r) {
+  const double straight_x = above(x, r.hi, r.x_scale);
+  const double reach_x = above(x, r.lo, r.x_scale);
+  const double low = below(f.y, r.bend_lo, r.y_scale), high = above(f.y, r.bend_hi, r.y_scale);
+  const double mid = std::min(-low, -high);
+  const double ahead = above(x, r.back, r.x_scale);
+  auto& m = f.margin;
+  m[int(FingerState::Straight)] = std::min(straight_x, low);
+  m[int(FingerState::KnuckleBent)] = std::min({-straight_x, low, ahead});
+  m[int(FingerState::HalfCurled)] = std::min(mid, reach_x);
+  m[int(FingerState::Hooked)] = std::min(high, reach_x);
+  m[int(FingerState::Curled)] = std::min(-reach_x, std::max(-low, -ahead));
+  f.state = FingerState(std::max_element(m.begin(), m.end()) - m.begin());
+}
+
+void read_thumb(ThumbReading& t, const Landmarks& p, bool planar) {
+  auto xy = [&](int i) { return P2{p[i].x, p[i].y}; };
+  const P2 wrist = xy(kWristLandmark), index = xy(chain_landmark(1, 0)), pinky = xy(chain_landmark(4, 0));
+  const P2 ray = sub(index, wrist);
+  const double L = length(ray);
+  if (!(L > 1e-12)) return;
+  const P2 u{ray[0] / L, ray[1] / L};
+  // Radial = away from the pinky knuckle: the same rule for right, left and mirrored hands, seen from either side.
+  const double side = cross(u, sub(pinky, wrist)) < 0 ? 1.0 : -1.0;
+  const P2 tip = xy(tip_landmark(0)), mcp = xy(chain_landmark(0, 1));
+  t.lateral = side * cross(u, sub(tip, wrist)) / L;
+  t.reach = length(sub(tip, index)) / L;
+  t.angle = side * angle_deg(u, sub(tip, mcp));
+  if (planar) {
+    t.pinch = length(sub(tip, xy(tip_landmark(1)))) / L;
+  } else {
+    const double L3 = (p[chain_landmark(1, 0)] - p[kWristLandmark]).length();
+    t.pinch = (p[tip_landmark(0)] - p[tip_landmark(1)]).length() / L3;
+  }
+  const double touching = below(t.pinch, kTouchPinch, kThumbLengthScale);
+  const double out = std::min({-touching, above(t.angle, kOutAngleDeg, kThumbAngleScaleDeg),
+                               above(t.reach, kOutReach, kThumbLengthScale)});
+  const double across = below(t.lateral, kAcrossLateral, kThumbLengthScale);
+  auto& m = t.margin;
+  m[int(ThumbState::Touching)] = touching;
+  m[int(ThumbState::Out)] = out;
+  m[int(ThumbState::Across)] = std::min({-touching, -out, across});
+  m[int(ThumbState::Alongside)] = std::min({-touching, -out, -across});
+  t.state = ThumbState(std::max_element(m.begin(), m.end()) - m.begin());
+}
+
+}  // namespace
+
+StateReading read_states(const Landmarks& p, bool planar, const std::array<std::array<double, 3>, kFingers>& flex_deg) {
+  StateReading s;
+  s.planar = planar;
+  auto xy = [&](int i) { return P2{p[i].x, p[i].y}; };
+  const P2 wrist = xy(kWristLandmark);
+  for (int finger = 1; finger < kFingers; ++finger) {
+    FingerReading& f = s.fingers[finger];
+    if (planar) {
+      const P2 mcp = xy(chain_landmark(finger, 0)), pip = xy(chain_landmark(finger, 1)),
+               dip = xy(chain_landmark(finger, 2)), tip = xy(tip_landmark(finger));
+      const P2 meta = sub(mcp, wrist);
+      const double l2 = dot(meta, meta);
+      if (!(l2 > 1e-24)) return s;
+      f.x = dot(sub(tip, mcp), meta) / l2;
+      f.y = std::fabs(angle_deg(sub(pip, mcp), sub(dip, pip))) + std::fabs(angle_deg(sub(dip, pip), sub(tip, dip)));
+      classify(f, f.x, {kFoldedBackReach, kCurledReach, kStraightReach, kStraightBend2dDeg, kCurledBend2dDeg, kReachScale,
+                        kBend2dScaleDeg});
+    } else {
+      // 3-D: the same reach, exact now (the palm frame's wrist -> knuckle ray), and the true PIP + DIP bend.
+      // Not MCP flexion: a real curled finger's MCP reads 15-50 deg from landmarks (the knuckle landmark
+      // sits on the bone's dorsal side), so only where the tip ends up tells curled from hooked.
+      const Imath::V3d m = p[chain_landmark(finger, 0)] - p[kWristLandmark];
+      const double l2 = m.dot(m);
+      if (!(l2 > 1e-24)) return s;
+      f.x = (p[tip_landmark(finger)] - p[chain_landmark(finger, 0)]).dot(m) / l2;
+      f.y = flex_deg[finger][1] + flex_deg[finger][2];
+      classify(f, f.x, {kFoldedBackReach, kCurledReach, kStraightReach, kStraightBendDeg, kCurledBendDeg, kReachScale,
+                        kFlexScaleDeg});
+    }
+  }
+  read_thumb(s.thumb, p, planar);
+  s.valid = true;
+  return s;
+}
+
+}  // namespace gt::decode

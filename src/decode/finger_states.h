@@ -1,0 +1,59 @@
+// Finger and thumb states from positions (paper section 6 future work: real hands; hand-kinematics.md
+// sections 4, 8 and 9). Beyond the paper's per-joint FIT, real landmarks need whole-finger states: a finger
+// is straight, bent at the knuckle only (B's 90 degrees), hooked (X), half-curled (C, O) or curled; the thumb
+// is out (L, thumbs-up, call, five), alongside the index (four, B, ASL A), across the palm (S, E) or touching
+// the index tip (OK, F). Read from 3-D angles when the input has depth, from projection-invariant length
+// ratios and joint order when it has none (2-D keypoints). Each state carries a signed margin: how far
+// inside (> 0) or outside (< 0) its region the reading lies, in units of the region's stated tolerance.
+#pragma once
+
+#include "decode/landmark_order.h"
+#include "decode/landmarks.h"
+
+#include <array>
+#include <string_view>
+
+namespace gt::decode {
+
+enum class FingerState { Straight, KnuckleBent, Hooked, HalfCurled, Curled };
+inline constexpr int kFingerStates = 5;
+inline constexpr std::array<std::string_view, kFingerStates> kFingerStateNames = {
+    "straight", "knuckle-bent", "hooked", "half-curled", "curled"};
+
+enum class ThumbState { Out, Alongside, Across, Touching };
+inline constexpr int kThumbStates = 4;
+inline constexpr std::array<std::string_view, kThumbStates> kThumbStateNames = {"out", "alongside", "across",
+                                                                                "touching"};
+
+// The two numbers a finger's state is read from: x = reach, the tip's advance past the knuckle along the
+// metacarpal ray (wrist -> knuckle) in units of that ray's length (2-D: both projected); y = the bend at
+// PIP plus DIP, deg (3-D: flexions B + C; 2-D: the projected angles).
+struct FingerReading {
+  double x = 0, y = 0;
+  std::array<double, kFingerStates> margin{};  // signed, per state; exactly one is >= 0
+  FingerState state = FingerState::Straight;
+};
+
+// The thumb read in the palm plane (3-D: the palm frame's x-y plane; 2-D: the image), all lengths in units of
+// the wrist -> index knuckle distance L: pinch = thumb tip to index tip (3-D distance when there is depth),
+// angle = direction of thumb MCP -> tip against the index metacarpal ray (deg, + radial), reach = thumb tip
+// to index knuckle, lateral = the tip's signed distance from the wrist -> index knuckle line (+ radial).
+struct ThumbReading {
+  double pinch = 0, angle = 0, reach = 0, lateral = 0;
+  std::array<double, kThumbStates> margin{};
+  ThumbState state = ThumbState::Alongside;
+};
+
+struct StateReading {
+  ThumbReading thumb;
+  std::array<FingerReading, kFingers> fingers;  // [0] unused (the thumb has its own reading)
+  bool planar = false;                          // read from 2-D (no depth)
+  bool valid = false;
+};
+
+// Landmarks (input coordinates) -> states. `planar`: the input has no depth (every z is 0); 3-D flexions
+// are then not used. `flex_deg[f]` are the 3-D flexions A, B, C of finger f in degrees (hand_shape), used
+// when not planar.
+StateReading read_states(const Landmarks& points, bool planar, const std::array<std::array<double, 3>, kFingers>& flex_deg);
+
+}  // namespace gt::decode
