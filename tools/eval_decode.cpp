@@ -73,14 +73,6 @@ struct Options {
   std::vector<std::string> relabel;  // SOURCE=NAME: rows whose source label is SOURCE are NAME
 };
 
-std::optional<Imath::V3d> up_vector(const std::string& s) {
-  if (s == "none") return std::nullopt;
-  if (s.size() != 2 || (s[0] != '+' && s[0] != '-') || s[1] < 'x' || s[1] > 'z')
-    throw gt::InputError("", "--up", "expected +x, -x, +y, -y, +z, -z or none, got '" + s + "'");
-  Imath::V3d v(0, 0, 0);
-  v[s[1] - 'x'] = s[0] == '+' ? 1 : -1;
-  return v;
-}
 
 // One CSV file: every row's truth and the decoder's answer.
 void evaluate_file(const fs::path& csv, const Options& opt, const gt::decode::DecodingLibrary& lib, Tally& t,
@@ -100,7 +92,7 @@ void evaluate_file(const fs::path& csv, const Options& opt, const gt::decode::De
   }
   std::ifstream in(csv);
   if (!in) throw gt::InputError(csv.string(), "", "cannot open");
-  gt::decode::ReadingSettings reading{up_vector(opt.up), opt.min_margin};
+  gt::decode::ReadingSettings reading{gt::decode::parse_up_axis(opt.up), opt.min_margin};
   std::string line;
   long long n = 0;
   int label_col = 0, values = 0;
@@ -163,7 +155,7 @@ void evaluate_file(const fs::path& csv, const Options& opt, const gt::decode::De
       *dump << csv.parent_path().lexically_normal().filename().string() << ',' << n << ',' << truth << ','
             << (source.count(raw) ? source[raw] : raw) << ',' << e.label << ',' << e.margin << ',' << e.runner_up
             << ',' << gt::decode::kThumbStateNames[int(h.states.thumb.state)] << ',' << h.states.thumb.pinch << ','
-            << h.states.thumb.angle << ',' << h.states.thumb.reach << ',' << h.states.thumb.lateral;
+            << h.states.thumb.angle << ',' << h.states.thumb.reach << ',' << h.states.thumb.lateral << ',' << h.fingers[0].curl * 57.29577951308232;
       for (int k = 1; k < 5; ++k)
         *dump << ',' << gt::decode::kFingerStateNames[int(h.states.fingers[k].state)] << ',' << h.states.fingers[k].x
               << ',' << h.states.fingers[k].y;
@@ -261,7 +253,7 @@ int main(int argc, char** argv) {
     std::ofstream dump;
     if (!opt.dump.empty()) {
       dump.open(opt.dump);
-      dump << "set,line,truth,source,answer,margin,runner_up,thumb,pinch,angle,reach,lateral";
+      dump << "set,line,truth,source,answer,margin,runner_up,thumb,pinch,angle,reach,lateral,thumb_curl";
       for (const char* f : {"index", "middle", "ring", "pinky"}) dump << ',' << f << ',' << f << "_x," << f << "_y";
       dump << '\n';
     }

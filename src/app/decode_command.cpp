@@ -14,6 +14,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include <unistd.h>
 
@@ -27,7 +28,10 @@ struct DecodeOptions {
   std::string aspect;  // "W/H" or a number; empty: coordinates already isotropic
   bool static_rows = false;
   decode::DetectorSettings detector;
+  double min_margin = -1;  // --min-margin: weaker answers become unknown
+  std::string up;          // --up; empty: -y for wide (image) rows, +y for the long motion CSV (world)
 };
+
 
 // The shipped library, found from the working directory (a checkout) or, failing that, beside the
 // executable (build/gesturetrace -> models/decoding.json), so `decode FILE` works from anywhere.
@@ -85,6 +89,7 @@ const char* cause_name(decode::CompletionCause c) {
     case decode::CompletionCause::Stop: return "stop";
     case decode::CompletionCause::Reversal: return "reversal";
     case decode::CompletionCause::SpeedChange: return "speed-change";
+    case decode::CompletionCause::Start: return "start";
     default: return "";
   }
 }
@@ -95,6 +100,8 @@ void run_decode(const DecodeOptions& opt) {
   std::ifstream in(opt.input, std::ios::binary);
   if (!in) throw InputError(opt.input, "", "cannot open landmark file");
   decode::LandmarkCsvReader reader(in, opt.input);
+  const decode::ReadingSettings reading{decode::parse_up_axis(opt.up.empty() ? (reader.long_format() ? "+y" : "-y") : opt.up),
+                                        opt.min_margin};
 
   std::ofstream file;
   std::filesystem::path temp;
@@ -116,9 +123,9 @@ void run_decode(const DecodeOptions& opt) {
     out << "label,fingers_matched";
     if (!opt.static_rows) out << ",cause";
     for (auto f : decode::kFingerNames) out << ",error_" << f << "_deg";
-    out << '\n';
+    out << ",margin,runner_up\n";
 
-    decode::StreamDecoder decoder(lib, opt.detector);
+    decode::StreamDecoder decoder(lib, opt.detector, reading);
     decode::LandmarkRow row;
     long long record = 0;
     while (reader.next(row)) {
@@ -128,7 +135,7 @@ void run_decode(const DecodeOptions& opt) {
       }
       decode::DecodeEvent e;
       if (opt.static_rows) {
-        e = decode::decode_snapshot(lib, row.points);
+        e = decode::decode_snapshot(lib, row.points, reading);
       } else {
         const auto ev = decoder.observe(row.points);
         ++record;
@@ -140,7 +147,7 @@ void run_decode(const DecodeOptions& opt) {
       out << csv_field(e.label) << ',' << e.fingers_matched;
       if (!opt.static_rows) out << ',' << cause_name(e.cause);
       write_errors(out, e);
-      out << '\n';
+      out << ',' << std::round(e.margin * 1000) / 1000 << ',' << csv_field(e.runner_up) << '\n';
     }
     out.flush();
     if (!out) throw InputError(opt.output.empty() ? "<stdout>" : opt.output, "", "write failed (disk full?)");
@@ -179,7 +186,18 @@ void add_decode_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--quiet-fraction", opt->detector.quiet_fraction,
                   "noisy trackers: report a completion only once the summed joint rates fall below this fraction "
                   "of their peak (0 = off)")->capture_default_str();
+  cmd->add_option("--min-margin", opt->min_margin,
+                  "answers whose margin (confidence, column margin) is below this become unknown");
+  cmd->add_option("--up", opt->up,
+                  "the input's up direction for orientation conditions: +x..-z or none (default -y for wide "
+                  "image rows, +y for the long motion CSV)");
+  cmd->add_option("--settle", opt->detector.settle_frames,
+                  "noisy trackers: a gesture is complete once its answer holds this many rows (0 = the paper's "
+                  "joint-rate detector)")->capture_default_str();
   cmd->callback([opt, &exit_code]() {
+    if (opt->detector.settle_frames < 0 || opt->detector.settle_frames > 1000)
+      throw InputError("", "--settle", "expected 0..1000 rows");
+    if (!std::isfinite(opt->min_margin)) throw InputError("", "--min-margin", "expected a finite number");
     if (!(opt->detector.smoothing > 0 && opt->detector.smoothing <= 1))
       throw InputError("", "--smoothing", "expected 0 < w <= 1");
     if (!(opt->detector.moving_deg_per_frame > 0)) throw InputError("", "--moving-deg", "expected > 0");

@@ -23,6 +23,13 @@ struct DetectorSettings {
   // of all joint rates below this fraction of its peak since the last snapshot), so a noise-only joint
   // cannot snapshot a hand in mid-motion. 0 = off (the paper's rule as written; exact input).
   double quiet_fraction = 0.0;
+  // For noisy trackers (issue 16; StreamDecoder): when > 0, completions are read from the answers rather
+  // than from joint rates. Every observation is decoded after a median of the last three observations per
+  // coordinate (a single outlier frame cannot pass a 3-median), and a gesture is complete once one answer
+  // has held in settle_frames - 1 of the last settle_frames observations and differs from the answer last
+  // reported; unknown must hold for 2 x settle_frames in a row (a moving hand passes through shapes that
+  // are no gesture). 0 = the paper's detector above (joint stops, reversals, speed changes).
+  int settle_frames = 0;
 };
 
 // Stop: a joint stopped. Reversal: a joint reversed direction. SpeedChange: a joint moving at a steady rate

@@ -56,6 +56,10 @@ constexpr double kOutAngleDeg = 0;
 // ... and its tip stands clear of the index knuckle: a thumb folded alongside the fist (ASL A) ends within
 // about its proximal phalanx length (37 mm = 0.4 L) of that knuckle.
 constexpr double kOutReach = 0.4;
+// ... and, with depth, it is straight: a thumb held out reads -20..+25 deg of MCP + IP flexion on real
+// landmarks, a relaxed one rests at about 20 deg each (the render library's pointing hand: 40), a tucked one
+// more. Without depth the thumb's flexion (across the palm, towards the camera) does not project reliably.
+constexpr double kOutStraightDeg = 35;
 // Across the palm: the tip has crossed the wrist -> index knuckle line to the ulnar side (over the palm or
 // the fingers); alongside: it stays on the radial side, laid against the index.
 constexpr double kAcrossLateral = 0.0;
@@ -98,7 +102,7 @@ void classify(FingerReading& f, double x, const Regions& r) {
   f.state = FingerState(std::max_element(m.begin(), m.end()) - m.begin());
 }
 
-void read_thumb(ThumbReading& t, const Landmarks& p, bool planar) {
+void read_thumb(ThumbReading& t, const Landmarks& p, bool planar, double thumb_bend_deg) {
   auto xy = [&](int i) { return P2{p[i].x, p[i].y}; };
   const P2 wrist = xy(kWristLandmark), index = xy(chain_landmark(1, 0)), pinky = xy(chain_landmark(4, 0));
   const P2 ray = sub(index, wrist);
@@ -118,8 +122,9 @@ void read_thumb(ThumbReading& t, const Landmarks& p, bool planar) {
     t.pinch = (p[tip_landmark(0)] - p[tip_landmark(1)]).length() / L3;
   }
   const double touching = below(t.pinch, kTouchPinch, kThumbLengthScale);
+  const double straight = planar ? 1.0 : below(thumb_bend_deg, kOutStraightDeg, kThumbAngleScaleDeg);
   const double out = std::min({-touching, above(t.angle, kOutAngleDeg, kThumbAngleScaleDeg),
-                               above(t.reach, kOutReach, kThumbLengthScale)});
+                               above(t.reach, kOutReach, kThumbLengthScale), straight});
   const double across = below(t.lateral, kAcrossLateral, kThumbLengthScale);
   auto& m = t.margin;
   m[int(ThumbState::Touching)] = touching;
@@ -161,7 +166,7 @@ StateReading read_states(const Landmarks& p, bool planar, const std::array<std::
                         kFlexScaleDeg});
     }
   }
-  read_thumb(s.thumb, p, planar);
+  read_thumb(s.thumb, p, planar, flex_deg[0][1] + flex_deg[0][2]);
   s.valid = true;
   return s;
 }

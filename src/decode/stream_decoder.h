@@ -11,6 +11,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace gt::decode {
 
@@ -33,6 +34,9 @@ struct ReadingSettings {
   double min_margin = -1;  // margins are >= -1: no answer is dropped
 };
 
+// "+x", "-x", ... "-z" -> that axis; "none" -> nullopt (orientation-free). Throws gt::InputError(option, what).
+std::optional<Imath::V3d> parse_up_axis(const std::string& text, const std::string& option = "--up");
+
 class StreamDecoder {
  public:
   explicit StreamDecoder(DecodingLibrary lib, DetectorSettings s = {}, ReadingSettings r = {});
@@ -40,6 +44,8 @@ class StreamDecoder {
   // One minor frame. Returns nullopt only when the landmarks are unusable (non-finite, or knuckles
   // degenerate); the observation still counts, and detection resumes with the next usable one.
   std::optional<DecodeEvent> observe(const Landmarks& positions);
+  // The settle_frames mode (DetectorSettings::settle_frames > 0): completion read from held answers.
+  std::optional<DecodeEvent> observe_settling(const Landmarks& positions, long long index);
 
   const std::string& current_label() const { return current_.label; }
   const DecodeEvent& current() const { return current_; }
@@ -48,7 +54,15 @@ class StreamDecoder {
  private:
   DecodingLibrary lib_;
   ReadingSettings reading_;
+  DetectorSettings settings_;
   CompletionDetector detector_;
+  // settle_frames mode: the last three observations (median filter), the last answers, what was reported.
+  std::array<Landmarks, 3> recent_{};
+  long long recent_count_ = 0;
+  std::vector<int> answers_;       // ring of answer ids (label index, -1 unknown), settle_frames long
+  std::vector<int> label_of_;      // gesture index -> answer id (variants share their label's id)
+  int reported_ = -2;              // answer id last reported (-2: none yet)
+  int unknown_run_ = 0;
   HandShape previous_;
   DecodeEvent current_;
   long long observations_ = 0;

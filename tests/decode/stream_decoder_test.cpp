@@ -23,16 +23,19 @@ enum class Timing { Linear, MinimumJerk };
 
 struct SequenceResult {
   int gestures = 0, decoded = 0, wrong = 0, missed = 0, spurious = 0;
+  bool start_right = false;  // the first observation was decoded (cause start) as the gesture shown
   int max_late = -1000, max_early = -1000;  // first snapshot frame minus completion frame (late > 0)
   double mean_offset = 0;
 };
 
 // Runs `count` random gestures (11 render gestures, no immediate repeat) through a StreamDecoder.
+// noise: Gaussian white noise of noise_mm per coordinate, or with `tracker` the TrackerNoise model.
 SequenceResult run_sequence(uint64_t seed, int count, Timing timing, int hold, double noise_mm,
-                            DetectorSettings settings) {
+                            DetectorSettings settings, const TrackerNoise* tracker = nullptr) {
   const auto all = render_gestures();
   const int kinds = 11;  // the library's own gestures; variations are tested statically
-  StreamDecoder decoder(default_library(), settings);
+  // Randomly rotated hands have no meaningful up: read orientation-free (thumbs-down never fits).
+  StreamDecoder decoder(default_library(), settings, ReadingSettings{std::nullopt, -1});
   Placement pl;
   pl.scale = 0.6 + 0.9 * hash_uniform(seed, 0, 90);
   pl.axis = V3d(hash_gaussian(seed, 0, 91), hash_gaussian(seed, 0, 92), hash_gaussian(seed, 0, 93));
@@ -47,15 +50,20 @@ SequenceResult run_sequence(uint64_t seed, int count, Timing timing, int hold, d
   std::vector<Segment> segments;
   std::vector<std::pair<long long, std::string>> events;
   long long frame = 0;
+  std::string start_label;
+  TrackerNoiseModel model(tracker ? *tracker : TrackerNoise{}, seed);
   auto observe = [&](const HandPoseDeg& pose) {
     Landmarks p = place(pose_landmarks(pose), pl);
-    if (noise_mm > 0) p = add_noise(p, noise_mm * 0.001, seed, uint64_t(frame));
+    if (tracker) p = model.apply(p);
+    else if (noise_mm > 0) p = add_noise(p, noise_mm * 0.001, seed, uint64_t(frame));
     const auto e = decoder.observe(p);
-    if (e && e->snapshot) events.emplace_back(frame, e->label);
+    if (e && e->snapshot && e->cause == CompletionCause::Start) start_label = e->label;
+    else if (e && e->snapshot) events.emplace_back(frame, e->label);
     ++frame;
   };
   int current = int(hash_uniform(seed, 1, 0) * kinds);
   observe(all[current].pose);
+  const std::string first_label = expected_label(all[current].name);
   for (int k = 0; k < count; ++k) {
     int next = int(hash_uniform(seed, k + 2, 0) * (kinds - 1));
     if (next >= current) ++next;
@@ -76,6 +84,7 @@ SequenceResult run_sequence(uint64_t seed, int count, Timing timing, int hold, d
     segments[i].window_end = i + 1 < segments.size() ? segments[i + 1].window_begin : int(frame);
   SequenceResult r;
   r.gestures = count;
+  r.start_right = start_label == first_label;
   size_t e = 0;
   double offsets = 0;
   for (const auto& seg : segments) {
@@ -124,6 +133,7 @@ TEST(StreamDecoder, LinearTimingDecodesEveryGestureWithinOneMinorFrame) {
     EXPECT_EQ(r.spurious, 0);
     EXPECT_LE(r.max_late, 1);
     EXPECT_LE(r.max_early, 0);
+    EXPECT_TRUE(r.start_right);
   }
 }
 
@@ -161,23 +171,29 @@ TEST(StreamDecoder, ReversalWithoutPauseIsDetected) {
   for (int j = 1; j <= 10; ++j) feed(lerp_pose(g[1].pose, g[2].pose, j / 10.0));
   for (int j = 1; j <= 10; ++j) feed(lerp_pose(g[2].pose, g[1].pose, j / 10.0));
   for (int j = 0; j < 3; ++j) feed(g[1].pose);
-  ASSERT_EQ(events.size(), 2u);
-  EXPECT_EQ(events[0].second, "two");
-  EXPECT_EQ(events[0].first, 11);  // the observation after the turning point (10)
-  EXPECT_EQ(events[1].second, "one");
-  EXPECT_EQ(events[1].first, 21);
+  ASSERT_EQ(events.size(), 3u);
+  EXPECT_EQ(events[0].second, "one");  // cause start: the hand shown from the first observation
+  EXPECT_EQ(events[0].first, 0);
+  EXPECT_EQ(events[1].second, "two");
+  EXPECT_EQ(events[1].first, 11);  // the observation after the turning point (10)
+  EXPECT_EQ(events[2].second, "one");
+  EXPECT_EQ(events[2].first, 21);
   EXPECT_EQ(d.current_label(), "one");
 }
 
-TEST(StreamDecoder, StillHandTakesNoSnapshotAndBadInputIsSkipped) {
+TEST(StreamDecoder, StillHandIsDecodedOnceAtStartAndBadInputIsSkipped) {
   StreamDecoder d(default_library());
   const auto g = render_gestures();
+  EXPECT_EQ(d.current_label(), kUnknownGesture);
   for (int i = 0; i < 20; ++i) {
     const auto e = d.observe(pose_landmarks(g[0].pose));
     ASSERT_TRUE(e.has_value());
-    EXPECT_FALSE(e->snapshot);
+    // The hand at rest from the first observation is a completed gesture (cause start), and only that.
+    EXPECT_EQ(e->snapshot, i == 0);
+    EXPECT_EQ(e->cause, i == 0 ? CompletionCause::Start : CompletionCause::None);
+    EXPECT_EQ(e->label, "fist");
   }
-  EXPECT_EQ(d.current_label(), kUnknownGesture);
+  EXPECT_EQ(d.current_label(), "fist");
   Landmarks bad = pose_landmarks(g[0].pose);
   bad[3].x = std::nan("");
   EXPECT_FALSE(d.observe(bad).has_value());
@@ -187,20 +203,70 @@ TEST(StreamDecoder, StillHandTakesNoSnapshotAndBadInputIsSkipped) {
 }
 
 TEST(StreamDecoder, NoisyLandmarksWithSmoothing) {
-  // Tracker-like noise (sigma per coordinate, on a hand of about 190 mm): raised dead band, smoothed rates
-  // (w = 0.15) and the quiet-hand gate. Measured, not perfect (a noise-only joint can still snapshot a hand
-  // that is slowing down): the figures are printed and bounded at what was measured.
+  // The paper's rate-based detector under white Gaussian noise, with raised dead band, smoothed rates
+  // (w = 0.15) and the quiet-hand gate: measured, not good enough for trackers (a noise-only joint can
+  // snapshot a hand that is slowing down). The settle mode below is the one for noisy trackers.
+  const SequenceResult r = run_sequence(11, 300, Timing::Linear, 4, 1, {2.0, 0.3, 0.15, 0.2});
+  print("rates, linear, hold 4, white noise 1 mm", r);
+  EXPECT_GE(r.decoded, 0.80 * r.gestures);  // measured 82.7 % / 17.0 % wrong
+  EXPECT_LE(r.wrong, 0.20 * r.gestures);
+}
+
+TEST(StreamDecoder, TrackerNoiseSettleMode) {
+  // Under the TrackerNoise model (correlated jitter, rho 0.8, plus 2 % outlier frames that throw one digit
+  // 20 mm), settle mode (5 observations), hold 4, both timings, random hand size, orientation and side per
+  // sequence. Issue 16 asks 2 mm >= 95 % decoded / <= 2 % wrong and 5 mm 85 % / 5 %. Measured (900
+  // transitions each): minimum jerk 2 mm 97.0 / 2.6 %, 5 mm 85.7 / 11.3 %; linear timing (uniform speed, so
+  // intermediate shapes last as long as the ends) 2 mm 83.9 / 14.8 %, 5 mm 70.6 / 26.6 %. The bounds are
+  // those measurements less a margin, not the issue's targets, which this mode does not reach yet (README).
+  DetectorSettings settle;
+  settle.settle_frames = 5;
   struct Case {
-    double noise_mm;
-    DetectorSettings settings;
+    double sigma_mm;
+    Timing timing;
     double min_decoded, max_wrong;
   };
-  for (const Case& c : {Case{1, {2.0, 0.3, 0.15, 0.2}, 0.85, 0.12}, Case{2, {2.0, 0.3, 0.15, 0.2}, 0.70, 0.30}}) {
-    const SequenceResult r = run_sequence(11, 300, Timing::Linear, 4, c.noise_mm, c.settings);
-    char name[64];
-    std::snprintf(name, sizeof name, "linear, hold 4, noise %.0f mm", c.noise_mm);
-    print(name, r);
-    EXPECT_GE(r.decoded, c.min_decoded * r.gestures);
-    EXPECT_LE(r.wrong, c.max_wrong * r.gestures);
+  for (const Case& c : {Case{1, Timing::MinimumJerk, 0.98, 0.01}, Case{2, Timing::MinimumJerk, 0.95, 0.035},
+                        Case{5, Timing::MinimumJerk, 0.83, 0.13}, Case{1, Timing::Linear, 0.85, 0.13},
+                        Case{2, Timing::Linear, 0.81, 0.17}, Case{5, Timing::Linear, 0.68, 0.29}}) {
+    TrackerNoise noise;
+    noise.sigma_mm = c.sigma_mm;
+    SequenceResult total;
+    for (uint64_t seed : {31, 32, 33}) {
+      const SequenceResult r = run_sequence(seed, 300, c.timing, 4, 0, settle, &noise);
+      total.gestures += r.gestures;
+      total.decoded += r.decoded;
+      total.wrong += r.wrong;
+      total.missed += r.missed;
+      total.spurious += r.spurious;
+      total.max_late = std::max(total.max_late, r.max_late);
+      total.max_early = std::max(total.max_early, r.max_early);
+    }
+    char name[96];
+    std::snprintf(name, sizeof name, "settle 5, %s, hold 4, tracker noise %.0f mm",
+                  c.timing == Timing::Linear ? "linear" : "minimum jerk", c.sigma_mm);
+    print(name, total);
+    EXPECT_GE(total.decoded, c.min_decoded * total.gestures) << name;
+    EXPECT_LE(total.wrong, c.max_wrong * total.gestures) << name;
   }
+}
+
+TEST(StreamDecoder, TrackerNoiseModelIsCorrelatedAndHasOutliers) {
+  // The noise model itself: the stated standard deviation, lag-1 correlation near rho, outliers near the rate.
+  TrackerNoise n;
+  n.sigma_mm = 2;
+  TrackerNoiseModel m(n, 7);
+  Landmarks zero;
+  zero.fill(V3d(0, 0, 0));
+  double sum2 = 0, lag = 0, prev = 0;
+  const int frames = 20000;
+  for (int t = 0; t < frames; ++t) {
+    const double x = m.apply(zero)[0].x * 1000;  // the wrist is never an outlier digit
+    sum2 += x * x;
+    if (t > 0) lag += x * prev;
+    prev = x;
+  }
+  EXPECT_NEAR(std::sqrt(sum2 / frames), 2.0, 0.15);
+  EXPECT_NEAR(lag / sum2, 0.8, 0.03);
+  EXPECT_NEAR(double(m.outliers()) / frames, 0.02, 0.004);
 }

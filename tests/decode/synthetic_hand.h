@@ -173,4 +173,52 @@ inline Landmarks add_noise(const Landmarks& in, double sigma, uint64_t seed, uin
   return out;
 }
 
+// A tracker noise model (issue 16): temporally correlated jitter plus occasional outlier frames.
+// Jitter: every landmark coordinate carries its own AR(1) process n_t = rho n_{t-1} + sqrt(1 - rho^2) sigma e_t
+// (stationary standard deviation sigma; rho = 0.8 per observation, a correlation time of about 4.5 frames, as
+// video trackers smooth over a few frames). Outliers: with probability outlier_rate an observation
+// mis-tracks one digit: its four landmarks jump together by outlier_mm in a random direction.
+struct TrackerNoise {
+  double sigma_mm = 2;
+  double correlation = 0.8;
+  double outlier_rate = 0.02;
+  double outlier_mm = 20;
+};
+
+class TrackerNoiseModel {
+ public:
+  TrackerNoiseModel(TrackerNoise n, uint64_t seed) : n_(n), seed_(seed) {}
+
+  // Adds this observation's noise (metres) to landmarks in metres.
+  Landmarks apply(const Landmarks& in) {
+    const double sigma = n_.sigma_mm * 0.001, rho = n_.correlation;
+    const double innovation = std::sqrt(1 - rho * rho) * sigma;
+    Landmarks out = in;
+    for (int i = 0; i < kLandmarks; ++i)
+      for (int k = 0; k < 3; ++k) {
+        double& s = state_[3 * i + k];
+        const double e = hash_gaussian(seed_, frame_, uint64_t(3 * i + k));
+        s = frame_ == 0 ? sigma * e : rho * s + innovation * e;
+        out[i][k] += s;
+      }
+    if (hash_uniform(seed_, frame_, 200) < n_.outlier_rate) {
+      const int digit = int(hash_uniform(seed_, frame_, 201) * 5);
+      V3d jump(hash_gaussian(seed_, frame_, 202), hash_gaussian(seed_, frame_, 203), hash_gaussian(seed_, frame_, 204));
+      jump = jump.normalized() * (n_.outlier_mm * 0.001);
+      for (int k = 0; k < 4; ++k) out[1 + 4 * digit + k] += jump;
+      ++outliers_;
+    }
+    ++frame_;
+    return out;
+  }
+  int outliers() const { return outliers_; }
+
+ private:
+  TrackerNoise n_;
+  uint64_t seed_;
+  uint64_t frame_ = 0;
+  int outliers_ = 0;
+  std::array<double, 3 * kLandmarks> state_{};
+};
+
 }  // namespace gt::decode::test
