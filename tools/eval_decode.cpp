@@ -59,7 +59,7 @@ std::string our_name(std::string s) {
 struct Tally {
   std::map<std::string, std::map<std::string, int>> confusion;  // truth -> answer -> rows
   std::map<std::string, std::map<std::string, int>> by_source;  // negatives: source label -> answer -> rows
-  int rows = 0, excluded = 0;
+  int rows = 0, excluded = 0, malformed = 0;
 };
 
 struct Options {
@@ -96,6 +96,7 @@ void evaluate_file(const fs::path& csv, const Options& opt, const gt::decode::De
   std::string line;
   long long n = 0;
   int label_col = 0, values = 0;
+  size_t width = 0;  // fields per line, from the first
   std::vector<int> coords;
   while (std::getline(in, line)) {
     ++n;
@@ -115,13 +116,17 @@ void evaluate_file(const fs::path& csv, const Options& opt, const gt::decode::De
         if (coords.size() != 63 && coords.size() != 42)
           throw gt::InputError(csv.string(), "line 1", "expected 63 or 42 coordinate columns besides 'label'");
         values = int(coords.size());
+        width = f.size();
         continue;
       }
       values = f.size() >= 64 ? 63 : 42;
+      width = f.size();
       for (int i = int(f.size()) - values; i < int(f.size()); ++i) coords.push_back(i);
     }
-    if (f.size() <= size_t(*std::max_element(coords.begin(), coords.end())))
-      throw gt::InputError(csv.string(), "line " + std::to_string(n), "too few columns");
+    if (f.size() != width) {  // a corrupt line (rows run together, a cut row): counted, not scored
+      ++t.malformed;
+      continue;
+    }
     const int per = values / 21;
     Landmarks p;
     for (int i = 0; i < 21; ++i) p[i] = Imath::V3d(0, 0, 0);
@@ -193,6 +198,7 @@ Score report(const std::string& name, const Tally& t, bool matrix) {
         if (answer == truth) s.gesture_right += c;
       }
     }
+  if (t.malformed) std::printf("   (%d malformed lines skipped)\n", t.malformed);
   std::printf("== %s: %d rows (%d excluded); gesture rows %d, right %.1f %%; negatives %d, unknown %.1f %%\n",
               name.c_str(), t.rows, t.excluded, s.gesture_rows, pct(s.gesture_right, s.gesture_rows), s.negatives,
               pct(s.negatives_unknown, s.negatives));

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# gesturetrace decode on bad input: ragged rows, non-numbers, NaN, too few columns, a bad library and a bad
-# --aspect each give one line naming the file and line (or field) and exit code 2, and leave no output.
+# gesturetrace decode on bad input: ragged rows, non-numbers, NaN, too few columns (3-D and 2-D keypoint
+# layouts), a bad library (unknown finger, state, pointing, label) and bad --aspect, --up, --min-margin,
+# --settle each give one line naming the file and line (or field) and exit code 2, and leave no output.
 # Args: $1 gesturetrace binary, $2 source dir, $3 build dir.
 set -uo pipefail
 bin=$1 src=$2 build=$3
@@ -12,6 +13,12 @@ printf '%s\n%s,9\n' "$good" "$good" > "$dir/ragged.csv"
 printf '%s\n%s\n' "$good" "${good%,*},abc" > "$dir/word.csv"
 printf '%s\n%s\n' "$good" "${good%,*},nan" > "$dir/nan.csv"
 printf '1,2,3\n' > "$dir/short.csv"
+row2d() { local s="0" i; for ((i = 0; i < 42; i++)); do s+=",$i"; done; echo "$s"; }
+printf '%s\n%s\n' "$(row2d)" "$(row2d | sed 's/,41$/,x/')" > "$dir/word2d.csv"
+printf '%s\n%s,5\n' "$(row2d)" "$(row2d)" > "$dir/ragged2d.csv"
+echo '{"gestures": [{"name": "x", "tolerance_deg": 10, "essential": {"index": {"state": "bent"}}}]}' > "$dir/state.json"
+echo '{"gestures": [{"name": "x", "tolerance_deg": 10, "essential": {"thumb": {"state": "out", "pointing": "left"}}}]}' > "$dir/pointing.json"
+echo '{"gestures": [{"name": "x", "label": "unknown", "tolerance_deg": 10, "essential": {"index": {"state": "curled"}}}]}' > "$dir/label.json"
 echo '{"gestures": [{"name": "x", "tolerance_deg": 10, "essential": {"toe": {"curl_deg": 0}}}]}' > "$dir/lib.json"
 fail=0
 check() {  # file, expected text in the message, extra args...
@@ -30,5 +37,13 @@ check "$dir/nan.csv" "nan.csv: line 2: column z20: expected a finite number"
 check "$dir/short.csv" "short.csv: line 1: too few columns"
 LIB="$dir/lib.json" check "$dir/ragged.csv" "lib.json: /gestures/0/essential/toe: unknown finger"
 check "$dir/ragged.csv" "--aspect" --aspect 16/0
+check "$dir/word2d.csv" "word2d.csv: line 2: column y20: expected a number"
+check "$dir/ragged2d.csv" "ragged2d.csv: line 2: expected 43 columns, got 44"
+LIB="$dir/state.json" check "$dir/ragged.csv" "state.json: /gestures/0/essential/index/state: unknown state 'bent'"
+LIB="$dir/pointing.json" check "$dir/ragged.csv" "pointing.json: /gestures/0/essential/thumb/pointing: expected"
+LIB="$dir/label.json" check "$dir/ragged.csv" "label.json: /gestures/0/label:"
+check "$dir/ragged.csv" "--up: expected +x" --up sideways
+check "$dir/ragged.csv" "--min-margin" --min-margin nan
+check "$dir/ragged.csv" "--settle" --settle -1
 [[ $fail -eq 0 ]] && echo OK
 exit $fail

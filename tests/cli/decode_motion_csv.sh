@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # gesturetrace decode on the long per-joint CSV `gesturetrace motion` writes (frame,from_gesture,to_gesture,
-# joint,x,y,z): a generated sequence one -> two -> one (held) decodes to snapshots "two" then "one", each
-# with its frame passed through. The hand is built here from fixed 2-D finger rays (no motion module).
+# joint,x,y,z): a generated sequence one -> two -> one (held) decodes to snapshots "one" (cause start: the
+# hand shown from the first frame), "two" then "one", each with its frame passed through, and a margin. The hand is built here from fixed 2-D finger rays (no motion module).
 # Args: $1 gesturetrace binary, $2 source dir, $3 build dir.
 set -euo pipefail
 bin=$1 src=$2 build=$3
@@ -46,7 +46,15 @@ awk 'BEGIN {
 "$bin" decode "$dir/motion.csv" --library "$src/models/decoding.json" -o "$dir/out.csv"
 head -1 "$dir/out.csv" | grep -q '^frame,from_gesture,to_gesture,record,label,fingers_matched,cause' || { cat "$dir/out.csv"; exit 1; }
 labels=$(awk -F, 'NR > 1 { printf "%s ", $5 }' "$dir/out.csv")
-[[ $labels == "two one " ]] || { echo "labels: '$labels'"; cat "$dir/out.csv"; exit 1; }
+[[ $labels == "one two one " ]] || { echo "labels: '$labels'"; cat "$dir/out.csv"; exit 1; }
 frames=$(awk -F, 'NR > 1 { printf "%s ", $1 }' "$dir/out.csv")
-[[ $frames == "11 21 " ]] || { echo "frames: '$frames'"; cat "$dir/out.csv"; exit 1; }
+[[ $frames == "0 11 21 " ]] || { echo "frames: '$frames'"; cat "$dir/out.csv"; exit 1; }
+causes=$(awk -F, 'NR > 1 { printf "%s ", $7 }' "$dir/out.csv")
+[[ $causes == "start "* ]] || { echo "causes: '$causes'"; cat "$dir/out.csv"; exit 1; }
+head -1 "$dir/out.csv" | grep -q ',margin,runner_up$' || { echo "no margin columns"; exit 1; }
+# Every answer here fits (margin > 0); --min-margin above any margin (they are at most 1) makes them unknown.
+awk -F, 'NR > 1 && !($13 > 0) { print "margin " $13 " in row " NR; bad = 1 } END { exit bad }' "$dir/out.csv"
+"$bin" decode "$dir/motion.csv" --library "$src/models/decoding.json" --min-margin 1.5 -o "$dir/weak.csv"
+labels=$(awk -F, 'NR > 1 { printf "%s ", $5 }' "$dir/weak.csv")
+[[ $labels == "unknown unknown unknown " ]] || { echo "--min-margin labels: '$labels'"; exit 1; }
 echo OK

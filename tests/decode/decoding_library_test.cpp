@@ -1,6 +1,7 @@
 // Decoding-library loader (paper sections 4-5): ordering by essential-finger count and every load error.
 #include "common/input_error.h"
 #include "decode/decoding_library.h"
+#include "decode/finger_states.h"
 
 #include <gtest/gtest.h>
 
@@ -115,4 +116,58 @@ TEST(DecodingLibrary, RejectsGestureWithoutEssentialFingersOrTolerance) {
 
 TEST(DecodingLibrary, MissingFileIsInputError) {
   EXPECT_THROW(load_decoding_library("/nonexistent/decoding.json"), gt::InputError);
+}
+
+TEST(DecodingLibrary, StatePointingAndLabelKeys) {
+  const DecodingLibrary lib = parse_decoding_library(one_gesture(
+      R"({"name": "down", "label": "thumbs-down", "tolerance_deg": 10,
+          "essential": {"thumb": {"state": "out", "pointing": "down", "pointing_tolerance_deg": 30},
+                        "index": {"state": ["curled", "hooked"]}}})"), "lib.json");
+  ASSERT_EQ(lib.gestures.size(), 1u);
+  const DecodingGesture& g = lib.gestures[0];
+  EXPECT_EQ(g.label, "thumbs-down");
+  EXPECT_EQ(g.fingers[0]->state_mask, 1u << int(ThumbState::Out));
+  EXPECT_EQ(g.fingers[1]->state_mask, (1u << int(FingerState::Curled)) | (1u << int(FingerState::Hooked)));
+  ASSERT_TRUE(g.fingers[0]->pointing.has_value());
+  EXPECT_EQ(*g.fingers[0]->pointing, Pointing::Down);
+  EXPECT_NEAR(g.fingers[0]->pointing_tolerance, 30 * 3.14159265358979 / 180, 1e-12);
+  EXPECT_TRUE(lib.uses_states);
+}
+
+TEST(DecodingLibrary, RefinesIsStructural) {
+  const DecodingLibrary lib = load_decoding_library(std::string(GT_SOURCE_DIR) + "/models/decoding.json");
+  auto at = [&](const std::string& n) {
+    for (size_t i = 0; i < lib.gestures.size(); ++i)
+      if (lib.gestures[i].name == n) return int(i);
+    return -1;
+  };
+  EXPECT_TRUE(lib.gestures[at("five")].refines[at("four")]);
+  EXPECT_TRUE(lib.gestures[at("L")].refines[at("one")]);
+  EXPECT_TRUE(lib.gestures[at("thumbs-down")].refines[at("thumbs-up")]);
+  EXPECT_FALSE(lib.gestures[at("thumbs-up")].refines[at("thumbs-down")]);
+  EXPECT_FALSE(lib.gestures[at("two")].refines[at("horns")]);
+  EXPECT_FALSE(lib.gestures[at("four")].refines[at("five")]);
+}
+
+TEST(DecodingLibrary, RejectsBadStatePointingAndLabel) {
+  expect_error(one_gesture(R"({"name": "x", "tolerance_deg": 10, "essential": {"index": {"state": "bent"}}})"),
+               "/gestures/0/essential/index/state", "unknown state 'bent'");
+  expect_error(one_gesture(R"({"name": "x", "tolerance_deg": 10, "essential": {"thumb": {"state": "straight"}}})"),
+               "/gestures/0/essential/thumb/state", "expected one of: out, alongside, across, touching");
+  expect_error(one_gesture(R"({"name": "x", "tolerance_deg": 10, "essential": {"index": {"state": []}}})"),
+               "/gestures/0/essential/index/state", "non-empty array");
+  expect_error(one_gesture(R"({"name": "x", "tolerance_deg": 10, "essential": {"index": {"state": ["curled", 3]}}})"),
+               "/gestures/0/essential/index/state/1", "expected a state name");
+  expect_error(one_gesture(R"({"name": "x", "tolerance_deg": 10, "essential": {"index": {"pointing": "left"}}})"),
+               "/gestures/0/essential/index/pointing", "\"up\", \"down\" or \"sideways\"");
+  expect_error(one_gesture(R"({"name": "x", "tolerance_deg": 10,
+                               "essential": {"index": {"state": "curled", "pointing_tolerance_deg": 20}}})"),
+               "/gestures/0/essential/index/pointing_tolerance_deg", "without \"pointing\"");
+  expect_error(one_gesture(R"({"name": "x", "tolerance_deg": 10,
+                               "essential": {"index": {"pointing": "up", "pointing_tolerance_deg": 120}}})"),
+               "/gestures/0/essential/index/pointing_tolerance_deg", "out of range");
+  expect_error(one_gesture(R"({"name": "x", "label": "unknown", "tolerance_deg": 10, "essential": {"index": {"state": "curled"}}})"),
+               "/gestures/0/label", "no-match answer");
+  expect_error(one_gesture(R"({"name": "x", "label": 5, "tolerance_deg": 10, "essential": {"index": {"state": "curled"}}})"),
+               "/gestures/0/label", "non-empty answer name");
 }

@@ -105,3 +105,44 @@ TEST(LandmarkCsv, BadInputNamesFileAndLine) {
                "given twice");
   expect_error("frame,from_gesture,to_gesture,joint,x,y,z\n0,a,b,wrist,1,2\n", "line 2", "expected 7 columns");
 }
+
+TEST(LandmarkCsv, KeypointClassifierLayoutIs2d) {
+  // Class id + 42 numbers (x, y per landmark), no header: one pass-through column, z = 0, planar.
+  std::ostringstream s;
+  for (int r = 0; r < 2; ++r) {
+    s << r;
+    for (int i = 0; i < 42; ++i) s << ',' << (r * 100 + i) * 0.01;
+    s << '\n';
+  }
+  std::istringstream in(s.str());
+  LandmarkCsvReader reader(in, "kp.csv");
+  EXPECT_TRUE(reader.planar_layout());
+  ASSERT_EQ(reader.passthrough_names().size(), 1u);
+  LandmarkRow row;
+  ASSERT_TRUE(reader.next(row));
+  EXPECT_EQ(row.passthrough[0], "0");
+  EXPECT_DOUBLE_EQ(row.points[20].x, 0.40);
+  EXPECT_DOUBLE_EQ(row.points[20].y, 0.41);
+  for (const auto& p : row.points) EXPECT_EQ(p.z, 0.0);
+  ASSERT_TRUE(reader.next(row));
+  EXPECT_DOUBLE_EQ(row.points[1].x, 1.02);
+  EXPECT_FALSE(reader.next(row));
+}
+
+TEST(LandmarkCsv, HeaderNamesTell2dFrom3d) {
+  std::ostringstream h, r;
+  h << "id";
+  r << "a";
+  for (int i = 0; i < 21; ++i) h << ",x" << i << ",y" << i;
+  for (int i = 0; i < 42; ++i) r << ',' << i;
+  std::istringstream in(h.str() + "\n" + r.str() + "\n");
+  LandmarkCsvReader reader(in, "kp.csv");
+  EXPECT_TRUE(reader.planar_layout());
+  ASSERT_EQ(reader.passthrough_names(), std::vector<std::string>{"id"});
+  expect_error("1,2,3\n", "line 1", "at least 42");
+  std::ostringstream bad;
+  bad << "0";
+  for (int i = 0; i < 42; ++i) bad << ',' << i;
+  expect_error(bad.str() + "\n" + bad.str() + ",7\n", "line 2", "expected 43 columns, got 44");
+  expect_error(bad.str() + "\n" + bad.str().substr(0, bad.str().rfind(',')) + ",oops\n", "line 2", "column y20");
+}

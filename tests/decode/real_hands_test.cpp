@@ -6,8 +6,14 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 using namespace gt::decode;
 
@@ -45,4 +51,84 @@ TEST(RealHands, WorldLandmarksDecodeToTheirLabels) { decode_file("world_landmark
 TEST(RealHands, ImageLandmarksDecodeToTheirLabels) {
   // The source images' sizes are not in the samples; square pixels and aspect 1 are assumed (README).
   decode_file("image_landmarks.csv", 1.0);
+}
+
+namespace {
+
+struct SetScore {
+  int gestures = 0, right = 0, negatives = 0, unknown = 0;
+};
+
+// One keypoint-classifier set (class id + 42 numbers, mapping.json): decode --static with image up (-y).
+SetScore score_keypoint_set(const std::string& dir) {
+  std::ifstream m(dir + "/mapping.json");
+  const auto mapping = nlohmann::json::parse(m);
+  std::map<std::string, std::string> truth;
+  for (auto it = mapping.begin(); it != mapping.end(); ++it) {
+    std::string t = it.value()["maps_to"].get<std::string>();
+    if (t == "like") t = "thumbs-up";
+    if (t == "ok") t = "OK";
+    truth[it.key()] = t;
+  }
+  const DecodingLibrary lib = load_decoding_library(std::string(GT_SOURCE_DIR) + "/models/decoding.json");
+  // The sources hold a few corrupt lines (two rows run together): the reader rejects such a file as a
+  // whole, so the test keeps only lines of 43 fields and counts the others.
+  std::ifstream file(dir + "/keypoint.csv");
+  std::stringstream in;
+  std::string line;
+  int dropped = 0;
+  while (std::getline(file, line)) {
+    if (std::count(line.begin(), line.end(), ',') == 42) in << line << '\n';
+    else dropped += !line.empty();
+  }
+  EXPECT_LE(dropped, 2) << dir;
+  LandmarkCsvReader reader(in, dir + "/keypoint.csv");
+  EXPECT_TRUE(reader.planar_layout());
+  SetScore s;
+  LandmarkRow row;
+  while (reader.next(row)) {
+    const auto t = truth.find(row.passthrough[0]);
+    if (t == truth.end() || t->second == "exclude") continue;
+    const std::string label = decode_snapshot(lib, row.points, ReadingSettings{Imath::V3d(0, -1, 0), -1}).label;
+    if (t->second == "other") {
+      ++s.negatives;
+      s.unknown += label == kUnknownGesture;
+    } else {
+      ++s.gestures;
+      s.right += label == t->second;
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST(RealHands, KeypointSetsOfManyPeople) {
+  // The 2-D keypoint sets of ../shared/data/gesture-keypoints (README "Accuracy on real hands"): bounds are
+  // the measured figures less 3 points, so a change that loses accuracy on real hands fails here.
+  const std::string root = std::string(GT_SHARED_DIR) + "/data/gesture-keypoints";
+  if (!std::filesystem::exists(root)) GTEST_SKIP() << "keypoint data sets not present: " << root;
+  struct Bound {
+    const char* set;
+    double gestures, negatives;  // minimum % right, minimum % of negatives unknown (-1: none)
+  };
+  SetScore all;
+  for (const Bound& b : {Bound{"amnxd_8", 86, -1}, Bound{"bubupenguin_6", 89, -1}, Bound{"cfela_asl_digits", 93, 60},
+                         Bound{"guestchoop_5", 90, -1}, Bound{"kelhuynh_asl", 94, 19}, Bound{"ksackvil_trackpad", 77, 49},
+                         Bound{"sesaymb_counting", 58, -1}}) {
+    const std::string dir = root + "/" + b.set;
+    if (!std::filesystem::exists(dir + "/keypoint.csv")) continue;
+    const SetScore s = score_keypoint_set(dir);
+    std::printf("[ %s ] %d gesture rows %.1f %% right; %d negatives %.1f %% unknown\n", b.set, s.gestures,
+                100.0 * s.right / std::max(1, s.gestures), s.negatives, 100.0 * s.unknown / std::max(1, s.negatives));
+    EXPECT_GE(s.right, b.gestures / 100 * s.gestures) << b.set;
+    if (b.negatives >= 0) EXPECT_GE(s.unknown, b.negatives / 100 * s.negatives) << b.set;
+    all.gestures += s.gestures;
+    all.right += s.right;
+    all.negatives += s.negatives;
+    all.unknown += s.unknown;
+  }
+  std::printf("[ all 2-D sets ] %d gesture rows %.1f %% right; %d negatives %.1f %% unknown\n", all.gestures,
+              100.0 * all.right / std::max(1, all.gestures), all.negatives, 100.0 * all.unknown / std::max(1, all.negatives));
+  EXPECT_GT(all.gestures, 10000);
 }
