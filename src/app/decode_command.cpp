@@ -32,7 +32,6 @@ struct DecodeOptions {
   std::string up;          // --up; empty: -y for wide (image) rows, +y for the long motion CSV (world)
 };
 
-
 // The shipped library, found from the working directory (a checkout) or, failing that, beside the
 // executable (build/gesturetrace -> models/decoding.json), so `decode FILE` works from anywhere.
 std::string default_library() {
