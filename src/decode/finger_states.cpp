@@ -87,7 +87,7 @@ struct Regions {
   double back, lo, hi, bend_lo, bend_hi, x_scale, y_scale;
 };
 
-void classify(FingerReading& f, double x, const Regions& r) {
+void classify(FingerReading& f, double x, const Regions& r, double touching) {
   const double straight_x = above(x, r.hi, r.x_scale);
   const double reach_x = above(x, r.lo, r.x_scale);
   const double low = below(f.y, r.bend_lo, r.y_scale), high = above(f.y, r.bend_hi, r.y_scale);
@@ -96,7 +96,9 @@ void classify(FingerReading& f, double x, const Regions& r) {
   auto& m = f.margin;
   m[int(FingerState::Straight)] = std::min(straight_x, low);
   m[int(FingerState::KnuckleBent)] = std::min({-straight_x, low, ahead});
-  m[int(FingerState::HalfCurled)] = std::min(mid, reach_x);
+  const double half = std::min(mid, reach_x);
+  m[int(FingerState::HalfCurled)] = std::min(half, -touching);
+  m[int(FingerState::Held)] = std::min(half, touching);
   m[int(FingerState::Hooked)] = std::min(high, reach_x);
   m[int(FingerState::Curled)] = std::min(-reach_x, std::max(-low, -ahead));
   f.state = FingerState(std::max_element(m.begin(), m.end()) - m.begin());
@@ -141,8 +143,16 @@ StateReading read_states(const Landmarks& p, bool planar, const std::array<std::
   s.planar = planar;
   auto xy = [&](int i) { return P2{p[i].x, p[i].y}; };
   const P2 wrist = xy(kWristLandmark);
+  // Tip-to-thumb-tip distances in wrist -> index knuckle units, as the thumb's pinch (read_thumb).
+  const double L = planar ? length(sub(xy(chain_landmark(1, 0)), wrist))
+                          : (p[chain_landmark(1, 0)] - p[kWristLandmark]).length();
+  if (!(L > 1e-12)) return s;
   for (int finger = 1; finger < kFingers; ++finger) {
     FingerReading& f = s.fingers[finger];
+    f.thumb_gap = (planar ? length(sub(xy(tip_landmark(finger)), xy(tip_landmark(0))))
+                          : (p[tip_landmark(finger)] - p[tip_landmark(0)]).length()) / L;
+    // Held by the thumb: the same contact bound as the thumb touching the index tip (kTouchPinch).
+    const double touching = below(f.thumb_gap, kTouchPinch, kThumbLengthScale);
     if (planar) {
       const P2 mcp = xy(chain_landmark(finger, 0)), pip = xy(chain_landmark(finger, 1)),
                dip = xy(chain_landmark(finger, 2)), tip = xy(tip_landmark(finger));
@@ -152,7 +162,7 @@ StateReading read_states(const Landmarks& p, bool planar, const std::array<std::
       f.x = dot(sub(tip, mcp), meta) / l2;
       f.y = std::fabs(angle_deg(sub(pip, mcp), sub(dip, pip))) + std::fabs(angle_deg(sub(dip, pip), sub(tip, dip)));
       classify(f, f.x, {kFoldedBackReach, kCurledReach, kStraightReach, kStraightBend2dDeg, kCurledBend2dDeg, kReachScale,
-                        kBend2dScaleDeg});
+                        kBend2dScaleDeg}, touching);
     } else {
       // 3-D: the same reach, exact now (the palm frame's wrist -> knuckle ray), and the true PIP + DIP bend.
       // Not MCP flexion: a real curled finger's MCP reads 15-50 deg from landmarks (the knuckle landmark
@@ -163,7 +173,7 @@ StateReading read_states(const Landmarks& p, bool planar, const std::array<std::
       f.x = (p[tip_landmark(finger)] - p[chain_landmark(finger, 0)]).dot(m) / l2;
       f.y = flex_deg[finger][1] + flex_deg[finger][2];
       classify(f, f.x, {kFoldedBackReach, kCurledReach, kStraightReach, kStraightBendDeg, kCurledBendDeg, kReachScale,
-                        kFlexScaleDeg});
+                        kFlexScaleDeg}, touching);
     }
   }
   read_thumb(s.thumb, p, planar, flex_deg[0][1] + flex_deg[0][2]);

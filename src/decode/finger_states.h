@@ -15,10 +15,12 @@
 
 namespace gt::decode {
 
-enum class FingerState { Straight, KnuckleBent, Hooked, HalfCurled, Curled };
-inline constexpr int kFingerStates = 5;
+// Held: half-curled with its tip at the thumb tip, i.e. held down by the thumb (ASL 6 / W's pinky, a V whose
+// thumb holds the ring and pinky, O's fingers): the thumb, not the finger, stops the curl.
+enum class FingerState { Straight, KnuckleBent, Hooked, HalfCurled, Curled, Held };
+inline constexpr int kFingerStates = 6;
 inline constexpr std::array<std::string_view, kFingerStates> kFingerStateNames = {
-    "straight", "knuckle-bent", "hooked", "half-curled", "curled"};
+    "straight", "knuckle-bent", "hooked", "half-curled", "curled", "held"};
 
 enum class ThumbState { Out, Alongside, Across, Touching };
 inline constexpr int kThumbStates = 4;
@@ -30,6 +32,7 @@ inline constexpr std::array<std::string_view, kThumbStates> kThumbStateNames = {
 // PIP plus DIP, deg (3-D: flexions B + C; 2-D: the projected angles).
 struct FingerReading {
   double x = 0, y = 0;
+  double thumb_gap = 0;  // tip to thumb tip, in wrist -> index knuckle units (3-D distance with depth)
   std::array<double, kFingerStates> margin{};  // signed, per state; exactly one is >= 0
   FingerState state = FingerState::Straight;
 };

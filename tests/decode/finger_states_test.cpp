@@ -33,7 +33,7 @@ Landmarks project(const Landmarks& p) {
 }  // namespace
 
 TEST(FingerStates, ThreeDShapesReadAsTheirStates) {
-  const FingerPose tuck{20, 50, 40, -25};
+  const FingerPose out{0, 0, 0, 45};  // the thumb held away, so no finger is held by it
   struct Case {
     FingerPose finger;
     FingerState want;
@@ -42,7 +42,7 @@ TEST(FingerStates, ThreeDShapesReadAsTheirStates) {
                         Case{{90, 0, 0, 0}, FingerState::KnuckleBent}, Case{{0, 90, 45, 0}, FingerState::Hooked},
                         Case{{30, 45, 30, 0}, FingerState::HalfCurled}, Case{{85, 100, 67, 0}, FingerState::Curled},
                         Case{{60, 100, 70, 0}, FingerState::Curled}}) {
-    HandPoseDeg pose{tuck, c.finger, c.finger, c.finger, c.finger};
+    HandPoseDeg pose{out, c.finger, c.finger, c.finger, c.finger};
     const HandShape h = hand_shape(pose_landmarks(pose));
     ASSERT_TRUE(h.valid);
     for (int f = 1; f < 5; ++f)
@@ -50,6 +50,16 @@ TEST(FingerStates, ThreeDShapesReadAsTheirStates) {
           << "finger " << f << " flex " << c.finger.a << "/" << c.finger.b << "/" << c.finger.c << " reach "
           << h.states.fingers[f].x << " bend " << h.states.fingers[f].y;
   }
+}
+
+TEST(FingerStates, HalfCurledFingerAtTheThumbTipIsHeld) {
+  // The tucked thumb's tip meets a half-curled index (an O-like contact) but not the far half-curled pinky.
+  const FingerPose tuck{20, 50, 40, -25}, half{30, 45, 30, 0};
+  const HandShape h = hand_shape(pose_landmarks({tuck, half, FingerPose{}, FingerPose{}, half}));
+  ASSERT_TRUE(h.valid);
+  EXPECT_EQ(int(h.states.fingers[1].state), int(FingerState::Held)) << "thumb gap " << h.states.fingers[1].thumb_gap;
+  EXPECT_LT(h.states.fingers[1].thumb_gap, 0.45);
+  EXPECT_EQ(int(h.states.fingers[4].state), int(FingerState::HalfCurled)) << "thumb gap " << h.states.fingers[4].thumb_gap;
 }
 
 TEST(FingerStates, ThumbStatesOfTheRenderGestures) {
