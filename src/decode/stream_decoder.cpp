@@ -16,6 +16,22 @@ bool finite(const Landmarks& p) {
   return true;
 }
 
+// Settle mode's stillness test (issue 16). The hand is still when no digit's distal half (thumb MCP, IP,
+// tip; finger PIP, DIP, tip, averaged) has moved, relative to the wrist, by more than kStillSigmas times
+// the tracker's noise over the last kStillSpan observations. The noise is measured on the input itself:
+// bone lengths are constant on a real hand, so their spread over the last ~kNoiseWindow observations is
+// landmark noise alone (a bone length differs by two landmarks' noise along the bone: sigma * sqrt 2),
+// whatever the hand does. For a still hand under the test's noise model (AR(1) jitter, 1-5 mm) that
+// motion measures a median 2.3, 90th percentile 3.5 and 99th 4.8 noise sigmas (three landmarks averaged
+// per digit, the worst of five digits); 4 sigma passes about 19 still observations in 20, and a moving
+// finger covers many noise widths in 3 observations except when the noise is as large as its speed (5 mm
+// tracker noise against 3 mm per observation), which is where
+// settle mode still errs (README). Relative to the wrist, not the palm frame: the frame's own noise
+// (a rotation from the knuckles' noise) would double the still-hand figure; the cost is that a hand
+// turning as a whole counts as moving and commits once it stops turning.
+constexpr double kStillSigmas = 4;
+constexpr int kNoiseWindow = 32;
+
 void fill(DecodeEvent& e, BestFit fit, const ReadingSettings& r) {
   apply_min_margin(fit, r.min_margin);
   e.label = fit.label;
@@ -35,7 +51,10 @@ StreamDecoder::StreamDecoder(DecodingLibrary lib, DetectorSettings s, ReadingSet
     label_of_.push_back(int(it - labels.begin()));
     if (it == labels.end()) labels.push_back(g.label);
   }
-  if (settings_.settle_frames > 0) answers_.assign(size_t(settings_.settle_frames), -2);
+  if (settings_.settle_frames > 0) {
+    answers_.assign(size_t(settings_.settle_frames), -2);
+    still_.assign(size_t(settings_.settle_frames), 0);
+  }
   current_.label = kUnknownGesture;
   current_.finger_error_deg.fill(std::nan(""));
 }
@@ -76,12 +95,41 @@ std::optional<DecodeEvent> StreamDecoder::observe_settling(const Landmarks& posi
       }
   const HandShape shape = hand_shape(filtered, reading_.up);
   if (!shape.valid) return std::nullopt;
+  // Stillness: the input's noise from bone lengths, then each digit's distal motion against it.
+  Landmarks& rel = relative_[size_t(relative_count_ % relative_.size())];
+  for (int i = 0; i < kLandmarks; ++i) rel[i] = (filtered[i] - filtered[kWristLandmark]) / shape.frame.size;
+  ++relative_count_;
+  double variance = 0;
+  const double alpha = 1.0 / double(std::min<long long>(++bone_count_, kNoiseWindow));
+  for (int d = 0, b = 0; d < kFingers; ++d)
+    for (int k = 0; k < 4; ++k, ++b) {
+      const int from = k == 0 ? kWristLandmark : chain_landmark(d, k - 1);
+      const double dev = (rel[chain_landmark(d, k)] - rel[from]).length() - bone_mean_[size_t(b)];
+      bone_mean_[size_t(b)] += alpha * dev;
+      bone_var_[size_t(b)] = (1 - alpha) * (bone_var_[size_t(b)] + alpha * dev * dev);
+      variance += bone_var_[size_t(b)];
+    }
+  const double sigma = std::sqrt(variance / (2 * 20));  // per coordinate, palm units
+  bool still = false;
+  if (relative_count_ > kStillSpan) {
+    const Landmarks& then = relative_[size_t((relative_count_ - 1 - kStillSpan) % relative_.size())];
+    double motion = 0;
+    for (int d = 0; d < kFingers; ++d) {
+      Imath::V3d moved(0, 0, 0);
+      for (int k = 1; k <= 3; ++k) moved += rel[chain_landmark(d, k)] - then[chain_landmark(d, k)];
+      motion = std::max(motion, moved.length() / 3);
+    }
+    still = motion <= kStillSigmas * sigma;
+  }
+  still_run_ = still ? still_run_ + 1 : 0;
   BestFit fit = best_fit(lib_, shape);
   apply_min_margin(fit, reading_.min_margin);
   const int id = fit.gesture < 0 ? -1 : label_of_[size_t(fit.gesture)];
   const size_t w = answers_.size();
   std::rotate(answers_.begin(), answers_.begin() + 1, answers_.end());
   answers_.back() = id;
+  std::rotate(still_.begin(), still_.begin() + 1, still_.end());
+  still_.back() = still;
   unknown_run_ = id < 0 ? unknown_run_ + 1 : 0;
   DecodeEvent e = current_;
   e.snapshot = false;
@@ -94,7 +142,12 @@ std::optional<DecodeEvent> StreamDecoder::observe_settling(const Landmarks& posi
     const long long held = std::count(answers_.begin(), answers_.end(), id);
     const long long need = w >= 3 ? static_cast<long long>(w) - 1 : static_cast<long long>(w);
     const bool settled = held >= need;
-    if (settled && (id >= 0 || unknown_run_ >= 2 * int(w))) cause = CompletionCause::Stop;
+    // A gesture: the hand was still at one of the observations that gave it (a moving hand passes through
+    // other gestures' shapes: fist before thumbs-up, one before L). Unknown: still throughout its 2N run.
+    bool seen_still = false;
+    for (size_t j = 0; j < w; ++j) seen_still = seen_still || (answers_[j] == id && still_[j]);
+    const bool commit = id >= 0 ? seen_still : unknown_run_ >= 2 * int(w) && still_run_ >= 2 * int(w);
+    if (settled && commit) cause = CompletionCause::Stop;
   }
   if (cause != CompletionCause::None) {
     fill(e, fit, reading_);

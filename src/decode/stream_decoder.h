@@ -59,6 +59,16 @@ class StreamDecoder {
   // settle_frames mode: the last three observations (median filter), the last answers, what was reported.
   std::array<Landmarks, 3> recent_{};
   long long recent_count_ = 0;
+  // Stillness (settle mode): filtered observations relative to the wrist in palm units (ring), each bone's
+  // running length mean and variance (the tracker's own noise: a bone's length does not change as the hand
+  // moves), and how many observations in a row have been still.
+  static constexpr int kStillSpan = 3;
+  std::array<Landmarks, kStillSpan + 1> relative_{};
+  long long relative_count_ = 0;
+  std::array<double, 20> bone_mean_{}, bone_var_{};
+  long long bone_count_ = 0;
+  int still_run_ = 0;
+  std::vector<char> still_;        // per answer in answers_: the hand was still at that observation
   std::vector<int> answers_;       // ring of answer ids (label index, -1 unknown), settle_frames long
   std::vector<int> label_of_;      // gesture index -> answer id (variants share their label's id)
   int reported_ = -2;              // answer id last reported (-2: none yet)
