@@ -35,12 +35,22 @@ void BM_HandShape(benchmark::State& state) {
 }
 BENCHMARK(BM_HandShape);
 
+// One snapshot as `decode --static` and the stream decoder read it: decode_snapshot reads only what the
+// library asks (states, for the default library) and runs the best fit with margins.
 void BM_SnapshotMatch(benchmark::State& state) {
+  const auto lib = gt::decode::load_decoding_library(library_path());
+  const Landmarks p = victory();
+  for (auto _ : state) benchmark::DoNotOptimize(gt::decode::decode_snapshot(lib, p));
+}
+BENCHMARK(BM_SnapshotMatch);
+
+// The same with every angle read as well (a library with paper-style angle conditions).
+void BM_SnapshotMatchFullRead(benchmark::State& state) {
   const auto lib = gt::decode::load_decoding_library(library_path());
   const Landmarks p = victory();
   for (auto _ : state) benchmark::DoNotOptimize(gt::decode::best_fit(lib, gt::decode::hand_shape(p)));
 }
-BENCHMARK(BM_SnapshotMatch);
+BENCHMARK(BM_SnapshotMatchFullRead);
 
 void BM_StreamObserve(benchmark::State& state) {
   gt::decode::StreamDecoder decoder(gt::decode::load_decoding_library(library_path()));

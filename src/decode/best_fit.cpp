@@ -11,6 +11,10 @@ constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double clip(double m) { return std::clamp(m, -1.0, 1.0); }
+// fmin / fmax for a running value that is never NaN: a NaN candidate leaves it as it is, as fmin does,
+// without a libm call per condition.
+double lesser(double running, double candidate) { return candidate < running ? candidate : running; }
+double greater(double running, double candidate) { return candidate > running ? candidate : running; }
 
 // Angle values of one finger: FIT and margin (1 - |target - measured| / T, worst value).
 bool angle_fits(const FingerCondition& c, const FingerShape& s, double gap, double& error_deg, double& margin) {
@@ -20,8 +24,8 @@ bool angle_fits(const FingerCondition& c, const FingerShape& s, double gap, doub
   auto check = [&](double target, double measured, double tolerance) {
     const double d = std::fabs(target - measured);
     fit = fit && d < tolerance;  // strict, as the paper writes it
-    worst = std::fmax(worst, d);
-    margin = std::fmin(margin, clip(1 - d / tolerance));
+    worst = greater(worst, d);
+    margin = lesser(margin, clip(1 - d / tolerance));
   };
   for (int k = 0; k < 3; ++k)
     if (c.flex[k]) check(*c.flex[k], s.flex[k], c.flex_tolerance[k]);
@@ -36,10 +40,10 @@ bool state_fits(const FingerCondition& c, const HandShape& h, int finger, double
   margin = -1;
   if (!h.states.valid) return false;
   const int measured = finger == 0 ? int(h.states.thumb.state) : int(h.states.fingers[finger].state);
-  const int count = finger == 0 ? kThumbStates : kFingerStates;
-  for (int s = 0; s < count; ++s)
-    if (c.state_mask & (1u << s))
-      margin = std::fmax(margin, finger == 0 ? h.states.thumb.margin[s] : h.states.fingers[finger].margin[s]);
+  const double* margins = finger == 0 ? h.states.thumb.margin.data() : h.states.fingers[finger].margin.data();
+  const unsigned valid = finger == 0 ? (1u << kThumbStates) - 1 : (1u << kFingerStates) - 1;
+  for (unsigned bits = c.state_mask & valid; bits; bits &= bits - 1)
+    margin = greater(margin, margins[__builtin_ctz(bits)]);
   return (c.state_mask >> measured) & 1u;
 }
 
@@ -74,22 +78,25 @@ bool gesture_fits(const DecodingGesture& g, const HandShape& shape, std::array<d
     const FingerCondition& c = *g.fingers[f];
     double m;
     const bool angles = c.flex[0] || c.flex[1] || c.flex[2] || c.spread || c.curl || c.gap;
-    if (angles) {
+    if (angles && !shape.angles) {  // read without angles (ShapeDetail::States): cannot fit
+      fit = false;
+      margin = -1;
+    } else if (angles) {
       fit = angle_fits(c, shape.fingers[f], shape.gap[f], errors[f], m) && fit;
-      margin = std::fmin(margin, m);
+      margin = lesser(margin, m);
     }
     if (c.state_mask) {
       fit = state_fits(c, shape, f, m) && fit;
-      margin = std::fmin(margin, m);
+      margin = lesser(margin, m);
     }
     if (c.pointing) {
       fit = pointing_fits(c, shape, f, m) && fit;
-      margin = std::fmin(margin, m);
+      margin = lesser(margin, m);
     }
   }
   if (g.pinch_max) {
     fit = fit && shape.pinch < *g.pinch_max;
-    margin = std::fmin(margin, clip(1 - shape.pinch / *g.pinch_max));
+    margin = lesser(margin, clip(1 - shape.pinch / *g.pinch_max));
   }
   if (margin_out) *margin_out = margin;
   return fit;
@@ -146,6 +153,13 @@ BestFit best_fit(const DecodingLibrary& lib, const HandShape& shape) {
     best.margin = runner >= 0 ? std::fmin(0.0, best.runner_up_margin) : -1;
   }
   return best;
+}
+
+ShapeDetail shape_detail_for(const DecodingLibrary& lib) {
+  for (const auto& g : lib.gestures)
+    for (const auto& c : g.fingers)
+      if (c && (c->flex[0] || c->flex[1] || c->flex[2] || c->spread || c->curl || c->gap)) return ShapeDetail::Full;
+  return ShapeDetail::States;
 }
 
 void apply_min_margin(BestFit& fit, double min_margin) {

@@ -43,7 +43,13 @@ struct BestFit {
   double margin = 0;
 };
 
+// A shape read without angles (ShapeDetail::States) fits no angle condition: read it with
+// shape_detail_for(lib).
 BestFit best_fit(const DecodingLibrary& lib, const HandShape& shape);
+
+// The least a shape must read for best_fit on this library to answer as with ShapeDetail::Full: States when
+// no gesture has an angle condition (flex, spread, curl, gap), else Full.
+ShapeDetail shape_detail_for(const DecodingLibrary& lib);
 
 // --min-margin: an answer whose margin is below min_margin becomes unknown (the margin is kept).
 void apply_min_margin(BestFit& fit, double min_margin);

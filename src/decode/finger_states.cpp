@@ -181,4 +181,23 @@ StateReading read_states(const Landmarks& p, bool planar, const std::array<std::
   return s;
 }
 
+bool states_readable(const Landmarks& p, bool planar) {
+  // Exactly the degenerate cases read_states gives up on.
+  auto xy = [&](int i) { return P2{p[i].x, p[i].y}; };
+  const P2 wrist = xy(kWristLandmark);
+  const double L = planar ? length(sub(xy(chain_landmark(1, 0)), wrist))
+                          : (p[chain_landmark(1, 0)] - p[kWristLandmark]).length();
+  if (!(L > 1e-12)) return false;
+  for (int finger = 1; finger < kFingers; ++finger) {
+    if (planar) {
+      const P2 meta = sub(xy(chain_landmark(finger, 0)), wrist);
+      if (!(dot(meta, meta) > 1e-24)) return false;
+    } else {
+      const Imath::V3d m = p[chain_landmark(finger, 0)] - p[kWristLandmark];
+      if (!(m.dot(m) > 1e-24)) return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace gt::decode

@@ -59,4 +59,7 @@ struct StateReading {
 // when not planar.
 StateReading read_states(const Landmarks& points, bool planar, const std::array<std::array<double, 3>, kFingers>& flex_deg);
 
+// Whether read_states can read these palm-frame landmarks (the lengths it divides by are not degenerate).
+bool states_readable(const Landmarks& points, bool planar);
+
 }  // namespace gt::decode

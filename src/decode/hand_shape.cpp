@@ -27,16 +27,21 @@ double wrap(double a) {
   return a;
 }
 
-// One chain read against base direction m and palmar normal n (both unit, orthogonal).
-FingerShape read_chain(const V3d& base, const V3d& p1, const V3d& p2, const V3d& p3, const V3d& m, const V3d& n) {
+// One chain read against base direction m and palmar normal n (both unit, orthogonal). bends_only: only
+// the hinge flexions B and C (all the 3-D states need); spread and A stay 0. B and C are the same values
+// either way (the same operations on the same inputs).
+FingerShape read_chain(const V3d& base, const V3d& p1, const V3d& p2, const V3d& p3, const V3d& m, const V3d& n,
+                       bool bends_only = false) {
   FingerShape s;
   V3d u1 = p1 - base, u2 = p2 - p1, u3 = p3 - p2;
   if (!normalise(u1) || !normalise(u2) || !normalise(u3)) return s;
   const V3d lateral = m.cross(n);  // + radial; flexion about it turns m towards n
-  const V3d q = u1 - n * u1.dot(n);
-  if (q.length() > 1e-9) s.spread = std::atan2(q.dot(lateral), q.dot(m));
-  // A against the spread-turned base direction q/|q|: atan2(u1.n, |q|) stays well defined as A nears 90 deg.
-  s.flex[0] = std::atan2(u1.dot(n), q.length());
+  if (!bends_only) {
+    const V3d q = u1 - n * u1.dot(n);
+    if (q.length() > 1e-9) s.spread = std::atan2(q.dot(lateral), q.dot(m));
+    // A against the spread-turned base direction q/|q|: atan2(u1.n, |q|) stays well defined as A nears 90 deg.
+    s.flex[0] = std::atan2(u1.dot(n), q.length());
+  }
   // B and C: the hinge angle between consecutive bones, signed by the finger's lateral axis. Taking the
   // magnitude from the full cross product keeps a curled finger's angles stable when its spread (and with
   // it the spread-turned axis) is lost in tracker noise; exact poses with |spread| < 90 deg come back exactly.
@@ -59,7 +64,9 @@ double plane_angle(const V3d& v) { return std::atan2(v.x, v.y); }
 
 }  // namespace
 
-PalmFrame palm_frame(const Landmarks& p) {
+namespace {
+// The palm frame and, when it is valid, the landmarks in it (computed once: the handedness cue needs them).
+PalmFrame palm_frame_with_local(const Landmarks& p, Landmarks& local) {
   PalmFrame f;
   f.origin = p[kWristLandmark];
   double size = 0;
@@ -77,7 +84,7 @@ PalmFrame palm_frame(const Landmarks& p) {
   f.valid = true;
   // Handedness (which side is palmar): the thumb's CMC, MCP and IP sit palmar of the knuckle plane in
   // every pose, and curled fingers bend palmar. Sum both cues; a negative sum means a mirrored hand.
-  const Landmarks local = to_palm_frame(p, f);
+  local = to_palm_frame(p, f);
   double cue = 0;
   for (int k = 0; k < 3; ++k) cue += local[chain_landmark(0, k)].z;
   for (int finger = 1; finger < kFingers; ++finger)
@@ -85,8 +92,15 @@ PalmFrame palm_frame(const Landmarks& p) {
   if (cue < 0) {
     f.mirrored = true;
     f.palmar = -f.palmar;
+    for (Imath::V3d& v : local) v.z = -v.z;  // exactly to_palm_frame with the flipped palmar axis
   }
   return f;
+}
+}  // namespace
+
+PalmFrame palm_frame(const Landmarks& p) {
+  Landmarks local;
+  return palm_frame_with_local(p, local);
 }
 
 Landmarks to_palm_frame(const Landmarks& p, const PalmFrame& f) {
@@ -105,27 +119,31 @@ bool is_planar(const Landmarks& points) {
   return true;
 }
 
-HandShape hand_shape(const Landmarks& points, const std::optional<V3d>& up) {
+HandShape hand_shape(const Landmarks& points, const std::optional<V3d>& up, ShapeDetail detail) {
   HandShape h;
   h.planar = is_planar(points);
   h.up = up;
-  h.frame = palm_frame(points);
+  Landmarks p;
+  h.frame = palm_frame_with_local(points, p);
   if (!h.frame.valid) return h;
-  const Landmarks p = to_palm_frame(points, h.frame);
+  const bool angles = detail != ShapeDetail::States;
+  const bool states = detail != ShapeDetail::Angles;
+  // States without angles: 2-D states read no 3-D angle, 3-D states only the hinge flexions B and C.
+  const bool chains = angles || !h.planar;
   const V3d z(0, 0, 1);
-  for (int finger = 1; finger < kFingers; ++finger) {
+  for (int finger = 1; finger < kFingers && chains; ++finger) {
     const V3d& base = p[chain_landmark(finger, 0)];
     V3d m = base;  // metacarpal direction: wrist to knuckle (the tracker gives no metacarpal base)
     if (!normalise(m)) return h;
     V3d n = z - m * z.dot(m);
     if (!normalise(n)) return h;
     h.fingers[finger] = read_chain(base, p[chain_landmark(finger, 1)], p[chain_landmark(finger, 2)],
-                                   p[tip_landmark(finger)], m, n);
+                                   p[tip_landmark(finger)], m, n, !angles);
   }
   // Thumb: landmark 0 is the wrist centre, not the thumb's base (section 9), so its rest ray is fixed in the
   // palm frame instead: 45 deg radial of the index metacarpal in the palm plane, bending across the palm
   // (palmar normal tilted 45 deg towards the ulnar side: the thumb's axial rotation, section 6).
-  {
+  if (chains) {
     V3d idx(p[chain_landmark(1, 0)].x, p[chain_landmark(1, 0)].y, 0);
     if (!normalise(idx)) return h;
     const double c = std::cos(kPi / 4), s = std::sin(kPi / 4);
@@ -133,26 +151,33 @@ HandShape hand_shape(const Landmarks& points, const std::optional<V3d>& up) {
     const V3d ulnar = z.cross(m);
     const V3d n = (z + ulnar).normalized();
     h.fingers[0] = read_chain(p[chain_landmark(0, 0)], p[chain_landmark(0, 1)], p[chain_landmark(0, 2)],
-                              p[tip_landmark(0)], m, n);
+                              p[tip_landmark(0)], m, n, !angles);
   }
-  for (int finger = 0; finger < kFingers; ++finger) {
-    const auto& f = h.fingers[finger].flex;
-    h.fingers[finger].curl = finger == 0 ? f[1] + f[2] : f[0] + f[1] + f[2];
+  if (angles) {
+    for (int finger = 0; finger < kFingers; ++finger) {
+      const auto& f = h.fingers[finger].flex;
+      h.fingers[finger].curl = finger == 0 ? f[1] + f[2] : f[0] + f[1] + f[2];
+    }
+    // Neighbour-relative spread (section 9) between the fingers' proximal phalanges. The thumb (MCP -> tip)
+    // is measured against the index metacarpal ray instead: the thumb matters most when the index is curled,
+    // and a curled proximal phalanx projects onto the palm plane as a few noisy millimetres.
+    std::array<double, kFingers> dir{};
+    for (int finger = 1; finger < kFingers; ++finger)
+      dir[finger] = plane_angle(p[chain_landmark(finger, 1)] - p[chain_landmark(finger, 0)]);
+    for (int finger = 1; finger + 1 < kFingers; ++finger) h.gap[finger] = wrap(dir[finger] - dir[finger + 1]);
+    h.gap[0] = wrap(plane_angle(p[tip_landmark(0)] - p[chain_landmark(0, 1)]) - plane_angle(p[chain_landmark(1, 0)]));
+    h.angles = true;
   }
-  // Neighbour-relative spread (section 9) between the fingers' proximal phalanges. The thumb (MCP -> tip)
-  // is measured against the index metacarpal ray instead: the thumb matters most when the index is curled,
-  // and a curled proximal phalanx projects onto the palm plane as a few noisy millimetres.
-  std::array<double, kFingers> dir{};
-  for (int finger = 1; finger < kFingers; ++finger)
-    dir[finger] = plane_angle(p[chain_landmark(finger, 1)] - p[chain_landmark(finger, 0)]);
-  for (int finger = 1; finger + 1 < kFingers; ++finger) h.gap[finger] = wrap(dir[finger] - dir[finger + 1]);
-  h.gap[0] = wrap(plane_angle(p[tip_landmark(0)] - p[chain_landmark(0, 1)]) - plane_angle(p[chain_landmark(1, 0)]));
   h.pinch = (p[tip_landmark(0)] - p[tip_landmark(1)]).length();
-  std::array<std::array<double, 3>, kFingers> flex_deg{};
-  for (int finger = 0; finger < kFingers; ++finger)
-    for (int k = 0; k < 3; ++k) flex_deg[finger][k] = h.fingers[finger].flex[k] * (180 / kPi);
-  h.states = read_states(p, h.planar, flex_deg);
-  if (!h.states.valid) return h;
+  if (states) {
+    std::array<std::array<double, 3>, kFingers> flex_deg{};
+    for (int finger = 0; finger < kFingers; ++finger)
+      for (int k = 0; k < 3; ++k) flex_deg[finger][k] = h.fingers[finger].flex[k] * (180 / kPi);
+    h.states = read_states(p, h.planar, flex_deg);
+    if (!h.states.valid) return h;
+  } else if (!states_readable(p, h.planar)) {
+    return h;  // the same hands Full rejects
+  }
   for (int finger = 0; finger < kFingers; ++finger) {
     V3d d = points[tip_landmark(finger)] - points[chain_landmark(finger, finger == 0 ? 1 : 0)];
     if (!normalise(d)) return h;

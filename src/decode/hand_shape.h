@@ -51,6 +51,7 @@ struct HandShape {
   // 2-D keypoints); the 3-D angles above are then meaningless and only the states are read.
   StateReading states;
   bool planar = false;
+  bool angles = false;  // the per-joint angles, curl and gap were read (ShapeDetail Full or Angles)
   // Each digit's pointing direction (base knuckle -> tip; thumb MCP -> tip) in input coordinates, unit, and
   // the input's up direction if known (for orientation conditions; none = orientation-free).
   std::array<Imath::V3d, kFingers> direction{};
@@ -61,7 +62,15 @@ struct HandShape {
 // True when the landmarks have no depth: every z is exactly 0 (2-D keypoint files, or 63 columns with z = 0).
 bool is_planar(const Landmarks& points);
 
+// How much of a HandShape to read. Full: everything. Angles: the per-joint angles, curl, gap and pinch, no
+// states (the completion detector follows angles only). States: the states, pinch and directions, and only
+// the angles the 3-D states are read from (flexions B and C; spread, A, curl and gap stay 0, `angles` is
+// false): enough for a library whose conditions are all states, pointing and pinch (best_fit.h
+// shape_detail_for). Every value a level reads is the same as Full's.
+enum class ShapeDetail { Full, Angles, States };
+
 // `up`: the input's up direction (unit), when known; orientation conditions never fit without it.
-HandShape hand_shape(const Landmarks& points, const std::optional<Imath::V3d>& up = std::nullopt);
+HandShape hand_shape(const Landmarks& points, const std::optional<Imath::V3d>& up = std::nullopt,
+                     ShapeDetail detail = ShapeDetail::Full);
 
 }  // namespace gt::decode

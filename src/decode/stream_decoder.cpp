@@ -44,7 +44,7 @@ void fill(DecodeEvent& e, BestFit fit, const ReadingSettings& r) {
 }  // namespace
 
 StreamDecoder::StreamDecoder(DecodingLibrary lib, DetectorSettings s, ReadingSettings r)
-    : lib_(std::move(lib)), reading_(r), settings_(s), detector_(s) {
+    : lib_(std::move(lib)), reading_(r), settings_(s), detector_(s), detail_(shape_detail_for(lib_)) {
   std::vector<std::string> labels;
   for (const auto& g : lib_.gestures) {
     const auto it = std::find(labels.begin(), labels.end(), g.label);
@@ -63,7 +63,8 @@ std::optional<DecodeEvent> StreamDecoder::observe(const Landmarks& positions) {
   const long long index = observations_++;
   if (!finite(positions)) return std::nullopt;
   if (settings_.settle_frames > 0) return observe_settling(positions, index);
-  HandShape shape = hand_shape(positions, reading_.up);
+  // The detector follows angles only; the snapshot is read again in full when a completion needs it.
+  const HandShape shape = hand_shape(positions, reading_.up, ShapeDetail::Angles);
   if (!shape.valid) return std::nullopt;
   const CompletionCause cause = detector_.observe(shape);
   DecodeEvent e = current_;
@@ -73,12 +74,13 @@ std::optional<DecodeEvent> StreamDecoder::observe(const Landmarks& positions) {
   if (cause != CompletionCause::None) {
     // The joint stopped, turned or changed pace between the previous observation and this one: the previous
     // shape is the completed gesture (with no hold, this one is already on its way to the next).
-    const HandShape& snap = previous_.valid ? previous_ : shape;
-    fill(e, best_fit(lib_, cause == CompletionCause::Start ? shape : snap), reading_);
+    const Landmarks& snap = cause == CompletionCause::Start || !has_previous_ ? positions : previous_;
+    fill(e, best_fit(lib_, hand_shape(snap, reading_.up, detail_)), reading_);
     e.snapshot = true;
     e.cause = cause;
   }
-  previous_ = std::move(shape);
+  previous_ = positions;
+  has_previous_ = true;
   current_ = e;
   return e;
 }
@@ -93,7 +95,7 @@ std::optional<DecodeEvent> StreamDecoder::observe_settling(const Landmarks& posi
         const double a = recent_[0][i][k], b = recent_[1][i][k], c = recent_[2][i][k];
         filtered[i][k] = std::max(std::min(a, b), std::min(std::max(a, b), c));
       }
-  const HandShape shape = hand_shape(filtered, reading_.up);
+  const HandShape shape = hand_shape(filtered, reading_.up, detail_);
   if (!shape.valid) return std::nullopt;
   // Stillness: the input's noise from bone lengths, then each digit's distal motion against it.
   Landmarks& rel = relative_[size_t(relative_count_ % relative_.size())];
@@ -171,7 +173,7 @@ std::optional<Imath::V3d> parse_up_axis(const std::string& text, const std::stri
 DecodeEvent decode_snapshot(const DecodingLibrary& lib, const Landmarks& positions, const ReadingSettings& reading) {
   DecodeEvent e;
   e.snapshot = true;
-  const HandShape shape = finite(positions) ? hand_shape(positions, reading.up) : HandShape{};
+  const HandShape shape = finite(positions) ? hand_shape(positions, reading.up, shape_detail_for(lib)) : HandShape{};
   fill(e, best_fit(lib, shape), reading);
   return e;
 }

@@ -73,7 +73,9 @@ class StreamDecoder {
   std::vector<int> label_of_;      // gesture index -> answer id (variants share their label's id)
   int reported_ = -2;              // answer id last reported (-2: none yet)
   int unknown_run_ = 0;
-  HandShape previous_;
+  ShapeDetail detail_ = ShapeDetail::Full;  // what best_fit needs of a shape (shape_detail_for)
+  Landmarks previous_{};                     // the last usable observation (the paper detector's snapshot)
+  bool has_previous_ = false;
   DecodeEvent current_;
   long long observations_ = 0;
 };
