@@ -63,6 +63,13 @@ constexpr double kOutStraightDeg = 35;
 // Across the palm: the tip has crossed the wrist -> index knuckle line to the ulnar side (over the palm or
 // the fingers); alongside: it stays on the radial side, laid against the index.
 constexpr double kAcrossLateral = 0.0;
+// Tucked under the folded fingers (ASL E: the fingertips rest on it; O: the fingers curve down to meet its
+// tip) rather than on or beside them (a fist: across the middle phalanges, S, or beside the index, A). With
+// the fingers folded the middle phalanges run back from the PIP joints, so a thumb lying on them ends
+// within one middle phalanx of the PIP line: the middle finger's 32 mm over its 95 mm wrist -> knuckle
+// distance is 0.34 (hand-kinematics.md section 1). Further back it is under the fingers.
+constexpr double kTuckedBelowPip = 0.34;
+constexpr double kTuckedScale = 0.1;  // 10 mm, half a finger's width
 constexpr double kThumbLengthScale = 0.2;  // 18 mm, a fingertip's width
 constexpr double kThumbAngleScaleDeg = 15;
 
@@ -104,7 +111,12 @@ void classify(FingerReading& f, double x, const Regions& r, double touching) {
   f.state = FingerState(std::max_element(m.begin(), m.end()) - m.begin());
 }
 
-void read_thumb(ThumbReading& t, const Landmarks& p, bool planar, double thumb_bend_deg) {
+bool folded(FingerState s) {
+  return s == FingerState::HalfCurled || s == FingerState::Hooked || s == FingerState::Curled || s == FingerState::Held;
+}
+
+void read_thumb(ThumbReading& t, const Landmarks& p, bool planar, double thumb_bend_deg,
+                const std::array<FingerReading, kFingers>& fingers) {
   auto xy = [&](int i) { return P2{p[i].x, p[i].y}; };
   const P2 wrist = xy(kWristLandmark), index = xy(chain_landmark(1, 0)), pinky = xy(chain_landmark(4, 0));
   const P2 ray = sub(index, wrist);
@@ -127,12 +139,28 @@ void read_thumb(ThumbReading& t, const Landmarks& p, bool planar, double thumb_b
   const double straight = planar ? 1.0 : below(thumb_bend_deg, kOutStraightDeg, kThumbAngleScaleDeg);
   const double out = std::min({-touching, above(t.angle, kOutAngleDeg, kThumbAngleScaleDeg),
                                above(t.reach, kOutReach, kThumbLengthScale), straight});
+  // Tucked under the folded fingers: with at least three fingers folded, the tip lies further proximal
+  // of their PIP joints (along wrist -> middle knuckle, in units of that length) than kTuckedBelowPip.
+  const P2 axis = sub(xy(chain_landmark(2, 0)), wrist);
+  const double a2 = dot(axis, axis);
+  int count = 0;
+  double pip = 0;
+  for (int f = 1; f < kFingers; ++f)
+    if (folded(fingers[f].state)) {
+      ++count;
+      pip += dot(sub(xy(chain_landmark(f, 1)), wrist), axis);
+    }
+  t.below_pips = count > 0 && a2 > 1e-24 ? (pip / count - dot(sub(tip, wrist), axis)) / a2 : 0;
+  const double tucked = std::min(count >= 3 ? 1.0 : -1.0, above(t.below_pips, kTuckedBelowPip, kTuckedScale));
   const double across = below(t.lateral, kAcrossLateral, kThumbLengthScale);
+  // An if-else chain (out, tucked, touching, across, alongside): each state's margin is its own condition
+  // and the negation of every earlier one, so exactly one is >= 0. Out already excludes touching.
   auto& m = t.margin;
-  m[int(ThumbState::Touching)] = touching;
   m[int(ThumbState::Out)] = out;
-  m[int(ThumbState::Across)] = std::min({-touching, -out, across});
-  m[int(ThumbState::Alongside)] = std::min({-touching, -out, -across});
+  m[int(ThumbState::Tucked)] = std::min(-out, tucked);
+  m[int(ThumbState::Touching)] = std::min({-out, -tucked, touching});
+  m[int(ThumbState::Across)] = std::min({-out, -tucked, -touching, across});
+  m[int(ThumbState::Alongside)] = std::min({-out, -tucked, -touching, -across});
   t.state = ThumbState(std::max_element(m.begin(), m.end()) - m.begin());
 }
 
@@ -176,7 +204,7 @@ StateReading read_states(const Landmarks& p, bool planar, const std::array<std::
                         kFlexScaleDeg}, touching);
     }
   }
-  read_thumb(s.thumb, p, planar, flex_deg[0][1] + flex_deg[0][2]);
+  read_thumb(s.thumb, p, planar, flex_deg[0][1] + flex_deg[0][2], s.fingers);
   s.valid = true;
   return s;
 }

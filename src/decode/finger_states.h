@@ -22,10 +22,11 @@ inline constexpr int kFingerStates = 6;
 inline constexpr std::array<std::string_view, kFingerStates> kFingerStateNames = {
     "straight", "knuckle-bent", "hooked", "half-curled", "curled", "held"};
 
-enum class ThumbState { Out, Alongside, Across, Touching };
-inline constexpr int kThumbStates = 4;
+// Tucked: under the folded fingers (ASL E, O), not on or beside them as in a fist.
+enum class ThumbState { Out, Alongside, Across, Touching, Tucked };
+inline constexpr int kThumbStates = 5;
 inline constexpr std::array<std::string_view, kThumbStates> kThumbStateNames = {"out", "alongside", "across",
-                                                                                "touching"};
+                                                                                "touching", "tucked"};
 
 // The two numbers a finger's state is read from: x = reach, the tip's advance past the knuckle along the
 // metacarpal ray (wrist -> knuckle) in units of that ray's length (2-D: both projected); y = the bend at
@@ -43,6 +44,9 @@ struct FingerReading {
 // to index knuckle, lateral = the tip's signed distance from the wrist -> index knuckle line (+ radial).
 struct ThumbReading {
   double pinch = 0, angle = 0, reach = 0, lateral = 0;
+  // How far the tip lies proximal of the folded fingers' mean PIP joint, along wrist -> middle knuckle in
+  // units of that length (0 when no finger is folded).
+  double below_pips = 0;
   std::array<double, kThumbStates> margin{};
   ThumbState state = ThumbState::Alongside;
 };

@@ -110,8 +110,9 @@ TEST(FingerStates, MarginsTileTheReadings) {
 
 TEST(FingerStates, NonGesturesAreUnknown) {
   // ASL C (all four half-curled, thumb opposed), X (index hooked, others curled), bent B (knuckles at 90,
-  // fingers straight): none is four, five, one or fist. (ASL O is not here: its fingertips end within a
-  // quarter metacarpal of the knuckle line and read curled, so O reads fist; README.)
+  // fingers straight), E (fingers curled onto a thumb tucked across the palm below them): none is four,
+  // five, one or fist. (ASL O is not here: seen onto the palm its thumb tip
+  // meets the fingertips at about the PIP line and it reads fist; README.)
   const DecodingLibrary lib = default_library();
   const FingerPose tuck{20, 50, 40, -25}, curled{85, 100, 67, 0};
   struct Case {
@@ -122,11 +123,21 @@ TEST(FingerStates, NonGesturesAreUnknown) {
   for (const Case& c : {Case{"C", {FingerPose{0, 20, 20, 10}, c_shape, c_shape, c_shape, c_shape}},
                         Case{"X", {tuck, FingerPose{0, 90, 45, 0}, curled, curled, curled}},
                         Case{"bent B", {tuck, FingerPose{90, 0, 0, 0}, FingerPose{90, 0, 0, 0}, FingerPose{90, 0, 0, 0},
-                                        FingerPose{90, 0, 0, 0}}}}) {
+                                        FingerPose{90, 0, 0, 0}}},
+                        Case{"E", {FingerPose{60, 50, 30, -45}, FingerPose{40, 110, 80, 0}, FingerPose{40, 110, 80, 0},
+                                   FingerPose{40, 110, 80, 0}, FingerPose{40, 110, 80, 0}}}}) {
     const BestFit fit = best_fit(lib, hand_shape(pose_landmarks(c.pose)));
     EXPECT_EQ(fit.label, kUnknownGesture) << c.name;
     EXPECT_LE(fit.margin, 0) << c.name;
   }
+  // The thumb of E is tucked under the folded fingers, the render fist's lies on them.
+  const HandShape e = hand_shape(pose_landmarks({FingerPose{60, 50, 30, -45}, FingerPose{40, 110, 80, 0},
+                                                 FingerPose{40, 110, 80, 0}, FingerPose{40, 110, 80, 0},
+                                                 FingerPose{40, 110, 80, 0}}));
+  EXPECT_EQ(int(e.states.thumb.state), int(ThumbState::Tucked)) << "below PIPs " << e.states.thumb.below_pips;
+  EXPECT_GT(e.states.thumb.below_pips, 0.34);
+  const HandShape fist = hand_shape(pose_landmarks({tuck, curled, curled, curled, curled}));
+  EXPECT_NE(int(fist.states.thumb.state), int(ThumbState::Tucked)) << "below PIPs " << fist.states.thumb.below_pips;
 }
 
 TEST(FingerStates, ProjectedHandsDecodeIn2d) {
