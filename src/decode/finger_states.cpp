@@ -63,6 +63,15 @@ constexpr double kOutStraightDeg = 35;
 // Across the palm: the tip has crossed the wrist -> index knuckle line to the ulnar side (over the palm or
 // the fingers); alongside: it stays on the radial side, laid against the index.
 constexpr double kAcrossLateral = 0.0;
+// Index and middle together or apart: fingers side by side are parallel, so their tips are about as far
+// apart as their knuckles (a fingertip is narrower than a knuckle: U and H measure 0.6-0.7) or crossed
+// (R: negative); fingers spread into a V diverge, the tips further apart than the knuckles (2-4). The
+// boundary is parallel fingers, 1, with a quarter of it as scale. Ratios along one direction survive weak
+// perspective, except with the palm edge-on: below a tenth of the index metacarpal the knuckles' spacing
+// is not measurable and nothing is read as together.
+constexpr double kTogetherRatio = 1.0;
+constexpr double kTogetherScale = 0.25;
+constexpr double kKnuckleSpacingMin = 0.1;
 // Tucked under the folded fingers (ASL E: the fingertips rest on it; O: the fingers curve down to meet its
 // tip) rather than on or beside them (a fist: across the middle phalanges, S, or beside the index, A). With
 // the fingers folded the middle phalanges run back from the PIP joints, so a thumb lying on them ends
@@ -203,6 +212,23 @@ StateReading read_states(const Landmarks& p, bool planar, const std::array<std::
       classify(f, f.x, {kFoldedBackReach, kCurledReach, kStraightReach, kStraightBendDeg, kCurledBendDeg, kReachScale,
                         kFlexScaleDeg}, touching);
     }
+  }
+  // Index beside the middle finger (both straight): together, else it stays straight.
+  {
+    FingerReading& index = s.fingers[1];
+    const FingerReading& middle = s.fingers[2];
+    const P2 k = sub(xy(chain_landmark(2, 0)), xy(chain_landmark(1, 0)));
+    const double spacing = length(k);
+    double together = -1;
+    if (spacing > kKnuckleSpacingMin * length(sub(xy(chain_landmark(1, 0)), wrist))) {
+      index.spread_ratio = dot(sub(xy(tip_landmark(2)), xy(tip_landmark(1))), k) / (spacing * spacing);
+      together = std::min(middle.margin[int(FingerState::Straight)],
+                          below(index.spread_ratio, kTogetherRatio, kTogetherScale));
+    }
+    const double straight = index.margin[int(FingerState::Straight)];
+    index.margin[int(FingerState::Straight)] = std::min(straight, -together);
+    index.margin[int(FingerState::Together)] = std::min(straight, together);
+    if (index.state == FingerState::Straight && together >= 0) index.state = FingerState::Together;
   }
   read_thumb(s.thumb, p, planar, flex_deg[0][1] + flex_deg[0][2], s.fingers);
   s.valid = true;

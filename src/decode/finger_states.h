@@ -17,10 +17,12 @@ namespace gt::decode {
 
 // Held: half-curled with its tip at the thumb tip, i.e. held down by the thumb (ASL 6 / W's pinky, a V whose
 // thumb holds the ring and pinky, O's fingers): the thumb, not the finger, stops the curl.
-enum class FingerState { Straight, KnuckleBent, Hooked, HalfCurled, Curled, Held };
-inline constexpr int kFingerStates = 6;
+// Together (the index only): straight, beside a straight middle finger with the tips no further apart than
+// the knuckles (ASL U, H; crossed, R), where a V (two) spreads them.
+enum class FingerState { Straight, KnuckleBent, Hooked, HalfCurled, Curled, Held, Together };
+inline constexpr int kFingerStates = 7;
 inline constexpr std::array<std::string_view, kFingerStates> kFingerStateNames = {
-    "straight", "knuckle-bent", "hooked", "half-curled", "curled", "held"};
+    "straight", "knuckle-bent", "hooked", "half-curled", "curled", "held", "together"};
 
 // Tucked: under the folded fingers (ASL E, O), not on or beside them as in a fist.
 enum class ThumbState { Out, Alongside, Across, Touching, Tucked };
@@ -34,6 +36,9 @@ inline constexpr std::array<std::string_view, kThumbStates> kThumbStateNames = {
 struct FingerReading {
   double x = 0, y = 0;
   double thumb_gap = 0;  // tip to thumb tip, in wrist -> index knuckle units (3-D distance with depth)
+  // Index only: the index -> middle tip offset along the index -> middle knuckle direction, in units of
+  // the knuckles' distance (palm plane or image): about 1 for parallel fingers, < 0 crossed, 2-4 for a V.
+  double spread_ratio = 0;
   std::array<double, kFingerStates> margin{};  // signed, per state; exactly one is >= 0
   FingerState state = FingerState::Straight;
 };

@@ -110,7 +110,8 @@ TEST(FingerStates, MarginsTileTheReadings) {
 
 TEST(FingerStates, NonGesturesAreUnknown) {
   // ASL C (all four half-curled, thumb opposed), X (index hooked, others curled), bent B (knuckles at 90,
-  // fingers straight), E (fingers curled onto a thumb tucked across the palm below them): none is four,
+  // fingers straight), U (index and middle straight side by side, tips closer than the knuckles), E
+  // (fingers curled onto a thumb tucked across the palm below them): none is four, two,
   // five, one or fist. (ASL O is not here: seen onto the palm its thumb tip
   // meets the fingertips at about the PIP line and it reads fist; README.)
   const DecodingLibrary lib = default_library();
@@ -124,6 +125,7 @@ TEST(FingerStates, NonGesturesAreUnknown) {
                         Case{"X", {tuck, FingerPose{0, 90, 45, 0}, curled, curled, curled}},
                         Case{"bent B", {tuck, FingerPose{90, 0, 0, 0}, FingerPose{90, 0, 0, 0}, FingerPose{90, 0, 0, 0},
                                         FingerPose{90, 0, 0, 0}}},
+                        Case{"U", {tuck, FingerPose{0, 0, 0, -12}, FingerPose{0, 0, 0, 10}, curled, curled}},
                         Case{"E", {FingerPose{60, 50, 30, -45}, FingerPose{40, 110, 80, 0}, FingerPose{40, 110, 80, 0},
                                    FingerPose{40, 110, 80, 0}, FingerPose{40, 110, 80, 0}}}}) {
     const BestFit fit = best_fit(lib, hand_shape(pose_landmarks(c.pose)));
