@@ -104,8 +104,10 @@ SetScore score_keypoint_set(const std::string& dir) {
 }  // namespace
 
 TEST(RealHands, KeypointSetsOfManyPeople) {
-  // The 2-D keypoint sets of ../shared/data/gesture-keypoints (README "Accuracy on real hands"): bounds are
-  // the measured figures less 3 points, so a change that loses accuracy on real hands fails here.
+  // The 2-D keypoint sets of ../shared/data/gesture-keypoints (README "Accuracy on real hands"): per set,
+  // bounds are the measured figures less 3 points, so a change that loses accuracy on real hands fails
+  // here. Over all sets, negatives are held to issue 16's target (60 % unknown; measured 64.9 %); gesture
+  // rows to the measurement less 2 points (89.8 %: the 90 % target is not met, README).
   const std::string root = std::string(GT_SHARED_DIR) + "/data/gesture-keypoints";
   if (!std::filesystem::exists(root)) GTEST_SKIP() << "keypoint data sets not present: " << root;
   struct Bound {
@@ -113,9 +115,9 @@ TEST(RealHands, KeypointSetsOfManyPeople) {
     double gestures, negatives;  // minimum % right, minimum % of negatives unknown (-1: none)
   };
   SetScore all;
-  for (const Bound& b : {Bound{"amnxd_8", 86, -1}, Bound{"bubupenguin_6", 89, -1}, Bound{"cfela_asl_digits", 93, 60},
-                         Bound{"guestchoop_5", 90, -1}, Bound{"kelhuynh_asl", 94, 19}, Bound{"ksackvil_trackpad", 77, 49},
-                         Bound{"sesaymb_counting", 58, -1}}) {
+  for (const Bound& b : {Bound{"amnxd_8", 89, -1}, Bound{"bubupenguin_6", 89, -1}, Bound{"cfela_asl_digits", 93, 91},
+                         Bound{"guestchoop_5", 90, -1}, Bound{"kelhuynh_asl", 94, 53}, Bound{"ksackvil_trackpad", 77, 76},
+                         Bound{"sesaymb_counting", 61, -1}}) {
     const std::string dir = root + "/" + b.set;
     if (!std::filesystem::exists(dir + "/keypoint.csv")) continue;
     const SetScore s = score_keypoint_set(dir);
@@ -130,5 +132,7 @@ TEST(RealHands, KeypointSetsOfManyPeople) {
   }
   std::printf("[ all 2-D sets ] %d gesture rows %.1f %% right; %d negatives %.1f %% unknown\n", all.gestures,
               100.0 * all.right / std::max(1, all.gestures), all.negatives, 100.0 * all.unknown / std::max(1, all.negatives));
-  EXPECT_GT(all.gestures, 10000);
+  if (all.gestures < 10000) GTEST_SKIP() << "not every shared keypoint set is present: totals not checked";
+  EXPECT_GE(all.unknown, 0.60 * all.negatives);
+  EXPECT_GE(all.right, 0.878 * all.gestures);
 }
