@@ -26,8 +26,10 @@ struct DetectorSettings {
   // For noisy trackers (issue 16; StreamDecoder): when > 0, completions are read from the answers rather
   // than from joint rates. Every observation is decoded after a median of the last three observations per
   // coordinate (a single outlier frame cannot pass a 3-median), and a gesture is complete once one answer
-  // has held in settle_frames - 1 of the last settle_frames observations and differs from the answer last
-  // reported; unknown must hold for 2 x settle_frames in a row (a moving hand passes through shapes that
+  // has held in settle_frames - 1 of the last settle_frames observations, differs from the answer last
+  // reported, and the hand was still at one of those observations (no digit moved by more than 4 noise
+  // sigmas in 3 observations, the noise read from bone-length spread: stream_decoder.cpp); unknown must
+  // hold, with the hand still, for 2 x settle_frames in a row (a moving hand passes through shapes that
   // are no gesture). 0 = the paper's detector above (joint stops, reversals, speed changes).
   int settle_frames = 0;
 };
