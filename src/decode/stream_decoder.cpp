@@ -51,6 +51,12 @@ StreamDecoder::StreamDecoder(DecodingLibrary lib, DetectorSettings s, ReadingSet
     label_of_.push_back(int(it - labels.begin()));
     if (it == labels.end()) labels.push_back(g.label);
   }
+  labels_ = labels.size();
+  drops_.assign(labels_ * labels_, 0);
+  for (size_t i = 0; i < lib_.gestures.size(); ++i)
+    for (size_t j = 0; j < lib_.gestures.size(); ++j)
+      if (j < lib_.gestures[i].refines.size() && lib_.gestures[i].refines[j] && label_of_[i] != label_of_[j])
+        drops_[size_t(label_of_[i]) * labels_ + size_t(label_of_[j])] = 1;
   if (settings_.settle_frames > 0) {
     answers_.assign(size_t(settings_.settle_frames), -2);
     still_.assign(size_t(settings_.settle_frames), 0);
@@ -148,7 +154,13 @@ std::optional<DecodeEvent> StreamDecoder::observe_settling(const Landmarks& posi
     // other gestures' shapes: fist before thumbs-up, one before L). Unknown: still throughout its 2N run.
     bool seen_still = false;
     for (size_t j = 0; j < w; ++j) seen_still = seen_still || (answers_[j] == id && still_[j]);
-    const bool commit = id >= 0 ? seen_still : unknown_run_ >= 2 * int(w) && still_run_ >= 2 * int(w);
+    // An answer that only drops a condition of the one reported (one after L, fist after thumbs-up, four
+    // after five) is what noise on one digit and the first observations of the next movement look like:
+    // it needs the hand still at two observations in a row, not at one (two is what a hold of four
+    // observations leaves a 3-observation stillness span after the 3-median: exact input still decodes).
+    const bool drop = id >= 0 && reported_ >= 0 && drops_[size_t(reported_) * labels_ + size_t(id)];
+    const bool commit = id >= 0 ? seen_still && (!drop || still_run_ >= 2)
+                                : unknown_run_ >= 2 * int(w) && still_run_ >= 2 * int(w);
     if (settled && commit) cause = CompletionCause::Stop;
   }
   if (cause != CompletionCause::None) {

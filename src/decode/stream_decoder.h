@@ -71,6 +71,8 @@ class StreamDecoder {
   std::vector<char> still_;        // per answer in answers_: the hand was still at that observation
   std::vector<int> answers_;       // ring of answer ids (label index, -1 unknown), settle_frames long
   std::vector<int> label_of_;      // gesture index -> answer id (variants share their label's id)
+  std::vector<char> drops_;        // [a * labels + b]: answer a refines answer b (b asks less of the hand)
+  size_t labels_ = 0;
   int reported_ = -2;              // answer id last reported (-2: none yet)
   int unknown_run_ = 0;
   ShapeDetail detail_ = ShapeDetail::Full;  // what best_fit needs of a shape (shape_detail_for)

@@ -215,11 +215,10 @@ TEST(StreamDecoder, NoisyLandmarksWithSmoothing) {
 TEST(StreamDecoder, TrackerNoiseSettleMode) {
   // Under the TrackerNoise model (correlated jitter, rho 0.8, plus 2 % outlier frames that throw one digit
   // 20 mm), settle mode (5 observations), hold 4, both timings, random hand size, orientation and side per
-  // sequence. Issue 16's targets: 2 mm >= 95 % decoded / <= 2 % wrong, 5 mm 85 % / 5 %; the 1 mm rows are
-  // held to the 2 mm targets. Every row asserts the targets except linear timing at 5 mm, which does not
-  // meet the wrong-rate target (measured 86.8 % / 5.7 %; on seeds 101-106, 79.9 % / 7.7 %): at uniform speed
-  // a finger moving 3 mm per observation under 5 mm correlated jitter is at times indistinguishable from a
-  // still one (README). That row's wrong bound is the measurement, not the target.
+  // sequence. Every cell asserts issue 16's targets: 2 mm >= 95 % decoded / <= 2 % wrong, 5 mm 85 % / 5 %;
+  // the 1 mm cells are held to the 2 mm targets. Measured here: minimum jerk 100 / 0, 100 / 0, 93.0 / 3.3 %;
+  // linear 98.4 / 0, 98.7 / 0.1, 88.0 / 4.7 % (README: on seeds 101-106, whose hands are smaller on
+  // average, linear 5 mm is 80.7 / 7.0 %).
   DetectorSettings settle;
   settle.settle_frames = 5;
   struct Case {
@@ -229,7 +228,7 @@ TEST(StreamDecoder, TrackerNoiseSettleMode) {
   };
   for (const Case& c : {Case{1, Timing::MinimumJerk, 0.95, 0.02}, Case{2, Timing::MinimumJerk, 0.95, 0.02},
                         Case{5, Timing::MinimumJerk, 0.85, 0.05}, Case{1, Timing::Linear, 0.95, 0.02},
-                        Case{2, Timing::Linear, 0.95, 0.02}, Case{5, Timing::Linear, 0.85, 0.06}}) {
+                        Case{2, Timing::Linear, 0.95, 0.02}, Case{5, Timing::Linear, 0.85, 0.05}}) {
     TrackerNoise noise;
     noise.sigma_mm = c.sigma_mm;
     SequenceResult total;
