@@ -191,8 +191,8 @@ void add_decode_command(CLI::App& app, int& exit_code) {
                   "the input's up direction for orientation conditions: +x..-z or none (default -y for wide "
                   "image rows, +y for the long motion CSV)");
   cmd->add_option("--settle", opt->detector.settle_frames,
-                  "noisy trackers: a gesture is complete once its answer holds this many rows (0 = the paper's "
-                  "joint-rate detector)")->capture_default_str();
+                  "noisy trackers: a gesture is complete once its answer holds this many rows with the hand still "
+                  "(0 = the paper's joint-rate detector)")->capture_default_str();
   cmd->callback([opt, &exit_code]() {
     if (opt->detector.settle_frames < 0 || opt->detector.settle_frames > 1000)
       throw InputError("", "--settle", "expected 0..1000 rows");
