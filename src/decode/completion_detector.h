@@ -23,13 +23,25 @@ struct DetectorSettings {
   // of all joint rates below this fraction of its peak since the last snapshot), so a noise-only joint
   // cannot snapshot a hand in mid-motion. 0 = off (the paper's rule as written; exact input).
   double quiet_fraction = 0.0;
+  // For noisy trackers (issue 16; StreamDecoder): when > 0, completions are read from the answers rather
+  // than from joint rates. Every observation is decoded after a median of the last three observations per
+  // coordinate (a single outlier frame cannot pass a 3-median), and a gesture is complete once one answer
+  // has held in settle_frames - 1 of the last settle_frames observations, differs from the answer last
+  // reported, and the hand was still at one of those observations (no digit moved by more than 4 noise
+  // sigmas in 3 observations, the noise read from bone-length spread: stream_decoder.cpp); unknown must
+  // hold, with the hand still, for 2 x settle_frames in a row (a moving hand passes through shapes that
+  // are no gesture). 0 = the paper's detector above (joint stops, reversals, speed changes).
+  int settle_frames = 0;
 };
 
 // Stop: a joint stopped. Reversal: a joint reversed direction. SpeedChange: a joint moving at a steady rate
 // changed rate abruptly (by over 10 %) while still moving the same way, or a joint started while others
 // moved steadily: with the paper's linear timing this is a gesture boundary that neither stops nor
 // reverses any joint (e.g. four -> OK -> call: every moving joint carries on, the others start).
-enum class CompletionCause { None, Stop, Reversal, SpeedChange };
+// Start: the first observation (issue 16). Before anything moves, the hand shown is a gesture already: the
+// paper's Fig. 1 labels the hand it shows, and a counting demo that opens on a held fist shows "fist" from
+// its first frame. If the hand is in fact mid-movement, the next completion replaces the label.
+enum class CompletionCause { None, Stop, Reversal, SpeedChange, Start };
 
 class CompletionDetector {
  public:
