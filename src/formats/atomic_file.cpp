@@ -2,6 +2,8 @@
 // temporaries left by interrupted runs (DESIGN.md "Errors").
 #include "formats/atomic_file.h"
 
+#include "common/input_error.h"
+
 #include <cerrno>
 #include <csignal>
 #include <cstring>
@@ -115,6 +117,8 @@ void write_file_atomically(const fs::path& final_path, const std::function<void(
   if (fs::exists(final_path, ec) && !fs::is_regular_file(final_path, ec) && !fs::is_directory(final_path, ec)) {
     try {
       write_temp(final_path);
+    } catch (const InputError&) {
+      throw;  // bad input found while writing: the input's error, not a write failure
     } catch (const std::exception& e) {
       std::string what = e.what();
       if (const auto nl = what.find('\n'); nl != std::string::npos) what.resize(nl);
@@ -128,6 +132,9 @@ void write_file_atomically(const fs::path& final_path, const std::function<void(
     if (!fs::is_regular_file(temp, ec)) throw std::runtime_error("the writer produced no file");
     fsync_path(temp, false);
     fs::rename(temp, final_path);  // atomic replace within one file system
+  } catch (const InputError&) {
+    fs::remove(temp, ec);
+    throw;  // bad input found while writing: the input's error, not a write failure
   } catch (const std::exception& e) {
     fs::remove(temp, ec);
     std::string what = e.what();

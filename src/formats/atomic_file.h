@@ -15,7 +15,8 @@ std::filesystem::path temp_path_for(const std::filesystem::path& final_path);
 
 // Calls write_temp(temp_path) to produce the file's content at the temporary name, then fsyncs the
 // file, renames it to final_path and fsyncs the folder. If write_temp throws, or any step fails, the
-// temporary file is removed and std::runtime_error is thrown with one line naming final_path
+// temporary file is removed and std::runtime_error is thrown with one line naming final_path (an
+// InputError from write_temp, bad input met while writing, passes through unchanged)
 // (the final name is then either absent or the previous complete version). An existing final_path
 // that is neither a regular file nor a folder (a device such as /dev/stdout, a FIFO) is written in place.
 void write_file_atomically(const std::filesystem::path& final_path,

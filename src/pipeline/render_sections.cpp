@@ -5,6 +5,7 @@
 
 #include "common/input_error.h"
 #include "common/math.h"
+#include "common/printable.h"
 
 #include <cmath>
 #include <filesystem>
@@ -45,8 +46,8 @@ void parse_camera(const Value& v, render::CameraDesc& c) {
   if (gltf) {
     for (const auto* k : {&pos, &look, &up, &fov})
       if (*k)
-        (*k)->fail("\"" + (*k)->pointer().substr(j.pointer().size() + 1) +
-                   "\" cannot be combined with \"gltf_camera\" (allowed with it: f_stop, focus_m)");
+        (*k)->fail(quote((*k)->pointer().substr(j.pointer().size() + 1)) +
+                   " cannot be combined with \"gltf_camera\" (allowed with it: f_stop, focus_m)");
     c.gltf_camera = gltf->string();
     if (c.gltf_camera.empty()) gltf->fail("expected a glTF camera name");
   }

@@ -39,7 +39,7 @@ LIB="$dir/lib.json" check "$dir/ragged.csv" "lib.json: /gestures/0/essential/toe
 check "$dir/ragged.csv" "--aspect" --aspect 16/0
 check "$dir/word2d.csv" "word2d.csv: line 2: column y20: expected a number"
 check "$dir/ragged2d.csv" "ragged2d.csv: line 2: expected 43 columns, got 44"
-LIB="$dir/state.json" check "$dir/ragged.csv" "state.json: /gestures/0/essential/index/state: unknown state 'bent'"
+LIB="$dir/state.json" check "$dir/ragged.csv" "state.json: /gestures/0/essential/index/state: unknown state \"bent\""
 LIB="$dir/pointing.json" check "$dir/ragged.csv" "pointing.json: /gestures/0/essential/thumb/pointing: expected"
 LIB="$dir/label.json" check "$dir/ragged.csv" "label.json: /gestures/0/label:"
 check "$dir/ragged.csv" "--up: expected +x" --up sideways

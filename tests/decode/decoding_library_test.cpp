@@ -61,10 +61,10 @@ TEST(DecodingLibrary, StableWithinCountAndGroupsIndexed) {
   EXPECT_FALSE(lib.gestures[1].fingers[1]->flex[1].has_value());  // null = joint free
 }
 
-TEST(DecodingLibrary, RejectsMalformedJson) { expect_error(R"({"gestures": [)", "/", "malformed JSON"); }
+TEST(DecodingLibrary, RejectsMalformedJson) { expect_error(R"({"gestures": [)", "line 1 column 15", "invalid JSON"); }
 
 TEST(DecodingLibrary, RejectsMissingGestures) {
-  expect_error(R"({"gesture": []})", "/gesture", "unknown field");
+  expect_error(R"({"gesture": []})", "/gesture", "unknown key \"gesture\" (allowed: description, gestures)");
   expect_error(R"({"gestures": []})", "/gestures", "non-empty array");
   expect_error(R"([1, 2])", "/", "JSON object");
 }
@@ -76,7 +76,7 @@ TEST(DecodingLibrary, RejectsUnknownFinger) {
 
 TEST(DecodingLibrary, RejectsUnknownField) {
   expect_error(one_gesture(R"({"name": "x", "tolerance_deg": 10, "essential": {"index": {"curls": 0}}})"),
-               "/gestures/0/essential/index/curls", "unknown field");
+               "/gestures/0/essential/index/curls", "unknown key \"curls\"");
 }
 
 TEST(DecodingLibrary, RejectsWrongArity) {
@@ -88,11 +88,11 @@ TEST(DecodingLibrary, RejectsNonNumbersAndOutOfRange) {
   expect_error(one_gesture(R"({"name": "x", "tolerance_deg": 10, "essential": {"index": {"curl_deg": "NaN"}}})"),
                "/gestures/0/essential/index/curl_deg", "expected a number");
   expect_error(one_gesture(R"({"name": "x", "tolerance_deg": 10, "essential": {"index": {"flex_deg": [0, 400, 0]}}})"),
-               "/gestures/0/essential/index/flex_deg/1", "out of range");
+               "/gestures/0/essential/index/flex_deg/1", "expected a number in [-180, 180] deg, got 400");
   expect_error(one_gesture(R"({"name": "x", "tolerance_deg": -1, "essential": {"index": {"curl_deg": 0}}})"),
-               "/gestures/0/tolerance_deg", "out of range");
+               "/gestures/0/tolerance_deg", "expected a number in [1e-06, 360] deg, got -1");
   expect_error(one_gesture(R"({"name": "x", "tolerance_deg": 1e999, "essential": {"index": {"curl_deg": 0}}})"),
-               "/", "malformed JSON");  // nlohmann rejects the overflow while parsing
+               "line 1 column 46", "invalid JSON");  // nlohmann rejects the overflow while parsing
   expect_error(one_gesture(R"({"name": "x", "tolerance_deg": 10, "essential": {"pinky": {"gap_deg": 10}}})"),
                "/gestures/0/essential/pinky/gap_deg", "no neighbour");
 }
@@ -151,7 +151,7 @@ TEST(DecodingLibrary, RefinesIsStructural) {
 
 TEST(DecodingLibrary, RejectsBadStatePointingAndLabel) {
   expect_error(one_gesture(R"({"name": "x", "tolerance_deg": 10, "essential": {"index": {"state": "bent"}}})"),
-               "/gestures/0/essential/index/state", "unknown state 'bent'");
+               "/gestures/0/essential/index/state", "unknown state \"bent\"");
   expect_error(one_gesture(R"({"name": "x", "tolerance_deg": 10, "essential": {"thumb": {"state": "straight"}}})"),
                "/gestures/0/essential/thumb/state", "expected one of: out, alongside, across, touching");
   expect_error(one_gesture(R"({"name": "x", "tolerance_deg": 10, "essential": {"index": {"state": []}}})"),
@@ -165,7 +165,7 @@ TEST(DecodingLibrary, RejectsBadStatePointingAndLabel) {
                "/gestures/0/essential/index/pointing_tolerance_deg", "without \"pointing\"");
   expect_error(one_gesture(R"({"name": "x", "tolerance_deg": 10,
                                "essential": {"index": {"pointing": "up", "pointing_tolerance_deg": 120}}})"),
-               "/gestures/0/essential/index/pointing_tolerance_deg", "out of range");
+               "/gestures/0/essential/index/pointing_tolerance_deg", "expected a number in [1, 90] deg, got 120");
   expect_error(one_gesture(R"({"name": "x", "label": "unknown", "tolerance_deg": 10, "essential": {"index": {"state": "curled"}}})"),
                "/gestures/0/label", "no-match answer");
   expect_error(one_gesture(R"({"name": "x", "label": 5, "tolerance_deg": 10, "essential": {"index": {"state": "curled"}}})"),
