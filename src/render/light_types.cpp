@@ -4,6 +4,7 @@
 
 #include "common/math.h"
 #include "render/material.h"
+#include "render/spherical_rectangle.h"
 #include "render/spherical_triangle.h"
 
 #include <algorithm>
@@ -202,22 +203,101 @@ Imath::V3f TriangleLight::emitted(const TracingScene& scene, int instance, const
   return s.emission;
 }
 
+bool RectangleLight::is_rectangle(const Mesh& m) {
+  if (m.positions.size() != 4 || m.indices.size() != 6) return false;
+  const uint32_t a = m.indices[0], b = m.indices[1], c = m.indices[2], d = m.indices[5];
+  if (m.indices[3] != a || m.indices[4] != c || a == b || b == c || c == d || d == a || b == d) return false;
+  const Imath::V3f ex = m.positions[b] - m.positions[a], ey = m.positions[d] - m.positions[a];
+  const float scale = std::max(ex.length(), ey.length());
+  if (!(scale > 0)) return false;
+  const Imath::V3f opposite = m.positions[a] + ex + ey - m.positions[c];
+  return opposite.length() <= 1e-5f * scale && std::abs(ex.dot(ey)) <= 1e-5f * ex.length() * ey.length();
+}
+
+void RectangleLight::update(const TracingScene& scene) {
+  Imath::V3f t0[3], t1[3];
+  scene.triangle_vertices(instance_, 0, 0.5f, t0);  // (a, b, c)
+  scene.triangle_vertices(instance_, 1, 0.5f, t1);  // (a, c, d)
+  corner_ = t0[0];
+  ex_ = t0[1] - t0[0];
+  ey_ = t1[2] - t0[0];
+  const Imath::V3f c = ex_.cross(ey_);
+  area_ = c.length();
+  ng_ = area_ > 0 ? c / area_ : Imath::V3f(0, 0, 1);
+  rectangular_ = std::abs(ex_.dot(ey_)) <= 1e-4f * ex_.length() * ey_.length();
+}
+
+float RectangleLight::power(const TracingScene& scene) const {
+  const Material& m = material_of(scene.geometry(), instance_);
+  return kPi * luminance(m.emissive_factor) * m.emissive_strength * area_ * (m.double_sided ? 2.0f : 1.0f);
+}
+
+std::optional<LightSample> RectangleLight::sample(const TracingScene& scene, const Imath::V3f& p, const Imath::V2f& u,
+                                                  float pmf) const {
+  if (!(area_ > 0)) return std::nullopt;
+  const SphericalRectangle sr = rectangular_ ? spherical_rectangle(p, corner_, ex_, ey_) : SphericalRectangle{};
+  SurfacePoint sp;
+  sp.p = sr.usable ? sample_spherical_rectangle(sr, u) : corner_ + ex_ * u.x + ey_ * u.y;
+  sp.ng = ng_;
+  const Imath::V3f d = sp.p - p;
+  const float d2 = d.length2();
+  if (!(d2 > 0)) return std::nullopt;
+  const float dist = std::sqrt(d2);
+  LightSample s;
+  s.wi = d / dist;
+  s.distance = dist;
+  const float cos_l = std::abs(ng_.dot(s.wi));
+  if (!(cos_l > 0)) return std::nullopt;
+  s.radiance = TriangleLight::emitted(scene, instance_, sp, -s.wi);
+  s.pdf = sr.usable ? pmf / sr.solid_angle : pmf * d2 / (area_ * cos_l);
+  if (!(s.radiance.x > 0 || s.radiance.y > 0 || s.radiance.z > 0)) return std::nullopt;
+  return s;
+}
+
+float RectangleLight::pdf(const Imath::V3f& from, const SurfacePoint& sp, float pmf) const {
+  const SphericalRectangle sr = rectangular_ ? spherical_rectangle(from, corner_, ex_, ey_) : SphericalRectangle{};
+  if (sr.usable) return pmf / sr.solid_angle;
+  const Imath::V3f d = sp.p - from;
+  const float d2 = d.length2();
+  const float cos_l = std::abs(ng_.dot(d)) / std::sqrt(d2);
+  if (!(cos_l > 0) || !(area_ > 0)) return 0.0f;
+  return pmf * d2 / (area_ * cos_l);
+}
+
 float EnvironmentLight::power(float scene_radius) const {
   return kPiF * kPiF * scene_radius * scene_radius * env_->mean_luminance();
 }
 
-std::optional<LightSample> EnvironmentLight::sample(const Imath::V2f& u, float pmf) const {
+std::optional<LightSample> EnvironmentLight::sample(const Imath::V3f& n, const Imath::V2f& u, float pmf) const {
+  LightSample s;
+  s.distance = kInf;
+  if (env_->is_constant()) {
+    // Cosine about n in an orthonormal basis (Duff et al. 2017).
+    const float sign = std::copysign(1.0f, n.z);
+    const float a = -1.0f / (sign + n.z);
+    const float b = n.x * n.y * a;
+    const Imath::V3f t(1.0f + sign * n.x * n.x * a, sign * b, -sign * n.x), bt(b, sign + n.y * n.y * a, -n.y);
+    const float r = std::sqrt(u.x), phi = 2.0f * kPi * u.y;
+    const float z = std::sqrt(std::max(0.0f, 1.0f - u.x));
+    s.wi = (t * (r * std::cos(phi)) + bt * (r * std::sin(phi)) + n * z).normalized();
+    const float pdf = z / kPi;
+    if (!(pdf > 0)) return std::nullopt;
+    s.radiance = env_->eval(s.wi);
+    s.pdf = pdf * pmf;
+    return s;
+  }
   const EnvironmentSample e = env_->sample(u);
   if (!(e.pdf > 0)) return std::nullopt;
-  LightSample s;
   s.radiance = e.radiance;
   s.wi = e.dir;
-  s.distance = kInf;
   s.pdf = e.pdf * pmf;
   return s;
 }
 
-float EnvironmentLight::pdf(const Imath::V3f& dir) const { return env_->pdf(dir); }
+float EnvironmentLight::pdf(const Imath::V3f& n, const Imath::V3f& dir) const {
+  if (env_->is_constant()) return std::max(0.0f, n.dot(dir)) / kPi;
+  return env_->pdf(dir);
+}
 
 Light make_punctual_light(const PunctualLight& desc) {
   switch (desc.type) {

@@ -94,7 +94,35 @@ class TriangleLight {
   bool world_valid_ = false;
 };
 
-// The environment (constant or a lat-long map) as a light.
+// An emissive quad (two triangles sharing a diagonal, forming a rectangle: area lights, the studio rig's
+// lights, quads in glTF files) of a still, untextured emitter, sampled as one light: uniformly in solid
+// angle (render/spherical_rectangle.h) where usable, else uniformly by area.
+class RectangleLight {
+ public:
+  RectangleLight(int instance) : instance_(instance) {}
+  int instance() const { return instance_; }
+  // Is mesh `mesh` a rectangle in its own space (4 vertices, indices {a, b, c, a, c, d})?
+  static bool is_rectangle(const Mesh& mesh);
+  // The world corner and edges after the scene's transforms changed (a shear makes it a parallelogram:
+  // then area sampling).
+  void update(const TracingScene& scene);
+  float power(const TracingScene& scene) const;
+  std::optional<LightSample> sample(const TracingScene& scene, const Imath::V3f& p, const Imath::V2f& u,
+                                    float pmf) const;
+  float pdf(const Imath::V3f& from, const SurfacePoint& sp, float pmf) const;
+
+ private:
+  int instance_;
+  Imath::V3f corner_{0, 0, 0}, ex_{1, 0, 0}, ey_{0, 1, 0};
+  Imath::V3f ng_{0, 0, 1};  // unit, by the first triangle's winding
+  float area_ = 0;
+  bool rectangular_ = false;  // edges perpendicular in world space
+};
+
+// The environment (constant or a lat-long map) as a light. A map is importance-sampled by its luminance
+// (render/environment.h). A constant environment is sampled by the cosine about the shading normal n:
+// that is the product of its (constant) radiance and the receiver's cosine, the ideal density for a
+// diffuse surface, where uniform sphere samples would get MIS weights near zero against the BSDF's.
 class EnvironmentLight {
  public:
   explicit EnvironmentLight(const Environment& environment) : env_(&environment) {}
@@ -102,14 +130,15 @@ class EnvironmentLight {
   // 4 pi^2 r^2 L: in studio scenes most of the environment is hidden by the backdrop, and this only
   // steers variance.
   float power(float scene_radius) const;
-  std::optional<LightSample> sample(const Imath::V2f& u, float pmf) const;
-  float pdf(const Imath::V3f& dir) const;
+  std::optional<LightSample> sample(const Imath::V3f& n, const Imath::V2f& u, float pmf) const;
+  // The density of sample() from a point with shading normal n toward dir.
+  float pdf(const Imath::V3f& n, const Imath::V3f& dir) const;
 
  private:
   const Environment* env_;
 };
 
-using Light = std::variant<PointLight, SpotLight, DirectionalLight, TriangleLight, EnvironmentLight>;
+using Light = std::variant<PointLight, SpotLight, DirectionalLight, TriangleLight, RectangleLight, EnvironmentLight>;
 
 // The light for a punctual description.
 Light make_punctual_light(const PunctualLight& desc);

@@ -18,6 +18,7 @@ LightSet::LightSet(const TracingScene& scene, const std::vector<PunctualLight>& 
     lights_.push_back(make_punctual_light(l));
   }
   tri_base_.assign(g.instances.size(), -1);
+  rect_.assign(g.instances.size(), 0);
   inst_group_.assign(g.instances.size(), -1);
   for (size_t i = 0; i < g.instances.size(); ++i) {
     const Mesh& mesh = g.meshes[g.instances[i].mesh];
@@ -30,6 +31,14 @@ LightSet::LightSet(const TracingScene& scene, const std::vector<PunctualLight>& 
     const int first = static_cast<int>(lights_.size());
     tri_base_[i] = first;
     inst_group_[i] = static_cast<int>(groups_.size());
+    // A still quad of constant emission is one rectangle light; anything else one light per triangle.
+    const bool textured = m >= 0 && m < static_cast<int>(g.materials.size()) && g.materials[m].emissive_texture >= 0;
+    if (g.instances[i].joint < 0 && !textured && RectangleLight::is_rectangle(mesh)) {
+      rect_[i] = 1;
+      groups_.push_back(Group{first, first + 1, {}});
+      lights_.emplace_back(RectangleLight(static_cast<int>(i)));
+      continue;
+    }
     groups_.push_back(Group{first, first + static_cast<int>(tris), {}});
     for (unsigned t = 0; t < tris; ++t) lights_.emplace_back(TriangleLight(static_cast<int>(i), t));
   }
@@ -37,10 +46,7 @@ LightSet::LightSet(const TracingScene& scene, const std::vector<PunctualLight>& 
     env_index_ = static_cast<int>(lights_.size());
     lights_.emplace_back(EnvironmentLight(environment_));
   }
-  // A constant environment is left to BSDF sampling when splitting: uniform sphere samples of it would
-  // get MIS weights near zero against any cosine or glossy lobe, one wasted shadow ray per vertex.
-  env_split_ = env_index_ >= 0 && !environment_.is_constant();
-  if (env_split_) groups_.push_back(Group{env_index_, env_index_ + 1, {}});
+  if (env_index_ >= 0) groups_.push_back(Group{env_index_, env_index_ + 1, {}});
   update();
 }
 
@@ -49,7 +55,7 @@ float LightSet::power(const Light& light) const {
       [&](const auto& l) -> float {
         using T = std::decay_t<decltype(l)>;
         if constexpr (std::is_same_v<T, PointLight> || std::is_same_v<T, SpotLight>) return l.power();
-        else if constexpr (std::is_same_v<T, TriangleLight>) return l.power(scene_);
+        else if constexpr (std::is_same_v<T, TriangleLight> || std::is_same_v<T, RectangleLight>) return l.power(scene_);
         else return l.power(scene_radius_);
       },
       light);
@@ -61,6 +67,7 @@ void LightSet::update() {
   std::vector<float> powers(lights_.size(), 0.0f);
   for (size_t k = 0; k < lights_.size(); ++k) {
     if (auto* t = std::get_if<TriangleLight>(&lights_[k])) t->update(scene_);
+    if (auto* r = std::get_if<RectangleLight>(&lights_[k])) r->update(scene_);
     powers[k] = power(lights_[k]);
   }
   select_ = Distribution1D(powers);
@@ -68,21 +75,23 @@ void LightSet::update() {
     gr.within = Distribution1D(std::vector<float>(powers.begin() + gr.first, powers.begin() + gr.end));
 }
 
-std::optional<LightSample> LightSet::sample_group(int gi, const Imath::V3f& p, const Imath::V2f& u, float time) const {
+std::optional<LightSample> LightSet::sample_group(int gi, const Imath::V3f& p, const Imath::V3f& n,
+                                                  const Imath::V2f& u, float time) const {
   const Group& gr = groups_[gi];
-  if (gr.end - gr.first == 1) return sample_chosen(gr.first, 1.0f, p, u, time);
+  if (gr.end - gr.first == 1) return sample_chosen(gr.first, 1.0f, p, n, u, time);
   const Distribution1D::Discrete d = gr.within.sample_discrete(u.x);
-  return sample_chosen(gr.first + d.index, d.pmf, p, Imath::V2f(d.remapped, u.y), time);
+  return sample_chosen(gr.first + d.index, d.pmf, p, n, Imath::V2f(d.remapped, u.y), time);
 }
 
-std::optional<LightSample> LightSet::sample(const Imath::V3f& p, const Imath::V2f& u, float time) const {
+std::optional<LightSample> LightSet::sample(const Imath::V3f& p, const Imath::V3f& n, const Imath::V2f& u,
+                                            float time) const {
   if (lights_.empty()) return std::nullopt;
   const Distribution1D::Discrete d = select_.sample_discrete(u.x);
-  return sample_chosen(d.index, d.pmf, p, Imath::V2f(d.remapped, u.y), time);
+  return sample_chosen(d.index, d.pmf, p, n, Imath::V2f(d.remapped, u.y), time);
 }
 
-std::optional<LightSample> LightSet::sample_chosen(int k, float pmf, const Imath::V3f& p, const Imath::V2f& u,
-                                                   float time) const {
+std::optional<LightSample> LightSet::sample_chosen(int k, float pmf, const Imath::V3f& p, const Imath::V3f& n,
+                                                   const Imath::V2f& u, float time) const {
   if (!(pmf > 0)) return std::nullopt;
   return std::visit(
       [&](const auto& l) -> std::optional<LightSample> {
@@ -90,7 +99,8 @@ std::optional<LightSample> LightSet::sample_chosen(int k, float pmf, const Imath
         if constexpr (std::is_same_v<T, PointLight> || std::is_same_v<T, SpotLight>) return l.sample(p, pmf);
         else if constexpr (std::is_same_v<T, DirectionalLight>) return l.sample(pmf);
         else if constexpr (std::is_same_v<T, TriangleLight>) return l.sample(scene_, p, u, time, pmf);
-        else return l.sample(u, pmf);
+        else if constexpr (std::is_same_v<T, RectangleLight>) return l.sample(scene_, p, u, pmf);
+        else return l.sample(n, u, pmf);
       },
       lights_[k]);
 }
@@ -103,16 +113,20 @@ float LightSet::pdf_emitter(int inst, unsigned prim, const Imath::V3f& from, con
                             bool split) const {
   const int base = tri_base_[inst];
   if (base < 0) return 0.0f;
+  if (rect_[inst]) {
+    const float pmf = split ? 1.0f : select_.pmf(base);
+    return std::get<RectangleLight>(lights_[base]).pdf(from, sp, pmf);
+  }
   const float pmf = split ? groups_[inst_group_[inst]].within.pmf(static_cast<int>(prim))
                           : select_.pmf(base + static_cast<int>(prim));
   return std::get<TriangleLight>(lights_[base + static_cast<int>(prim)]).pdf(scene_, from, sp, time, pmf);
 }
 
-float LightSet::pdf_environment(const Imath::V3f& dir, bool split) const {
+float LightSet::pdf_environment(const Imath::V3f& n, const Imath::V3f& dir, bool split) const {
   if (env_index_ < 0) return 0.0f;
   const auto& env = std::get<EnvironmentLight>(lights_[env_index_]);
-  if (split) return env_split_ ? env.pdf(dir) : 0.0f;
-  return select_.pmf(env_index_) * env.pdf(dir);
+  if (split) return env.pdf(n, dir);
+  return select_.pmf(env_index_) * env.pdf(n, dir);
 }
 
 }  // namespace gt::render

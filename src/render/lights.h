@@ -28,7 +28,8 @@ class LightSet {
   // One light picked by power from one 2-D point: u.x picks the light and, rescaled within the light's
   // share, becomes the first coordinate of the point on it (as Cycles does), keeping each light's samples
   // stratified.
-  std::optional<LightSample> sample(const Imath::V3f& p, const Imath::V2f& u, float time) const;
+  // n: the shading normal at p (a constant environment is sampled by the cosine about it).
+  std::optional<LightSample> sample(const Imath::V3f& p, const Imath::V3f& n, const Imath::V2f& u, float time) const;
 
   // Light splitting (Arnold's "sample every light"; Cycles 2.x branched path tracing): with few lights,
   // next-event estimation can take one sample of every light group -- each punctual light, each emissive
@@ -39,7 +40,8 @@ class LightSet {
   static constexpr int kMaxSplitGroups = 8;
   int split_groups() const { return static_cast<int>(groups_.size()) <= kMaxSplitGroups ? static_cast<int>(groups_.size()) : 0; }
   // One sample of light group g (its pdf without any selection between groups).
-  std::optional<LightSample> sample_group(int g, const Imath::V3f& p, const Imath::V2f& u, float time) const;
+  std::optional<LightSample> sample_group(int g, const Imath::V3f& p, const Imath::V3f& n, const Imath::V2f& u,
+                                          float time) const;
 
   // Is instance inst an emitter? (its mesh has an emissive material)
   bool is_emitter(int inst) const { return tri_base_[inst] >= 0; }
@@ -49,20 +51,21 @@ class LightSet {
   // would have chosen this emitter point.
   float pdf_emitter(int inst, unsigned prim, const Imath::V3f& from, const SurfacePoint& sp, float time,
                     bool split = false) const;
-  // Solid-angle pdf with which sample() (split: sample_group()) would have chosen direction dir toward
-  // the environment.
-  float pdf_environment(const Imath::V3f& dir, bool split = false) const;
+  // Solid-angle pdf with which sample() (split: sample_group()) from a point with shading normal n would
+  // have chosen direction dir toward the environment.
+  float pdf_environment(const Imath::V3f& n, const Imath::V3f& dir, bool split = false) const;
 
  private:
   // Light k, chosen with probability pmf, sampled at u from point p.
-  std::optional<LightSample> sample_chosen(int k, float pmf, const Imath::V3f& p, const Imath::V2f& u,
-                                           float time) const;
+  std::optional<LightSample> sample_chosen(int k, float pmf, const Imath::V3f& p, const Imath::V3f& n,
+                                           const Imath::V2f& u, float time) const;
   float power(const Light& light) const;
 
   const TracingScene& scene_;
   const Environment& environment_;
   std::vector<Light> lights_;     // punctual lights, then triangle lights (by instance), then the environment
-  std::vector<int> tri_base_;     // per instance: index of its first triangle light, -1 none
+  std::vector<int> tri_base_;     // per instance: index of its first triangle light (or its rectangle), -1 none
+  std::vector<char> rect_;        // per instance: lit by one RectangleLight instead of triangle lights
   int env_index_ = -1;
   float scene_radius_ = 1.0f;
   Distribution1D select_;
@@ -72,7 +75,6 @@ class LightSet {
   };
   std::vector<Group> groups_;
   std::vector<int> inst_group_;  // per instance: its group, -1 if not an emitter
-  bool env_split_ = false;       // the environment is a split group (an environment map)
 };
 
 }  // namespace gt::render

@@ -41,7 +41,7 @@ struct RenderSettings {
   float clamp = 0.0f;          // max per-sample radiance component of indirect light; 0 = off
   bool transparent = false;    // background alpha 0 and rgb 0 (environment still lights the scene)
   MaterialOverride material_override = MaterialOverride::kNone;
-  int rr_start_depth = 3;      // Russian roulette from this path depth on
+  int rr_start_depth = 8;      // Russian roulette from this path depth on (= the default max_depth: off unless a scene asks for longer paths; on the environment preset roulette from depth 3 cost 0.0803 -> 0.0729 rel. RMSE at 16 spp for no time saved)
   // Next-event estimation: true samples every light group at every vertex when there are at most 8
   // (LightSet::split_groups; Arnold's practice), false picks one light by power (pbrt-v4, Cycles).
   // On the Cycles benchmark "all" gives 16-spp error 0.045 instead of 0.074 for ~25% more time.

@@ -1,0 +1,30 @@
+// Uniform solid-angle sampling of a rectangle seen from a point (Urena, Fajardo, King, "An Area-Preserving
+// Parametrization for Spherical Rectangles", EGSR 2013): one set-up for the whole quad light, where
+// sampling its two triangles by solid angle needs two set-ups and a choice between them whose
+// probability (by area) is not proportional to what each triangle subtends, a source of noise.
+#pragma once
+
+#include <Imath/ImathVec.h>
+
+namespace gt::render {
+
+// Below this solid angle the construction loses float precision (a far or tiny light): sample by area.
+inline constexpr float kMinSphericalRectangle = 3.0e-4f;
+
+struct SphericalRectangle {
+  Imath::V3f o, x, y, z;    // the point, and the local frame: x, y along the edges, z toward the point's side
+  float x0 = 0, y0 = 0, z0 = 0, x1 = 0, y1 = 0;  // the rectangle in that frame (z0 < 0)
+  float b0 = 0, b1 = 0, k = 0;
+  float solid_angle = 0;
+  bool usable = false;      // solid angle >= kMinSphericalRectangle and the point not in the plane
+};
+
+// The rectangle corner + [0, 1] ex + [0, 1] ey (ex perpendicular to ey) seen from p.
+SphericalRectangle spherical_rectangle(const Imath::V3f& p, const Imath::V3f& corner, const Imath::V3f& ex,
+                                       const Imath::V3f& ey);
+
+// The point of the rectangle seen along a direction uniformly distributed over its solid angle, u in
+// [0, 1)^2. Requires r.usable.
+Imath::V3f sample_spherical_rectangle(const SphericalRectangle& r, const Imath::V2f& u);
+
+}  // namespace gt::render
