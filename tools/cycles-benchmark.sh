@@ -7,10 +7,14 @@
 # metrics, mean over the key frames): fixed spp (--eq-mode fixed, default) or adaptive sampling at the
 # largest noise threshold (--eq-mode adaptive), timed over the whole sequence. Prints Markdown tables;
 # raw numbers in OUT/results.json. Usage:
-#   tools/cycles-benchmark.sh [--build DIR] [--out DIR] [--scene FILE] [--spp N] [--frames 1-24]
+#   tools/cycles-benchmark.sh [--build DIR] [--out DIR] [--preset NAME | --scene FILE] [--spp N] [--frames 1-24]
 #                             [--ref-frames 1,12] [--ref-factor 16] [--threads 2] [--resolution 640x480]
 #                             [--eq-spp 16 (0 = skip)] [--eq-ref-spp 256] [--eq-mode fixed|adaptive]
 #                             [--eq-min-spp 8 (adaptive)]
+# Presets (lighting kinds, the same animation): benchmark (a point and an area light), environment (a bright
+# constant sky alone), hdri (models/sky-sun.exr alone: sky gradient and a small bright sun, from
+# tools/make_sky), studio (the shipped scenes' default studio rig) = scenes/benchmark.json or
+# scenes/bench-NAME.json.
 set -euo pipefail
 
 here="$(cd "$(dirname "$0")/.." && pwd)"
@@ -32,6 +36,14 @@ while [[ $# -gt 0 ]]; do
     --build) build="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
     --scene) scene="$2"; shift 2 ;;
+    --preset)
+      case "$2" in
+        benchmark) scene="$here/scenes/benchmark.json" ;;
+        environment|hdri|studio|skin) scene="$here/scenes/bench-$2.json" ;;
+        *) echo "cycles-benchmark: unknown preset $2 (benchmark, environment, hdri, studio, skin)" >&2; exit 2 ;;
+      esac
+      [[ -f "$scene" ]] || { echo "cycles-benchmark: preset $2: $scene missing" >&2; exit 2; }
+      shift 2 ;;
     --spp) spp="$2"; shift 2 ;;
     --frames) frames="$2"; shift 2 ;;
     --ref-frames) ref_frames="$2"; shift 2 ;;
@@ -42,7 +54,7 @@ while [[ $# -gt 0 ]]; do
     --eq-ref-spp) eq_ref_spp="$2"; shift 2 ;;
     --eq-min-spp) eq_min_spp="$2"; shift 2 ;;
     --eq-mode) eq_mode="$2"; shift 2 ;;
-    -h|--help) sed -n 2,14p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,18p "$0"; exit 0 ;;
     *) echo "cycles-benchmark: unknown argument $1" >&2; exit 2 ;;
   esac
 done

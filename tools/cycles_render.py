@@ -138,8 +138,22 @@ def setup_world(env):
         bg.inputs["Color"].default_value = (c[0], c[1], c[2], 1)
         bg.inputs["Strength"].default_value = float(env.get("strength", 1.0))
     else:
-        print("cycles_render: environment maps are not carried over; using black", file=sys.stderr)
-        bg.inputs["Strength"].default_value = 0.0
+        # A lat-long map in gesturetrace's convention (render/environment.h): u = 0.5 + atan2(x, -z) / 2pi
+        # in glTF axes, rotated by rotation_deg about +Y. Blender's equirectangular lookup in its Z-up world
+        # matches after a rotation about Z of 90 deg minus rotation_deg (glTF +Y is Blender +Z).
+        nt = world.node_tree
+        tex = nt.nodes.new("ShaderNodeTexEnvironment")
+        tex.image = bpy.data.images.load(os.path.abspath(env["map"]))
+        tex.image.colorspace_settings.name = "Linear"
+        tex.interpolation = "Closest"  # gesturetrace looks maps up nearest-texel
+        coord = nt.nodes.new("ShaderNodeTexCoord")
+        mapping = nt.nodes.new("ShaderNodeMapping")
+        mapping.vector_type = "POINT"
+        mapping.inputs["Rotation"].default_value = (0.0, 0.0, math.radians(90.0 - float(env.get("rotation_deg", 0.0))))
+        nt.links.new(coord.outputs["Generated"], mapping.inputs["Vector"])
+        nt.links.new(mapping.outputs["Vector"], tex.inputs["Vector"])
+        nt.links.new(tex.outputs["Color"], bg.inputs["Color"])
+        bg.inputs["Strength"].default_value = float(env.get("strength", 1.0))
 
 
 def render(args):
