@@ -66,7 +66,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
   // Every vertex samples every light group (or every vertex picks one): this sets the light pdf that
   // MIS weighs emission found by BSDF sampling against.
   const bool split = split_groups > 0;
-  Imath::V3f prev_p = origin, prev_n(0, 0, 1);
+  Imath::V3f prev_p = origin;
   float tnear = 0.0f;
   int passes = 0;
 
@@ -81,7 +81,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
       } else {
         const Imath::V3f Le = environment_.eval(dir);
         if (Le.x > 0 || Le.y > 0 || Le.z > 0) {
-          const float w = mis_for_bsdf_hit(prev_bsdf_pdf, lights_.pdf_environment(prev_n, dir, split));
+          const float w = mis_for_bsdf_hit(prev_bsdf_pdf, lights_.pdf_environment(dir, split));
           L += clamped(beta * Le * w, settings_.clamp);
         }
       }
@@ -159,10 +159,9 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
           sampler.set_dimension(extra + static_cast<uint32_t>(gi - 1));
           u = sampler.next_2d();
         }
-        if (const std::optional<LightSample> ls = lights_.sample_group(gi, sp.p, s.shading_normal, u, time))
-          add_light_sample(*ls);
+        if (const std::optional<LightSample> ls = lights_.sample_group(gi, sp.p, u, time)) add_light_sample(*ls);
       }
-    } else if (const std::optional<LightSample> ls = lights_.sample(sp.p, s.shading_normal, u_light, time)) {
+    } else if (const std::optional<LightSample> ls = lights_.sample(sp.p, u_light, time)) {
       add_light_sample(*ls);
     }
 
@@ -173,7 +172,6 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
     if (!(max_component(beta) > 0) || !std::isfinite(beta.x + beta.y + beta.z)) break;
     prev_bsdf_pdf = bs.pdf;
     prev_p = sp.p;
-    prev_n = s.shading_normal;
     ++depth;
     if (depth >= settings_.rr_start_depth) {
       const float q = std::min(1.0f, max_component(beta));

@@ -268,36 +268,18 @@ float EnvironmentLight::power(float scene_radius) const {
   return kPiF * kPiF * scene_radius * scene_radius * env_->mean_luminance();
 }
 
-std::optional<LightSample> EnvironmentLight::sample(const Imath::V3f& n, const Imath::V2f& u, float pmf) const {
-  LightSample s;
-  s.distance = kInf;
-  if (env_->is_constant()) {
-    // Cosine about n in an orthonormal basis (Duff et al. 2017).
-    const float sign = std::copysign(1.0f, n.z);
-    const float a = -1.0f / (sign + n.z);
-    const float b = n.x * n.y * a;
-    const Imath::V3f t(1.0f + sign * n.x * n.x * a, sign * b, -sign * n.x), bt(b, sign + n.y * n.y * a, -n.y);
-    const float r = std::sqrt(u.x), phi = 2.0f * kPi * u.y;
-    const float z = std::sqrt(std::max(0.0f, 1.0f - u.x));
-    s.wi = (t * (r * std::cos(phi)) + bt * (r * std::sin(phi)) + n * z).normalized();
-    const float pdf = z / kPi;
-    if (!(pdf > 0)) return std::nullopt;
-    s.radiance = env_->eval(s.wi);
-    s.pdf = pdf * pmf;
-    return s;
-  }
+std::optional<LightSample> EnvironmentLight::sample(const Imath::V2f& u, float pmf) const {
   const EnvironmentSample e = env_->sample(u);
   if (!(e.pdf > 0)) return std::nullopt;
+  LightSample s;
   s.radiance = e.radiance;
   s.wi = e.dir;
+  s.distance = kInf;
   s.pdf = e.pdf * pmf;
   return s;
 }
 
-float EnvironmentLight::pdf(const Imath::V3f& n, const Imath::V3f& dir) const {
-  if (env_->is_constant()) return std::max(0.0f, n.dot(dir)) / kPi;
-  return env_->pdf(dir);
-}
+float EnvironmentLight::pdf(const Imath::V3f& dir) const { return env_->pdf(dir); }
 
 Light make_punctual_light(const PunctualLight& desc) {
   switch (desc.type) {

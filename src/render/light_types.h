@@ -119,10 +119,8 @@ class RectangleLight {
   bool rectangular_ = false;  // edges perpendicular in world space
 };
 
-// The environment (constant or a lat-long map) as a light. A map is importance-sampled by its luminance
-// (render/environment.h). A constant environment is sampled by the cosine about the shading normal n:
-// that is the product of its (constant) radiance and the receiver's cosine, the ideal density for a
-// diffuse surface, where uniform sphere samples would get MIS weights near zero against the BSDF's.
+// The environment (constant or a lat-long map) as a light: a map importance-sampled by its luminance, a
+// constant one uniformly over the sphere (render/environment.h). LightSet uses it for maps only.
 class EnvironmentLight {
  public:
   explicit EnvironmentLight(const Environment& environment) : env_(&environment) {}
@@ -130,9 +128,8 @@ class EnvironmentLight {
   // 4 pi^2 r^2 L: in studio scenes most of the environment is hidden by the backdrop, and this only
   // steers variance.
   float power(float scene_radius) const;
-  std::optional<LightSample> sample(const Imath::V3f& n, const Imath::V2f& u, float pmf) const;
-  // The density of sample() from a point with shading normal n toward dir.
-  float pdf(const Imath::V3f& n, const Imath::V3f& dir) const;
+  std::optional<LightSample> sample(const Imath::V2f& u, float pmf) const;
+  float pdf(const Imath::V3f& dir) const;
 
  private:
   const Environment* env_;

@@ -28,8 +28,7 @@ class LightSet {
   // One light picked by power from one 2-D point: u.x picks the light and, rescaled within the light's
   // share, becomes the first coordinate of the point on it (as Cycles does), keeping each light's samples
   // stratified.
-  // n: the shading normal at p (a constant environment is sampled by the cosine about it).
-  std::optional<LightSample> sample(const Imath::V3f& p, const Imath::V3f& n, const Imath::V2f& u, float time) const;
+  std::optional<LightSample> sample(const Imath::V3f& p, const Imath::V2f& u, float time) const;
 
   // Light splitting (Arnold's "sample every light"; Cycles 2.x branched path tracing): with few lights,
   // next-event estimation can take one sample of every light group -- each punctual light, each emissive
@@ -40,8 +39,7 @@ class LightSet {
   static constexpr int kMaxSplitGroups = 8;
   int split_groups() const { return static_cast<int>(groups_.size()) <= kMaxSplitGroups ? static_cast<int>(groups_.size()) : 0; }
   // One sample of light group g (its pdf without any selection between groups).
-  std::optional<LightSample> sample_group(int g, const Imath::V3f& p, const Imath::V3f& n, const Imath::V2f& u,
-                                          float time) const;
+  std::optional<LightSample> sample_group(int g, const Imath::V3f& p, const Imath::V2f& u, float time) const;
 
   // Is instance inst an emitter? (its mesh has an emissive material)
   bool is_emitter(int inst) const { return tri_base_[inst] >= 0; }
@@ -51,14 +49,14 @@ class LightSet {
   // would have chosen this emitter point.
   float pdf_emitter(int inst, unsigned prim, const Imath::V3f& from, const SurfacePoint& sp, float time,
                     bool split = false) const;
-  // Solid-angle pdf with which sample() (split: sample_group()) from a point with shading normal n would
-  // have chosen direction dir toward the environment.
-  float pdf_environment(const Imath::V3f& n, const Imath::V3f& dir, bool split = false) const;
+  // Solid-angle pdf with which sample() (split: sample_group()) would have chosen direction dir toward
+  // the environment (0 for a constant environment: BSDF sampling alone finds it).
+  float pdf_environment(const Imath::V3f& dir, bool split = false) const;
 
  private:
   // Light k, chosen with probability pmf, sampled at u from point p.
-  std::optional<LightSample> sample_chosen(int k, float pmf, const Imath::V3f& p, const Imath::V3f& n,
-                                           const Imath::V2f& u, float time) const;
+  std::optional<LightSample> sample_chosen(int k, float pmf, const Imath::V3f& p, const Imath::V2f& u,
+                                           float time) const;
   float power(const Light& light) const;
 
   const TracingScene& scene_;

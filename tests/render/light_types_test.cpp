@@ -92,7 +92,7 @@ TEST(LightPower, EnvironmentIsTheIrradianceOfOneSideOfTheSceneDisc) {
   const int n = 1 << 18;
   for (int i = 0; i < n; ++i) {
     const Imath::V2f u((i + 0.5f) / n, std::fmod(i * 0.6180339887f, 1.0f));
-    const auto s = l.sample(V3f(0, 0, 1), u, 1.0f);
+    const auto s = l.sample(u, 1.0f);
     ASSERT_TRUE(s);
     if (s->wi.z > 0) e += luminance(s->radiance) * s->wi.z / s->pdf;
   }

@@ -82,7 +82,7 @@ TEST(SphericalRectangle, RectangleLightPdfMatchesPdfEmitter) {
     int misses = 0;
     constexpr int kN = 50000;
     for (int i = 0; i < kN; ++i) {
-      const std::optional<LightSample> ls = lights.sample(from, V3f(0, 0, -1), Imath::V2f(u01(rng), u01(rng)), 0.5f);
+      const std::optional<LightSample> ls = lights.sample(from, Imath::V2f(u01(rng), u01(rng)), 0.5f);
       ASSERT_TRUE(ls);
       sum += ls->radiance.x / ls->pdf;
       const std::optional<Hit> hit = scene.intersect(Ray{from, ls->wi, 0.0f, 1e30f, 0.5f});

@@ -153,7 +153,7 @@ TEST(SphericalTriangle, LightSamplePdfMatchesPdfEmitter) {
     int misses = 0;
     constexpr int kN = 100000;
     for (int i = 0; i < kN; ++i) {
-      const std::optional<LightSample> sample = lights.sample(from, V3f(0, 0, -1), Imath::V2f(u01(rng), u01(rng)), 0.5f);
+      const std::optional<LightSample> sample = lights.sample(from, Imath::V2f(u01(rng), u01(rng)), 0.5f);
       ASSERT_TRUE(sample);
       const LightSample& ls = *sample;
       // Find the hit on the quad the way the integrator would (a BSDF ray along ls.wi).
