@@ -1,5 +1,6 @@
 // Best-fit matcher (paper section 4, FIT equation and steps 0-3), read literally: see best_fit.h.
 #include "decode/best_fit.h"
+#include "common/math.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +8,6 @@
 
 namespace gt::decode {
 namespace {
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double clip(double m) { return std::clamp(m, -1.0, 1.0); }

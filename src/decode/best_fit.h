@@ -1,6 +1,6 @@
 // The paper's best-fit search (section 4): FIT per essential finger (every listed angle within T), then
 // n = 1; walk the n-finger group; on the first FIT record it as the best guess and jump to the n+1 group;
-// a group with no FIT is passed over (the literal reading, paper-notes.md): the search ends only when the
+// a group with no FIT is passed over (the literal reading, docs/reference/paper-notes.md): the search ends only when the
 // library is exhausted. The last recorded guess wins; none -> "unknown".
 // Confidence (issue 16): every condition also gives a signed margin (how far inside its tolerance the
 // reading is, 1 = at the target, 0 = on the boundary, < 0 outside); a gesture's margin is its worst

@@ -3,15 +3,15 @@
 // moving -> reversed when the rate changes sign and exceeds the dead band again; a steady rate that changes
 // by over 10 %, or a joint starting while others move steadily, is a SpeedChange (linear timing only:
 // eased or noisy rates are never steady). A finger's spread is only
-// followed while its flexion A is below 45 deg: on a curled finger spread is ill-defined (hand-kinematics.md
+// followed while its flexion A is below 45 deg: on a curled finger spread is ill-defined (docs/reference/hand-kinematics.md
 // section 8), and dropping it silently there keeps it from faking a stop.
 #include "decode/completion_detector.h"
+#include "common/math.h"
 
 #include <cmath>
 
 namespace gt::decode {
 namespace {
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 constexpr double kSpreadTrackedBelow = 45 * kDegToRad;
 // Observations a rate must hold within 2 % to count as steady: three equal rates in a row, which an eased
 // movement only shows around its peak, and never followed there by a 10 % jump.

@@ -17,7 +17,7 @@ namespace gt::decode {
 enum class Pointing { Up, Down, Sideways };
 
 // What one essential finger must show. The paper's FIT is flex (all three) + spread, every value within T;
-// the other fields are the extensions real landmarks need (hand-kinematics.md section 9). Radians.
+// the other fields are the extensions real landmarks need (docs/reference/hand-kinematics.md section 9). Radians.
 struct FingerCondition {
   std::array<std::optional<double>, 3> flex;  // nullopt = joint free
   std::optional<double> spread;               // paper R, at the base joint

@@ -4,6 +4,7 @@
 // clipped to [-1, 1], combined with min (and), max (or) and negation (not), so that the regions tile the
 // plane of readings and exactly one state has a margin >= 0.
 #include "decode/finger_states.h"
+#include "common/math.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,9 +12,8 @@
 namespace gt::decode {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
-// --- 3-D fingers: PIP + DIP flexion B + C (hand-kinematics.md section 4) and reach (below) ---
+// --- 3-D fingers: PIP + DIP flexion B + C (docs/reference/hand-kinematics.md section 4) and reach (below) ---
 // PIP + DIP below which a finger is straight: a relaxed extended finger rests at up to about 20-25 deg per
 // joint (with DIP = 2/3 PIP coupling, PIP 30 + DIP 20).
 constexpr double kStraightBendDeg = 50;
@@ -51,7 +51,7 @@ constexpr double kBend2dScaleDeg = 30;
 constexpr double kTouchPinch = 0.45;
 // Out: the thumb points radial of the index metacarpal, i.e. away from the palm (a thumb adducted against
 // the index lies parallel to it, 0 deg; flexed across the palm, negative; thumbs-up, L, call and five open
-// it 20-90 deg, hand-kinematics.md section 5; its rest axis is 45 deg) ...
+// it 20-90 deg, docs/reference/hand-kinematics.md section 5; its rest axis is 45 deg) ...
 constexpr double kOutAngleDeg = 0;
 // ... and its tip stands clear of the index knuckle: a thumb folded alongside the fist (ASL A) ends within
 // about its proximal phalanx length (37 mm = 0.4 L) of that knuckle.
@@ -76,7 +76,7 @@ constexpr double kKnuckleSpacingMin = 0.1;
 // tip) rather than on or beside them (a fist: across the middle phalanges, S, or beside the index, A). With
 // the fingers folded the middle phalanges run back from the PIP joints, so a thumb lying on them ends
 // within one middle phalanx of the PIP line: the middle finger's 32 mm over its 95 mm wrist -> knuckle
-// distance is 0.34 (hand-kinematics.md section 1). Further back it is under the fingers.
+// distance is 0.34 (docs/reference/hand-kinematics.md section 1). Further back it is under the fingers.
 constexpr double kTuckedBelowPip = 0.34;
 constexpr double kTuckedScale = 0.1;  // 10 mm, half a finger's width
 constexpr double kThumbLengthScale = 0.2;  // 18 mm, a fingertip's width

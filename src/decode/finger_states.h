@@ -1,4 +1,4 @@
-// Finger and thumb states from positions (paper section 6 future work: real hands; hand-kinematics.md
+// Finger and thumb states from positions (paper section 6 future work: real hands; docs/reference/hand-kinematics.md
 // sections 4, 8 and 9). Beyond the paper's per-joint FIT, real landmarks need whole-finger states: a finger
 // is straight, bent at the knuckle only (B's 90 degrees), hooked (X), half-curled (C, O) or curled; the thumb
 // is out (L, thumbs-up, call, five), alongside the index (four, B, ASL A), across the palm (S, E) or touching

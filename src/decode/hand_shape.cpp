@@ -1,9 +1,10 @@
-// Angle recovery from landmark positions (paper sections 2 and 4; hand-kinematics.md sections 8-9).
+// Angle recovery from landmark positions (paper sections 2 and 4; docs/reference/hand-kinematics.md sections 8-9).
 // Each chain (thumb CMC->MCP->IP->tip, finger MCP->PIP->DIP->tip) is read against a base direction m and a
 // palmar normal n: the first bone gives spread (rotation about n) then flexion A (about the spread-turned
 // lateral axis), the next bones give hinge flexions B and C about that same axis. This is the inverse of
 // the spread-then-flex forward kinematics the render side uses, so exact poses come back exactly.
 #include "decode/hand_shape.h"
+#include "common/math.h"
 
 #include <cmath>
 
@@ -12,7 +13,6 @@ namespace {
 
 using Imath::V3d;
 
-constexpr double kPi = 3.14159265358979323846;
 
 bool normalise(V3d& v) {
   const double len = v.length();
@@ -53,7 +53,7 @@ FingerShape read_chain(const V3d& base, const V3d& p1, const V3d& p2, const V3d&
   s.flex[1] = hinge(u1, u2);
   s.flex[2] = hinge(u2, u3);
   // A joint folded flat back on its parent reads near +-180 deg; no joint hyperextends past -90 deg
-  // (hand-kinematics.md section 4), so anything beyond that is flexion that wrapped around.
+  // (docs/reference/hand-kinematics.md section 4), so anything beyond that is flexion that wrapped around.
   for (double& a : s.flex)
     if (a < -kPi / 2) a += 2 * kPi;
   return s;

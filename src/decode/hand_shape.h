@@ -1,6 +1,6 @@
 // Angles from positions only (paper sections 2 and 4): from 21 landmarks, each finger's three flexion
 // angles (paper joints A, B, C) and its spread (paper R), plus the whole-finger features real trackers need
-// (hand-kinematics.md section 9): curl sums, spread between neighbouring fingers, thumb-index pinch.
+// (docs/reference/hand-kinematics.md section 9): curl sums, spread between neighbouring fingers, thumb-index pinch.
 // Everything is measured in a palm frame built from the wrist and knuckles, so it does not depend on the
 // hand's position, rotation, size or side (left hands are mirrored into right hands first).
 #pragma once

@@ -1,6 +1,6 @@
-// MediaPipe's 21-landmark order as the decoder needs it (hand-kinematics.md section 7). Decode is
-// "math only" (DESIGN.md), so these few constants are copied here rather than taken from hand/joints.h;
-// tests/decode/landmark_order_test.cpp keeps the two in step by value, not by include.
+// MediaPipe's 21-landmark order as the decoder needs it (docs/reference/hand-kinematics.md section 7). Decode is
+// "math only" (docs/architecture.md), so these few constants are copied here rather than taken from hand/joints.h;
+// tests/pipeline/landmark_order_test.cpp keeps the two in step by value, not by include.
 #pragma once
 
 #include <array>

@@ -27,7 +27,7 @@ struct DecodeEvent {
 };
 
 // How the decoder reads each snapshot, beyond the library: the input's up direction (orientation conditions;
-// the default is the render side's world +Y, DESIGN.md; image landmarks have y down: (0, -1, 0); nullopt =
+// the default is the render side's world +Y, docs/architecture.md; image landmarks have y down: (0, -1, 0); nullopt =
 // orientation-free) and --min-margin (weaker answers become unknown).
 struct ReadingSettings {
   std::optional<Imath::V3d> up = Imath::V3d(0, 1, 0);
