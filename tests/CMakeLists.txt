@@ -1,5 +1,5 @@
 # One GoogleTest executable per module folder; each links only what that module may use, so the
-# target graph itself shows the decoder never links motion or render (DESIGN.md).
+# target graph itself shows the decoder never links motion or render (docs/architecture.md).
 find_package(GTest CONFIG REQUIRED)
 include(GoogleTest)
 

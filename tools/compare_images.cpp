@@ -1,7 +1,7 @@
 // compare_images: golden-image check used by the golden tests and tools/update-goldens.sh.
 // Default metric is Blender Cycles' (idiff -fail 0.016 -failpercent 1); with --variance it runs the
 // Mitsuba-3-style per-pixel z-test instead. Exit 0 pass, 1 fail (also size/channel mismatch),
-// 2 unreadable file or bad option. See notes/README-output.md.
+// 2 unreadable file or bad option. See docs/output.md.
 #include <cstdio>
 #include <string>
 #include <vector>

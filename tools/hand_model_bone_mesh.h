@@ -1,6 +1,6 @@
 // Procedural bone meshes for make_hand_model: lofted long bones (elliptical cross-section, shaft
 // flaring about 1.5x into a wide base and a bicondylar head, rounded caps; distal phalanges taper to a
-// tuft; hand-kinematics.md §3 diameters), rounded carpal bones, and the studio cyclorama prop.
+// tuft; docs/reference/hand-kinematics.md §3 diameters), rounded carpal bones, and the studio cyclorama prop.
 // Every surface is a ring grid with smooth area-weighted normals, TEXCOORD_0 and TANGENT.
 #pragma once
 

@@ -1,5 +1,5 @@
 // Rest pose of the procedural skeletal hand written by make_hand_model: the 25 WebXR joint frames
-// (hand-kinematics.md §1 Buchholz joint-centre lengths, §2 Buchholz layout + MANO palm arch and thumb
+// (docs/reference/hand-kinematics.md §1 Buchholz joint-centre lengths, §2 Buchholz layout + MANO palm arch and thumb
 // placement, §5/§6 thumb frame) and a small forward-kinematics routine that follows the Skeleton
 // convention of src/hand/skeleton.h (rest rotation, then spread about local Y, then flexion about -X),
 // used to check fist / tuck / OK poses before the model is written.

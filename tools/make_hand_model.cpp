@@ -1,5 +1,5 @@
 // make_hand_model: writes the default skeletal hand (models/hand-bones.glb) or the studio backdrop
-// (models/backdrop.glb). The node tree is the 25 WebXR joints in rest pose (hand-kinematics.md §1-§2,
+// (models/backdrop.glb). The node tree is the 25 WebXR joints in rest pose (docs/reference/hand-kinematics.md §1-§2,
 // §6-§7), each bone mesh a "<joint>.bone" child (§3 diameters, Buryanov bone lengths); output is
 // byte-reproducible. --check-poses reloads the file through gt::formats::skeleton_from_gltf and checks the
 // fist, tuck and OK poses of §5 with gt::Skeleton; --preview writes a PNG to look at.

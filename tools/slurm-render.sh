@@ -3,7 +3,7 @@
 # of frames (issue 7). Each task runs `gesturetrace render SCENE -o DIR --frames A-B --skip-existing`
 # with --threads from SLURM_CPUS_PER_TASK; because every sample is hashed from (seed, frame, pixel,
 # sample), the frames are bit-identical to a single-machine render. Resubmitting the same command
-# renders only the frames that are missing. README-farm.md explains cluster use and scaling.
+# renders only the frames that are missing. docs/farm.md explains cluster use and scaling.
 set -u
 
 usage() {

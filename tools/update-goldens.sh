@@ -20,7 +20,7 @@ GOLDENS=(
 )
 # Frames cover a held pose, mid-transition and a decoder snapshot. Tests compare with
 # build/tools/compare_images TEST GOLDEN --fail 0.016 --failpercent 1 (motion-blur: --fail 0.032, as
-# Cycles' motion blur folder), writing a diff PNG on failure (see notes/README-output.md).
+# Cycles' motion blur folder), writing a diff PNG on failure (see docs/output.md).
 
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

@@ -1,5 +1,5 @@
 // Constants and angle conversions, spelled once. Files people edit give angles in degrees; code works in
-// radians (DESIGN.md conventions). Double and float forms: the renderer computes in float.
+// radians (docs/architecture.md, conventions). Double and float forms: the renderer computes in float.
 #pragma once
 
 #include <numbers>

@@ -1,5 +1,5 @@
 // Atomic output files: temp name in the same folder, fsync, rename, fsync folder; cleanup of
-// temporaries left by interrupted runs (DESIGN.md "Errors").
+// temporaries left by interrupted runs (docs/architecture.md, errors).
 #include "formats/atomic_file.h"
 
 #include "common/input_error.h"

@@ -1,6 +1,6 @@
 // Atomic output files: every frame, sidecar and golden is written to a temporary name in the same
 // folder (".<name>.tmp.<host>-<pid>"), flushed to disk, then renamed over the final name, so a crash or
-// SIGINT never leaves a half-written final file (DESIGN.md "Errors"; Blender farm resume practice).
+// SIGINT never leaves a half-written final file (docs/architecture.md, errors; Blender farm resume practice).
 #pragma once
 
 #include <filesystem>

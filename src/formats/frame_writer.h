@@ -77,7 +77,7 @@ struct PngOptions {
   LabelStyle label_style;
   bool deterministic_metadata = false;  // as ExrOptions
   // zlib level 0-9. 1 is the default: on noisy path-traced 1280x720 frames it gave the same size as
-  // 6 (1.66 MB) in a third of the time (measured, see README-output.md).
+  // 6 (1.66 MB) in a third of the time (measured, see docs/output.md).
   int compression_level = 1;
 };
 

@@ -1,6 +1,6 @@
 // The hand's joint set: the 25 WebXR Hand Input joint names, finger and joint order, and the
 // MediaPipe 21-landmark subset the decoder reads. Finger order everywhere: thumb, index, middle,
-// ring, pinky; joints proximal to distal (DESIGN.md conventions; hand-kinematics.md section 7).
+// ring, pinky; joints proximal to distal (docs/architecture.md, conventions; docs/reference/hand-kinematics.md section 7).
 #pragma once
 
 #include <array>

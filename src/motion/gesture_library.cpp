@@ -15,7 +15,7 @@
 namespace gt::motion {
 namespace {
 
-// Anatomical ranges (hand-kinematics.md section 4) widened slightly so that published gesture
+// Anatomical ranges (docs/reference/hand-kinematics.md section 4) widened slightly so that published gesture
 // tables and real captured poses fit; thumb spread is relative to the rest pose (about 45 degrees
 // from the index ray), so it reaches from the palm (tuck) to a wide L.
 const RangeOfMotion kRanges[kFingerCount] = {

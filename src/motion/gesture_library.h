@@ -1,6 +1,6 @@
 // The render gesture library (paper section 2): a list of end poses, each per finger three flexion
 // angles (finger MCP, PIP, DIP; thumb CMC, MCP, IP) and one rotation (spread). Degrees in the file,
-// radians in memory; every angle checked against the joint's range of motion (hand-kinematics.md 4).
+// radians in memory; every angle checked against the joint's range of motion (docs/reference/hand-kinematics.md 4).
 #pragma once
 
 #include "hand/skeleton.h"

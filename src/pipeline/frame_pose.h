@@ -1,4 +1,4 @@
-// Posing one frame (paper section 3; DESIGN.md pipeline): the scene's hand and props as renderer
+// Posing one frame (paper section 3; docs/architecture.md, one frame): the scene's hand and props as renderer
 // geometry, built once from the glTF models the scene loaded, and per frame the world transform of every
 // instance at every motion step over the shutter, from the motion model through the skeleton.
 #pragma once

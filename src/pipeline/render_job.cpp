@@ -1,4 +1,4 @@
-// The render job's frame loop (pipeline/render_job.h; DESIGN.md pipeline): for each frame, motion model
+// The render job's frame loop (pipeline/render_job.h; docs/architecture.md, one frame): for each frame, motion model
 // -> skeleton -> instance transforms over the shutter -> renderer -> frame writer, with the label the
 // decoder read from joint positions alone (paper section 5) and a row in the labels sidecar.
 #include "pipeline/render_job.h"

@@ -1,4 +1,4 @@
-// The Embree scene for rigid bones (rendering-practice.md "Embree 3.13 for animated rigid bones"). An
+// The Embree scene for rigid bones (docs/reference/rendering-practice.md "Embree 3.13 for animated rigid bones"). An
 // instance that moves during the shutter is an Embree instance of its mesh's BVH (built once, quality
 // HIGH) with quaternion-decomposed motion steps. An instance that holds still for the frame is flattened:
 // its triangles, transformed to world space, go straight into the top scene, which is rebuilt per frame

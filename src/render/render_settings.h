@@ -1,5 +1,5 @@
 // Render settings and the render-related parts of a scene (camera, lights, environment) as plain data:
-// what io/render_scene_json parses and the Renderer consumes. Defaults match DESIGN.md's example scene.
+// what pipeline/render_sections parses and the Renderer consumes. Defaults are the README's scene-file defaults.
 #pragma once
 
 #include "common/name_table.h"

@@ -1,7 +1,7 @@
 // The offline renderer: owns the Embree device and scenes (built once), the lights, environment and
 // camera; per frame it takes instance transforms over the shutter and fills FrameBuffers by tiles in
 // parallel (TBB), each pixel accumulated by one task in sample order, so the result is bit-identical for
-// any thread count and any frame range (DESIGN.md determinism).
+// any thread count and any frame range (docs/architecture.md, determinism).
 #pragma once
 
 #include "render/frame_buffers.h"

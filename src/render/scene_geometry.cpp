@@ -1,5 +1,5 @@
 // SceneGeometry::append: merges a prop's meshes, materials, textures, lights and cameras into a scene,
-// shifting mesh, material and texture indices so they stay valid (scene_geometry_contract.md).
+// shifting mesh, material and texture indices so they stay valid (render/scene_geometry.h states the contract).
 #include "render/scene_geometry.h"
 
 namespace gt::render {

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# gesturetrace decode --static on the six real MediaPipe samples (hand-kinematics.md section 9): every row
+# gesturetrace decode --static on the six real MediaPipe samples (docs/reference/hand-kinematics.md section 9): every row
 # decodes to its label, pass-through columns kept, output written atomically with -o.
 # Args: $1 gesturetrace binary, $2 source dir, $3 build dir.
 set -euo pipefail

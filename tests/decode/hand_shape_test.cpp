@@ -1,5 +1,5 @@
 // Angle recovery from positions (paper sections 2 and 4): exact poses come back exactly, and the recovered
-// angles do not depend on position, rotation, scale or side (hand-kinematics.md sections 8-9).
+// angles do not depend on position, rotation, scale or side (docs/reference/hand-kinematics.md sections 8-9).
 #include "decode/hand_shape.h"
 #include "synthetic_hand.h"
 

@@ -1,4 +1,4 @@
-// Real MediaPipe hands (hand-kinematics.md section 9; paper section 6 future work): the six samples in
+// Real MediaPipe hands (docs/reference/hand-kinematics.md section 9; paper section 6 future work): the six samples in
 // /work/shared/data/mediapipe-hands, 3-D world landmarks and 2-D image landmarks, decode to their labels.
 // Six samples are a smoke test of real input, not an accuracy figure.
 #include "decode/landmark_csv.h"

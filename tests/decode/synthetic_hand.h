@@ -1,5 +1,5 @@
 // Test-only forward kinematics for the decoder tests: a right hand built from the reference tables
-// (hand-kinematics.md sections 1, 2, 5; knuckles and thumb base from MANO, lengths from Buchholz), posed by
+// (docs/reference/hand-kinematics.md sections 1, 2, 5; knuckles and thumb base from MANO, lengths from Buchholz), posed by
 // per-finger flexions and spread with the spread-then-flex convention the decoder inverts. Independent of
 // src/hand and src/motion on purpose: test_decode links only gt_decode.
 #pragma once
@@ -31,7 +31,7 @@ struct NamedPose {
   HandPoseDeg pose;
 };
 
-// hand-kinematics.md section 5 (and the render library's variations), thumb first.
+// docs/reference/hand-kinematics.md section 5 (and the render library's variations), thumb first.
 inline std::vector<NamedPose> render_gestures() {
   const FingerPose C{85, 100, 67, 0}, tuck{20, 50, 40, -25};
   auto e = [](double r) { return FingerPose{0, 0, 0, r}; };

@@ -1,7 +1,7 @@
 #!/bin/bash
 # measure_scaling.sh: frames/hour of tools/slurm-render.sh on the private one-node cluster with 1 and
 # with 2 array tasks of 1 CPU each, next to a plain 1-thread render and a 1-frame run (the per-process
-# start-up: scene, glTF, Embree BLAS). Numbers for /work/notes/README-farm.md. Needs root and slurm/munge.
+# start-up: scene, glTF, Embree BLAS). Numbers for docs/farm.md. Needs root and slurm/munge.
 # usage: tests/farm/measure_scaling.sh GESTURETRACE SCENE [render args, e.g. --resolution 160x120 --spp 8]
 set -u
 if [ -z "${GT_FARM_INSIDE:-}" ]; then

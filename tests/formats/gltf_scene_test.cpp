@@ -1,4 +1,4 @@
-// Tests of the glTF scene loader (io/gltf_scene.h): small models are built in memory with tinygltf,
+// Tests of the glTF scene loader (formats/gltf_scene.h): small models are built in memory with tinygltf,
 // written as .glb/.gltf to a temporary folder, loaded back and checked field by field; malformed files
 // (bad JSON, wrong magic, truncation, missing buffer, out-of-range accessors, NaN transforms) must end in
 // an InputError naming the file and the JSON pointer. Also checks models/hand-bones.glb if present.

@@ -1,5 +1,5 @@
 // Output depends only on (seed, frame, pixel, sample, dimension): bit-identical FrameBuffers for 1 vs 2
-// threads and for a frame rendered alone vs after other frames (DESIGN.md determinism).
+// threads and for a frame rendered alone vs after other frames (docs/architecture.md, determinism).
 #include "render/renderer.h"
 #include "render_test_scenes.h"
 

@@ -1,4 +1,4 @@
-// A test-only skeleton built directly from the reference tables (hand-kinematics.md sections 1-2):
+// A test-only skeleton built directly from the reference tables (docs/reference/hand-kinematics.md sections 1-2):
 // wrist at the origin, fingers up (+Y), palm toward +Z, right hand (thumb toward -X). Lets motion
 // tests run without a glTF file; the shipped model is tested separately.
 #pragma once

@@ -1,7 +1,7 @@
 // Golden-image comparison for regression tests. Default metric is Blender Cycles' (idiff -fail 0.016
 // -failpercent 1): a pixel fails if any channel differs by more than 0.016 (about 4/255 in sRGB code
 // values); the image fails if more than 1% of pixels fail. A noise-aware alternative (Mitsuba 3's
-// per-pixel z-test against a reference with per-pixel variance) is z_test(). README-output.md says why.
+// per-pixel z-test against a reference with per-pixel variance) is z_test(). docs/output.md says why.
 #pragma once
 
 #include <cstdint>
