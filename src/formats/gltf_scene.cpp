@@ -25,12 +25,14 @@ bool finite(double v) { return std::isfinite(v); }
 
 class SceneBuilder {
  public:
-  SceneBuilder(const tinygltf::Model& model, const std::string& path, const M44d& extra_root)
-      : model_(model), path_(path), extra_root_(extra_root) {}
+  SceneBuilder(const tinygltf::Model& model, const std::string& path, const M44d& extra_root,
+               const std::vector<int>* node_joint)
+      : model_(model), path_(path), extra_root_(extra_root), node_joint_(node_joint) {}
 
   render::SceneGeometry build() {
     read_gltf_materials(model_, path_, geo_);
     mesh_primitives_ = read_gltf_meshes(model_, path_, geo_);
+    read_skins();
     traverse();
     return std::move(geo_);
   }
@@ -39,6 +41,7 @@ class SceneBuilder {
   const tinygltf::Model& model_;
   const std::string& path_;
   M44d extra_root_;
+  const std::vector<int>* node_joint_;
   render::SceneGeometry geo_;
   std::vector<std::vector<int>> mesh_primitives_;  // glTF mesh -> render meshes
 
@@ -87,13 +90,17 @@ class SceneBuilder {
       const M44d world = local * v.world;
       int joint = v.joint;
       M44d to_joint = local * v.to_joint;
-      if (const auto j = joint_index(nd.name)) {
-        joint = *j;
+      if (const int j = joint_of(v.node); j >= 0) {
+        joint = j;
         to_joint = M44d();
       }
       if (nd.mesh >= 0) {
         if (nd.mesh >= static_cast<int>(model_.meshes.size()))
           throw InputError(path_, gltf_pointer("nodes", v.node) + "/mesh", "mesh " + std::to_string(nd.mesh) + " does not exist");
+      }
+      if (nd.mesh >= 0 && nd.skin >= 0 && node_joint_) {
+        add_skinned(v.node, nd);
+      } else if (nd.mesh >= 0) {
         for (int rm : mesh_primitives_[nd.mesh]) {
           render::MeshInstance inst;
           inst.mesh = rm;
@@ -114,6 +121,62 @@ class SceneBuilder {
         stack.push_back({child, world, joint, to_joint});
       }
     }
+  }
+
+  void read_skins() {
+    for (size_t si = 0; si < model_.skins.size(); ++si) {
+      const tinygltf::Skin& sk = model_.skins[si];
+      const std::string w = gltf_pointer("skins", si);
+      render::Skin out;
+      out.name = sk.name;
+      if (sk.joints.empty()) throw InputError(path_, w + "/joints", "a skin needs at least one joint");
+      for (size_t k = 0; k < sk.joints.size(); ++k) {
+        const int node = sk.joints[k];
+        if (node < 0 || node >= static_cast<int>(model_.nodes.size()))
+          throw InputError(path_, w + "/joints/" + std::to_string(k), "node " + std::to_string(node) + " does not exist");
+        out.joint_nodes.push_back(node);
+      }
+      out.inverse_bind.assign(sk.joints.size(), M44d());
+      if (sk.inverseBindMatrices >= 0) {  // absent: identity matrices (spec)
+        const std::vector<float> m =
+            read_float_attribute(model_, path_, sk.inverseBindMatrices, w + "/inverseBindMatrices", 16, false);
+        if (m.size() / 16 != sk.joints.size())
+          throw InputError(path_, w + "/inverseBindMatrices",
+                           std::to_string(m.size() / 16) + " matrices for " + std::to_string(sk.joints.size()) + " joints");
+        for (size_t k = 0; k < sk.joints.size(); ++k) {
+          // Column-major for column vectors, element [c*4 + r]: the row-vector matrix reads it in order.
+          for (int i = 0; i < 16; ++i) out.inverse_bind[k][i / 4][i % 4] = m[16 * k + i];
+          if (std::abs(out.inverse_bind[k].determinant()) < 1e-30)
+            throw InputError(path_, w + "/inverseBindMatrices", "matrix " + std::to_string(k) + " is singular");
+        }
+      }
+      geo_.skins.push_back(std::move(out));
+    }
+  }
+
+  void add_skinned(int node, const tinygltf::Node& nd) {
+    const std::string w = gltf_pointer("nodes", node) + "/skin";
+    if (nd.skin >= static_cast<int>(geo_.skins.size()))
+      throw InputError(path_, w, "skin " + std::to_string(nd.skin) + " does not exist");
+    const size_t joints = geo_.skins[nd.skin].joint_nodes.size();
+    for (int rm : mesh_primitives_[nd.mesh]) {
+      const render::Mesh& m = geo_.meshes[rm];
+      if (m.skin.per_vertex == 0)
+        throw InputError(path_, gltf_pointer("meshes", nd.mesh), "mesh of skinned node " + std::to_string(node) +
+                                                                     " has no JOINTS_0/WEIGHTS_0");
+      for (size_t k = 0; k < m.skin.joint.size(); ++k)
+        if (m.skin.joint[k] >= joints)
+          throw InputError(path_, gltf_pointer("meshes", nd.mesh) + "/primitives (JOINTS_" + std::to_string((k % m.skin.per_vertex) / 4) + ")",
+                           "vertex " + std::to_string(k / m.skin.per_vertex) + " names joint " + std::to_string(m.skin.joint[k]) +
+                               " but skin " + std::to_string(nd.skin) + " has " + std::to_string(joints));
+      geo_.skinned.push_back({rm, nd.skin, nd.name});
+    }
+  }
+
+  int joint_of(int node) const {
+    if (node_joint_) return node < static_cast<int>(node_joint_->size()) ? (*node_joint_)[node] : -1;
+    const auto j = joint_index(model_.nodes[node].name);
+    return j ? *j : -1;
   }
 
   void add_camera(int node, int ci, const M44d& world) {
@@ -188,8 +251,9 @@ class SceneBuilder {
 
 }  // namespace
 
-render::SceneGeometry load_gltf_geometry(const tinygltf::Model& model, const std::string& path, const M44d& extra_root) {
-  return SceneBuilder(model, path, extra_root).build();
+render::SceneGeometry load_gltf_geometry(const tinygltf::Model& model, const std::string& path, const M44d& extra_root,
+                                         const std::vector<int>* node_joint) {
+  return SceneBuilder(model, path, extra_root, node_joint).build();
 }
 
 }  // namespace gt::formats

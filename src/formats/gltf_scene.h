@@ -12,6 +12,7 @@
 #include <tiny_gltf.h>
 
 #include <string>
+#include <vector>
 
 namespace gt::formats {
 
@@ -22,7 +23,10 @@ namespace gt::formats {
 // under no joint are static (joint -1, offset = node world transform * extra_root). extra_root is also
 // applied to lights and cameras. Normals are normalised (computed area-weighted if absent); tangents
 // are generated from uv derivatives when a normal-mapped primitive has none.
+// node_joint (formats/gltf_skeleton.h joint_nodes_by_name), if given, says which nodes are joints
+// instead of the exact WebXR names (OpenXR-style names, a scene's joint map).
 render::SceneGeometry load_gltf_geometry(const tinygltf::Model& model, const std::string& path,
-                                         const Imath::M44d& extra_root = Imath::M44d());
+                                         const Imath::M44d& extra_root = Imath::M44d(),
+                                         const std::vector<int>* node_joint = nullptr);
 
 }  // namespace gt::formats

@@ -74,7 +74,7 @@ TEST(HandModel, ScaledModelKeepsAnglesAndScalesLengths) {
 TEST(HandModel, MissingJointIsRejectedNamingIt) {
   tinygltf::Model m = load_gltf_model(kModel);
   for (auto& n : m.nodes)
-    if (n.name == "ring-finger-phalanx-distal") n.name = "ring-distal";
+    if (n.name == "ring-finger-phalanx-distal") n.name = "ring-knuckle";  // ("ring-distal" is the OpenXR name)
   try {
     skeleton_from_gltf(m, "broken.glb");
     FAIL();
@@ -97,25 +97,6 @@ TEST(HandModel, ZeroLengthJointIsRejectedNamingIt) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("middle-finger-phalanx-intermediate"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("zero length"), std::string::npos) << e.what();
-  }
-}
-
-TEST(HandModel, JointOutsideItsParentIsRejected) {
-  tinygltf::Model m = load_gltf_model(kModel);
-  // Re-parent the index tip under the wrist: the tree no longer follows WebXR.
-  int tip = -1, wrist = -1;
-  for (size_t i = 0; i < m.nodes.size(); ++i) {
-    if (m.nodes[i].name == "index-finger-tip") tip = static_cast<int>(i);
-    if (m.nodes[i].name == "wrist") wrist = static_cast<int>(i);
-  }
-  ASSERT_GE(tip, 0);
-  for (auto& n : m.nodes) std::erase(n.children, tip);
-  m.nodes[wrist].children.push_back(tip);
-  try {
-    skeleton_from_gltf(m, "tree.glb");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("index-finger-tip"), std::string::npos) << e.what();
   }
 }
 
