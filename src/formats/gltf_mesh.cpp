@@ -81,6 +81,56 @@ std::vector<V4f> generated_tangents(const render::Mesh& m) {
   return out;
 }
 
+// JOINTS_n (unsigned byte / short VEC4) and WEIGHTS_n (float or normalized unsigned VEC4), every set
+// present, into m.skin, normalised per vertex. Joint indices are checked against the skin where a node
+// uses the mesh (formats/gltf_scene.cpp).
+void read_skin_attributes(const tinygltf::Model& model, const tinygltf::Primitive& p, const std::string& path,
+                          const std::string& aw, render::Mesh& m) {
+  const size_t n = m.positions.size();
+  int sets = 0;
+  while (p.attributes.count("JOINTS_" + std::to_string(sets)) || p.attributes.count("WEIGHTS_" + std::to_string(sets))) ++sets;
+  if (sets == 0) return;
+  m.skin.per_vertex = 4 * sets;
+  m.skin.joint.assign(n * m.skin.per_vertex, 0);
+  m.skin.weight.assign(n * m.skin.per_vertex, 0.0f);
+  for (int s = 0; s < sets; ++s) {
+    const std::string jn = "JOINTS_" + std::to_string(s), wn = "WEIGHTS_" + std::to_string(s);
+    const auto ji = p.attributes.find(jn), wi = p.attributes.find(wn);
+    if (ji == p.attributes.end()) throw InputError(path, aw + wn, wn + " without " + jn);
+    if (wi == p.attributes.end()) throw InputError(path, aw + jn, jn + " without " + wn);
+    const ElementView v = view_accessor(model, path, ji->second, aw + jn);
+    const std::string where = gltf_pointer("accessors", ji->second);
+    if (v.components != 4) throw InputError(path, where + "/type", "expected VEC4 for " + aw + jn);
+    if (v.component_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && v.component_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT)
+      throw InputError(path, where + "/componentType", "expected UNSIGNED_BYTE or UNSIGNED_SHORT for " + aw + jn);
+    if (v.count != n)
+      throw InputError(path, aw + jn, std::to_string(v.count) + " elements but POSITION has " + std::to_string(n));
+    const int cs = v.component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ? 1 : 2;
+    const std::vector<float> W = read_float_attribute(model, path, wi->second, aw + wn, 4, true);
+    if (W.size() / 4 != n)
+      throw InputError(path, aw + wn, std::to_string(W.size() / 4) + " elements but POSITION has " + std::to_string(n));
+    for (size_t i = 0; i < n; ++i)
+      for (int c = 0; c < 4; ++c) {
+        uint16_t j = 0;
+        if (v.data) {
+          const unsigned char* e = v.data + i * v.stride + c * cs;
+          j = cs == 1 ? e[0] : static_cast<uint16_t>(e[0] | (e[1] << 8));
+        }
+        const size_t slot = i * m.skin.per_vertex + 4 * s + c;
+        m.skin.joint[slot] = j;
+        m.skin.weight[slot] = W[4 * i + c];
+        if (W[4 * i + c] < 0.0f)
+          throw InputError(path, gltf_pointer("accessors", wi->second),
+                           "element " + std::to_string(i) + " has a negative weight (" + aw + wn + ")");
+      }
+  }
+  if (const long long bad = render::normalise_skin_weights(m.skin); bad >= 0)
+    throw InputError(path, aw + "WEIGHTS_0", "vertex " + std::to_string(bad) + " has weights that sum to zero");
+  // A zero weight's joint index is irrelevant: point it at joint 0 so range checks see only used joints.
+  for (size_t k = 0; k < m.skin.weight.size(); ++k)
+    if (m.skin.weight[k] == 0.0f) m.skin.joint[k] = 0;
+}
+
 void convert_mesh(const tinygltf::Model& model_, const std::string& path_, int mi, render::SceneGeometry& geo_,
                 std::vector<int>& primitives) {
   const tinygltf::Mesh& mesh = model_.meshes[mi];
@@ -152,6 +202,7 @@ void convert_mesh(const tinygltf::Model& model_, const std::string& path_, int m
     } else if (!m.uvs.empty() && m.material >= 0 && geo_.materials[m.material].normal_texture >= 0) {
       m.tangents = generated_tangents(m);
     }
+    read_skin_attributes(model_, p, path_, aw, m);
     geo_.meshes.push_back(std::move(m));
     primitives.push_back(static_cast<int>(geo_.meshes.size()) - 1);
   }

@@ -157,10 +157,13 @@ std::array<Imath::Quatd, kJointCount> JointNodeRotations::at(const HandPose& pos
     const int p = joint_parent(j);
     rw[j] = p < 0 ? local : local * rw[p];
   }
+  // Node frames: the skeleton's frames turned by node_from_joint (identity when the file's are used).
+  const auto& c = hand_->node_from_joint;
   std::array<Imath::Quatd, kJointCount> out;
   for (int j = 0; j < kJointCount; ++j) {
-    const Imath::M44d parent_world = parent_joint_[j] >= 0 ? parent_static_[j] * rw[parent_joint_[j]] : parent_static_[j];
-    out[j] = Imath::extractQuat(rw[j] * parent_world.transposed()).normalized();
+    const int pj = parent_joint_[j];
+    const Imath::M44d parent_world = pj >= 0 ? parent_static_[j] * (c[pj] * rw[pj]) : parent_static_[j];
+    out[j] = Imath::extractQuat((c[j] * rw[j]) * parent_world.transposed()).normalized();
   }
   return out;
 }

@@ -3,18 +3,36 @@
 #include "pipeline/frame_pose.h"
 
 #include "formats/gltf_scene.h"
+#include "pipeline/skin_pose.h"
+#include "common/input_error.h"
 #include "render/renderer.h"
 
 namespace gt::pipeline {
 
 render::SceneGeometry scene_geometry(const Scene& scene) {
-  render::SceneGeometry geo = formats::load_gltf_geometry(scene.hand_model, scene.hand_path);
+  render::SceneGeometry geo = scene.hand_geometry;
   // The loader gives offsets relative to the glTF joint node; the skeleton's joint frames are the same
   // frames with any scale baked into bone lengths, so carry that difference into the offset.
   const BonePose rest = scene.hand.skeleton.rest_pose();
   for (auto& inst : geo.instances) {
     if (inst.joint < 0) continue;
     inst.offset = inst.offset * scene.hand.rest_world[inst.joint] * rest.world[inst.joint].inverse();
+  }
+  if (scene.hand_parts == HandParts::Skin) geo.instances.clear();  // load_scene checked there is a skin
+  if (scene.hand_parts == HandParts::Bones) geo.skinned.clear();
+  // Skinned meshes of the hand: deforming instances, posed per frame by SkinnedHand (pipeline/skin_pose.h).
+  if (!geo.skinned.empty()) {
+    const std::vector<SkinBinding> bindings = bind_skins(scene.hand_model, scene.hand_path, scene.hand, geo);
+    for (const render::SkinnedInstance& s : geo.skinned) {
+      render::MeshInstance inst;
+      inst.mesh = s.mesh;
+      inst.node_name = s.node_name;
+      inst.deforms = true;
+      const render::Mesh& mesh = geo.meshes[s.mesh];
+      inst.vertex_joint.resize(mesh.positions.size());
+      for (size_t v = 0; v < mesh.positions.size(); ++v) inst.vertex_joint[v] = bindings[s.skin].follow[mesh.skin.dominant(v)];
+      geo.instances.push_back(std::move(inst));
+    }
   }
   for (const Prop& prop : scene.props) {
     render::SceneGeometry pg = formats::load_gltf_geometry(prop.model, prop.path, prop.transform);

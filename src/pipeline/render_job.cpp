@@ -6,6 +6,7 @@
 #include "common/input_error.h"
 #include "formats/atomic_file.h"
 #include "formats/labels_sidecar.h"
+#include "pipeline/skin_pose.h"
 #include "pipeline/frame_labels.h"
 #include "pipeline/frame_pose.h"
 #include "pipeline/frame_spec.h"
@@ -87,6 +88,7 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
   const std::vector<FrameLabel> labels = decode_sequence(scene, todo.back());
   if (stop_early()) return outcome;
   const render::SceneGeometry geometry = scene_geometry(scene);
+  const SkinnedHand skinned(scene, geometry);
   render::Renderer renderer(geometry, parts);
   renderer.set_cancel_flag(cancel);
   if (stop_early()) return outcome;
@@ -114,6 +116,8 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
     if (cancelled()) break;
     const auto t0 = Clock::now();
     try {
+      for (const SkinnedHand::Deformed& d : skinned.pose(scene, settings, f))
+        renderer.set_deformed_vertices(d.instance, d.positions, d.normals);
       renderer.set_instance_transforms(instance_transforms(scene, geometry, settings, f));
       renderer.render(f, fb);
       if (cancelled()) break;

@@ -7,7 +7,12 @@
 #include "common/json_reader.h"
 #include "common/math.h"
 #include "formats/gltf_file.h"
+#include "formats/gltf_scene.h"
+#include "pipeline/skin_pose.h"
 #include "pipeline/render_sections.h"
+#include "hand/joint_names.h"
+
+#include <array>
 
 #include <filesystem>
 
@@ -23,6 +28,27 @@ std::string resolve_relative(const std::string& file, const std::string& relativ
 namespace {
 
 std::string path_string(const json::Value& v) { return v.nonempty_string("a non-empty path string"); }
+
+// "joint_map": {"Bone.012": "index-finger-phalanx-proximal", ...}; values are any joint name of
+// hand/joint_names.h; two entries naming one joint fail here, entries naming no node when the hand loads.
+std::vector<formats::JointMapEntry> parse_joint_map(const json::Value& v) {
+  if (!v.is_object()) v.fail("expected an object {\"node name\": \"WebXR joint name\", ...}");
+  std::vector<formats::JointMapEntry> out;
+  std::array<std::string, kJointCount> seen;
+  json::Object obj(v);
+  for (const auto& [key, value] : v.raw().items()) {
+    const json::Value item = *obj.find(key);
+    const std::string name = item.nonempty_string("a hand joint name such as \"index-finger-phalanx-proximal\"");
+    const auto jn = parse_joint_name(name);
+    if (!jn || jn->palm) item.fail("'" + name + "' is not a hand joint name (WebXR or OpenXR style)");
+    if (!seen[jn->joint].empty())
+      item.fail("joint '" + std::string(kJointNames[jn->joint]) + "' is mapped twice (also from node '" +
+                seen[jn->joint] + "')");
+    seen[jn->joint] = key;
+    out.push_back({key, jn->joint, item.file(), item.pointer()});
+  }
+  return out;
+}
 
 OutputSettings parse_output(const json::Value& v) {
   OutputSettings o;
@@ -78,6 +104,9 @@ std::unique_ptr<Scene> load_scene(const std::string& path) {
   scene->gestures_path = resolve_relative(path, path_string(root.at("gestures", "the gesture library path")));
   if (const auto d = root.find("decoding")) scene->decoding_path = resolve_relative(path, path_string(*d));
   const json::Value sequence = root.at("sequence", "the gesture sequence");
+  if (const auto m = root.find("joint_map")) scene->joint_map = parse_joint_map(*m);
+  if (const auto k = root.find("skinning")) scene->skinning = k->choice(render::kSkinningMethodNames);
+  if (const auto k = root.find("hand_parts")) scene->hand_parts = k->choice(kHandPartsNames);
   if (const auto pv = root.find("props")) {
     if (!pv->is_array()) pv->fail("expected an array of {\"gltf\": path, ...}");
     const json::Array props(*pv);
@@ -99,7 +128,12 @@ std::unique_ptr<Scene> load_scene(const std::string& path) {
 
   // 2. The files it names, each read once.
   scene->hand_model = formats::load_gltf_model(scene->hand_path);
-  scene->hand = formats::skeleton_from_gltf(scene->hand_model, scene->hand_path);
+  scene->hand = formats::skeleton_from_gltf(scene->hand_model, scene->hand_path, scene->joint_map);
+  // Geometry too, so a bad mesh or skin fails here, before any output exists.
+  scene->hand_geometry = formats::load_gltf_geometry(scene->hand_model, scene->hand_path, Imath::M44d(), &scene->hand.node_joint);
+  if (scene->hand_parts == HandParts::Skin && scene->hand_geometry.skinned.empty())
+    throw InputError(path, "/hand_parts", "\"skin\", but " + scene->hand_path + " has no skinned mesh");
+  bind_skins(scene->hand_model, scene->hand_path, scene->hand, scene->hand_geometry);  // skins follow hand joints
   scene->library = motion::load_gesture_library(scene->gestures_path);
   scene->sequence = motion::parse_sequence(sequence, scene->library);
   if (!scene->decoding_path.empty()) scene->decoding = decode::load_decoding_library(scene->decoding_path);

@@ -12,6 +12,9 @@
 #include "motion/gesture_library.h"
 #include "motion/sequence.h"
 #include "render/render_settings.h"
+#include "render/scene_geometry.h"
+#include "render/skinning.h"
+#include "common/name_table.h"
 
 #include <Imath/ImathMatrix.h>
 #include <nlohmann/json.hpp>
@@ -36,6 +39,12 @@ struct OutputSettings {
   bool burn_labels = true;            // decoded label drawn below the hand in PNG frames
 };
 
+// What of the hand file renders: its skinned meshes, its rigid (bone) meshes, or both (bones inside a
+// translucent skin).
+enum class HandParts { Both, Skin, Bones };
+inline constexpr NameTable<HandParts, 3> kHandPartsNames{
+    {{"both", HandParts::Both}, {"skin", HandParts::Skin}, {"bones", HandParts::Bones}}};
+
 struct Prop {
   std::string path;                   // glTF, resolved against the scene folder
   Imath::M44d transform;              // placement in world (row vectors)
@@ -47,6 +56,10 @@ struct Scene {
   std::string hand_path, gestures_path, decoding_path;
   tinygltf::Model hand_model;         // the hand glTF, read once (images decoded once)
   formats::HandSkeletonGltf hand;
+  render::SceneGeometry hand_geometry;  // the hand file's meshes, skins, materials (read once, checked at load)
+  std::vector<formats::JointMapEntry> joint_map;  // scene "joint_map": node name -> WebXR joint
+  render::SkinningMethod skinning = render::SkinningMethod::Linear;  // scene "skinning"
+  HandParts hand_parts = HandParts::Both;  // scene "hand_parts": which of the hand file's meshes render
   motion::GestureLibrary library;
   motion::Sequence sequence;          // refers to `library`: Scene is not copyable or movable
   std::optional<decode::DecodingLibrary> decoding;  // absent when the scene names none

@@ -5,6 +5,7 @@
 
 #include <Imath/ImathMatrixAlgo.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -125,6 +126,7 @@ TracingScene::TracingScene(const EmbreeDevice& device, const SceneGeometry& geom
   flat_.resize(n);
   attached_flat_.assign(n, 0);
   steps_.assign(n, 1);
+  deformed_.resize(n);
   static_xf_.assign(n, Affine3f{});
   static_cof_.assign(n, Affine3f{});
   for (size_t i = 0; i < n; ++i) {
@@ -153,6 +155,7 @@ void TracingScene::set_instance_transforms(const std::vector<std::vector<Imath::
     if (steps.empty() || steps.size() > 129)
       throw std::invalid_argument("set_instance_transforms: instance " + std::to_string(i) + " has " +
                                   std::to_string(steps.size()) + " time steps (1..129 allowed)");
+    if (deformed_set(static_cast<int>(i))) continue;  // its vertices are already in world space
     steps_[i] = static_cast<int>(steps.size());
     if (steps.size() == 1) {
       set_flat(i, steps[0]);
@@ -287,7 +290,88 @@ Affine3f TracingScene::instance_transform(int inst, float time) const {
 }
 
 
+void TracingScene::set_deformed_vertices(int inst, const std::vector<std::vector<Imath::V3f>>& positions,
+                                         const std::vector<std::vector<Imath::V3f>>& normals) {
+  if (inst < 0 || inst >= instance_count() || !geometry_.instances[inst].deforms)
+    throw std::invalid_argument("set_deformed_vertices: instance " + std::to_string(inst) + " does not deform");
+  const Mesh& mesh = geometry_.meshes[geometry_.instances[inst].mesh];
+  if (positions.empty() || positions.size() > 129 || normals.size() != positions.size())
+    throw std::invalid_argument("set_deformed_vertices: 1..129 steps of positions and normals expected");
+  for (size_t s = 0; s < positions.size(); ++s)
+    if (positions[s].size() != mesh.positions.size() || normals[s].size() != mesh.positions.size())
+      throw std::invalid_argument("set_deformed_vertices: vertex count differs from mesh '" + mesh.name + "'");
+  Deformed& d = deformed_[inst];
+  const bool fresh = !d.geometry.get() || d.p.size() != positions.size();
+  d.p = positions;
+  d.n = normals;
+  if (fresh) {
+    // A new geometry when the step count changes (Embree fixes buffers per time step at creation).
+    EmbreeGeometry tri(rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_TRIANGLE));
+    rtcSetGeometryTimeStepCount(tri.get(), static_cast<unsigned>(positions.size()));
+    for (size_t s = 0; s < positions.size(); ++s)
+      rtcSetNewGeometryBuffer(tri.get(), RTC_BUFFER_TYPE_VERTEX, static_cast<unsigned>(s), RTC_FORMAT_FLOAT3,
+                              3 * sizeof(float), mesh.positions.size());
+    auto* ix = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(tri.get(), RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                              3 * sizeof(uint32_t), mesh.indices.size() / 3));
+    std::copy(mesh.indices.begin(), mesh.indices.end(), ix);
+    rtcDetachGeometry(top_.get(), static_cast<unsigned>(inst));
+    d.geometry = std::move(tri);
+    rtcAttachGeometryByID(top_.get(), d.geometry.get(), static_cast<unsigned>(inst));
+    attached_flat_[inst] = 0;
+  }
+  RTCGeometry g = d.geometry.get();
+  for (size_t s = 0; s < positions.size(); ++s) {
+    auto* v = static_cast<float*>(rtcGetGeometryBufferData(g, RTC_BUFFER_TYPE_VERTEX, static_cast<unsigned>(s)));
+    for (size_t k = 0; k < positions[s].size(); ++k) {
+      v[3 * k + 0] = positions[s][k].x;
+      v[3 * k + 1] = positions[s][k].y;
+      v[3 * k + 2] = positions[s][k].z;
+    }
+    rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, static_cast<unsigned>(s));
+  }
+  rtcCommitGeometry(g);
+  steps_[inst] = static_cast<int>(positions.size());
+  static_xf_[inst] = Affine3f{};
+  static_cof_[inst] = Affine3f{};
+}
+
+int TracingScene::hit_joint(int inst, unsigned prim, float b1, float b2) const {
+  const MeshInstance& mi = geometry_.instances[inst];
+  if (!mi.deforms || mi.vertex_joint.empty()) return mi.joint;
+  const Mesh& m = geometry_.meshes[mi.mesh];
+  const float b0 = 1.0f - b1 - b2;
+  const int k = b0 >= b1 && b0 >= b2 ? 0 : (b1 >= b2 ? 1 : 2);
+  return mi.vertex_joint[m.indices[3 * static_cast<size_t>(prim) + k]];
+}
+
+SurfacePoint TracingScene::deformed_point(int inst, unsigned prim, float b1, float b2, float time) const {
+  const Deformed& d = deformed_[inst];
+  const Mesh& m = geometry_.meshes[geometry_.instances[inst].mesh];
+  const uint32_t i[3] = {m.indices[3 * prim], m.indices[3 * prim + 1], m.indices[3 * prim + 2]};
+  // Linear between the two steps around `time`, as Embree interpolates vertex time steps.
+  const float x = std::clamp(time, 0.0f, 1.0f) * static_cast<float>(d.p.size() - 1);
+  const size_t s0 = std::min(static_cast<size_t>(x), d.p.size() - 1), s1 = std::min(s0 + 1, d.p.size() - 1);
+  const float f = x - static_cast<float>(s0);
+  Imath::V3f p[3], n[3];
+  for (int k = 0; k < 3; ++k) {
+    p[k] = d.p[s0][i[k]] * (1.0f - f) + d.p[s1][i[k]] * f;
+    n[k] = d.n[s0][i[k]] * (1.0f - f) + d.n[s1][i[k]] * f;
+  }
+  const float b0 = 1.0f - b1 - b2;
+  SurfacePoint sp;
+  sp.p = p[0] * b0 + p[1] * b1 + p[2] * b2;
+  const Imath::V3f ng = (p[1] - p[0]).cross(p[2] - p[0]);
+  const float len = ng.length(), obj = 2.0f * object_area(geometry_.instances[inst].mesh, prim);
+  sp.area_scale = obj > 0 ? len / obj : 1.0f;
+  sp.ng = len > 0 ? ng / len : Imath::V3f(0, 0, 1);
+  const Imath::V3f nn = n[0] * b0 + n[1] * b1 + n[2] * b2;
+  sp.n = nn.length() > 0 ? nn.normalized() : sp.ng;
+  if (shading_[geometry_.instances[inst].mesh].uvs) sp.uv = m.uvs[i[0]] * b0 + m.uvs[i[1]] * b1 + m.uvs[i[2]] * b2;
+  return sp;
+}
+
 SurfacePoint TracingScene::surface_point(int inst, unsigned prim, float b1, float b2, float time) const {
+  if (deformed_set(inst)) return deformed_point(inst, prim, b1, b2, time);
   const MeshInstance& mi = geometry_.instances[inst];
   const ShadingMesh& sm = shading_[mi.mesh];
   const bool still = steps_[inst] == 1;
@@ -330,6 +414,12 @@ SurfacePoint TracingScene::surface_point(int inst, unsigned prim, float b1, floa
 }
 
 void TracingScene::triangle_vertices(int inst, unsigned prim, float time, Imath::V3f out[3]) const {
+  if (deformed_set(inst)) {
+    const SurfacePoint a = deformed_point(inst, prim, 0, 0, time), b = deformed_point(inst, prim, 1, 0, time),
+                       c = deformed_point(inst, prim, 0, 1, time);
+    out[0] = a.p, out[1] = b.p, out[2] = c.p;
+    return;
+  }
   const Affine3f xf = instance_transform(inst, time);
   const float* t = &shading_[geometry_.instances[inst].mesh].tri[18 * static_cast<size_t>(prim)];
   for (int k = 0; k < 3; ++k) out[k] = xf.point(Imath::V3f(t[6 * k], t[6 * k + 1], t[6 * k + 2]));

@@ -83,6 +83,16 @@ class TracingScene {
   // static). Commits the top scene. Throws std::invalid_argument on size mismatch or 0 / >129 steps.
   void set_instance_transforms(const std::vector<std::vector<Imath::M44d>>& per_instance_steps);
 
+  // A deforming instance's world positions and unit normals per motion step (steps evenly spaced over
+  // the shutter, 1..129; Embree vertex time steps): the triangles are rebuilt into the top scene, which
+  // the next set_instance_transforms commits (it leaves instances with deformed vertices alone).
+  // Throws std::invalid_argument on a size mismatch or a non-deforming instance.
+  void set_deformed_vertices(int inst, const std::vector<std::vector<Imath::V3f>>& positions,
+                             const std::vector<std::vector<Imath::V3f>>& normals);
+  // The hand joint a hit belongs to: the instance's joint, or for a deforming instance the dominant
+  // joint of the hit triangle's nearest vertex; -1 none.
+  int hit_joint(int inst, unsigned prim, float b1, float b2) const;
+
   // The closest hit in (tnear, tfar), or nothing. `coherent` marks camera rays (a traversal hint).
   std::optional<Hit> intersect(const Ray& ray, bool coherent = false) const;
   // Whether anything lies in (tnear, tfar): shadow rays.
@@ -129,6 +139,14 @@ class TracingScene {
     bool normals = false, uvs = false, tangents = false;
   };
   std::vector<ShadingMesh> shading_;
+  // Deforming instances: world positions and normals per step (empty until set_deformed_vertices).
+  struct Deformed {
+    std::vector<std::vector<Imath::V3f>> p, n;
+    EmbreeGeometry geometry;
+  };
+  std::vector<Deformed> deformed_;
+  bool deformed_set(int inst) const { return !deformed_[inst].p.empty(); }
+  SurfacePoint deformed_point(int inst, unsigned prim, float b1, float b2, float time) const;
   EmbreeScene top_;
 };
 

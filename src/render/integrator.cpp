@@ -120,7 +120,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
       result.normal = s.shading_normal;
       result.albedo = bsdf.albedo();
       result.depth = (sp.p - origin).dot(forward);
-      const int joint = g.instances[inst].joint;
+      const int joint = scene_.hit_joint(inst, prim, hit->u, hit->v);  // skinned: the vertex's dominant joint
       result.bone_id = joint >= 0 ? static_cast<uint32_t>(joint + 1) : 0u;
     }
     if (fl.terminates_paths || depth + 1 > settings_.max_depth) break;

@@ -157,6 +157,13 @@ void Renderer::set_instance_transforms(const std::vector<std::vector<Imath::M44d
   m.lights->update();
 }
 
+void Renderer::set_deformed_vertices(int instance, const std::vector<std::vector<Imath::V3f>>& positions,
+                                     const std::vector<std::vector<Imath::V3f>>& normals) {
+  if (instance < 0 || instance >= impl_->caller_instances)
+    throw std::invalid_argument("Renderer::set_deformed_vertices: no caller instance " + std::to_string(instance));
+  impl_->scene->set_deformed_vertices(instance, positions, normals);
+}
+
 void Renderer::set_cancel_flag(const std::atomic<bool>* flag) { impl_->cancel = flag; }
 
 void Renderer::render(int frame, FrameBuffers& fb) {

@@ -41,6 +41,10 @@ class Renderer {
   // World transforms per caller instance, per motion step (at motion_step_frame_offsets; static
   // instances may pass 1 step). Throws std::invalid_argument on a size mismatch.
   void set_instance_transforms(const std::vector<std::vector<Imath::M44d>>& per_instance_steps);
+  // World vertices of a deforming (skinned) caller instance per motion step (TracingScene::
+  // set_deformed_vertices); call before set_instance_transforms, which commits the frame.
+  void set_deformed_vertices(int instance, const std::vector<std::vector<Imath::V3f>>& positions,
+                             const std::vector<std::vector<Imath::V3f>>& normals);
 
   // Renders frame `frame` (its number enters the sample hashes) into fb (resized to the resolution).
   void render(int frame, FrameBuffers& fb);

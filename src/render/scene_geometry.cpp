@@ -20,6 +20,13 @@ void SceneGeometry::append(const SceneGeometry& other) {
     inst.mesh = shifted(inst.mesh, mesh_base);
     instances.push_back(std::move(inst));
   }
+  const size_t skin_base = skins.size();
+  skins.insert(skins.end(), other.skins.begin(), other.skins.end());  // joint nodes stay the other file's
+  for (SkinnedInstance s : other.skinned) {
+    s.mesh = shifted(s.mesh, mesh_base);
+    s.skin = shifted(s.skin, skin_base);
+    skinned.push_back(std::move(s));
+  }
   for (Material m : other.materials) {
     m.base_color_texture = shifted(m.base_color_texture, texture_base);
     m.metallic_roughness_texture = shifted(m.metallic_roughness_texture, texture_base);

@@ -2,6 +2,7 @@
 // loader produces and the renderer consumes. Bone meshes are static; they move only by instance transforms.
 #pragma once
 #include "render/material.h"
+#include "render/skinning.h"
 #include "render/texture.h"
 #include <Imath/ImathMatrix.h>
 #include <Imath/ImathVec.h>
@@ -18,11 +19,26 @@ struct Mesh {                        // one glTF primitive (triangles)
   std::vector<Imath::V4f> tangents;  // TANGENT, empty if none
   std::vector<uint32_t> indices;     // 3 per triangle
   int material = -1;                 // index into SceneGeometry::materials, -1 = default material
+  SkinWeights skin;                  // JOINTS_n / WEIGHTS_n, normalised; empty if the primitive has none
 };
 struct MeshInstance {
   int mesh = 0;
   int joint = -1;                    // WebXR joint index (hand/joints.h) whose bone carries it; -1 = static
   Imath::M44d offset;                // mesh-local -> joint-local frame (joint >= 0) or -> world (joint == -1)
+  std::string node_name;
+  // A deforming (skinned) instance: its world vertices come per frame from TracingScene::
+  // set_deformed_vertices; vertex_joint is each vertex's dominant hand joint (bone-id AOV), -1 none.
+  bool deforms = false;
+  std::vector<int> vertex_joint;
+};
+struct Skin {                        // a glTF skin (spec "Skins")
+  std::string name;
+  std::vector<int> joint_nodes;      // glTF node of each skin joint
+  std::vector<Imath::M44d> inverse_bind;  // per joint, row vectors (identity when the file has none)
+};
+struct SkinnedInstance {             // a node with a mesh and a skin: its own transform is ignored
+  int mesh = 0;
+  int skin = 0;
   std::string node_name;
 };
 struct PunctualLight {               // KHR_lights_punctual, physical units
@@ -47,6 +63,8 @@ struct SceneGeometry {
   std::vector<Texture> textures;
   std::vector<PunctualLight> lights;
   std::vector<GltfCamera> cameras;
+  std::vector<Skin> skins;
+  std::vector<SkinnedInstance> skinned;  // deformed per frame by the pipeline (render/skinning.h)
   // Append another scene's content (props), fixing up indices.
   void append(const SceneGeometry& other);
 };
