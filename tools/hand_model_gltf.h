@@ -7,7 +7,9 @@
 
 #include <tiny_gltf.h>
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -75,6 +77,47 @@ class GltfAssembler {
     return static_cast<int>(model_.meshes.size()) - 1;
   }
 
+  // A skinned triangle mesh: POSITION, NORMAL, JOINTS_0 (unsigned byte VEC4), WEIGHTS_0 (float VEC4).
+  int add_skinned_mesh(const std::string& name, const MeshData& d, const std::vector<std::array<uint8_t, 4>>& joints,
+                       const std::vector<std::array<float, 4>>& weights, int material) {
+    tinygltf::Primitive p;
+    p.mode = TINYGLTF_MODE_TRIANGLES;
+    p.material = material;
+    const size_t n = d.positions.size();
+    std::vector<double> mn(3, 1e300), mx(3, -1e300);
+    for (const auto& v : d.positions)
+      for (int k = 0; k < 3; ++k) {
+        mn[k] = std::min(mn[k], double(v[k]));
+        mx[k] = std::max(mx[k], double(v[k]));
+      }
+    p.attributes["POSITION"] = add_accessor(d.positions.data(), n * 12, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                            TINYGLTF_TYPE_VEC3, n, TINYGLTF_TARGET_ARRAY_BUFFER, mn, mx);
+    p.attributes["NORMAL"] = add_accessor(d.normals.data(), n * 12, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                          TINYGLTF_TYPE_VEC3, n, TINYGLTF_TARGET_ARRAY_BUFFER);
+    p.attributes["JOINTS_0"] = add_accessor(joints.data(), n * 4, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                                            TINYGLTF_TYPE_VEC4, n, TINYGLTF_TARGET_ARRAY_BUFFER);
+    p.attributes["WEIGHTS_0"] = add_accessor(weights.data(), n * 16, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                             TINYGLTF_TYPE_VEC4, n, TINYGLTF_TARGET_ARRAY_BUFFER);
+    p.indices = add_accessor(d.indices.data(), d.indices.size() * 4, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
+                             TINYGLTF_TYPE_SCALAR, d.indices.size(), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+    tinygltf::Mesh m;
+    m.name = name;
+    m.primitives.push_back(p);
+    model_.meshes.push_back(m);
+    return static_cast<int>(model_.meshes.size()) - 1;
+  }
+
+  // A skin over `joints` with inverse bind matrices (16 floats each, glTF column-major).
+  int add_skin(const std::string& name, const std::vector<int>& joints, const std::vector<float>& inverse_bind) {
+    tinygltf::Skin s;
+    s.name = name;
+    s.joints = joints;
+    s.inverseBindMatrices = add_accessor(inverse_bind.data(), inverse_bind.size() * 4, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                         TINYGLTF_TYPE_MAT4, joints.size(), -1);
+    model_.skins.push_back(s);
+    return static_cast<int>(model_.skins.size()) - 1;
+  }
+
   // Node with translation and rotation quaternion (x, y, z, w); identity parts are omitted.
   int add_node(const std::string& name, const Imath::V3d& t, const double q_xyzw[4], int mesh = -1) {
     tinygltf::Node n;
@@ -112,7 +155,7 @@ class GltfAssembler {
     v.buffer = 0;
     v.byteOffset = bin_.size();
     v.byteLength = bytes;
-    v.target = target;
+    if (target >= 0) v.target = target;
     const auto* p = static_cast<const unsigned char*>(data);
     bin_.insert(bin_.end(), p, p + bytes);
     model_.bufferViews.push_back(v);

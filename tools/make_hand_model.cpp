@@ -8,6 +8,7 @@
 #include "hand_model_gltf.h"
 #include "hand_model_layout.h"
 #include "hand_model_preview.h"
+#include "hand_model_skin.h"
 
 #include "hand/skeleton.h"
 #include "formats/atomic_file.h"
@@ -182,6 +183,61 @@ std::string hand_glb(const HandLayout& L, const std::vector<BuiltBone>& bones, s
   return g.glb({node[kWrist]});
 }
 
+// The skin hand (--skin): the 25 WebXR joints flat under one "Armature" node as in the WebXR generic
+// hand (world rest transforms as their local TRS), the bone meshes under their joints (a scene shows skin,
+// bones or both), and one skinned mesh at the root whose inverse bind matrices undo the joints' rest.
+const float kSkinColor[4] = {0.80f, 0.56f, 0.46f, 1.0f};
+
+std::string skin_glb(const HandLayout& L, const std::vector<BuiltBone>& bones, const SkinMesh& skin, size_t* triangles) {
+  GltfAssembler g;
+  const int bone_mat = g.add_material("bone", kBoneColor, 0.0, 0.55);
+  const int carpal_mat = g.add_material("carpal", kCarpalColor, 0.0, 0.6);
+  const int skin_mat = g.add_material("skin", kSkinColor, 0.0, 0.45);
+  const auto& rest = L.rest();
+  const double id[4] = {0, 0, 0, 1};
+  const int armature = g.add_node("Armature", V(0, 0, 0), id);
+  std::array<int, kJointCount> node{};
+  std::vector<float> ibm;
+  for (int j = 0; j < kJointCount; ++j) {
+    double q[4];
+    quat_from_axes(rest[j].x, rest[j].y, rest[j].z, q);
+    node[j] = g.add_node(std::string(kJointNames[j]), rest[j].origin, q);
+    g.add_child(armature, node[j]);
+    // Inverse of the joint's world transform (rotation R with columns x, y, z; origin o): R^T, -R^T o;
+    // stored column-major for column vectors.
+    const Frame& f = rest[j];
+    const V ax[3] = {f.x, f.y, f.z};
+    // glTF column-major: element (row r, col c) at c*4 + r; inverse rows are the axes.
+    float m[16] = {0};
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) m[c * 4 + r] = static_cast<float>(tidy(ax[r][c]));
+      m[12 + r] = static_cast<float>(tidy(-ax[r].dot(f.origin)));
+    }
+    m[15] = 1;
+    ibm.insert(ibm.end(), m, m + 16);
+  }
+  *triangles = 0;
+  for (const BuiltBone& b : bones) {
+    const std::string name = std::string(kJointNames[b.joint]) + ".bone";
+    const int mesh = g.add_mesh(name, b.mesh, b.carpal ? carpal_mat : bone_mat);
+    g.add_child(node[b.joint], g.add_node(name, V(0, 0, 0), id, mesh));
+  }
+  std::vector<int> joints(node.begin(), node.end());
+  const int sk = g.add_skin("hand", joints, ibm);
+  const int mesh = g.add_skinned_mesh("hand-skin", skin.mesh, skin.joints, skin.weights, skin_mat);
+  const int skin_node = g.add_node("hand-skin", V(0, 0, 0), id, mesh);
+  g.model().nodes[skin_node].skin = sk;
+  *triangles = skin.mesh.triangle_count();
+  tinygltf::Value::Object extras;
+  extras["hand_length_mm"] = tinygltf::Value(L.params().hand_length_mm);
+  extras["hand_breadth_mm"] = tinygltf::Value(L.params().hand_breadth_mm);
+  extras["handedness"] = tinygltf::Value(std::string(L.params().right ? "right" : "left"));
+  extras["joint_frames"] = tinygltf::Value(std::string("WebXR: -Z along the bone to the child joint, +Y dorsal, X = Y x Z"));
+  extras["hierarchy"] = tinygltf::Value(std::string("joints flat under Armature (as the WebXR generic hand)"));
+  g.model().asset.extras = tinygltf::Value(extras);
+  return g.glb({armature, skin_node});
+}
+
 std::string backdrop_glb(const BackdropSpec& b, size_t* triangles) {
   GltfAssembler g;
   const int mat = g.add_material("backdrop", kBackdropColor, 0.0, 0.9);
@@ -303,12 +359,16 @@ int main(int argc, char** argv) {
   CLI::App app{"Write the procedural skeletal hand (WebXR joints + bone meshes) or the studio backdrop as GLB"};
   HandModelParams params;
   std::string handedness = "right", out, preview, preview_pose = "rest", preview_view = "front";
-  bool backdrop = false, check = false;
+  bool backdrop = false, check = false, skin = false;
+  SkinSpec skin_spec;
   app.add_option("--hand-length-mm", params.hand_length_mm, "wrist crease to middle fingertip")->check(CLI::Range(120.0, 260.0));
   app.add_option("--hand-breadth-mm", params.hand_breadth_mm, "breadth across the knuckles")->check(CLI::Range(55.0, 120.0));
   app.add_option("--handedness", handedness, "right or left")->check(CLI::IsMember({"right", "left"}));
   app.add_option("-o,--output", out, "output .glb")->required();
   app.add_flag("--backdrop", backdrop, "write the cyclorama prop instead of the hand");
+  app.add_flag("--skin", skin, "write the skin hand (skinned mesh over the skeleton, joints flat under an Armature, bones too)");
+  double skin_cell_mm = 1.5;
+  app.add_option("--skin-cell-mm", skin_cell_mm, "skin surface grid spacing, mm")->check(CLI::Range(0.5, 5.0));
   app.add_flag("--check-poses", check, "reload the hand and check fist / tuck / OK poses; exit 1 on failure");
   app.add_option("--preview", preview, "also write a PNG preview of the hand (and backdrop)");
   app.add_option("--preview-pose", preview_pose, "rest, fist, ok, L or five");
@@ -324,6 +384,16 @@ int main(int argc, char** argv) {
     }
     const HandLayout layout(params);
     const auto bones = build_bones(layout);
+    if (skin) {
+      skin_spec.cell_m = skin_cell_mm * 1e-3;
+      const SkinMesh sm = make_skin(layout, skin_spec);
+      const std::string glb = skin_glb(layout, bones, sm, &tris);
+      gt::formats::write_text_atomically(out, glb);
+      std::printf("wrote %s: %s skin hand, HL %.1f mm, HB %.1f mm, %zu skin vertices, %zu skin triangles, %zu bone meshes, %zu bytes\n",
+                  out.c_str(), handedness.c_str(), params.hand_length_mm, params.hand_breadth_mm, sm.mesh.positions.size(),
+                  tris, bones.size(), glb.size());
+      return 0;
+    }
     const std::string glb = hand_glb(layout, bones, &tris);
     gt::formats::write_text_atomically(out, glb);
     std::printf("wrote %s: %s hand, HL %.1f mm, HB %.1f mm, %zu bone meshes, %zu triangles, %zu bytes\n", out.c_str(),
