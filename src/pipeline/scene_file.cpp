@@ -15,6 +15,7 @@
 #include <array>
 
 #include <filesystem>
+#include <optional>
 
 namespace gt::pipeline {
 namespace fs = std::filesystem;
@@ -105,6 +106,12 @@ std::unique_ptr<Scene> load_scene(const std::string& path) {
   if (const auto d = root.find("decoding")) scene->decoding_path = resolve_relative(path, path_string(*d));
   const json::Value sequence = root.at("sequence", "the gesture sequence");
   if (const auto m = root.find("joint_map")) scene->joint_map = parse_joint_map(*m);
+  std::optional<Imath::M44d> hand_placement;
+  if (const auto hp = root.find("hand_placement")) {
+    if (!hp->is_object()) hp->fail("expected {\"translation\": [x,y,z], \"rotation_deg\": [x,y,z], \"scale\": s}");
+    json::Object o(*hp);
+    hand_placement = parse_placement(o);
+  }
   if (const auto k = root.find("skinning")) scene->skinning = k->choice(render::kSkinningMethodNames);
   if (const auto k = root.find("hand_parts")) scene->hand_parts = k->choice(kHandPartsNames);
   if (const auto pv = root.find("props")) {
@@ -128,6 +135,18 @@ std::unique_ptr<Scene> load_scene(const std::string& path) {
 
   // 2. The files it names, each read once.
   scene->hand_model = formats::load_gltf_model(scene->hand_path);
+  if (hand_placement) {  // one new root node carries the placement: skeleton, meshes and export all see it
+    tinygltf::Model& m = scene->hand_model;
+    tinygltf::Node n;
+    n.name = "gesturetrace-hand-placement";
+    n.matrix.assign(&(*hand_placement)[0][0], &(*hand_placement)[0][0] + 16);
+    const int s = m.scenes.empty() ? -1 : (m.defaultScene < 0 ? 0 : m.defaultScene);
+    if (s >= 0 && s < static_cast<int>(m.scenes.size())) {
+      n.children = m.scenes[s].nodes;
+      m.nodes.push_back(n);
+      m.scenes[s].nodes = {static_cast<int>(m.nodes.size()) - 1};
+    }
+  }
   scene->hand = formats::skeleton_from_gltf(scene->hand_model, scene->hand_path, scene->joint_map);
   // Geometry too, so a bad mesh or skin fails here, before any output exists.
   scene->hand_geometry = formats::load_gltf_geometry(scene->hand_model, scene->hand_path, Imath::M44d(), &scene->hand.node_joint);

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # cli.hand_model_reproducible: make_hand_model with default parameters regenerates the committed
-# models/hand-bones.glb and models/backdrop.glb byte for byte, and its pose check (fist, thumb tuck,
+# models/hand-bones.glb, models/hand-skin.glb (--skin) and models/backdrop.glb byte for byte, and its pose check (fist, thumb tuck,
 # OK pinch within 15 mm, own FK == gt::Skeleton) passes for both hands.
 # Args: $1 gesturetrace binary (unused), $2 source dir, $3 build dir.
 set -euo pipefail
@@ -15,6 +15,9 @@ mkdir -p "$out"
 "$tool" -o "$out/hand-bones.glb" --check-poses
 cmp "$out/hand-bones.glb" "$src/models/hand-bones.glb" ||
   { echo "FAIL: regenerated hand-bones.glb differs from models/hand-bones.glb (run: $tool -o models/hand-bones.glb)"; exit 1; }
+"$tool" --skin -o "$out/hand-skin.glb"
+cmp "$out/hand-skin.glb" "$src/models/hand-skin.glb" ||
+  { echo "FAIL: regenerated hand-skin.glb differs from models/hand-skin.glb (run: $tool --skin -o models/hand-skin.glb)"; exit 1; }
 "$tool" --backdrop -o "$out/backdrop.glb"
 cmp "$out/backdrop.glb" "$src/models/backdrop.glb" ||
   { echo "FAIL: regenerated backdrop.glb differs from models/backdrop.glb (run: $tool --backdrop -o models/backdrop.glb)"; exit 1; }
