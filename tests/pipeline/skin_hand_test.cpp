@@ -9,11 +9,13 @@
 #include "formats/gltf_skeleton.h"
 #include "motion/gesture_library.h"
 #include "pipeline/skin_pose.h"
+#include "render/embree_scene.h"
 
 #include <gtest/gtest.h>
 #include <tiny_gltf.h>
 
 #include <cmath>
+#include <ctime>
 #include <cstring>
 #include <map>
 
@@ -184,6 +186,52 @@ TEST(SkinHand, SameSkeletonAsTheBoneHand) {
     const BonePose ps = s.hand.skeleton.solve(g.pose), pb = b.skeleton.solve(g.pose);
     for (int j = 0; j < kJointCount; ++j)
       EXPECT_NEAR((ps.position[j] - pb.position[j]).length(), 0.0, 1e-8) << g.name << " " << kJointNames[j];
+  }
+}
+
+}  // namespace
+}  // namespace gt::pipeline
+
+namespace gt::pipeline {
+namespace {
+
+// Not a pass/fail test: the per-frame cost of a skinned hand (skinning at 2 motion steps + Embree vertex
+// update and top-level rebuild), CPU time of this process (all threads) per frame, printed for the README.
+TEST(SkinHand, MeasurePerFrameUpdate) {
+  Loaded l = load(formats::load_gltf_model(kSkin));
+  render::SceneGeometry geo = l.geo;
+  geo.instances.clear();  // hand_parts "skin": the skin alone
+  for (const auto& s : geo.skinned) {
+    render::MeshInstance inst;
+    inst.mesh = s.mesh;
+    inst.deforms = true;
+    geo.instances.push_back(inst);
+  }
+  const size_t inst = geo.instances.size() - 1;
+  render::EmbreeDevice device;
+  render::TracingScene scene(device, geo);
+  std::vector<std::vector<Imath::M44d>> xf(geo.instances.size());
+  for (size_t i = 0; i < geo.instances.size(); ++i) xf[i] = {Imath::M44d()};
+  const auto lib = motion::load_gesture_library(GT_SOURCE_DIR "/models/gestures.json");
+  const int frames = 20;
+  std::vector<std::vector<Imath::V3f>> p(2), n(2);
+  for (render::SkinningMethod method : {render::SkinningMethod::Linear, render::SkinningMethod::DualQuaternion}) {
+    double skin_s = 0, embree_s = 0;
+    for (int f = 0; f < frames; ++f) {
+      const HandPose a = lib.gestures()[f % lib.size()].pose, b = lib.gestures()[(f + 1) % lib.size()].pose;
+      const std::clock_t c0 = std::clock();
+      for (int s = 0; s < 2; ++s)
+        pose_skinned_instance(geo, l.bindings, 0, l.hand.skeleton.solve(s == 0 ? a : b), method, p[s], n[s]);
+      const std::clock_t c1 = std::clock();
+      scene.set_deformed_vertices(static_cast<int>(inst), p, n);
+      scene.set_instance_transforms(xf);
+      const std::clock_t c2 = std::clock();
+      skin_s += double(c1 - c0) / CLOCKS_PER_SEC;
+      embree_s += double(c2 - c1) / CLOCKS_PER_SEC;
+    }
+    std::printf("per frame (%zu triangles, 2 motion steps, %s): skinning %.2f ms, Embree update + commit %.2f ms CPU\n",
+                geo.meshes[geo.skinned[0].mesh].indices.size() / 3,
+                method == render::SkinningMethod::Linear ? "LBS" : "DQS", 1e3 * skin_s / frames, 1e3 * embree_s / frames);
   }
 }
 
