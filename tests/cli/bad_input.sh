@@ -43,6 +43,13 @@ scene adaptive_nothr "{$ok_hand, $base_seq, \"render\": {\"adaptive\": {\"min_sp
 scene light_sampling "{$ok_hand, $base_seq, \"render\": {\"light_sampling\": \"some\"}}"
 scene bad_override "{$ok_hand, $base_seq, \"render\": {\"material_override\": \"chrome\"}}"
 
+# Joint maps and hand parts (issue 13).
+scene map_no_node "{$ok_hand, $base_seq, \"joint_map\": {\"Bone.404\": \"index-finger-tip\"}}"
+scene map_twice "{$ok_hand, $base_seq, \"joint_map\": {\"a\": \"index_tip\", \"b\": \"index-finger-tip\"}}"
+scene map_not_joint "{$ok_hand, $base_seq, \"joint_map\": {\"a\": \"elbow\"}}"
+scene parts_no_skin "{$ok_hand, $base_seq, \"hand_parts\": \"skin\"}"
+scene bad_skinning "{$ok_hand, $base_seq, \"skinning\": \"spline\"}"
+
 # Gesture libraries.
 printf '{"gestures": [' >"$W/gestures-malformed.json"
 python3 - "$M/gestures.json" "$W" <<'PY'
@@ -91,11 +98,12 @@ d = copy.deepcopy(doc); d["accessors"][0]["count"] = 4000000000; gltf(d, "huge-c
 d = copy.deepcopy(doc); d["nodes"][joint]["rotation"] = [0, 0, 0, 0]; gltf(d, "zero-quaternion")
 d = copy.deepcopy(doc); d["nodes"][joint]["translation"] = [0, "NaN", 0]; gltf(d, "nan-translation")
 d = copy.deepcopy(doc); d["nodes"][joint]["matrix"] = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0]; gltf(d, "projective")
+d = copy.deepcopy(doc); d["nodes"].append({"name": "Wrist_L"}); d["scenes"][0]["nodes"].append(len(d["nodes"]) - 1); gltf(d, "joint-twice")
 text = json.dumps(doc).replace('"translation": [', '"translation": [1e999, ', 1)
 open(f"{w}/huge-translation.gltf", "w").write(text)
 PY
 for g in truncated.glb wrong-magic.glb missing-buffer.gltf singular.gltf missing-joint.gltf huge-count.gltf \
-         zero-quaternion.gltf nan-translation.gltf projective.gltf huge-translation.gltf; do
+         zero-quaternion.gltf nan-translation.gltf projective.gltf huge-translation.gltf joint-twice.gltf; do
   scene "gltf_${g%.*}" "{\"hand\": \"$W/$g\", \"gestures\": \"$M/gestures.json\", $base_seq}"
 done
 
@@ -160,6 +168,12 @@ glb zero quaternion          | zero-quaternion.gltf: /nodes/                  | 
 glb NaN translation          | nan-translation.gltf                          | render $W/gltf_nan-translation.json -o $W/out
 gltf projective matrix       | projective.gltf: /nodes                       | render $W/gltf_projective.json -o $W/out
 gltf 1e999 translation       | huge-translation.gltf                         | render $W/gltf_huge-translation.json -o $W/out
+glb joint twice              | joint-twice.gltf: /nodes/                     | render $W/gltf_joint-twice.json -o $W/out
+joint map naming no node     | map_no_node.json: /joint_map/Bone.404         | render $W/map_no_node.json -o $W/out
+joint map one joint twice    | map_twice.json: /joint_map/b                  | render $W/map_twice.json -o $W/out
+joint map not a joint name   | map_not_joint.json: /joint_map/a              | render $W/map_not_joint.json -o $W/out
+hand_parts skin, no skin     | parts_no_skin.json: /hand_parts               | render $W/parts_no_skin.json -o $W/out
+unknown skinning method      | bad_skinning.json: /skinning                  | render $W/bad_skinning.json -o $W/out
 csv ragged row               | ragged.csv: line 3                            | decode $W/ragged.csv -o $W/out.csv
 csv non-number               | nonnumber.csv: line 3                         | decode $W/nonnumber.csv -o $W/out.csv
 csv NaN                      | nan.csv: line 3                               | decode $W/nan.csv -o $W/out.csv
