@@ -17,6 +17,7 @@ GOLDENS=(
   "counting     1,20,40   16   --format png --view srgb --resolution 320x180 --reproducible"
   "motion-blur  1,8       16   --format png --view srgb --resolution 320x180 --reproducible"
   "dof-closeup  1         16   --format png --view srgb --resolution 320x180 --reproducible"
+  "skin-counting 1,20     16   --format png --view srgb --resolution 320x180 --reproducible"
 )
 # Frames cover a held pose, mid-transition and a decoder snapshot. Tests compare with
 # build/tools/compare_images TEST GOLDEN --fail 0.016 --failpercent 1 (motion-blur: --fail 0.032, as

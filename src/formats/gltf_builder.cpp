@@ -140,11 +140,18 @@ AppendedModel append_model(tinygltf::Model& dst, const tinygltf::Model& src, con
   }
   dst.cameras.insert(dst.cameras.end(), src.cameras.begin(), src.cameras.end());
   dst.lights.insert(dst.lights.end(), src.lights.begin(), src.lights.end());
+  const int o_skin = static_cast<int>(dst.skins.size());
+  for (tinygltf::Skin sk : src.skins) {  // skins kept: their joints and inverse bind matrices follow
+    for (int& j : sk.joints) shift(j, o_node);
+    shift(sk.skeleton, o_node);
+    shift(sk.inverseBindMatrices, o_acc);
+    dst.skins.push_back(sk);
+  }
   for (tinygltf::Node n : src.nodes) {
     for (int& c : n.children) shift(c, o_node);
     shift(n.mesh, o_mesh);
     shift(n.camera, o_cam);
-    n.skin = -1;
+    shift(n.skin, o_skin);
     auto it = n.extensions.find("KHR_lights_punctual");
     if (it != n.extensions.end() && it->second.Has("light")) {
       Value::Object o;

@@ -139,6 +139,8 @@ JointNodeRotations::JointNodeRotations(const tinygltf::Model& model, const forma
     int a = pn;
     while (a >= 0 && joint_of[a] < 0) a = parent[a];
     const Imath::M44d pr = rotation_only(world[pn]);
+    parent_inverse_[j] = world[pn].inverse();
+    translate_[j] = j != kWrist && a < 0;  // under no joint: the node's translation must follow the bone
     if (a < 0) {
       parent_static_[j] = pr;  // helper chain above the hand's root joint: static in world
     } else {
@@ -146,6 +148,12 @@ JointNodeRotations::JointNodeRotations(const tinygltf::Model& model, const forma
       parent_static_[j] = pr * rotation_only(world[a]).transposed();
     }
   }
+}
+
+Imath::V3d JointNodeRotations::translation(int j, const BonePose& posed) const {
+  Imath::V3d local;
+  parent_inverse_[j].multVecMatrix(posed.position[j], local);
+  return local;
 }
 
 std::array<Imath::Quatd, kJointCount> JointNodeRotations::at(const HandPose& pose) const {
@@ -283,6 +291,28 @@ tinygltf::Model build_animation_gltf(const Scene& scene, const AnimationExportOp
     auto& node = m.nodes[ch.target_node];
     node.rotation.assign(keys[j].begin(), keys[j].begin() + 4);
     for (double& v : node.rotation) v = static_cast<double>(static_cast<float>(v));
+  }
+  // Joints not nested under their parent joint (flat under an armature): LINEAR translation channels too.
+  for (int j = 0; j < kJointCount; ++j) {
+    if (!rotations.moves(j)) continue;
+    std::vector<float> tk;
+    tk.reserve(3 * frames);
+    for (int f = 1; f <= frames; ++f) {
+      const Imath::V3d t = rotations.translation(j, hand.skeleton.solve(scene.sequence.pose(f)));
+      tk.insert(tk.end(), {float(t.x), float(t.y), float(t.z)});
+    }
+    tinygltf::AnimationSampler smp;
+    smp.input = input;
+    smp.output = add_float_accessor(m, tk, TINYGLTF_TYPE_VEC3, 3, 0, false);
+    smp.interpolation = "LINEAR";
+    anim.samplers.push_back(smp);
+    tinygltf::AnimationChannel ch;
+    ch.sampler = static_cast<int>(anim.samplers.size()) - 1;
+    ch.target_node = h.node_offset + hand.node[j];
+    ch.target_path = "translation";
+    anim.channels.push_back(ch);
+    auto& node = m.nodes[ch.target_node];
+    node.translation.assign(tk.begin(), tk.begin() + 3);
   }
   nlohmann::json markers = nlohmann::json::array();
   for (const auto& mk : gesture_markers(scene.sequence, opt.fps))

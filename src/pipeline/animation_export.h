@@ -60,8 +60,15 @@ class JointNodeRotations {
   JointNodeRotations(const tinygltf::Model& hand_model, const formats::HandSkeletonGltf& hand, const std::string& path);
   // Unit quaternions (Imath order: r = w, v = x, y, z); the caller picks the hemisphere between keys.
   std::array<Imath::Quatd, kJointCount> at(const HandPose& pose) const;
+  // Joints whose node does not hang (through helper nodes) under a joint node, e.g. all joints of a
+  // hand flat under an armature (the WebXR generic hand, hand-skin.glb): their node translation moves
+  // too. moves(j) says which; translation(j, posed) is the node's local translation at a pose.
+  bool moves(int j) const { return translate_[j]; }
+  Imath::V3d translation(int j, const BonePose& posed) const;
 
  private:
+  std::array<bool, kJointCount> translate_{};
+  std::array<Imath::M44d, kJointCount> parent_inverse_{};  // inverse world transform of the node's parent
   const formats::HandSkeletonGltf* hand_ = nullptr;
   std::array<int, kJointCount> parent_joint_{};     // nearest joint ancestor of the node's parent, -1 none
   std::array<bool, kJointCount> parent_is_joint_{};

@@ -88,16 +88,18 @@ double max_joint_error(const Exported& e) {
   const tinygltf::Model& m = e.model;
   EXPECT_EQ(m.animations.size(), 1u);
   const auto& anim = m.animations.at(0);
-  EXPECT_EQ(anim.channels.size(), static_cast<size_t>(kJointCount));
+  EXPECT_GE(anim.channels.size(), static_cast<size_t>(kJointCount));
   std::map<int, std::vector<float>> keys;  // node -> xyzw per key
+  std::map<int, std::vector<float>> moves;  // node -> xyz per key (joints flat under an armature)
   std::vector<float> times;
   for (const auto& ch : anim.channels) {
-    EXPECT_EQ(ch.target_path, "rotation");
+    EXPECT_TRUE(ch.target_path == "rotation" || ch.target_path == "translation") << ch.target_path;
     const auto& smp = anim.samplers.at(ch.sampler);
     EXPECT_EQ(smp.interpolation, "LINEAR");
     times = read_floats(m, smp.input);
-    keys[ch.target_node] = read_floats(m, smp.output);
+    (ch.target_path == "rotation" ? keys : moves)[ch.target_node] = read_floats(m, smp.output);
   }
+  EXPECT_EQ(keys.size(), static_cast<size_t>(kJointCount));
   const int frames = e.scene->sequence.frame_count();
   EXPECT_EQ(times.size(), static_cast<size_t>(frames));
   std::vector<int> parent(m.nodes.size(), -1);
@@ -117,7 +119,10 @@ double max_joint_error(const Exported& e) {
         const float* q = &it->second[4 * k];
         const double len = std::sqrt(double(q[0]) * q[0] + double(q[1]) * q[1] + double(q[2]) * q[2] + double(q[3]) * q[3]);
         EXPECT_NEAR(len, 1.0, 1e-6) << "key " << k << " of " << n.name;
-        local[i] = trs(n.translation, {q[0], q[1], q[2], q[3]}, n.scale);
+        std::vector<double> t = n.translation;
+        if (auto mv = moves.find(static_cast<int>(i)); mv != moves.end())
+          t = {mv->second[3 * k], mv->second[3 * k + 1], mv->second[3 * k + 2]};
+        local[i] = trs(t, {q[0], q[1], q[2], q[3]}, n.scale);
       } else if (n.matrix.size() == 16) {
         const auto& a = n.matrix;
         local[i] = Imath::M44d(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8], a[9], a[10], a[11], a[12], a[13],
@@ -152,6 +157,16 @@ TEST(GltfAnimationExport, JointWorldPositionsMatchSkeletonAtEveryKey) {
   const BonePose a = e.scene->hand.skeleton.solve(e.scene->sequence.pose(1));
   const BonePose b = e.scene->hand.skeleton.solve(e.scene->sequence.pose(e.scene->sequence.frame_count()));
   EXPECT_GT((a.position[9] - b.position[9]).length(), 0.02);
+}
+
+TEST(GltfAnimationExport, SkinHandFlatUnderArmatureMatchesSkeletonAtEveryKey) {
+  // hand-skin.glb: joints flat under an Armature, so joints move by translation channels too; its skin
+  // and joints are kept.
+  TempDir dir("export-test");
+  const Exported e = export_and_reload(dir, std::string(GT_SOURCE_DIR) + "/models/hand-skin.glb");
+  EXPECT_LT(max_joint_error(e), 1e-5);
+  EXPECT_EQ(e.model.skins.size(), 1u);
+  EXPECT_EQ(e.model.skins.at(0).joints.size(), static_cast<size_t>(kJointCount));
 }
 
 TEST(GltfAnimationExport, HelperNodesScaleAndMatrixJointsStillMatch) {
