@@ -272,6 +272,8 @@ inline SkinMesh make_skin(const HandLayout& L, const SkinSpec& spec = SkinSpec{}
     }
     std::stable_sort(cand.begin(), cand.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
     cand.resize(std::min<size_t>(cand.size(), 4));
+    // Influences below 1e-4 of the strongest are dropped (a zero weight must not name a joint: glTF validator).
+    while (cand.size() > 1 && cand.back().first < 1e-4 * cand.front().first) cand.pop_back();
     double sum = 0;
     for (auto& c : cand) sum += c.first;
     std::array<uint8_t, 4> j{0, 0, 0, 0};
