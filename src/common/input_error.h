@@ -17,6 +17,8 @@ inline constexpr int kExitInterrupted = 130;
 
 class InputError : public std::runtime_error {
  public:
+  static constexpr std::size_t kMaxFileChars = 300, kMaxWhereChars = 200, kMaxWhatChars = 1000;
+
   // file: the file at fault ("" for command-line values); where: JSON pointer, "line N" or a
   // field name; what: what was wrong and what was expected.
   InputError(const std::string& file, const std::string& where, const std::string& what)
@@ -27,11 +29,12 @@ class InputError : public std::runtime_error {
 
  private:
   static std::string compose(const std::string& file, const std::string& where, const std::string& what) {
+    // Each part escaped and cut (common/printable.h): a hostile 1 MB path or name stays one short line.
     std::string s;
-    if (!file.empty()) s += file;
-    if (!where.empty()) s += (s.empty() ? "" : ": ") + where;
-    s += (s.empty() ? "" : ": ") + what;
-    return printable(s);
+    if (!file.empty()) s += printable_cut(file, kMaxFileChars);
+    if (!where.empty()) s += (s.empty() ? "" : ": ") + printable_cut(where, kMaxWhereChars);
+    s += (s.empty() ? "" : ": ") + printable_cut(what, kMaxWhatChars);
+    return s;
   }
   std::string file_, where_;
 };

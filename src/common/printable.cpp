@@ -90,4 +90,19 @@ std::string quote(std::string_view text, std::size_t max_chars) {
   return out;
 }
 
+std::string printable_cut(std::string_view text, std::size_t max_bytes) {
+  std::string s = printable(text);
+  if (s.size() <= max_bytes) return s;
+  std::size_t cut = max_bytes;
+  while (cut > 0 && (static_cast<uint8_t>(s[cut]) & 0xC0) == 0x80) --cut;  // not inside a character
+  for (std::size_t k = 1; k <= 3 && k <= cut; ++k)                          // not inside \xNN
+    if (s[cut - k] == '\\' && cut - k + 1 < s.size() && s[cut - k + 1] == 'x') {
+      cut -= k;
+      break;
+    }
+  s.resize(cut);
+  s += "\u2026";
+  return s;
+}
+
 }  // namespace gt

@@ -18,4 +18,8 @@ std::string printable(std::string_view text);
 // cut after max_chars characters of the input with an ellipsis ("abc…").
 std::string quote(std::string_view text, std::size_t max_chars = 60);
 
+// printable(text), cut after about max_bytes bytes (never inside a UTF-8 character or a \xNN escape)
+// with an ellipsis: the last defence for message parts that were not quote()d (paths, names).
+std::string printable_cut(std::string_view text, std::size_t max_bytes);
+
 }  // namespace gt
