@@ -2,6 +2,8 @@
 #include "decode/landmark_csv.h"
 
 #include "common/input_error.h"
+#include "common/input_policy.h"
+#include "common/printable.h"
 #include "decode/landmark_order.h"
 
 #include <array>
@@ -83,7 +85,25 @@ void LandmarkCsvReader::fail(long long line, const std::string& what) const {
 }
 
 bool LandmarkCsvReader::read_fields(std::vector<std::string>& fields) {
-  while (std::getline(in_, text_)) {
+  // Lines are read with a bound (issue 18): a file without newlines cannot grow memory without limit;
+  // the decoder keeps only the current row.
+  const InputLimits& limits = policy().limits;
+  std::streambuf* buf = in_.rdbuf();
+  while (true) {
+    text_.clear();
+    bool any = false;
+    for (int c = buf ? buf->sbumpc() : EOF; c != EOF; c = buf->sbumpc()) {
+      any = true;
+      if (c == '\n') break;
+      if (static_cast<int64_t>(text_.size()) >= limits.csv_line_bytes)
+        fail(line_ + 1, "line longer than " + std::to_string(limits.csv_line_bytes) + " bytes exceeds the " +
+                            limit_hint("csv_line_kb"));
+      text_ += static_cast<char>(c);
+    }
+    if (!any) {
+      in_.setstate(std::ios::eofbit);
+      break;
+    }
     ++line_;
     if (!text_.empty() && text_.back() == '\r') text_.pop_back();
     if (text_.find_first_not_of(" \t") == std::string::npos) continue;
@@ -91,6 +111,8 @@ bool LandmarkCsvReader::read_fields(std::vector<std::string>& fields) {
     size_t start = 0;
     while (true) {
       const size_t comma = text_.find(',', start);
+      if (static_cast<int64_t>(fields.size()) >= limits.csv_columns)
+        fail(line_, "more than " + std::to_string(limits.csv_columns) + " fields exceeds the " + limit_hint("csv_columns"));
       fields.emplace_back(text_, start, comma == std::string::npos ? std::string::npos : comma - start);
       if (comma == std::string::npos) break;
       start = comma + 1;
@@ -102,8 +124,8 @@ bool LandmarkCsvReader::read_fields(std::vector<std::string>& fields) {
 
 double LandmarkCsvReader::number(const std::string& text, const std::string& column) const {
   double v;
-  if (!parse_number(text, v)) fail(line_, "column " + column + ": expected a number, got '" + text + "'");
-  if (!std::isfinite(v)) fail(line_, "column " + column + ": expected a finite number, got '" + text + "'");
+  if (!parse_number(text, v)) fail(line_, "column " + column + ": expected a number, got " + quote(text));
+  if (!std::isfinite(v)) fail(line_, "column " + column + ": expected a finite number, got " + quote(text));
   return v;
 }
 
@@ -151,9 +173,9 @@ bool LandmarkCsvReader::next_long(LandmarkRow& row) {
     int landmark = -2;
     for (const auto& j : kWebXrJoints)
       if (j.name == joint) landmark = j.landmark;
-    if (landmark == -2) fail(line_, "column joint: unknown WebXR joint '" + joint + "'");
+    if (landmark == -2) fail(line_, "column joint: unknown WebXR joint " + quote(joint));
     if (landmark < 0) continue;  // finger metacarpal base: no MediaPipe landmark
-    if (seen[landmark]) fail(line_, "frame " + frame + ": joint '" + joint + "' given twice");
+    if (seen[landmark]) fail(line_, "frame " + quote(frame) + ": joint " + quote(joint) + " given twice");
     seen[landmark] = true;
     for (int k = 0; k < 3; ++k) row.points[landmark][k] = number(pending_[4 + k], kLongHeader[4 + k]);
   }
@@ -163,7 +185,7 @@ bool LandmarkCsvReader::next_long(LandmarkRow& row) {
       std::string name;
       for (const auto& j : kWebXrJoints)
         if (j.landmark == i) name = j.name;
-      fail(row.line, "frame " + frame + " lacks joint '" + name + "'");
+      fail(row.line, "frame " + quote(frame) + " lacks joint '" + name + "'");
     }
   return true;
 }

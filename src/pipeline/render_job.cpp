@@ -4,6 +4,7 @@
 #include "pipeline/render_job.h"
 
 #include "common/input_error.h"
+#include "common/input_policy.h"
 #include "formats/atomic_file.h"
 #include "formats/labels_sidecar.h"
 #include "pipeline/frame_labels.h"
@@ -56,6 +57,10 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
   render::RenderParts parts = scene.render;
   parts.settings = effective_settings(scene, request);
   const render::RenderSettings& settings = parts.settings;
+  // Resolution x spp, after the command line's overrides, before any film is allocated (issue 18).
+  check_limit(scene.path, "/render", "samples_per_frame", int64_t{settings.width} * settings.height * settings.spp,
+              std::to_string(settings.width) + "x" + std::to_string(settings.height) + " pixels at " +
+                  std::to_string(settings.spp) + " spp");
   const std::vector<int> frames = parse_frame_spec(request.frames.empty() ? "1-" + std::to_string(n) : request.frames, 1, n);
 
   const std::string folder = request.output_folder.empty() ? scene.output.folder : request.output_folder;

@@ -4,6 +4,7 @@
 #include "pipeline/render_sections.h"
 
 #include "common/input_error.h"
+#include "common/input_policy.h"
 #include "common/math.h"
 #include "common/printable.h"
 
@@ -33,7 +34,8 @@ std::string existing_file(const Value& v) {
   if (rel.empty()) v.fail("expected a file path");
   std::filesystem::path p(rel);
   if (p.is_relative()) p = std::filesystem::path(v.file()).parent_path() / p;
-  if (!std::filesystem::is_regular_file(p)) v.fail("file not found: " + p.string());
+  if (const auto why = confinement_error(p)) v.fail("path " + quote(rel, 120) + " " + *why);
+  if (!std::filesystem::is_regular_file(p)) v.fail("file not found: " + quote(p.string(), 120));
   return p.string();
 }
 

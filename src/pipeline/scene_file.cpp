@@ -4,6 +4,8 @@
 #include "pipeline/scene_file.h"
 
 #include "common/input_error.h"
+#include "common/input_policy.h"
+#include "common/printable.h"
 #include "common/json_reader.h"
 #include "common/math.h"
 #include "formats/gltf_file.h"
@@ -24,6 +26,23 @@ namespace {
 
 std::string path_string(const json::Value& v) { return v.nonempty_string("a non-empty path string"); }
 
+// A path the scene names, resolved against the scene's folder and checked against the allowed roots
+// (common/input_policy.h): the error names the scene, the JSON pointer and the path as written.
+std::string confined_path(const json::Value& v, const std::vector<fs::path>& extra_roots = {}) {
+  const std::string written = path_string(v);
+  const std::string p = resolve_relative(v.file(), written);
+  if (const auto why = confinement_error(p, extra_roots)) v.fail("path " + quote(written, 120) + " " + *why);
+  return p;
+}
+
+// The scene's output folder (a write, only a default: -o overrides it) may also lie below the working
+// directory, the operator's choice: the shipped scenes write ../out/<name> run from the project folder.
+std::vector<fs::path> output_roots() {
+  std::error_code ec;
+  const auto cwd = canonical_root(fs::current_path(ec));
+  return cwd ? std::vector<fs::path>{*cwd} : std::vector<fs::path>{};
+}
+
 OutputSettings parse_output(const json::Value& v) {
   OutputSettings o;
   json::Object j(v);
@@ -31,7 +50,7 @@ OutputSettings parse_output(const json::Value& v) {
   const auto view = j.find("view"), exposure = j.find("exposure"), compression = j.find("compression");
   const auto labels = j.find("labels"), noise = j.find("noise_aovs");
   j.finish();
-  if (folder) o.folder = resolve_relative(v.file(), path_string(*folder));
+  if (folder) o.folder = confined_path(*folder, output_roots());
   if (name) {
     o.name = name->nonempty_string("a file name pattern such as \"frame.####\"");
     if (o.name.find('/') != std::string::npos) name->fail("a file name, not a path");
@@ -74,9 +93,9 @@ std::unique_ptr<Scene> load_scene(const std::string& path) {
   root.allow({"description"});
 
   // 1. The whole document: names, paths and values, no file opened yet.
-  scene->hand_path = resolve_relative(path, path_string(root.at("hand", "the hand model glTF path")));
-  scene->gestures_path = resolve_relative(path, path_string(root.at("gestures", "the gesture library path")));
-  if (const auto d = root.find("decoding")) scene->decoding_path = resolve_relative(path, path_string(*d));
+  scene->hand_path = confined_path(root.at("hand", "the hand model glTF path"));
+  scene->gestures_path = confined_path(root.at("gestures", "the gesture library path"));
+  if (const auto d = root.find("decoding")) scene->decoding_path = confined_path(*d);
   const json::Value sequence = root.at("sequence", "the gesture sequence");
   if (const auto pv = root.find("props")) {
     if (!pv->is_array()) pv->fail("expected an array of {\"gltf\": path, ...}");
@@ -87,7 +106,7 @@ std::unique_ptr<Scene> load_scene(const std::string& path) {
       json::Object o(item);
       const json::Value gltf = o.at("gltf", "a path string");
       Prop prop;
-      prop.path = resolve_relative(path, path_string(gltf));
+      prop.path = confined_path(gltf);
       prop.transform = parse_placement(o);
       if (!fs::exists(prop.path)) gltf.fail("file not found: " + prop.path);
       scene->props.push_back(std::move(prop));
@@ -98,12 +117,15 @@ std::unique_ptr<Scene> load_scene(const std::string& path) {
   root.finish();
 
   // 2. The files it names, each read once.
-  scene->hand_model = formats::load_gltf_model(scene->hand_path);
+  formats::GltfBudget budget;  // textures and triangles of all the scene's models together
+  scene->hand_model = formats::load_gltf_model(scene->hand_path, &budget);
   scene->hand = formats::skeleton_from_gltf(scene->hand_model, scene->hand_path);
   scene->library = motion::load_gesture_library(scene->gestures_path);
   scene->sequence = motion::parse_sequence(sequence, scene->library);
+  check_limit(path, "/sequence", "frames", scene->sequence.frame_count(),
+              "a sequence of " + std::to_string(scene->sequence.frame_count()) + " frames");
   if (!scene->decoding_path.empty()) scene->decoding = decode::load_decoding_library(scene->decoding_path);
-  for (Prop& p : scene->props) p.model = formats::load_gltf_model(p.path);
+  for (Prop& p : scene->props) p.model = formats::load_gltf_model(p.path, &budget);
   return scene;
 }
 

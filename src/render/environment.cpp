@@ -4,6 +4,7 @@
 #include "common/math.h"
 
 #include "common/input_error.h"
+#include "common/input_policy.h"
 
 #include <OpenImageIO/imageio.h>
 
@@ -31,6 +32,9 @@ Environment::Environment(const EnvironmentDesc& desc) {
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.width < 2 || spec.height < 1 || spec.nchannels < 1)
     throw InputError(desc.map_path, "", "environment map has no pixels");
+  // The header's size against the limit before the pixels are allocated (issue 18).
+  check_limit(desc.map_path, "", "environment_mpixels", int64_t{spec.width} * spec.height,
+              "environment map of " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " pixels");
   Texture t;
   t.width = spec.width;
   t.height = spec.height;
