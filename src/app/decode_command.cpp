@@ -1,6 +1,7 @@
 // `gesturetrace decode FILE`: argument parsing for the decode job (pipeline/decode_job.h; paper sections
 // 4-5 and its section 6 future work: real tracker landmarks).
 #include "app/commands.h"
+#include "app/safety_options.h"
 #include "common/input_error.h"
 #include "pipeline/decode_job.h"
 
@@ -15,6 +16,7 @@ namespace {
 struct DecodeOptions {
   pipeline::DecodeRequest request;
   std::string aspect;  // "W/H" or a number; empty: coordinates already isotropic
+  SafetyOptions safety;  // --limit only: decode reads only the files named on the command line
 };
 
 }  // namespace
@@ -48,8 +50,10 @@ void add_decode_command(CLI::App& app, int& exit_code) {
                   "(0 = the paper's joint-rate detector)")
       ->capture_default_str()
       ->check(CLI::Range(0, 1000));
+  add_safety_options(cmd, opt->safety, false);
   cmd->callback([opt, &exit_code]() {
     pipeline::DecodeRequest& r = opt->request;
+    install_input_policy(opt->safety, {}, false);
     if (!std::isfinite(r.min_margin)) throw InputError("", "--min-margin", "expected a finite number");
     if (!(r.detector.smoothing > 0 && r.detector.smoothing <= 1))
       throw InputError("", "--smoothing", "expected 0 < w <= 1");

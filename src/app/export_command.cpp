@@ -2,6 +2,7 @@
 // (pipeline/animation_export.h; issue 5): hand model, props, camera, lights and one rotation channel per
 // joint, a key per minor frame (paper section 3), so Blender or any glTF viewer replays the same motion.
 #include "app/commands.h"
+#include "app/safety_options.h"
 #include "common/input_error.h"
 #include "formats/gltf_builder.h"
 #include "pipeline/animation_export.h"
@@ -25,9 +26,13 @@ struct ExportOptions {
   std::string area_lights = "quad";
   std::string resolution;
   pipeline::AnimationExportOptions options;
+  SafetyOptions safety;
 };
 
 int run_export(const ExportOptions& opt) {
+  // Confined like render: export copies every buffer it loaded into the .glb, so it must never
+  // load one from outside the roots (issue 18).
+  install_input_policy(opt.safety, {opt.scene});
   const auto scene = pipeline::load_scene(opt.scene);
   const tinygltf::Model model = pipeline::build_animation_gltf(*scene, opt.options);
   formats::write_glb(model, opt.out);
@@ -50,6 +55,7 @@ void add_export_command(CLI::App& app, int& exit_code) {
                   "quad: area lights as emissive quads (exact, as rendered); spot: KHR_lights_punctual spots")
       ->check(CLI::IsMember(names(pipeline::kAreaLightExportNames)));
   cmd->add_option("--resolution", opt->resolution, "WxH for the camera's aspect ratio (default: the scene's)");
+  add_safety_options(cmd, opt->safety);
   cmd->callback([opt, &exit_code]() {
     if (!std::isfinite(opt->options.fps)) throw InputError("", "--fps", "expected a frame rate in (0, 1000]");
     opt->options.area_lights = *parse_name(pipeline::kAreaLightExportNames, opt->area_lights);

@@ -1,6 +1,7 @@
 // `gesturetrace motion SCENE --csv FILE [--angles]`: argument parsing for the joint-stream CSV
 // (pipeline/motion_table.h; paper sections 3 and 5), written atomically or to standard output.
 #include "app/commands.h"
+#include "app/safety_options.h"
 #include "common/input_error.h"
 #include "formats/atomic_file.h"
 #include "pipeline/motion_table.h"
@@ -20,6 +21,7 @@ struct MotionOptions {
   std::string scene;
   std::string csv = "-";
   bool angles = false;
+  SafetyOptions safety;
 };
 
 }  // namespace
@@ -30,7 +32,9 @@ void add_motion_command(CLI::App& app, int& exit_code) {
   cmd->add_option("scene", opt->scene, "scene JSON")->required()->check(CLI::ExistingFile);
   cmd->add_option("--csv", opt->csv, "output CSV ('-' for stdout)")->required();
   cmd->add_flag("--angles", opt->angles, "add each joint's flexion and spread (degrees)");
+  add_safety_options(cmd, opt->safety);
   cmd->callback([opt, &exit_code]() {
+    install_input_policy(opt->safety, {opt->scene});
     const auto scene = pipeline::load_scene(opt->scene);
     std::ostringstream text;
     pipeline::write_motion_csv(*scene, opt->angles, text);

@@ -3,6 +3,7 @@
 // every frame succeeded, 1 if any failed, 2 for usage or scene errors, 130 when interrupted.
 #include "app/commands.h"
 #include "app/progress.h"
+#include "app/safety_options.h"
 #include "common/input_error.h"
 #include "pipeline/render_job.h"
 #include "pipeline/scene_file.h"
@@ -38,6 +39,7 @@ struct RenderOptions {
   int adaptive_min_spp = 0;
   std::string light_sampling, resolution, format, view, material_override;
   bool list_frames = false;
+  SafetyOptions safety;
 };
 
 // The progress bar (app/progress.h) as the job's observer.
@@ -70,6 +72,7 @@ int run_render(const RenderOptions& opt) {
   // Handlers first: a signal while the scene loads or the BVH builds is honoured as soon as that ends.
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
+  install_input_policy(opt.safety, {opt.scene});
   const auto scene = pipeline::load_scene(opt.scene);
   if (opt.list_frames) {
     std::printf("1-%d\n", scene->sequence.frame_count());
@@ -124,6 +127,7 @@ void add_render_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--reproducible", r.reproducible,
                 "omit wall-clock metadata (render time, date) so reruns give byte-identical files");
   cmd->add_flag("--list-frames", opt->list_frames, "print the sequence's frame range and exit");
+  add_safety_options(cmd, opt->safety);
   cmd->callback([opt, cmd, &exit_code]() {
     pipeline::RenderRequest& r = opt->request;
     const auto given = [&](const char* name) { return cmd->count(name) > 0; };

@@ -7,13 +7,18 @@ set -uo pipefail
 bin=$1 src=$(cd "$2" && pwd)
 work=$(mktemp -d /tmp/gt-bad-input.XXXXXX)
 mounted=""
-cleanup() { [ -n "$mounted" ] && umount "$mounted" 2>/dev/null; rm -rf "$work"; }
+cleanup() { [ -n "$mounted" ] && umount "$mounted" 2>/dev/null; rm -rf "$work" "${O:-}"; }
 trap cleanup EXIT
 M=$src/models
 # Small hands keep every case fast: the skeleton-only and one-triangle glTFs of the fuzz corpus.
 H=$src/tests/fuzz/corpus/gltf
 W=$work
 failures=0 cases=0
+# The fixture hands live in the source tree, outside the scenes' folder ($W): admit that one folder (the
+# roots a command uses are docs/farm-safety.md's; the confinement cases below escape to other places).
+export GESTURETRACE_ALLOW_PATH=$H
+# A folder outside every root, for the confinement cases (issue 18).
+O=$(mktemp -d /tmp/gt-bad-input-outside.XXXXXX)
 
 # --- fixtures ---------------------------------------------------------------------------------
 # A valid scene to start from, and a helper that writes a variant: scene NAME 'JSON'.
@@ -110,6 +115,63 @@ printf '%s\n%s\n' "$hdr" "${good_row%,*}" | cut -d, -f1-30 >"$W/few.csv"
 printf '%s\n%s\n' "$hdr" "1e999,${good_row#*,}" >"$W/huge.csv"
 printf '%s\n' "$hdr" "$good_row" >"$W/good.csv"
 
+
+# --- confinement, limits and hostile text (issue 18, docs/farm-safety.md) ---------------------
+python3 - "$H" "$W" "$O" <<'PY2'
+import json, struct, sys, base64, os
+h, w, o = sys.argv[1:4]
+tri = struct.pack("<9f", 0, 0, 0, 0.1, 0, 0, 0, 0.1, 0)
+def prop(folder, name, buffer_uri, extra=None, positions=tri):
+    d = {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+         "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+         "accessors": [{"bufferView": 0, "componentType": 5126, "count": len(positions) // 12, "type": "VEC3",
+                        "min": [0, 0, 0], "max": [0.1, 0.1, 0]}],
+         "bufferViews": [{"buffer": 0, "byteLength": len(positions)}],
+         "buffers": [{"uri": buffer_uri, "byteLength": len(positions)}]}
+    if extra: d.update(extra)
+    open(f"{folder}/{name}", "w").write(json.dumps(d))
+def data(b): return "data:application/octet-stream;base64," + base64.b64encode(b).decode()
+open(f"{o}/tri.bin", "wb").write(tri)
+prop(o, "tri.gltf", "tri.bin")
+prop(w, "evil.gltf", "../../../../../../../../etc/shadow")             # the issue's case
+prop(w, "evil-encoded.gltf", "..%2F..%2F..%2F..%2F..%2F..%2F..%2Fetc%2Fpasswd")
+prop(w, "evil-abs.gltf", f"{o}/tri.bin")
+os.symlink(f"{o}/tri.bin", f"{w}/link.bin")
+prop(w, "evil-link.gltf", "link.bin")
+os.symlink(f"{o}/tri.gltf", f"{w}/link.gltf")
+# A PNG header declaring 100000 x 100000 pixels (40 GB as RGBA): refused from the header.
+png = b"\x89PNG\r\n\x1a\n" + struct.pack(">I", 13) + b"IHDR" + struct.pack(">II", 100000, 100000) + b"\x08\x06\x00\x00\x00" + b"\0" * 4
+prop(w, "huge-texture.gltf", data(tri), {"images": [{"uri": data(png)}]})
+prop(w, "four-triangles.gltf", data(tri * 4), positions=tri * 4)
+PY2
+scene esc_prop_dotdot "{$ok_hand, $base_seq, \"props\": [{\"gltf\": \"../../../../../../../../etc/shadow\"}]}"
+scene esc_prop_abs "{$ok_hand, $base_seq, \"props\": [{\"gltf\": \"$O/tri.gltf\"}]}"
+scene esc_prop_link "{$ok_hand, $base_seq, \"props\": [{\"gltf\": \"link.gltf\"}]}"
+scene esc_hand "{\"hand\": \"../../../../../../..$O/tri.gltf\", \"gestures\": \"$M/gestures.json\", $base_seq}"
+scene esc_gestures "{\"hand\": \"$H/hand-one-triangle.gltf\", \"gestures\": \"/etc/passwd\", $base_seq}"
+scene esc_decoding "{$ok_hand, \"decoding\": \"../../../../../../../etc/passwd\", $base_seq}"
+scene esc_env "{$ok_hand, $base_seq, \"environment\": {\"map\": \"../../../../../../../etc/shadow\"}}"
+scene esc_dome "{$ok_hand, $base_seq, \"lights\": [{\"type\": \"dome\", \"map\": \"$O/tri.bin\"}]}"
+scene esc_output "{$ok_hand, $base_seq, \"output\": {\"folder\": \"$O/frames\"}}"
+scene esc_buffer "{$ok_hand, $base_seq, \"props\": [{\"gltf\": \"evil.gltf\"}]}"
+scene esc_buffer_encoded "{$ok_hand, $base_seq, \"props\": [{\"gltf\": \"evil-encoded.gltf\"}]}"
+scene esc_buffer_abs "{$ok_hand, $base_seq, \"props\": [{\"gltf\": \"evil-abs.gltf\"}]}"
+scene esc_buffer_link "{$ok_hand, $base_seq, \"props\": [{\"gltf\": \"evil-link.gltf\"}]}"
+scene huge_texture "{$ok_hand, $base_seq, \"props\": [{\"gltf\": \"huge-texture.gltf\"}]}"
+scene four_triangles "{$ok_hand, $base_seq, \"props\": [{\"gltf\": \"four-triangles.gltf\"}]}"
+scene big_frames "{$ok_hand, \"sequence\": {\"gestures\": [\"fist\", \"one\"], \"minor_frames\": 40}, \"render\": {\"resolution\": [16, 12], \"spp\": 1}}"
+oiiotool --pattern constant:color=0.5,0.5,0.5 1100x1000 3 -d half -o "$W/big-env.exr" >/dev/null 2>&1 || true
+scene big_env "{$ok_hand, $base_seq, \"environment\": {\"map\": \"big-env.exr\"}, \"render\": {\"resolution\": [16, 12], \"spp\": 1}}"
+# Hostile text: a key with an escape sequence and BEL (valid JSON escapes), raw invalid UTF-8 in a string
+# (a JSON syntax error), a path with an OSC title sequence, and a 3000-byte gesture name.
+printf '{"hand": "%s/hand-one-triangle.gltf", "gestures": "%s/gestures.json", %s, "\\u001b[2J\\u0007x": 1}\n' "$H" "$M" "$base_seq" >"$W/hostile_key.json"
+printf '{"hand": "%s/hand-one-triangle.gltf", "gestures": "%s/gestures.json", %s, "description": "caf\351 \300\257"}\n' "$H" "$M" "$base_seq" >"$W/hostile_utf8.json"
+printf '{"hand": "%s/hand-one-triangle.gltf\\u001b]0;pwned\\u0007", "gestures": "%s/gestures.json", %s}\n' "$H" "$M" "$base_seq" >"$W/hostile_path.json"
+printf '{"hand": "%s/hand-one-triangle.gltf", "gestures": "%s/gestures.json", "sequence": {"gestures": ["fist", "\\u001b[31m%s"]}}\n' "$H" "$M" "$(head -c 3000 /dev/zero | tr '\0' 'g')" >"$W/hostile_long.json"
+{ printf '%s\n' "$hdr"; printf '\033[2J\377,%s\n' "${good_row#*,}"; } >"$W/hostile.csv"
+head -c 2000000 /dev/zero | tr '\0' '7' >"$W/long-line.csv"
+python3 -c "print(','.join(['0.5'] * 5000))" >"$W/wide.csv"
+
 # A regular file where the output folder's parent should be.
 : >"$W/plainfile"
 
@@ -189,20 +251,56 @@ cli decode aspect            | --aspect                                      | d
 decode output /dev/full      | /dev/full                                     | decode $W/good.csv -o /dev/full
 motion /dev/full             | --csv                                         | motion $W/good.json --csv /dev/full
 motion stdout to /dev/full   | --csv                                         | motion $W/good.json --csv - >/dev/full
+conf prop ../etc/shadow      | esc_prop_dotdot.json: /props/0/gltf: path "../../../../../../../../etc/shadow" resolves to "/etc/shadow", outside the allowed roots | render $W/esc_prop_dotdot.json -o $W/out
+conf prop absolute outside   | esc_prop_abs.json: /props/0/gltf: path "$O/tri.gltf" resolves to | render $W/esc_prop_abs.json -o $W/out
+conf prop symlink outside    | esc_prop_link.json: /props/0/gltf: path "link.gltf" resolves to "$O/tri.gltf" | render $W/esc_prop_link.json -o $W/out
+conf hand via ..             | esc_hand.json: /hand: path                    | render $W/esc_hand.json -o $W/out
+conf gestures /etc/passwd    | esc_gestures.json: /gestures: path "/etc/passwd" | render $W/esc_gestures.json -o $W/out
+conf decoding via ..         | esc_decoding.json: /decoding: path            | render $W/esc_decoding.json -o $W/out
+conf environment map         | esc_env.json: /environment/map: path          | render $W/esc_env.json -o $W/out
+conf dome light map          | esc_dome.json: /lights/0/map: path            | render $W/esc_dome.json -o $W/out
+conf output folder           | esc_output.json: /output/folder: path         | render $W/esc_output.json
+conf glTF buffer etc/shadow  | evil.gltf: /buffers/0/uri: path "../../../../../../../../etc/shadow" resolves to "/etc/shadow" | render $W/esc_buffer.json -o $W/out
+conf glTF buffer %2F         | evil-encoded.gltf: /buffers/0/uri: path       | render $W/esc_buffer_encoded.json -o $W/out
+conf glTF buffer absolute    | evil-abs.gltf: /buffers/0/uri: absolute path  | render $W/esc_buffer_abs.json -o $W/out
+conf glTF buffer symlink     | evil-link.gltf: /buffers/0/uri: path "link.bin" resolves to "$O/tri.bin" | render $W/esc_buffer_link.json -o $W/out
+conf export copies nothing   | evil.gltf: /buffers/0/uri                     | export $W/esc_buffer.json -o $W/out.glb
+conf motion etc/shadow       | evil.gltf: /buffers/0/uri                     | motion $W/esc_buffer.json --csv $W/out.csv
+conf --allow-path not a dir  | --allow-path                                  | render $W/good.json -o $W/out --allow-path $W/nope
+limit 40 GB texture          | huge-texture.gltf: /images/0: image of 100000x100000 pixels exceeds the limit image_mpixels=64 | render $W/huge_texture.json -o $W/out
+limit triangles per mesh     | four-triangles.gltf: /meshes/0: mesh of 4 triangles exceeds the limit mesh_triangles=3 | render $W/four_triangles.json -o $W/out --limit mesh_triangles=3
+limit triangles in total     | exceeds the limit total_triangles=4           | render $W/four_triangles.json -o $W/out --limit total_triangles=4
+limit frames                 | big_frames.json: /sequence: a sequence of 41 frames exceeds the limit frames=40 | render $W/big_frames.json -o $W/out --limit frames=40
+limit samples per frame      | /render: 16x12 pixels at 2 spp exceeds the limit samples_per_frame=200 | render $W/good.json -o $W/out --spp 2 --limit samples_per_frame=200
+limit environment map        | big-env.exr: environment map of 1100x1000 pixels exceeds the limit environment_mpixels=1 | render $W/big_env.json -o $W/out --limit environment_mpixels=1
+limit csv line               | long-line.csv: line 1: line longer than 1048576 bytes exceeds the limit csv_line_kb=1024 | decode $W/long-line.csv -o $W/out.csv
+limit csv columns            | wide.csv: line 1: more than 4096 fields exceeds the limit csv_columns=4096 | decode $W/wide.csv -o $W/out.csv
+limit unknown name           | --limit: unknown limit "nope"                 | render $W/good.json -o $W/out --limit nope=3
+limit not a number           | --limit: expected frames=N                    | render $W/good.json -o $W/out --limit frames=many
+text hostile key             | hostile_key.json: /\x1b[2J\x07x: unknown key "\x1b[2J\x07x" | render $W/hostile_key.json -o $W/out
+text invalid UTF-8 in scene  | hostile_utf8.json: line 1                     | render $W/hostile_utf8.json -o $W/out
+text hostile path            | hand-one-triangle.gltf\x1b]0;pwned\x07       | render $W/hostile_path.json -o $W/out
+text long hostile gesture    | /sequence/gestures/1                          | render $W/hostile_long.json -o $W/out
+text hostile csv field       | hostile.csv: line 2: column x0: expected a number, got "\x1b[2J\xff" | decode $W/hostile.csv -o $W/out.csv
 EOT
 )
 
 run_case() {  # name fragment command...; asserts exit 2, one stderr line with fragment, no output
   local name=$1 fragment=$2 cmd=$3
   cases=$((cases + 1))
-  rm -rf "$W/out" "$W/out.csv"
+  rm -rf "$W/out" "$W/out.csv" "$W/out.glb" "$O/frames"
   eval "\"$bin\" $cmd" >"$W/stdout" 2>"$W/stderr" </dev/null
   local rc=$? lines why=""
   lines=$(wc -l <"$W/stderr")
   [ "$rc" -eq 2 ] || why="exit code $rc, expected 2"
   [ -z "$why" ] && [ "$lines" -ne 1 ] && why="$lines lines on stderr, expected 1"
   [ -z "$why" ] && ! grep -qF -- "$fragment" "$W/stderr" && why="stderr lacks '$fragment'"
-  if [ -z "$why" ] && { [ -e "$W/out.csv" ] || { [ -d "$W/out" ] && [ -n "$(ls -A "$W/out")" ]; }; }; then
+  # Safe to print (issue 18): no control byte but the final newline, valid UTF-8, a short line.
+  [ -z "$why" ] && LC_ALL=C grep -q $'[\x01-\x09\x0b-\x1f\x7f]' "$W/stderr" && why="raw control bytes on stderr"
+  [ -z "$why" ] && ! iconv -f UTF-8 -t UTF-8 "$W/stderr" >/dev/null 2>&1 && why="stderr is not valid UTF-8"
+  [ -z "$why" ] && [ "$(wc -c <"$W/stderr")" -gt 1600 ] && why="stderr line longer than 1600 bytes"
+  if [ -z "$why" ] && { [ -e "$W/out.csv" ] || [ -e "$W/out.glb" ] || [ -e "$O/frames" ] ||
+                        { [ -d "$W/out" ] && [ -n "$(ls -A "$W/out")" ]; }; }; then
     why="output written"
   fi
   if [ -n "$why" ]; then
