@@ -5,6 +5,7 @@
 
 #include "common/input_error.h"
 #include "common/input_policy.h"
+#include "common/printable.h"
 #include "formats/atomic_file.h"
 #include "formats/labels_sidecar.h"
 #include "pipeline/frame_labels.h"
@@ -13,6 +14,7 @@
 #include "render/renderer.h"
 
 #include <chrono>
+#include <filesystem>
 #include <vector>
 
 namespace gt::pipeline {
@@ -66,6 +68,15 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
   const std::string folder = request.output_folder.empty() ? scene.output.folder : request.output_folder;
   if (folder.empty())
     throw InputError(scene.path, "/output/folder", "no output folder: give -o DIR or output.folder in the scene");
+  // The scene's own output folder is a write the scene's author chose (issue 18): it must lie inside the
+  // allowed roots or below the working directory (the shipped scenes write ../out/<name> run from the
+  // project folder). -o is the operator's choice and is not checked.
+  if (request.output_folder.empty()) {
+    std::error_code ec;
+    const auto cwd = canonical_root(std::filesystem::current_path(ec));
+    if (const auto why = confinement_error(folder, cwd ? std::vector{*cwd} : std::vector<std::filesystem::path>{}))
+      throw InputError(scene.path, "/output/folder", "path " + quote(folder, 120) + " " + *why);
+  }
   const formats::FrameWriter writer(folder, scene.output.name, output_options(scene, request));
   formats::remove_stray_temp_files(writer.folder(), formats::StrayScope::kDeadProcesses);
   const formats::LabelsSidecar sidecar(writer.folder());

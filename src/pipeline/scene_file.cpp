@@ -28,19 +28,11 @@ std::string path_string(const json::Value& v) { return v.nonempty_string("a non-
 
 // A path the scene names, resolved against the scene's folder and checked against the allowed roots
 // (common/input_policy.h): the error names the scene, the JSON pointer and the path as written.
-std::string confined_path(const json::Value& v, const std::vector<fs::path>& extra_roots = {}) {
+std::string confined_path(const json::Value& v) {
   const std::string written = path_string(v);
   const std::string p = resolve_relative(v.file(), written);
-  if (const auto why = confinement_error(p, extra_roots)) v.fail("path " + quote(written, 120) + " " + *why);
+  if (const auto why = confinement_error(p)) v.fail("path " + quote(written, 120) + " " + *why);
   return p;
-}
-
-// The scene's output folder (a write, only a default: -o overrides it) may also lie below the working
-// directory, the operator's choice: the shipped scenes write ../out/<name> run from the project folder.
-std::vector<fs::path> output_roots() {
-  std::error_code ec;
-  const auto cwd = canonical_root(fs::current_path(ec));
-  return cwd ? std::vector<fs::path>{*cwd} : std::vector<fs::path>{};
 }
 
 OutputSettings parse_output(const json::Value& v) {
@@ -50,7 +42,8 @@ OutputSettings parse_output(const json::Value& v) {
   const auto view = j.find("view"), exposure = j.find("exposure"), compression = j.find("compression");
   const auto labels = j.find("labels"), noise = j.find("noise_aovs");
   j.finish();
-  if (folder) o.folder = confined_path(*folder, output_roots());
+  // Checked where it is used (pipeline/render_job.cpp): only a default, -o overrides it.
+  if (folder) o.folder = resolve_relative(v.file(), path_string(*folder));
   if (name) {
     o.name = name->nonempty_string("a file name pattern such as \"frame.####\"");
     if (o.name.find('/') != std::string::npos) name->fail("a file name, not a path");

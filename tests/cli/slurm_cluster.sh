@@ -112,6 +112,11 @@ dry=$("$script" "$scene" -o "$T/dry" --frames "1-$n" --chunk $chunk --gesturetra
   || fail "--dry-run failed"
 grep -q -- "--array=1-$n:$chunk" <<< "$dry" || fail "--dry-run lacks --array=1-$n:$chunk: $dry"
 [ ! -e "$T/dry" ] || fail "--dry-run created its output folder"
+# --allow-path (made absolute: tasks run in the output folder) and --limit reach every task (issue 18)
+mkdir -p "$T/assets"
+dry=$(cd "$T" && "$script" "$scene" -o "$T/dry" --frames "1-$n" --gesturetrace "$bin" --dry-run \
+        --allow-path assets --limit frames=500 "${render_args[@]}") || fail "--dry-run with --allow-path failed"
+grep -q -- "--allow-path $T/assets --limit frames=500" <<< "$dry" || fail "task script lacks the roots: $dry"
 
 # ---- 1: chunked farm render == single-machine render ----
 t0=$(date +%s.%N)

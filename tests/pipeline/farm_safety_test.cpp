@@ -132,8 +132,22 @@ TEST_F(FarmSafety, GltfBufferNamingEtcShadowIsRefusedUnread) {
 }
 
 TEST_F(FarmSafety, SceneOutputFolderAndEnvironmentMapAreConfined) {
-  const std::string out = error_of(scene("props/tri.gltf", R"(, "output": {"folder": "/tmp/gt-elsewhere"})"));
-  EXPECT_NE(out.find("/output/folder: path \"/tmp/gt-elsewhere\""), std::string::npos) << out;
+  // The scene's output folder is only a default: refused when used, never when -o replaces it.
+  const fs::path elsewhere = dir.path() / "elsewhere";
+  const auto sc = load_scene(scene("props/tri.gltf", R"(, "output": {"folder": ")" + elsewhere.string() + "\"}"));
+  RenderRequest r;
+  r.frames = "1";
+  RenderObserver quiet;
+  try {
+    (void)run_render_job(*sc, r, quiet);
+    ADD_FAILURE() << "output folder outside the roots accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("scene.json: /output/folder: path \"" + elsewhere.string() + "\" resolves to"),
+              std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(elsewhere));
+  r.output_folder = (root / "frames").string();
+  EXPECT_EQ(run_render_job(*sc, r, quiet).frames_failed, 0);
   const std::string env = error_of(scene("props/tri.gltf", R"(, "environment": {"map": "../outside/secret.bin"})"));
   EXPECT_NE(env.find("/environment/map: path \"../outside/secret.bin\""), std::string::npos) << env;
   EXPECT_EQ(error_of(scene("props/tri.gltf", R"(, "environment": {"map": ")" + (kSource / "models/sky-sun.exr").string() + "\"}")), "");
