@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-20}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(scene gesture_library decoding_library gltf landmark_csv)
+[ ${#targets[@]} -gt 0 ] || read -r -a targets <<<"$(sed -n 's/^set(GT_FUZZ_TARGETS \(.*\))$/\1/p' tests/fuzz/CMakeLists.txt)"
 
 if ! command -v clang++-14 >/dev/null 2>&1; then
   echo "fuzz-smoke: clang++-14 not installed; skipping (apt-get install clang-14 libclang-rt-14-dev)"

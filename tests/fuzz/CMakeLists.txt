@@ -3,7 +3,7 @@
 #   GT_FUZZ=ON (clang):   build-fuzz/tests/fuzz/fuzz_<target>, libFuzzer + ASan + UBSan (tools/fuzz-smoke.sh)
 #   tests (any compiler): fuzz_replay_<target> replays corpus/<target>/ and regressions/<target>/ as
 #                         ctest fuzz.replay.<target>, so every kept crash input stays fixed in CI.
-set(GT_FUZZ_TARGETS scene gesture_library decoding_library gltf landmark_csv)
+set(GT_FUZZ_TARGETS scene gesture_library decoding_library gltf landmark_csv keypoint_csv render_sections sequence)
 
 if(GT_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -14,7 +14,8 @@ if(GT_FUZZ)
   file(GLOB _slice CONFIGURE_DEPENDS
        ${PROJECT_SOURCE_DIR}/src/common/*.cpp ${PROJECT_SOURCE_DIR}/src/hand/*.cpp ${PROJECT_SOURCE_DIR}/src/motion/*.cpp
        ${PROJECT_SOURCE_DIR}/src/decode/*.cpp ${PROJECT_SOURCE_DIR}/src/formats/gltf_*.cpp)
-  foreach(_f pipeline/scene_file pipeline/render_sections render/scene_geometry render/material render/texture)
+  foreach(_f pipeline/scene_file pipeline/render_sections pipeline/decode_job formats/atomic_file render/scene_geometry
+             render/material render/texture)
     if(EXISTS ${PROJECT_SOURCE_DIR}/src/${_f}.cpp)
       list(APPEND _slice ${PROJECT_SOURCE_DIR}/src/${_f}.cpp)
     endif()

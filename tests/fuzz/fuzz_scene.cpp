@@ -1,13 +1,27 @@
 // libFuzzer target: the scene file loader (pipeline::load_scene, README "Scene file", render sections
-// included), fed bytes as a scene JSON beside a models/ folder. Any outcome
+// included), fed bytes as a scene JSON beside a models/ folder, confined
+// to the allowed roots like the command (so a path out of them is refused, never read). Any outcome
 // but success or gt::InputError (one clear line, exit 2 in the command) is a finding: a crash, a
 // sanitizer report, a hang or another exception type (which the command would report as exit 1).
+#include "common/input_policy.h"
 #include "fuzz_input.h"
 #include "pipeline/scene_file.h"
 
 #include <algorithm>
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  // Confined as the command confines it (issue 18): the scene's folder tree (the scratch folder), the
+  // shipped models/ and the small corpus hands; any other path must be refused with an InputError.
+  static const bool installed = [] {
+    gt::InputPolicy p;
+    p.confined = true;
+    for (const auto& d : {gt::fuzz::scratch_folder(), std::filesystem::path(GT_SOURCE_DIR) / "models",
+                          std::filesystem::path(GT_SOURCE_DIR) / "tests/fuzz/corpus/gltf"})
+      if (const auto r = gt::canonical_root(d)) p.roots.push_back(*r);
+    gt::set_policy(p);
+    return true;
+  }();
+  (void)installed;
   const std::string path = gt::fuzz::write_input(data, size, "scenes/input.json");
   try {
     const auto scene = gt::pipeline::load_scene(path);
