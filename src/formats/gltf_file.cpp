@@ -85,6 +85,10 @@ bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::strin
     return false;
   }
   std::error_code ec;
+  if (!fs::is_regular_file(p, ec)) {
+    if (err) *err = "not a regular file";
+    return false;
+  }
   const auto size = fs::file_size(p, ec);
   if (ec) {
     if (err) *err = ec.message();
@@ -239,6 +243,8 @@ void check_triangles(const tinygltf::Model& m, const std::string& path, GltfBudg
 tinygltf::Model load_gltf_model(const std::string& path, GltfBudget* budget) {
   GltfBudget local;
   if (!budget) budget = &local;
+  std::error_code ec;
+  if (fs::exists(path, ec) && !fs::is_regular_file(path, ec)) throw InputError(path, "", "not a regular file");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError(path, "", "cannot open glTF file");
   unsigned char header[20] = {};

@@ -144,6 +144,9 @@ png = b"\x89PNG\r\n\x1a\n" + struct.pack(">I", 13) + b"IHDR" + struct.pack(">II"
 prop(w, "huge-texture.gltf", data(tri), {"images": [{"uri": data(png)}]})
 prop(w, "four-triangles.gltf", data(tri * 4), positions=tri * 4)
 PY2
+mkfifo "$W/fifo.json" "$W/fifo.gltf"  # would block a reader forever
+scene fifo_gestures "{\"hand\": \"$H/hand-one-triangle.gltf\", \"gestures\": \"fifo.json\", $base_seq}"
+scene fifo_prop "{$ok_hand, $base_seq, \"props\": [{\"gltf\": \"fifo.gltf\"}]}"
 scene esc_prop_dotdot "{$ok_hand, $base_seq, \"props\": [{\"gltf\": \"../../../../../../../../etc/shadow\"}]}"
 scene esc_prop_abs "{$ok_hand, $base_seq, \"props\": [{\"gltf\": \"$O/tri.gltf\"}]}"
 scene esc_prop_link "{$ok_hand, $base_seq, \"props\": [{\"gltf\": \"link.gltf\"}]}"
@@ -251,6 +254,8 @@ cli decode aspect            | --aspect                                      | d
 decode output /dev/full      | /dev/full                                     | decode $W/good.csv -o /dev/full
 motion /dev/full             | --csv                                         | motion $W/good.json --csv /dev/full
 motion stdout to /dev/full   | --csv                                         | motion $W/good.json --csv - >/dev/full
+fifo as gesture library      | fifo.json: not a regular file                 | render $W/fifo_gestures.json -o $W/out
+fifo as prop glTF            | fifo.gltf: not a regular file                 | render $W/fifo_prop.json -o $W/out
 conf prop ../etc/shadow      | esc_prop_dotdot.json: /props/0/gltf: path "../../../../../../../../etc/shadow" resolves to "/etc/shadow", outside the allowed roots | render $W/esc_prop_dotdot.json -o $W/out
 conf prop absolute outside   | esc_prop_abs.json: /props/0/gltf: path "$O/tri.gltf" resolves to | render $W/esc_prop_abs.json -o $W/out
 conf prop symlink outside    | esc_prop_link.json: /props/0/gltf: path "link.gltf" resolves to "$O/tri.gltf" | render $W/esc_prop_link.json -o $W/out
