@@ -158,6 +158,14 @@ bool load_image(tinygltf::Image* image, const int index, std::string* err, std::
     return false;
   }
   const InputLimits& lim = policy().limits;
+  // Each side at most 2^24 (stb_image's own bound) before multiplying: two u32 sides would overflow.
+  constexpr int64_t kMaxSide = int64_t{1} << 24;
+  if (h->width > kMaxSide || h->height > kMaxSide) {
+    refuse(c, where, "image of " + std::to_string(h->width) + "x" + std::to_string(h->height) +
+                         " pixels exceeds the " + limit_hint("image_mpixels"));
+    if (err) *err = "image refused";
+    return false;
+  }
   const int64_t pixels = h->width * h->height;
   const int64_t decoded = pixels * 4 * h->bytes_per_channel;  // stb_image may expand to RGBA
   if (h->width < 1 || h->height < 1) {
