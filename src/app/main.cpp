@@ -29,13 +29,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "gesturetrace: " << gt::printable(e.what()) << "\n";
+    std::cerr << "gesturetrace: " << gt::printable_cut(e.what(), 1500) << "\n";
     return gt::kExitInput;
   } catch (const gt::InputError& e) {
     std::cerr << "gesturetrace: " << e.what() << "\n";
     return gt::kExitInput;
   } catch (const std::exception& e) {
-    std::cerr << "gesturetrace: error: " << gt::printable(e.what()) << "\n";
+    std::cerr << "gesturetrace: error: " << gt::printable_cut(e.what(), 1500) << "\n";
     return gt::kExitFrameFailed;
   }
   return exit_code;

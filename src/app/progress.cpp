@@ -1,6 +1,8 @@
 // Progress bar / per-frame log lines (see progress.h).
 #include "app/progress.h"
 
+#include "common/printable.h"
+
 #include <algorithm>
 #include <cmath>
 #include <unistd.h>
@@ -58,7 +60,9 @@ void Progress::frame_skipped(int frame) {
 void Progress::message(const std::string& line) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (tty_ && !finished_) std::fprintf(out_, "\r\x1b[K");
-  std::fprintf(out_, "%s\n", line.c_str());
+  // Messages carry paths and names from the scene (a frame failure names its file): escaped and cut
+  // like every error (common/printable.h, issue 18) so they cannot move the cursor or split the line.
+  std::fprintf(out_, "%s\n", printable_cut(line, 2000).c_str());
   if (tty_ && !finished_ && done_ + skipped_ > 0) draw_bar_locked();
   std::fflush(out_);
 }

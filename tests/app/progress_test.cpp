@@ -2,6 +2,7 @@
 // interleaved lines when many threads report at once.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <regex>
 #include <sstream>
@@ -31,6 +32,22 @@ TEST(Progress, OneLinePerFrameOffTerminal) {
     p.message("warning: x");
   }
   EXPECT_EQ(contents(f), "frame 17 done 3.2 s\nframe 18 skipped (exists)\nwarning: x\n");
+  std::fclose(f);
+}
+
+// A frame failure names its file, whose name comes from the scene: escaped like every error (issue 18).
+TEST(Progress, MessagesAreEscapedAndCut) {
+  std::FILE* f = std::tmpfile();
+  {
+    gt::app::Progress p(1, f, false);
+    p.message(std::string("frame 1 failed: out/\x1b[2J\x07\xff.png\nsecond", 37) + std::string(5000, 'x'));
+  }
+  const std::string out = contents(f);
+  const std::string escaped = "frame 1 failed: out/\\x1b[2J\\x07\\xff.png\\x0asecond";
+  EXPECT_EQ(out.substr(0, escaped.size()), escaped);
+  EXPECT_NE(out.find("x\u2026\n"), std::string::npos);
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1);
+  EXPECT_LT(out.size(), 2100u);
   std::fclose(f);
 }
 
