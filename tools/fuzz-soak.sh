@@ -2,7 +2,7 @@
 # Deep fuzzing (issue 18): runs each libFuzzer target of tests/fuzz/ (preset `fuzz`: clang-14, ASan +
 # UBSan) for SECONDS, on one job per target at nice 19, over a work corpus seeded from
 # tests/fuzz/corpus/<target>/ and regressions/<target>/ (kept between runs under build-fuzz/soak/, so
-# soaks add up). Then:
+# soaks add up; a finding restarts the target, the soak goes on). Then:
 #   - the work corpus is minimised into tests/fuzz/corpus/<target>/ with -merge=1 (only inputs that add
 #     coverage are added; the shipped seeds stay), ready to commit;
 #   - any crash, leak, timeout or out-of-memory input is copied to tests/fuzz/regressions/<target>/,
@@ -46,19 +46,28 @@ soak_one() {
   rm -f "$work/README.md"
   local dict=()
   [ -f "tests/fuzz/$t.dict" ] && dict=(-dict="tests/fuzz/$t.dict")
-  # -fork: a crash does not end the soak (each is kept as an artifact and fuzzing goes on);
-  # -rss_limit_mb: a loader allocating more than 2 GB is a finding; -timeout: 10 s for one input is a hang.
-  set +e
-  nice -n 19 "$bin/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 \
-    -fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 -print_final_stats=1 \
-    -artifact_prefix="$art/" ${dict[@]+"${dict[@]}"} "$work" >"$log" 2>&1
-  set -e
-  # Executions: the fork mode's last status line ("#N ... exec/s: R"), else the final stats.
-  local runs rate
-  runs=$(grep -oE '^#[0-9]+' "$log" | tail -1 | tr -d '#')
-  [ -n "$runs" ] || runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
-  runs=${runs:-0}
-  rate=$((runs / seconds))
+  # Plain (non-fork) libFuzzer runs, restarted after a finding until the time is used: fork mode
+  # measured 7x fewer executions here (each job restarts and re-reads the corpus).
+  # -rss_limit_mb/-malloc_limit_mb: a loader allocating more than 2 GB is a finding; -timeout: 10 s for
+  # one input is a hang.
+  local end=$((SECONDS + seconds)) runs=0 left n rc
+  : >"$log"
+  while :; do
+    left=$((end - SECONDS))
+    [ "$left" -ge 5 ] || break
+    set +e
+    nice -n 19 "$bin/fuzz_$t" -max_total_time="$left" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 \
+      -print_final_stats=1 -artifact_prefix="$art/" ${dict[@]+"${dict[@]}"} "$work" >"$log.part" 2>&1
+    rc=$?
+    set -e
+    n=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log.part" | grep -o '[0-9]*$' | tail -1)
+    [ -n "$n" ] || n=$(grep -oE '^#[0-9]+' "$log.part" | tail -1 | tr -d '#')
+    runs=$((runs + ${n:-0}))
+    cat "$log.part" >>"$log"
+    [ "$rc" -eq 0 ] && break  # the time is used up, no finding
+  done
+  rm -f "$log.part"
+  local rate=$((runs / seconds))
   local total=$(( $(cat "$soak/$t.total" 2>/dev/null || echo 0) + runs ))
   echo "$total" >"$soak/$t.total"
   local found=0
