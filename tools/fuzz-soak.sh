@@ -70,11 +70,14 @@ soak_one() {
   local rate=$((runs / seconds))
   local total=$(( $(cat "$soak/$t.total" 2>/dev/null || echo 0) + runs ))
   echo "$total" >"$soak/$t.total"
+  # Findings move to regressions/ (the artifacts folder starts empty next time); an input already kept
+  # there (same content hash name) is not counted again.
   local found=0
   for f in "$art"/crash-* "$art"/leak-* "$art"/timeout-* "$art"/oom-* "$art"/slow-unit-*; do
     [ -e "$f" ] || continue
-    case $f in *slow-unit-*) continue;; esac
-    cp -n "$f" "tests/fuzz/regressions/$t/"
+    case $f in *slow-unit-*) rm -f "$f"; continue;; esac
+    if [ -e "tests/fuzz/regressions/$t/$(basename "$f")" ]; then rm -f "$f"; continue; fi
+    mv "$f" "tests/fuzz/regressions/$t/"
     found=$((found + 1))
   done
   echo "fuzz-soak: $t: $runs executions in ${seconds} s ($rate exec/s), $total in total; findings: $found"
