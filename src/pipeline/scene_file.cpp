@@ -4,6 +4,8 @@
 #include "pipeline/scene_file.h"
 
 #include "common/input_error.h"
+#include "common/input_policy.h"
+#include "common/printable.h"
 #include "common/json_reader.h"
 #include "common/math.h"
 #include "formats/gltf_file.h"
@@ -51,6 +53,15 @@ std::vector<formats::JointMapEntry> parse_joint_map(const json::Value& v) {
   return out;
 }
 
+// A path the scene names, resolved against the scene's folder and checked against the allowed roots
+// (common/input_policy.h): the error names the scene, the JSON pointer and the path as written.
+std::string confined_path(const json::Value& v) {
+  const std::string written = path_string(v);
+  const std::string p = resolve_relative(v.file(), written);
+  if (const auto why = confinement_error(p)) v.fail("path " + quote(written, 120) + " " + *why);
+  return p;
+}
+
 OutputSettings parse_output(const json::Value& v) {
   OutputSettings o;
   json::Object j(v);
@@ -58,6 +69,7 @@ OutputSettings parse_output(const json::Value& v) {
   const auto view = j.find("view"), exposure = j.find("exposure"), compression = j.find("compression");
   const auto labels = j.find("labels"), noise = j.find("noise_aovs");
   j.finish();
+  // Checked where it is used (pipeline/render_job.cpp): only a default, -o overrides it.
   if (folder) o.folder = resolve_relative(v.file(), path_string(*folder));
   if (name) {
     o.name = name->nonempty_string("a file name pattern such as \"frame.####\"");
@@ -101,9 +113,9 @@ std::unique_ptr<Scene> load_scene(const std::string& path) {
   root.allow({"description"});
 
   // 1. The whole document: names, paths and values, no file opened yet.
-  scene->hand_path = resolve_relative(path, path_string(root.at("hand", "the hand model glTF path")));
-  scene->gestures_path = resolve_relative(path, path_string(root.at("gestures", "the gesture library path")));
-  if (const auto d = root.find("decoding")) scene->decoding_path = resolve_relative(path, path_string(*d));
+  scene->hand_path = confined_path(root.at("hand", "the hand model glTF path"));
+  scene->gestures_path = confined_path(root.at("gestures", "the gesture library path"));
+  if (const auto d = root.find("decoding")) scene->decoding_path = confined_path(*d);
   const json::Value sequence = root.at("sequence", "the gesture sequence");
   if (const auto m = root.find("joint_map")) scene->joint_map = parse_joint_map(*m);
   std::optional<Imath::M44d> hand_placement;
@@ -123,7 +135,7 @@ std::unique_ptr<Scene> load_scene(const std::string& path) {
       json::Object o(item);
       const json::Value gltf = o.at("gltf", "a path string");
       Prop prop;
-      prop.path = resolve_relative(path, path_string(gltf));
+      prop.path = confined_path(gltf);
       prop.transform = parse_placement(o);
       if (!fs::exists(prop.path)) gltf.fail("file not found: " + prop.path);
       scene->props.push_back(std::move(prop));
@@ -134,7 +146,8 @@ std::unique_ptr<Scene> load_scene(const std::string& path) {
   root.finish();
 
   // 2. The files it names, each read once.
-  scene->hand_model = formats::load_gltf_model(scene->hand_path);
+  formats::GltfBudget budget;  // textures and triangles of all the scene's models together
+  scene->hand_model = formats::load_gltf_model(scene->hand_path, &budget);
   if (hand_placement) {  // one new root node carries the placement: skeleton, meshes and export all see it
     tinygltf::Model& m = scene->hand_model;
     tinygltf::Node n;
@@ -155,8 +168,10 @@ std::unique_ptr<Scene> load_scene(const std::string& path) {
   bind_skins(scene->hand_model, scene->hand_path, scene->hand, scene->hand_geometry);  // skins follow hand joints
   scene->library = motion::load_gesture_library(scene->gestures_path);
   scene->sequence = motion::parse_sequence(sequence, scene->library);
+  check_limit(path, "/sequence", "frames", scene->sequence.frame_count(),
+              "a sequence of " + std::to_string(scene->sequence.frame_count()) + " frames");
   if (!scene->decoding_path.empty()) scene->decoding = decode::load_decoding_library(scene->decoding_path);
-  for (Prop& p : scene->props) p.model = formats::load_gltf_model(p.path);
+  for (Prop& p : scene->props) p.model = formats::load_gltf_model(p.path, &budget);
   return scene;
 }
 
