@@ -63,16 +63,17 @@ function(gt_module name)
 endfunction()
 
 # The module graph (docs/architecture.md; checked by tests/decode/module_boundary_test.cpp): common is
-# used by all; the decoder uses common only (positions in, labels out, paper section 5); render never
-# sees file formats; formats never composes a scene; pipeline composes everything; app parses arguments.
+# used by all; the decoder uses common only (positions in, labels out, paper section 5), so does the
+# denoiser (buffers in, buffers out); render never sees file formats; formats never composes a scene; pipeline composes everything; app parses arguments.
 gt_module(common   Imath::Imath nlohmann_json::nlohmann_json)
 gt_module(hand     gt_common Imath::Imath)
 gt_module(motion   gt_hand gt_common nlohmann_json::nlohmann_json)
 gt_module(decode   gt_common Imath::Imath nlohmann_json::nlohmann_json)
+gt_module(denoise  gt_common TBB::tbb)
 gt_module(render   gt_hand gt_common embree TBB::tbb OpenImageIO::OpenImageIO Imath::Imath)
 gt_module(formats  gt_render gt_hand gt_common TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
                    OpenImageIO::OpenImageIO OpenEXR::OpenEXR)
-gt_module(pipeline gt_formats gt_render gt_motion gt_decode gt_hand gt_common TBB::tbb)
+gt_module(pipeline gt_denoise gt_formats gt_render gt_motion gt_decode gt_hand gt_common TBB::tbb)
 
 # The command: main.cpp over gt_app (the subcommands' argument parsing, also linked by tests/app).
 file(GLOB _app_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/app/*.cpp)

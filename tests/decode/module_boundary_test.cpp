@@ -49,10 +49,11 @@ TEST(ModuleBoundary, EveryModuleIncludesOnlyWhatItMayUse) {
       {"hand", {"common"}},
       {"motion", {"common", "hand"}},
       {"decode", {"common"}},
+      {"denoise", {"common"}},
       {"render", {"common", "hand"}},
       {"formats", {"common", "hand", "render"}},
-      {"pipeline", {"common", "hand", "motion", "decode", "render", "formats"}},
-      {"app", {"common", "hand", "motion", "decode", "render", "formats", "pipeline"}},
+      {"pipeline", {"common", "hand", "motion", "decode", "denoise", "render", "formats"}},
+      {"app", {"common", "hand", "motion", "decode", "denoise", "render", "formats", "pipeline"}},
   };
   const fs::path src = fs::path(GT_SOURCE_DIR) / "src";
   const std::regex include(R"(^\s*#\s*include\s*"([a-z_]+)/[^"]+")");

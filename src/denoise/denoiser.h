@@ -1,0 +1,58 @@
+// Feature-guided denoising of path-traced frames, of the NFOR family (Bitterli et al., EGSR 2016; see
+// docs/denoising.md): per pixel, a weighted first-order (affine) regression of colour on the features
+// (albedo, normal, inverse depth) over a window; the weights are non-local means on the *other* half
+// buffer (the even / odd sample means), so each half is filtered with weights that never saw its own
+// samples; two bandwidths, blended per pixel by an estimate of their error from the half buffers; a bone
+// id (or any object id) marks edges exactly: no weight crosses an id change. Optionally over a window
+// of neighbouring frames (temporal mode), at the same pixel or displaced by motion vectors.
+//
+// Reads buffers only (no renderer, no files). Deterministic: every output pixel is computed by one task
+// in a fixed order from the inputs alone, so the result is bit-identical for any thread count.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace gt::denoise {
+
+// One frame's denoiser input; spans point into the caller's buffers (row-major, top row first).
+struct FeatureFrame {
+  int width = 0, height = 0;
+  std::span<const float> color[2];   // 3 per pixel: mean colour over the even [0] / odd [1] samples
+  std::span<const float> albedo[2];  // 3 per pixel, as colour (may be the same full mean for both)
+  std::span<const float> normal[2];  // 3 per pixel
+  std::span<const float> depth;      // 1 per pixel: camera depth, metres (huge = background)
+  std::span<const uint32_t> id;      // 1 per pixel, or empty: weights never cross an id change
+  // 4 per pixel or empty: screen-space motion (pixels) of the first hit to the previous frame (dx, dy)
+  // and to the next frame (dx, dy), for the temporal mode.
+  std::span<const float> motion;
+};
+
+struct Options {
+  int radius = 5;        // window (2 radius + 1)^2 pixels
+  int patch_radius = 1;  // NL-means patch (2 patch_radius + 1)^2
+  float k_small = 0.5f;  // NL-means bandwidths (Rousselle et al. 2012 notation), blended per pixel
+  float k_large = 1.0f;
+  int error_radius = 3;  // box over which the per-pixel error estimates are averaged
+  int threads = 0;       // 0 = all cores; the result does not depend on it
+};
+
+// What came out, per pixel.
+struct Result {
+  std::vector<float> color;  // 3 per pixel: the denoised colour
+  // 3 per pixel: half-buffer estimate of the variance of the noisy (full) mean, before filtering
+  std::vector<float> noisy_variance;
+};
+
+// Denoises frames[centre] using frames[centre - n .. centre + n] (n = 0: a single frame). All frames
+// must have the same size and the required buffers (throws std::invalid_argument otherwise).
+Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& options);
+
+// Weighted least squares of values (3 per sample) on features (dims per sample), evaluated at `at`:
+// the affine fit's value there. Features are centred on `at` and scaled by their range; a feature that
+// does not vary is dropped; a small ridge keeps it defined. Exposed for tests.
+void affine_fit(int dims, std::span<const float> features, std::span<const float> values, std::span<const float> weights,
+                std::span<const float> at, float out[3]);
+
+}  // namespace gt::denoise

@@ -1,0 +1,289 @@
+// The denoiser on synthetic buffers with answers known in closed form (denoise/denoiser.h).
+#include "denoise/denoiser.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
+
+namespace {
+
+using gt::denoise::FeatureFrame;
+using gt::denoise::Options;
+
+// Owns the buffers a FeatureFrame points into.
+struct Buffers {
+  int w = 0, h = 0;
+  std::vector<float> color[2], albedo, normal, depth;
+  std::vector<uint32_t> id;
+
+  Buffers(int width, int height) : w(width), h(height) {
+    const size_t n = static_cast<size_t>(w) * h;
+    color[0].assign(3 * n, 0.0f);
+    color[1].assign(3 * n, 0.0f);
+    albedo.assign(3 * n, 0.5f);
+    normal.assign(3 * n, 0.0f);
+    for (size_t i = 0; i < n; ++i) normal[3 * i + 2] = 1.0f;
+    depth.assign(n, 1.0f);
+    id.assign(n, 1u);
+  }
+  size_t at(int x, int y) const { return static_cast<size_t>(y) * w + x; }
+  FeatureFrame frame() const {
+    FeatureFrame f;
+    f.width = w;
+    f.height = h;
+    for (int k = 0; k < 2; ++k) {
+      f.color[k] = color[k];
+      f.albedo[k] = albedo;
+      f.normal[k] = normal;
+    }
+    f.depth = depth;
+    f.id = id;
+    return f;
+  }
+  // Fills both halves with `value(x, y, c)` plus independent Gaussian noise of deviation sigma.
+  template <class F>
+  void fill(F value, float sigma, uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<float> g(0.0f, 1.0f);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        for (int c = 0; c < 3; ++c)
+          for (int k = 0; k < 2; ++k) color[k][3 * at(x, y) + c] = value(x, y, c) + sigma * g(rng);
+  }
+};
+
+std::vector<float> run(const Buffers& b, const Options& o = {}) {
+  const FeatureFrame f = b.frame();
+  return gt::denoise::denoise(std::span<const FeatureFrame>(&f, 1), 0, o).color;
+}
+
+TEST(AffineFit, RecoversAnAffineFunctionOfTheFeaturesForAnyWeights) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const int dims = 7, n = 60;
+  std::vector<float> f(n * dims), v(n * 3), w(n);
+  const float a[3] = {0.3f, -0.1f, 0.7f};
+  for (int q = 0; q < n; ++q) {
+    w[q] = u(rng);
+    for (int j = 0; j < dims; ++j) f[q * dims + j] = u(rng);
+    for (int c = 0; c < 3; ++c) {
+      float s = a[c];
+      for (int j = 0; j < dims; ++j) s += 0.2f * static_cast<float>((j + 1) * (c + 1) % 5 - 2) * f[q * dims + j];
+      v[q * 3 + c] = s;
+    }
+  }
+  const std::vector<float> at = {0.5f, 0.2f, 0.9f, 0.1f, 0.4f, 0.6f, 0.3f};
+  float out[3];
+  gt::denoise::affine_fit(dims, f, v, w, at, out);
+  for (int c = 0; c < 3; ++c) {
+    float expect = a[c];
+    for (int j = 0; j < dims; ++j) expect += 0.2f * static_cast<float>((j + 1) * (c + 1) % 5 - 2) * at[j];
+    EXPECT_NEAR(out[c], expect, 1e-4) << c;
+  }
+  // A zero-order (weighted mean) filter would be far off: the check above can fail.
+  float mean = 0, wsum = 0;
+  for (int q = 0; q < n; ++q) mean += w[q] * v[q * 3], wsum += w[q];
+  float expect0 = a[0];
+  for (int j = 0; j < dims; ++j) expect0 += 0.2f * static_cast<float>((j + 1) % 5 - 2) * at[j];
+  EXPECT_GT(std::abs(mean / wsum - expect0), 1e-2);
+}
+
+TEST(Denoise, ColourExactlyAffineInTheFeaturesIsRecoveredExactly) {
+  // Albedo, normal and depth vary over the image; the colour is an affine function of them. The half
+  // buffers are that colour plus and minus a constant, so each half is itself affine in the features
+  // (its regression is exact) while the half-buffer variance, and so the NL-means weights, are not zero.
+  Buffers b(48, 40);
+  std::vector<float> truth(3 * 48 * 40);
+  for (int y = 0; y < b.h; ++y)
+    for (int x = 0; x < b.w; ++x) {
+      const size_t i = b.at(x, y);
+      const float fx = x / 47.0f, fy = y / 39.0f;
+      b.albedo[3 * i + 0] = 0.2f + 0.6f * fx;
+      b.albedo[3 * i + 1] = 0.3f + 0.4f * fy * fy;
+      b.albedo[3 * i + 2] = 0.5f + 0.3f * std::sin(6.0f * fx);
+      const float nx = 0.5f * std::sin(3.0f * fy), nz = std::sqrt(1.0f - nx * nx);
+      b.normal[3 * i + 0] = nx;
+      b.normal[3 * i + 1] = 0.0f;
+      b.normal[3 * i + 2] = nz;
+      b.depth[i] = 0.5f + fx * fy;
+      for (int c = 0; c < 3; ++c) {
+        const float v = 0.1f + (0.8f + 0.1f * c) * b.albedo[3 * i + c] + 0.3f * nx - 0.1f * nz + 0.05f / b.depth[i];
+        truth[3 * i + c] = v;
+        const float offset = 0.02f * (c + 1);
+        b.color[0][3 * i + c] = v + offset;
+        b.color[1][3 * i + c] = v - offset;
+      }
+    }
+  const std::vector<float> out = run(b);
+  double worst = 0;
+  for (size_t i = 0; i < truth.size(); ++i) worst = std::max(worst, std::abs(static_cast<double>(out[i]) - truth[i]));
+  EXPECT_LT(worst, 1e-4);
+}
+
+TEST(Denoise, NoiseFreeInputComesBackUnchanged) {
+  // Both halves identical (no noise, e.g. a 1-spp render of a scene without randomness): zero variance.
+  Buffers b(40, 32);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0.0f, 2.0f);
+  for (size_t i = 0; i < b.color[0].size(); ++i) b.color[0][i] = b.color[1][i] = u(rng);
+  for (size_t i = 0; i < b.albedo.size(); ++i) b.albedo[i] = 0.25f * u(rng);
+  const std::vector<float> out = run(b);
+  double worst = 0;
+  for (size_t i = 0; i < out.size(); ++i) worst = std::max(worst, std::abs(static_cast<double>(out[i]) - b.color[0][i]));
+  EXPECT_LT(worst, 1e-4);
+}
+
+// Standard deviation of a-b over the pixels at least `margin` from the border.
+double deviation(const Buffers& b, const std::vector<float>& img, float truth, int margin) {
+  double s = 0;
+  int n = 0;
+  for (int y = margin; y < b.h - margin; ++y)
+    for (int x = margin; x < b.w - margin; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const double d = img[3 * b.at(x, y) + c] - truth;
+        s += d * d;
+        ++n;
+      }
+  return std::sqrt(s / n);
+}
+
+TEST(Denoise, IidNoiseOnAConstantIsReducedByTheWindowFactor) {
+  // Constant features: the regression is a weighted mean over the (2r+1)^2 = 121-pixel window. Uniform
+  // weights would reduce the standard deviation of the mean by sqrt(121) = 11; NL-means weights on pure
+  // noise are not uniform (a pixel's own weight is 1, others exp(-d) with d >= 0), so less, but no
+  // linear filter over the window can do better than 11.
+  Buffers b(96, 96);
+  const float sigma = 0.1f;
+  b.fill([](int, int, int) { return 0.5f; }, sigma, 11);
+  std::vector<float> noisy(b.color[0].size());
+  for (size_t i = 0; i < noisy.size(); ++i) noisy[i] = 0.5f * (b.color[0][i] + b.color[1][i]);
+  const double before = deviation(b, noisy, 0.5f, 8), after = deviation(b, run(b), 0.5f, 8);
+  EXPECT_NEAR(before, sigma / std::sqrt(2.0), 0.005);  // the mean of two halves
+  const double factor = before / after;
+  std::printf("noise reduction factor %.2f (window bound 11)\n", factor);
+  EXPECT_GT(factor, 5.0);
+  EXPECT_LT(factor, 11.0 * 1.1);
+}
+
+TEST(Denoise, NoColourCrossesABoneIdEdge) {
+  // Same features on both sides (albedo cannot tell them apart), only the id changes at x = 32.
+  Buffers b(64, 48);
+  for (int y = 0; y < b.h; ++y)
+    for (int x = 0; x < b.w; ++x) b.id[b.at(x, y)] = x < 32 ? 3u : 7u;
+  b.fill([](int x, int, int) { return x < 32 ? 0.2f : 0.8f; }, 0.05f, 17);
+  const std::vector<float> out = run(b);
+  // Column means next to the edge: a one-pixel blur would put 0.35 / 0.65 there; noise of a column mean
+  // is about 0.003 (noisy input), so 0.01 means under 2% of the 0.6 step crossed.
+  for (int x : {30, 31, 32, 33}) {
+    double m = 0;
+    for (int y = 0; y < b.h; ++y)
+      for (int c = 0; c < 3; ++c) m += out[3 * b.at(x, y) + c];
+    m /= 3.0 * b.h;
+    EXPECT_NEAR(m, x < 32 ? 0.2 : 0.8, 0.01) << "column " << x;
+  }
+  // The edge pixels are denoised too (patch pairs across the edge do not count against a neighbour):
+  // the residual deviation in the edge columns is well below the noisy input's 0.035.
+  double s = 0;
+  int n = 0;
+  for (int y = 8; y < b.h - 8; ++y)
+    for (int x : {31, 32})
+      for (int c = 0; c < 3; ++c, ++n) s += std::pow(out[3 * b.at(x, y) + c] - (x < 32 ? 0.2 : 0.8), 2);
+  EXPECT_LT(std::sqrt(s / n), 0.015);
+}
+
+TEST(Denoise, AHardAlbedoEdgeStaysSharp) {
+  // Two quads of different albedo, the same id (one object): colour = 0.9 * albedo + 0.05.
+  Buffers b(64, 48);
+  for (int y = 0; y < b.h; ++y)
+    for (int x = 0; x < b.w; ++x)
+      for (int c = 0; c < 3; ++c) b.albedo[3 * b.at(x, y) + c] = x < 32 ? 0.1f : 0.7f;
+  b.fill([](int x, int, int) { return 0.05f + 0.9f * (x < 32 ? 0.1f : 0.7f); }, 0.05f, 23);
+  const std::vector<float> out = run(b);
+  for (int x : {30, 31, 32, 33}) {
+    double m = 0;
+    for (int y = 0; y < b.h; ++y)
+      for (int c = 0; c < 3; ++c) m += out[3 * b.at(x, y) + c];
+    m /= 3.0 * b.h;
+    EXPECT_NEAR(m, x < 32 ? 0.14 : 0.68, 0.01) << "column " << x;
+  }
+}
+
+TEST(Denoise, AFireflyStaysInsideTheFilterFootprint) {
+  Buffers b(64, 64);
+  b.fill([](int, int, int) { return 0.5f; }, 0.02f, 29);
+  const std::vector<float> clean = run(b);
+  for (int c = 0; c < 3; ++c) b.color[0][3 * b.at(32, 32) + c] = 200.0f;  // one sample's worth, in half 0
+  const std::vector<float> fire = run(b);
+  // Footprint: window radius 5 + patch 1 + variance box 2 + error box 3 = 11 px.
+  int outside_changed = 0;
+  double inside_max = 0;
+  for (int y = 0; y < b.h; ++y)
+    for (int x = 0; x < b.w; ++x) {
+      const int d = std::max(std::abs(x - 32), std::abs(y - 32));
+      for (int c = 0; c < 3; ++c) {
+        const size_t i = 3 * b.at(x, y) + c;
+        if (d > 11) outside_changed += fire[i] != clean[i];
+        else if (d > 5) inside_max = std::max(inside_max, std::abs(static_cast<double>(fire[i]) - clean[i]));
+      }
+    }
+  EXPECT_EQ(outside_changed, 0);
+  // Beyond the regression window the firefly's energy does not arrive (only the blend weights move).
+  EXPECT_LT(inside_max, 0.05);
+}
+
+TEST(Denoise, BitIdenticalForAnyThreadCount) {
+  Buffers b(70, 45);  // not a multiple of the tile size
+  b.fill([](int x, int y, int c) { return 0.3f + 0.002f * x * (c + 1) + 0.004f * y; }, 0.1f, 31);
+  for (int y = 0; y < b.h; ++y)
+    for (int x = 0; x < b.w; ++x) b.id[b.at(x, y)] = (x / 20 + y / 15) % 3;
+  Options one, two, all;
+  one.threads = 1;
+  two.threads = 2;
+  all.threads = 0;
+  const auto a = run(b, one), c = run(b, two), d = run(b, all);
+  ASSERT_EQ(a.size(), c.size());
+  EXPECT_EQ(std::memcmp(a.data(), c.data(), a.size() * sizeof(float)), 0);
+  EXPECT_EQ(std::memcmp(a.data(), d.data(), a.size() * sizeof(float)), 0);
+}
+
+TEST(Denoise, TemporalWindowReducesFlickerOnAHeldPose) {
+  // Five frames of the same still image with independent noise: frame-to-frame differences of the
+  // single-frame results are residual noise; filtering over three frames reduces them.
+  std::vector<Buffers> seq;
+  for (int f = 0; f < 5; ++f) {
+    seq.emplace_back(48, 48);
+    seq.back().fill([](int x, int, int) { return x < 24 ? 0.3f : 0.6f; }, 0.1f, 100 + f);
+    for (int y = 0; y < 48; ++y)
+      for (int x = 0; x < 48; ++x)
+        for (int c = 0; c < 3; ++c) seq.back().albedo[3 * seq.back().at(x, y) + c] = x < 24 ? 0.3f : 0.6f;
+  }
+  std::vector<FeatureFrame> frames;
+  for (const Buffers& b : seq) frames.push_back(b.frame());
+  const Options o;
+  std::vector<std::vector<float>> single, temporal;
+  for (int f = 1; f <= 3; ++f) {
+    single.push_back(gt::denoise::denoise(std::span<const FeatureFrame>(&frames[f], 1), 0, o).color);
+    temporal.push_back(gt::denoise::denoise(std::span<const FeatureFrame>(&frames[f - 1], 3), 1, o).color);
+  }
+  const auto flicker = [](const std::vector<std::vector<float>>& s) {
+    double d = 0;
+    size_t n = 0;
+    for (size_t f = 1; f < s.size(); ++f)
+      for (size_t i = 0; i < s[f].size(); ++i, ++n) d += std::abs(s[f][i] - s[f - 1][i]);
+    return d / n;
+  };
+  const double fs = flicker(single), ft = flicker(temporal);
+  std::printf("flicker single %.5f temporal %.5f\n", fs, ft);
+  EXPECT_LT(ft, 0.75 * fs);
+}
+
+TEST(Denoise, RejectsMismatchedFrames) {
+  Buffers a(16, 16), b(16, 8);
+  const FeatureFrame frames[2] = {a.frame(), b.frame()};
+  EXPECT_THROW(gt::denoise::denoise(std::span<const FeatureFrame>(frames, 2), 0, Options{}), std::invalid_argument);
+}
+
+}  // namespace
