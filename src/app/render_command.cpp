@@ -120,6 +120,10 @@ void add_render_command(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember(names(render::kMaterialOverrideNames)));
   cmd->add_flag("--skip-existing", r.skip_existing, "keep frames already complete in the folder (resume)");
   cmd->add_flag("--noise-aovs", r.noise_aovs, "EXR: also write variance.R/G/B and samples.count per pixel");
+  cmd->add_flag("--denoise", r.denoise,
+                "denoise every frame from its own half buffers (EXR keeps the raw beauty as layer noisy)");
+  cmd->add_flag("--denoise-features", r.denoise_features,
+                "EXR: write the denoiser's half-buffer layers (colorA/B, albedoA/B, NA/NB) for `gesturetrace denoise`");
   cmd->add_flag("--no-labels", r.no_labels, "do not burn the decoded label into PNG frames");
   cmd->add_flag("--reproducible", r.reproducible,
                 "omit wall-clock metadata (render time, date) so reruns give byte-identical files");

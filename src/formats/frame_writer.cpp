@@ -49,7 +49,11 @@ namespace {
 void check_film(const render::FrameBuffers& f, const fs::path& path) {
   const size_t n = static_cast<size_t>(std::max(f.width, 0)) * static_cast<size_t>(std::max(f.height, 0));
   if (f.width <= 0 || f.height <= 0 || f.rgba.size() != 4 * n || f.depth.size() != n || f.normal.size() != 3 * n ||
-      f.albedo.size() != 3 * n || f.bone_id.size() != n || f.variance.size() != 3 * n || f.samples.size() != n) {
+      f.albedo.size() != 3 * n || f.bone_id.size() != n || f.variance.size() != 3 * n || f.samples.size() != n ||
+      (f.has_halves() && (f.color_half[0].size() != 3 * n || f.color_half[1].size() != 3 * n ||
+                          f.albedo_half[0].size() != 3 * n || f.albedo_half[1].size() != 3 * n ||
+                          f.normal_half[0].size() != 3 * n || f.normal_half[1].size() != 3 * n)) ||
+      (!f.noisy.empty() && f.noisy.size() != 3 * n)) {
     throw std::runtime_error(path.string() + ": cannot write: frame buffers are empty or their sizes disagree with " +
                              std::to_string(f.width) + "x" + std::to_string(f.height));
   }
@@ -79,6 +83,7 @@ void add_common_metadata(OIIO::ImageSpec& spec, const FrameMetadata& meta, bool 
   spec.attribute("gt:decoded_label", meta.decoded_label);
   spec.attribute("gt:spp", meta.spp);
   spec.attribute("gt:adaptive_threshold", meta.adaptive_threshold);
+  if (meta.denoised) spec.attribute("gt:denoised", 1);
   if (meta.mean_spp >= 0.0) spec.attribute("gt:mean_spp", static_cast<float>(meta.mean_spp));
   // EXR has no 64-bit integer attribute; seeds that fit stay ints, larger ones are written as text.
   if (meta.seed <= static_cast<uint64_t>(std::numeric_limits<int>::max()))
@@ -124,6 +129,18 @@ void write_exr(const render::FrameBuffers& f, const FrameMetadata& meta, const E
     names.insert(names.end(), {"variance.R", "variance.G", "variance.B", "samples.count"});
     formats.insert(formats.end(), {TypeDesc::FLOAT, TypeDesc::FLOAT, TypeDesc::FLOAT, TypeDesc::UINT});
   }
+  // Denoiser layers (only when the buffers hold them, so default files do not change): the raw beauty
+  // of a denoised frame, and the half buffers (frame_writer.h).
+  const bool noisy = !f.noisy.empty(), halves = f.has_halves();
+  const auto add_half_layer = [&](const std::array<const char*, 3>& three) {
+    for (const char* c : three) {
+      names.push_back(c);
+      formats.push_back(TypeDesc::HALF);
+    }
+  };
+  if (noisy) add_half_layer({"noisy.R", "noisy.G", "noisy.B"});
+  if (halves)
+    for (const auto& layer : kDenoiseLayers) add_half_layer(layer.channels);
   OIIO::ImageSpec spec(f.width, f.height, static_cast<int>(names.size()), TypeDesc::HALF);
   spec.channelnames = names;
   spec.channelformats = formats;
@@ -139,7 +156,8 @@ void write_exr(const render::FrameBuffers& f, const FrameMetadata& meta, const E
   // Natively packed pixels: 4 half + 1 float + 6 half + 1 uint32 = 28 bytes (+ 3 float + 1 uint32 with the
   // noise AOVs). Written with TypeDesc::UNKNOWN so OIIO does no conversion (float into a UINT channel would
   // be normalised).
-  const size_t kPixelBytes = 4 * 2 + 4 + 6 * 2 + 4 + (opt.noise_aovs ? 3 * 4 + 4 : 0);
+  const size_t kPixelBytes = 4 * 2 + 4 + 6 * 2 + 4 + (opt.noise_aovs ? 3 * 4 + 4 : 0) + (noisy ? 3 * 2 : 0) +
+                             (halves ? kDenoiseLayers.size() * 3 * 2 : 0);
   const size_t n = static_cast<size_t>(f.width) * static_cast<size_t>(f.height);
   std::vector<unsigned char> packed(n * kPixelBytes);
   for (size_t i = 0; i < n; ++i) {
@@ -163,15 +181,23 @@ void write_exr(const render::FrameBuffers& f, const FrameMetadata& meta, const E
     const uint32_t id = f.bone_id[i];
     std::memcpy(p, &id, 4);
     p += 4;
-    if (!opt.noise_aovs) continue;
-    for (int c = 0; c < 3; ++c) {
-      float v = f.variance[3 * i + c];
-      if (!std::isfinite(v)) v = 0.0f;
-      std::memcpy(p, &v, 4);
+    if (opt.noise_aovs) {
+      for (int c = 0; c < 3; ++c) {
+        float v = f.variance[3 * i + c];
+        if (!std::isfinite(v)) v = 0.0f;
+        std::memcpy(p, &v, 4);
+        p += 4;
+      }
+      const uint32_t count = f.samples[i];
+      std::memcpy(p, &count, 4);
       p += 4;
     }
-    const uint32_t count = f.samples[i];
-    std::memcpy(p, &count, 4);
+    if (noisy)
+      for (int c = 0; c < 3; ++c) put_half(f.noisy[3 * i + c]);
+    if (halves)
+      for (const std::vector<float>* layer : {&f.color_half[0], &f.color_half[1], &f.albedo_half[0], &f.albedo_half[1],
+                                              &f.normal_half[0], &f.normal_half[1]})
+        for (int c = 0; c < 3; ++c) put_half((*layer)[3 * i + c]);
   }
   write_file_atomically(path, [&](const fs::path& temp) {
     write_with_oiio(path, temp, spec, TypeDesc::UNKNOWN, packed.data());

@@ -44,7 +44,23 @@ struct FrameMetadata {
   uint64_t seed = 0;
   double render_seconds = -1.0;  // wall-clock render time; < 0 = unknown (not written)
   std::string software = "gesturetrace";
+  bool denoised = false;          // the beauty is denoised (attribute gt:denoised = 1; absent otherwise)
 };
+
+// The denoiser's EXR layers, in this order (written as half when FrameBuffers has half buffers; read by
+// formats/frame_reader): colour, albedo and normal means over the even (A) and odd (B) sample indices.
+struct DenoiseLayer {
+  const char* name;
+  std::array<const char*, 3> channels;
+};
+inline constexpr std::array<DenoiseLayer, 6> kDenoiseLayers{{
+    {"colorA", {"colorA.R", "colorA.G", "colorA.B"}},
+    {"colorB", {"colorB.R", "colorB.G", "colorB.B"}},
+    {"albedoA", {"albedoA.R", "albedoA.G", "albedoA.B"}},
+    {"albedoB", {"albedoB.R", "albedoB.G", "albedoB.B"}},
+    {"NA", {"NA.X", "NA.Y", "NA.Z"}},
+    {"NB", {"NB.X", "NB.Y", "NB.Z"}},
+}};
 
 struct ExrOptions {
   // "zip" (default, lossless), "zips", "piz", "none", or lossy "dwaa[:level]" / "dwab[:level]" (e.g.

@@ -6,6 +6,7 @@
 #include "common/input_error.h"
 #include "formats/atomic_file.h"
 #include "formats/labels_sidecar.h"
+#include "pipeline/frame_denoise.h"
 #include "pipeline/frame_labels.h"
 #include "pipeline/frame_pose.h"
 #include "pipeline/frame_spec.h"
@@ -27,6 +28,7 @@ render::RenderSettings effective_settings(const Scene& scene, const RenderReques
   if (r.height) s.height = *r.height;
   s.threads = r.threads;
   if (r.material_override) s.material_override = *r.material_override;
+  s.denoise_features = r.denoise || r.denoise_features || scene.output.denoise || scene.output.denoise_features;
   return s;
 }
 
@@ -56,6 +58,7 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
   render::RenderParts parts = scene.render;
   parts.settings = effective_settings(scene, request);
   const render::RenderSettings& settings = parts.settings;
+  const bool denoise = request.denoise || scene.output.denoise;
   const std::vector<int> frames = parse_frame_spec(request.frames.empty() ? "1-" + std::to_string(n) : request.frames, 1, n);
 
   const std::string folder = request.output_folder.empty() ? scene.output.folder : request.output_folder;
@@ -117,6 +120,10 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
       renderer.set_instance_transforms(instance_transforms(scene, geometry, settings, f));
       renderer.render(f, fb);
       if (cancelled()) break;
+      if (denoise) {
+        const render::FrameBuffers* window[] = {&fb};
+        fb = denoised_frame(window, 0, request.threads);
+      }
       formats::FrameMetadata meta;
       meta.frame = f;
       meta.gesture = gesture_description(scene, f);
@@ -128,6 +135,7 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
       meta.mean_spp = static_cast<double>(renderer.last_sample_count()) /
                       (static_cast<double>(settings.width) * settings.height);
       meta.seed = settings.seed;
+      meta.denoised = denoise;
       meta.render_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
       writer.write(fb, meta);
       formats::LabelRow row;

@@ -33,6 +33,8 @@ struct RenderRequest {
   bool no_labels = false;
   bool reproducible = false;  // no wall-clock metadata: reruns give byte-identical files
   bool noise_aovs = false;
+  bool denoise = false;           // --denoise (or the scene's output.denoise)
+  bool denoise_features = false;  // --denoise-features: EXR half-buffer layers without denoising
 };
 
 // Progress of a job, reported from the thread that runs it (the command's progress bar).

@@ -30,6 +30,7 @@ OutputSettings parse_output(const json::Value& v) {
   const auto folder = j.find("folder"), name = j.find("name"), format = j.find("format"), bits = j.find("png_bits");
   const auto view = j.find("view"), exposure = j.find("exposure"), compression = j.find("compression");
   const auto labels = j.find("labels"), noise = j.find("noise_aovs");
+  const auto denoise = j.find("denoise"), denoise_features = j.find("denoise_features");
   j.finish();
   if (folder) o.folder = resolve_relative(v.file(), path_string(*folder));
   if (name) {
@@ -46,6 +47,8 @@ OutputSettings parse_output(const json::Value& v) {
   if (compression) o.compression = compression->choice(formats::kExrCompressionNames);
   if (labels) o.burn_labels = labels->boolean();
   if (noise) o.noise_aovs = noise->boolean();
+  if (denoise) o.denoise = denoise->boolean();
+  if (denoise_features) o.denoise_features = denoise_features->boolean();
   return o;
 }
 

@@ -34,6 +34,8 @@ struct OutputSettings {
   formats::ExrCompression compression = formats::ExrCompression::kZip;
   bool noise_aovs = false;            // EXR: also write variance.RGB and samples.count
   bool burn_labels = true;            // decoded label drawn below the hand in PNG frames
+  bool denoise = false;               // denoise every frame from its own half buffers (docs/denoising.md)
+  bool denoise_features = false;      // EXR: write the denoiser's half-buffer layers (implied by denoise)
 };
 
 struct Prop {

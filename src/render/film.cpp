@@ -100,6 +100,39 @@ void PixelAccumulator::add(const Imath::V3f& radiance, float coverage, bool hit,
   ++samples;
 }
 
+void PixelAccumulator::add_half(int parity, const Imath::V3f& radiance, bool hit, const Imath::V3f& normal_w,
+                                const Imath::V3f& albedo_c) {
+  double* c = half_rgb[parity];
+  c[0] += radiance.x;
+  c[1] += radiance.y;
+  c[2] += radiance.z;
+  if (hit) {
+    double* nrm = half_normal[parity];
+    double* alb = half_albedo[parity];
+    nrm[0] += normal_w.x;
+    nrm[1] += normal_w.y;
+    nrm[2] += normal_w.z;
+    alb[0] += albedo_c.x;
+    alb[1] += albedo_c.y;
+    alb[2] += albedo_c.z;
+  }
+  ++half_samples[parity];
+}
+
+void PixelAccumulator::write_halves(FrameBuffers& fb, int x, int y) const {
+  const size_t p = static_cast<size_t>(y) * fb.width + x;
+  for (int h = 0; h < 2; ++h) {
+    const double inv = half_samples[h] > 0 ? 1.0 / half_samples[h] : 0.0;
+    const double* nrm = half_normal[h];
+    const double nl = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+    for (int c = 0; c < 3; ++c) {
+      fb.color_half[h][3 * p + c] = static_cast<float>(half_rgb[h][c] * inv);
+      fb.albedo_half[h][3 * p + c] = static_cast<float>(half_albedo[h][c] * inv);
+      fb.normal_half[h][3 * p + c] = nl > 0 ? static_cast<float>(nrm[c] / nl) : 0.0f;
+    }
+  }
+}
+
 double PixelAccumulator::display_standard_error() const {
   if (samples < 2) return std::numeric_limits<double>::infinity();
   const double n = samples;

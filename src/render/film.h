@@ -44,15 +44,23 @@ struct PixelAccumulator {
   float depth = FrameBuffers::kBackgroundDepth;
   uint32_t bone_id = 0;
   int samples = 0;
+  double half_rgb[2][3] = {};     // add_half: per parity sums
+  double half_normal[2][3] = {};
+  double half_albedo[2][3] = {};
+  int half_samples[2] = {0, 0};
 
   // One camera sample: radiance, coverage, first-hit data (hit false = background).
   void add(const Imath::V3f& radiance, float coverage, bool hit, const Imath::V3f& normal_w,
            const Imath::V3f& albedo_c, float depth_m, uint32_t bone, float offset2);
+  // Also the sample's share of the half buffers (denoiser features): parity = sample index % 2.
+  void add_half(int parity, const Imath::V3f& radiance, bool hit, const Imath::V3f& normal_w, const Imath::V3f& albedo_c);
   // Standard error of the mean luminance, carried to display values by the slope of Y^(1/2.2) at the
   // mean (Y floored at 1e-3 so black pixels do not need infinite precision). Infinite below 2 samples.
   double display_standard_error() const;
   // Writes the mean into pixel (x, y) of fb (already sized).
   void write(FrameBuffers& fb, int x, int y, bool opaque_alpha) const;
+  // Writes the half-buffer means into pixel (x, y) of fb's half buffers (fb.resize_halves() done).
+  void write_halves(FrameBuffers& fb, int x, int y) const;
 };
 
 }  // namespace gt::render

@@ -20,6 +20,13 @@ struct FrameBuffers {
   std::vector<uint32_t> bone_id;  // 1 per pixel: 0 = background/prop, 1 + WebXR joint index of the bone hit
   std::vector<float> variance;    // 3 per pixel: estimated variance of the pixel's RGB mean (sample variance / n)
   std::vector<uint32_t> samples;  // 1 per pixel: camera samples taken (spp unless adaptive sampling stopped early)
+  // Denoiser input (RenderSettings::denoise_features; empty otherwise): the same means as rgba/albedo/
+  // normal, over the even [0] and the odd [1] sample indices separately (two independent half buffers).
+  std::vector<float> color_half[2];   // 3 per pixel
+  std::vector<float> albedo_half[2];  // 3 per pixel
+  std::vector<float> normal_half[2];  // 3 per pixel, normalised like normal
+  // When rgba holds a denoised image: the raw (noisy) beauty RGB, 3 per pixel; empty otherwise.
+  std::vector<float> noisy;
 
   static constexpr float kBackgroundDepth = 1.0e10f;
 
@@ -34,6 +41,23 @@ struct FrameBuffers {
     bone_id.assign(n, 0u);
     variance.assign(3 * n, 0.0f);
     samples.assign(n, 0u);
+    for (int h = 0; h < 2; ++h) {
+      color_half[h].clear();
+      albedo_half[h].clear();
+      normal_half[h].clear();
+    }
+    noisy.clear();
+  }
+
+  bool has_halves() const { return !color_half[0].empty(); }
+  // Allocates the half buffers (after resize).
+  void resize_halves() {
+    const size_t n = static_cast<size_t>(width) * static_cast<size_t>(height);
+    for (int h = 0; h < 2; ++h) {
+      color_half[h].assign(3 * n, 0.0f);
+      albedo_half[h].assign(3 * n, 0.0f);
+      normal_half[h].assign(3 * n, 0.0f);
+    }
   }
 };
 

@@ -55,6 +55,9 @@ struct RenderSettings {
   // adaptive_min_spp samples (0 = automatic: max(16, 4 sqrt(spp)), at most spp) and every 8 after.
   float adaptive_threshold = 0.0f;
   int adaptive_min_spp = 0;
+  // Also fill FrameBuffers' half buffers (colour, albedo, normal over even / odd sample indices) for
+  // the denoiser. Off by default: the beauty and AOVs do not change either way.
+  bool denoise_features = false;
 };
 
 // The number of samples after which adaptive sampling starts testing a pixel (spp when it is off).

@@ -163,6 +163,8 @@ void Renderer::render(int frame, FrameBuffers& fb) {
   Impl& m = *impl_;
   const RenderSettings& s = m.settings;
   fb.resize(s.width, s.height);
+  const bool halves = s.denoise_features;
+  if (halves) fb.resize_halves();
   const int tile = std::max(4, s.tile_size);
   const int tiles_x = (s.width + tile - 1) / tile, tiles_y = (s.height + tile - 1) / tile;
   const PathIntegrator integrator(*m.scene, *m.lights, m.environment, m.flags, s);
@@ -205,8 +207,10 @@ void Renderer::render(int frame, FrameBuffers& fb) {
           Imath::V3f L = r.radiance;
           if (!std::isfinite(L.x + L.y + L.z)) L = Imath::V3f(0, 0, 0);  // never let one NaN poison a pixel
           acc.add(L, r.hit ? 1.0f : 0.0f, r.hit, r.normal, r.albedo, r.depth, r.bone_id, off.length2());
+          if (halves) acc.add_half(i & 1, L, r.hit, r.normal, r.albedo);
         }
         acc.write(fb, x, y, !s.transparent);
+        if (halves) acc.write_halves(fb, x, y);
         samples += static_cast<uint64_t>(acc.samples);
       }
     }

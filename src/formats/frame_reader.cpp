@@ -1,0 +1,127 @@
+// EXR frames back into FrameBuffers (formats/frame_reader.h), one channel at a time through OIIO.
+#include "formats/frame_reader.h"
+
+#include "common/input_error.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <memory>
+
+namespace gt::formats {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::unique_ptr<OIIO::ImageInput> open_exr(const fs::path& path) {
+  auto in = OIIO::ImageInput::open(path.string());
+  if (!in) throw InputError(path.string(), "", "cannot read EXR: " + OIIO::geterror());
+  if (std::string(in->format_name()) != "openexr") throw InputError(path.string(), "", "not an OpenEXR file");
+  return in;
+}
+
+const char* const kBase[] = {"R", "G", "B", "A", "Z", "N.X", "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B",
+                             "boneid.id"};
+
+}  // namespace
+
+bool ExrHeader::has(const std::string& c) const { return std::find(channels.begin(), channels.end(), c) != channels.end(); }
+
+ExrHeader read_exr_header(const fs::path& path) {
+  auto in = open_exr(path);
+  const OIIO::ImageSpec& spec = in->spec();
+  ExrHeader h;
+  h.width = spec.width;
+  h.height = spec.height;
+  h.channels = spec.channelnames;
+  return h;
+}
+
+std::string missing_denoise_channel(const ExrHeader& h) {
+  for (const char* c : kBase)
+    if (!h.has(c)) return c;
+  for (const DenoiseLayer& layer : kDenoiseLayers)
+    for (const char* c : layer.channels)
+      if (!h.has(c)) return c;
+  return "";
+}
+
+ReadFrame read_exr_frame(const fs::path& path, bool require_denoise_layers) {
+  auto in = open_exr(path);
+  const OIIO::ImageSpec spec = in->spec();
+  ExrHeader header;
+  header.width = spec.width;
+  header.height = spec.height;
+  header.channels = spec.channelnames;
+  const std::string missing = missing_denoise_channel(header);
+  if (!missing.empty()) {
+    const bool base = std::find_if(std::begin(kBase), std::end(kBase), [&](const char* c) { return missing == c; }) !=
+                      std::end(kBase);
+    if (base || require_denoise_layers)
+      throw InputError(path.string(), "layer " + missing.substr(0, missing.find('.')),
+                       "missing channel " + missing +
+                           (base ? "" : " (render with --denoise-features or output.denoise_features: true)"));
+  }
+  ReadFrame r;
+  render::FrameBuffers& f = r.film;
+  f.resize(spec.width, spec.height);
+  const size_t n = static_cast<size_t>(spec.width) * spec.height;
+  std::vector<float> one(n);
+  const auto channel_index = [&](const std::string& name) {
+    return static_cast<int>(std::find(spec.channelnames.begin(), spec.channelnames.end(), name) -
+                            spec.channelnames.begin());
+  };
+  const auto read_into = [&](const std::string& name, std::vector<float>& dst, int stride, int offset) {
+    const int c = channel_index(name);
+    if (!in->read_image(0, 0, c, c + 1, OIIO::TypeDesc::FLOAT, one.data()))
+      throw InputError(path.string(), "layer " + name, "cannot read: " + in->geterror());
+    for (size_t i = 0; i < n; ++i) dst[stride * i + offset] = one[i];
+  };
+  const char* rgba[] = {"R", "G", "B", "A"};
+  for (int c = 0; c < 4; ++c) read_into(rgba[c], f.rgba, 4, c);
+  read_into("Z", f.depth, 1, 0);
+  const char* xyz[] = {"X", "Y", "Z"};
+  const char* rgb[] = {"R", "G", "B"};
+  for (int c = 0; c < 3; ++c) {
+    read_into(std::string("N.") + xyz[c], f.normal, 3, c);
+    read_into(std::string("albedo.") + rgb[c], f.albedo, 3, c);
+  }
+  {
+    const int c = channel_index("boneid.id");
+    if (!in->read_image(0, 0, c, c + 1, OIIO::TypeDesc::UINT32, f.bone_id.data()))
+      throw InputError(path.string(), "layer boneid", "cannot read: " + in->geterror());
+  }
+  if (header.has("variance.R"))
+    for (int c = 0; c < 3; ++c) read_into(std::string("variance.") + rgb[c], f.variance, 3, c);
+  if (missing.empty()) {
+    f.resize_halves();
+    std::vector<float>* dst[] = {&f.color_half[0], &f.color_half[1], &f.albedo_half[0],
+                                 &f.albedo_half[1], &f.normal_half[0], &f.normal_half[1]};
+    for (size_t l = 0; l < kDenoiseLayers.size(); ++l)
+      for (int c = 0; c < 3; ++c) read_into(kDenoiseLayers[l].channels[c], *dst[l], 3, c);
+  }
+  if (header.has("noisy.R")) {
+    f.noisy.assign(3 * n, 0.0f);
+    for (int c = 0; c < 3; ++c) read_into(std::string("noisy.") + rgb[c], f.noisy, 3, c);
+  }
+  FrameMetadata& m = r.meta;
+  m.frame = spec.get_int_attribute("gt:frame", 0);
+  m.gesture = spec.get_string_attribute("gt:gesture");
+  m.decoded_label = spec.get_string_attribute("gt:decoded_label");
+  m.spp = spec.get_int_attribute("gt:spp", 0);
+  m.denoised = spec.get_int_attribute("gt:denoised", 0) != 0;
+  m.adaptive_threshold = spec.get_float_attribute("gt:adaptive_threshold", 0.0f);
+  m.mean_spp = spec.get_float_attribute("gt:mean_spp", -1.0f);
+  m.seed = static_cast<uint64_t>(std::max(0, spec.get_int_attribute("gt:seed", 0)));
+  Imath::M44f w2c, w2n;
+  if (spec.getattribute("worldToCamera", OIIO::TypeDesc::TypeMatrix44, &w2c))
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) m.world_to_camera[i][j] = w2c[i][j];
+  if (spec.getattribute("worldToNDC", OIIO::TypeDesc::TypeMatrix44, &w2n))
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) m.world_to_ndc[i][j] = w2n[i][j];
+  in->close();
+  return r;
+}
+
+}  // namespace gt::formats
