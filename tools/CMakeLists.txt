@@ -1,7 +1,8 @@
 # Authoring and benchmark programs; they link the project's libraries rather than re-implement them.
 # Each tools/<name>.cpp becomes build/tools/<name>.
 # Golden-image comparison (Cycles' rule), used by compare_images and the golden tests.
-add_library(gt_golden STATIC ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden_compare.cpp)
+add_library(gt_golden STATIC ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden_compare.cpp
+                             ${CMAKE_CURRENT_SOURCE_DIR}/golden/image_metrics.cpp)
 target_include_directories(gt_golden PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(gt_golden PRIVATE ${GT_WARNINGS})
 target_link_libraries(gt_golden PUBLIC gt_formats OpenImageIO::OpenImageIO)

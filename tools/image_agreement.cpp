@@ -3,6 +3,14 @@
 // JSON line: RMSE, RMSE relative to B's mean, mean relative luminance difference, mean levels and ratio.
 // Images are read as linear float RGB with OpenImageIO (channels looked up by name, alpha ignored).
 // --roi X0,Y0,X1,Y1 restricts every number to the pixels x0 <= x < x1, y0 <= y < y1 (e.g. a flat lit wall).
+// Also rel_mse (mean of (a - b)^2 / (b^2 + 0.01), linear) and ssim (display luminance), see
+// golden/image_metrics.h.
+//
+// image_agreement --flicker A1 A2 ... [--reference R1 R2 ...] [--roi ...]: the flicker figure (mean
+// absolute frame-to-frame difference of display values) of a sequence of held frames, and of the
+// reference sequence with the ratio when given (docs/denoising.md).
+#include "golden/image_metrics.h"
+
 #include <OpenImageIO/imagebuf.h>
 
 #include <algorithm>
@@ -43,7 +51,61 @@ double luminance(const float* c) { return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722
 
 }  // namespace
 
+int flicker_main(int argc, char** argv) {
+  std::vector<std::string> seq, ref;
+  gt::golden::Region region;
+  bool in_ref = false;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--reference") {
+      in_ref = true;
+    } else if (a == "--roi" && i + 1 < argc) {
+      if (std::sscanf(argv[++i], "%d,%d,%d,%d", &region.x0, &region.y0, &region.x1, &region.y1) != 4) {
+        std::fprintf(stderr, "image_agreement: --roi wants X0,Y0,X1,Y1, got '%s'\n", argv[i]);
+        return 2;
+      }
+    } else {
+      (in_ref ? ref : seq).push_back(a);
+    }
+  }
+  if (seq.size() < 2 || (in_ref && ref.size() < 2)) {
+    std::fprintf(stderr, "usage: image_agreement --flicker A1 A2 ... [--reference R1 R2 ...] [--roi X0,Y0,X1,Y1]\n");
+    return 2;
+  }
+  int w = 0, h = 0;
+  const auto load = [&](const std::vector<std::string>& names, std::vector<std::vector<float>>& out) {
+    for (const std::string& name : names) {
+      int fw, fh;
+      out.emplace_back();
+      if (!read_rgb(name, fw, fh, out.back())) return false;
+      if (w == 0) w = fw, h = fh;
+      if (fw != w || fh != h) {
+        std::fprintf(stderr, "image_agreement: %s: size %dx%d differs from %dx%d\n", name.c_str(), fw, fh, w, h);
+        return false;
+      }
+    }
+    return true;
+  };
+  std::vector<std::vector<float>> a, b;
+  if (!load(seq, a) || !load(ref, b)) return 4;
+  try {
+    const double fa = gt::golden::flicker(a, w, h, region);
+    if (b.empty()) {
+      std::printf("{\"frames\": %zu, \"flicker\": %.6g}\n", a.size(), fa);
+    } else {
+      const double fb = gt::golden::flicker(b, w, h, region);
+      std::printf("{\"frames\": %zu, \"flicker\": %.6g, \"reference_flicker\": %.6g, \"ratio\": %.6g}\n", a.size(), fa,
+                  fb, fa / std::max(fb, 1e-12));
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "image_agreement: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  if (argc >= 2 && std::string(argv[1]) == "--flicker") return flicker_main(argc, argv);
   int roi[4] = {0, 0, -1, -1};
   if (argc == 5 && std::string(argv[3]) == "--roi") {
     if (std::sscanf(argv[4], "%d,%d,%d,%d", &roi[0], &roi[1], &roi[2], &roi[3]) != 4 || roi[0] < 0 || roi[1] < 0 ||
@@ -90,9 +152,12 @@ int main(int argc, char** argv) {
   }
   const double rmse = std::sqrt(se / (3.0 * std::max<size_t>(finite, 1)));
   const double mean_a = sum_a / std::max<size_t>(finite, 1), mean_b = sum_b / std::max<size_t>(finite, 1);
+  const gt::golden::Region region{roi[0], roi[1], roi[2], roi[3]};
+  const double rel_mse = gt::golden::rel_mse(a, b, wa, ha, region), ssim = gt::golden::ssim(a, b, wa, ha, region);
   std::printf("{\"a\": \"%s\", \"b\": \"%s\", \"rmse\": %.6g, \"rel_rmse\": %.6g, \"mean_rel_diff\": %.6g, "
-              "\"mean_a\": %.6g, \"mean_b\": %.6g, \"mean_ratio\": %.6g, \"nonfinite\": %zu}\n",
+              "\"mean_a\": %.6g, \"mean_b\": %.6g, \"mean_ratio\": %.6g, \"nonfinite\": %zu, \"rel_mse\": %.6g, "
+              "\"ssim\": %.6g}\n",
               argv[1], argv[2], rmse, rmse / std::max(mean_b, 1e-12), rel / std::max<size_t>(finite, 1), mean_a, mean_b,
-              mean_a / std::max(mean_b, 1e-12), n - finite);
+              mean_a / std::max(mean_b, 1e-12), n - finite, rel_mse, ssim);
   return 0;
 }
