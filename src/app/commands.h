@@ -12,5 +12,6 @@ void add_motion_command(CLI::App& app, int& exit_code);
 void add_render_command(CLI::App& app, int& exit_code);
 void add_decode_command(CLI::App& app, int& exit_code);
 void add_export_command(CLI::App& app, int& exit_code);
+void add_denoise_command(CLI::App& app, int& exit_code);
 
 }  // namespace gt::app

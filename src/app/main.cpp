@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   gt::app::add_render_command(app, exit_code);
   gt::app::add_decode_command(app, exit_code);
   gt::app::add_export_command(app, exit_code);
+  gt::app::add_denoise_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

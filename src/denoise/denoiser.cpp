@@ -241,9 +241,17 @@ void filter_tile(const std::vector<Prepared>& frames, int centre, const Options&
             const float* fq = &frames[f].features[kFeatures * qi];
             for (int j = 0; j < kFeatures; ++j) range[j] = std::max(range[j], std::abs(fq[j] - fp[j]));
           }
+      // Only the features that vary in the window enter the fit (x[0] = 1, then the active ones).
+      int active[kFeatures], dims = 1;
       float scale[kFeatures];
-      for (int j = 0; j < kFeatures; ++j) scale[j] = range[j] > 1e-4f ? 1.0f / range[j] : 0.0f;
-      double m[4][kX][kX] = {};
+      for (int j = 0; j < kFeatures; ++j)
+        if (range[j] > 1e-4f) {
+          active[dims - 1] = j;
+          scale[dims - 1] = 1.0f / range[j];
+          ++dims;
+        }
+      constexpr int kTri = kX * (kX + 1) / 2;
+      double tri[kTri][4] = {};     // upper triangle of the four normal matrices, combos innermost
       double rhs[4][kX][3] = {};
       for (int f = 0; f < nf; ++f) {
         const Prepared& F = frames[f];
@@ -254,18 +262,32 @@ void filter_tile(const std::vector<Prepared>& frames, int centre, const Options&
             if (w[0] == 0 && w[1] == 0 && w[2] == 0 && w[3] == 0) continue;
             const size_t qi = static_cast<size_t>(py + dy) * W + (px + dx);
             const float* fq = &F.features[kFeatures * qi];
-            float x[kX];
-            x[0] = 1.0f;
-            for (int j = 0; j < kFeatures; ++j) x[j + 1] = (fq[j] - fp[j]) * scale[j];
+            double x[kX];
+            x[0] = 1.0;
+            for (int d = 1; d < dims; ++d) x[d] = (fq[active[d - 1]] - fp[active[d - 1]]) * scale[d - 1];
+            const double wd[4] = {w[0], w[1], w[2], w[3]};
+            int t = 0;
+            for (int i = 0; i < dims; ++i)
+              for (int j = i; j < dims; ++j, ++t) {
+                const double xx = x[i] * x[j];
+                for (int k = 0; k < 4; ++k) tri[t][k] += wd[k] * xx;
+              }
+            const float* y0 = &F.color[0][3 * qi];
+            const float* y1 = &F.color[1][3 * qi];
             for (int k = 0; k < 4; ++k) {
-              const float* y = &F.color[k / 2][3 * qi];
-              for (int i = 0; i < kX; ++i) {
-                const double wx = static_cast<double>(w[k]) * x[i];
-                for (int j = 0; j < kX; ++j) m[k][i][j] += wx * x[j];
+              const float* y = k < 2 ? y0 : y1;
+              for (int i = 0; i < dims; ++i) {
+                const double wx = wd[k] * x[i];
                 for (int c = 0; c < 3; ++c) rhs[k][i][c] += wx * y[c];
               }
             }
           }
+      }
+      double m[4][kX][kX] = {};
+      for (int k = 0; k < 4; ++k) {
+        int t = 0;
+        for (int i = 0; i < dims; ++i)
+          for (int j = i; j < dims; ++j, ++t) m[k][i][j] = m[k][j][i] = tri[t][k];
       }
       const float self[2] = {1.0f, 1.0f};  // the centre pixel's own weight (distance <= 0)
       for (int k = 0; k < 4; ++k) {
