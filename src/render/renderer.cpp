@@ -22,6 +22,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 namespace gt::render {
@@ -186,16 +187,27 @@ void Renderer::render(int frame, FrameBuffers& fb) {
       for (int x = x0; x < x1; ++x) {
         PixelAccumulator acc;
         // Pairs 0-2 camera, then 3 per vertex, then the split light samples (integrator.cpp).
+        const uint32_t pairs = static_cast<uint32_t>(6 + 3 * std::max(0, s.max_depth)) +
+                               (s.sample_all_lights ? 2u * (LightSet::kMaxSplitGroups - 1) : 0u);
         const PixelSeeds seeds(s.seed, static_cast<uint32_t>(frame), static_cast<uint32_t>(x), static_cast<uint32_t>(y),
-                               static_cast<uint32_t>(6 + 3 * std::max(0, s.max_depth)) +
-                                   (s.sample_all_lights ? 2u * (LightSet::kMaxSplitGroups - 1) : 0u));
+                               pairs);
+        // With half buffers, odd samples come from a second, independently scrambled sequence (seed
+        // hashed): sample i is index i/2 of sequence i%2, so each half is a well-stratified prefix of its
+        // own sequence and the halves are independent (their difference then estimates the variance of
+        // the mean; even/odd indices of one Owen-scrambled Sobol sequence are complementary strata and
+        // overestimated it 2.6x on counting).
+        const std::optional<PixelSeeds> odd_seeds =
+            halves ? std::optional<PixelSeeds>(std::in_place, hash_u32(s.seed ^ 0x68616c66u), static_cast<uint32_t>(frame),
+                                               static_cast<uint32_t>(x), static_cast<uint32_t>(y), pairs)
+                   : std::nullopt;
         for (int i = 0; i < s.spp; ++i) {
           // Adaptive sampling: the decision uses only this pixel's own samples, so it is the same for
           // any thread count, tile order or frame range.
           if (adaptive && i >= min_spp && (i - min_spp) % kAdaptiveStep == 0 &&
               acc.display_standard_error() < s.adaptive_threshold)
             break;
-          PixelSampler sampler(seeds, static_cast<uint32_t>(i));
+          PixelSampler sampler = halves ? PixelSampler((i & 1) ? *odd_seeds : seeds, static_cast<uint32_t>(i >> 1))
+                                        : PixelSampler(seeds, static_cast<uint32_t>(i));
           const Imath::V2f off = m.filter->sample(sampler.next_2d());
           const Imath::V2f lens = sampler.next_2d();
           const float time = motion ? sampler.next_1d() : 0.5f;
