@@ -10,6 +10,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <cstdio>
 #include <iostream>
 #include <memory>
 
@@ -40,7 +41,7 @@ class DenoiseProgress : public pipeline::RenderObserver {
 
 struct DenoiseOptions {
   pipeline::DenoiseRequest request;
-  std::string view;
+  std::string view, frames;
   bool no_png = false;
 };
 
@@ -55,6 +56,7 @@ void add_denoise_command(CLI::App& app, int& exit_code) {
   cmd->add_option("-o,--output", r.output_folder, "output folder (default: FOLDER/denoised)");
   cmd->add_option("--temporal", r.temporal, "also filter over N frames before and after each frame (0 = off)")
       ->check(CLI::Range(0, 8));
+  cmd->add_option("--frames", opt->frames, "only write frames A-B (neighbours outside are still read)");
   cmd->add_option("--threads", r.threads, "worker threads, 0 = all cores (output is identical for any count)")
       ->check(CLI::Range(0, 1024));
   cmd->add_option("--view", opt->view, "PNG view transform: srgb or filmic (default srgb)")
@@ -67,6 +69,14 @@ void add_denoise_command(CLI::App& app, int& exit_code) {
     pipeline::DenoiseRequest& r = opt->request;
     if (cmd->count("--view")) r.view = *parse_name(formats::kViewTransformNames, opt->view);
     r.png = !opt->no_png;
+    if (!opt->frames.empty()) {
+      int a = 0, b = 0;
+      char tail = 0;
+      if (std::sscanf(opt->frames.c_str(), "%d-%d%c", &a, &b, &tail) != 2 || a < 1 || b < a)
+        throw InputError("", "--frames", "expected A-B with 1 <= A <= B, got '" + opt->frames + "'");
+      r.first = a;
+      r.last = b;
+    }
     std::signal(SIGINT, on_denoise_interrupt);
     std::signal(SIGTERM, on_denoise_interrupt);
     DenoiseProgress progress;

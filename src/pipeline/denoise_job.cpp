@@ -103,12 +103,19 @@ RenderOutcome run_denoise_job(const DenoiseRequest& req, RenderObserver& observe
   if (req.png && png.burn_label) formats::check_label_font(png.label_style);
 
   RenderOutcome outcome;
-  outcome.frames_requested = static_cast<int>(files.size());
+  outcome.frames_requested = 0;
+  for (const auto& entry : files)
+    outcome.frames_requested += req.last == 0 || (entry.first >= req.first && entry.first <= req.last);
   observer.start(outcome.frames_requested);
   std::map<int, formats::ReadFrame> cache;  // the window's frames, read once each
   using Clock = std::chrono::steady_clock;
+  if (req.last > 0 && (req.first < lo || req.last > hi || req.first > req.last))
+    throw InputError("", "--frames",
+                     std::to_string(req.first) + "-" + std::to_string(req.last) + " is outside the folder's frames " +
+                         std::to_string(lo) + "-" + std::to_string(hi));
   for (const auto& [f, info] : files) {
     if (cancelled()) break;
+    if (req.last > 0 && (f < req.first || f > req.last)) continue;
     const fs::path out_exr = out_folder / info.path.filename();
     const fs::path out_png = out_folder / (info.path.stem().string() + ".png");
     if (req.skip_existing && fs::is_regular_file(out_exr, ec) && (!req.png || fs::is_regular_file(out_png, ec))) {
