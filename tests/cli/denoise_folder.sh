@@ -22,17 +22,19 @@ small=(--resolution 64x36 --spp 4 --reproducible --format exr)
 # The feature layers exist only when asked for; the default file has none (and is what it was).
 oiiotool --info -v "$W/feat/counting.0001.exr" | grep -q "colorA.R" || fail "no colorA layer with --denoise-features"
 oiiotool --info -v "$W/plain/counting.0001.exr" | grep -qE "colorA|noisy" && fail "default EXR has denoiser layers"
-# render --denoise: noisy layer = the plain render's beauty; AOVs identical; beauty changed.
+# render --denoise: noisy layer = the beauty of the same render without denoising (a --denoise-features
+# render: half buffers change which samples are taken, so not the default render's); AOVs identical;
+# beauty changed.
 info=$(oiiotool --info -v "$W/den/counting.0001.exr")
 grep -q "noisy.R" <<<"$info" || fail "render --denoise wrote no noisy layer"
 grep -q "gt:denoised: 1" <<<"$info" || fail "render --denoise: no gt:denoised attribute"
 oiiotool "$W/den/counting.0001.exr" --ch noisy.R,noisy.G,noisy.B --chnames R,G,B \
-  "$W/plain/counting.0001.exr" --ch R,G,B --diff --fail 0 >/dev/null 2>&1 || fail "noisy layer differs from the raw beauty"
-for ch in Z N.X albedo.G boneid.id; do
-  oiiotool "$W/den/counting.0001.exr" --ch "$ch" "$W/plain/counting.0001.exr" --ch "$ch" --diff --fail 0 >/dev/null 2>&1 ||
+  "$W/feat/counting.0001.exr" --ch R,G,B --diff --fail 0 >/dev/null 2>&1 || fail "noisy layer differs from the raw beauty"
+for ch in Z N.X albedo.G boneid.id colorA.R NB.Y; do
+  oiiotool "$W/den/counting.0001.exr" --ch "$ch" "$W/feat/counting.0001.exr" --ch "$ch" --diff --fail 0 >/dev/null 2>&1 ||
     fail "AOV $ch changed by --denoise"
 done
-oiiotool "$W/den/counting.0001.exr" --ch R,G,B "$W/plain/counting.0001.exr" --ch R,G,B --diff --fail 0 >/dev/null 2>&1 &&
+oiiotool "$W/den/counting.0001.exr" --ch R,G,B "$W/feat/counting.0001.exr" --ch R,G,B --diff --fail 0 >/dev/null 2>&1 &&
   fail "render --denoise left the beauty unchanged"
 
 # expect_bad NAME FRAGMENT... -- ARGS: exit 2, exactly one stderr line containing every fragment,
@@ -86,6 +88,14 @@ ls -A "$W/d1" | grep -q tmp && fail "temporaries left in the output folder"
 "$bin" denoise "$W/feat" -o "$W/t2" --temporal 1 --threads 1 --reproducible >/dev/null 2>&1 || fail "denoise --temporal 1 (1 thread)"
 cmp -s "$W/t1/counting.0002.exr" "$W/t2/counting.0002.exr" || fail "temporal result depends on the thread count"
 cmp -s "$W/t1/counting.0002.exr" "$W/d1/counting.0002.exr" && fail "--temporal 1 gave the single-frame result"
+
+# The farm script's second array: depends on the render array, denoises the same chunks.
+dry=$("$src/tools/slurm-render.sh" "$scene" -o "$W/farm" --frames 1-20 --chunk 10 --denoise --temporal 1 --dry-run \
+      --gesturetrace "$bin" 2>&1) || fail "slurm-render.sh --denoise --dry-run"
+grep -q -- "--dependency=afterok:RENDER_JOB_ID" <<<"$dry" || fail "slurm --denoise: no afterok dependency"
+grep -q -- "denoise $W/farm -o $W/farm/denoised --frames \$first-\$last --temporal 1" <<<"$dry" ||
+  fail "slurm --denoise: no denoise task"
+grep -q -- "--format exr --denoise-features" <<<"$dry" || fail "slurm --denoise: render task lacks the feature layers"
 
 [ $failures -eq 0 ] && echo "denoise_folder: all checks passed"
 exit $((failures > 0))
