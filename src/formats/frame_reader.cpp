@@ -100,6 +100,10 @@ ReadFrame read_exr_frame(const fs::path& path, bool require_denoise_layers) {
     for (size_t l = 0; l < kDenoiseLayers.size(); ++l)
       for (int c = 0; c < 3; ++c) read_into(kDenoiseLayers[l].channels[c], *dst[l], 3, c);
   }
+  if (header.has(kMotionChannels[0])) {
+    f.motion.assign(4 * n, 0.0f);
+    for (int c = 0; c < 4; ++c) read_into(kMotionChannels[c], f.motion, 4, c);
+  }
   if (header.has("noisy.R")) {
     f.noisy.assign(3 * n, 0.0f);
     for (int c = 0; c < 3; ++c) read_into(std::string("noisy.") + rgb[c], f.noisy, 3, c);

@@ -53,7 +53,7 @@ void check_film(const render::FrameBuffers& f, const fs::path& path) {
       (f.has_halves() && (f.color_half[0].size() != 3 * n || f.color_half[1].size() != 3 * n ||
                           f.albedo_half[0].size() != 3 * n || f.albedo_half[1].size() != 3 * n ||
                           f.normal_half[0].size() != 3 * n || f.normal_half[1].size() != 3 * n)) ||
-      (!f.noisy.empty() && f.noisy.size() != 3 * n)) {
+      (!f.noisy.empty() && f.noisy.size() != 3 * n) || (!f.motion.empty() && f.motion.size() != 4 * n)) {
     throw std::runtime_error(path.string() + ": cannot write: frame buffers are empty or their sizes disagree with " +
                              std::to_string(f.width) + "x" + std::to_string(f.height));
   }
@@ -141,6 +141,12 @@ void write_exr(const render::FrameBuffers& f, const FrameMetadata& meta, const E
   if (noisy) add_half_layer({"noisy.R", "noisy.G", "noisy.B"});
   if (halves)
     for (const auto& layer : kDenoiseLayers) add_half_layer(layer.channels);
+  const bool motion = !f.motion.empty();
+  if (motion)
+    for (const char* c : kMotionChannels) {
+      names.push_back(c);
+      formats.push_back(TypeDesc::FLOAT);
+    }
   OIIO::ImageSpec spec(f.width, f.height, static_cast<int>(names.size()), TypeDesc::HALF);
   spec.channelnames = names;
   spec.channelformats = formats;
@@ -157,7 +163,7 @@ void write_exr(const render::FrameBuffers& f, const FrameMetadata& meta, const E
   // noise AOVs). Written with TypeDesc::UNKNOWN so OIIO does no conversion (float into a UINT channel would
   // be normalised).
   const size_t kPixelBytes = 4 * 2 + 4 + 6 * 2 + 4 + (opt.noise_aovs ? 3 * 4 + 4 : 0) + (noisy ? 3 * 2 : 0) +
-                             (halves ? kDenoiseLayers.size() * 3 * 2 : 0);
+                             (halves ? kDenoiseLayers.size() * 3 * 2 : 0) + (motion ? 4 * 4 : 0);
   const size_t n = static_cast<size_t>(f.width) * static_cast<size_t>(f.height);
   std::vector<unsigned char> packed(n * kPixelBytes);
   for (size_t i = 0; i < n; ++i) {
@@ -198,6 +204,13 @@ void write_exr(const render::FrameBuffers& f, const FrameMetadata& meta, const E
       for (const std::vector<float>* layer : {&f.color_half[0], &f.color_half[1], &f.albedo_half[0], &f.albedo_half[1],
                                               &f.normal_half[0], &f.normal_half[1]})
         for (int c = 0; c < 3; ++c) put_half((*layer)[3 * i + c]);
+    if (motion)
+      for (int c = 0; c < 4; ++c) {
+        float v = f.motion[4 * i + c];
+        if (!std::isfinite(v)) v = 0.0f;
+        std::memcpy(p, &v, 4);
+        p += 4;
+      }
   }
   write_file_atomically(path, [&](const fs::path& temp) {
     write_with_oiio(path, temp, spec, TypeDesc::UNKNOWN, packed.data());

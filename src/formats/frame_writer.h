@@ -53,6 +53,9 @@ struct DenoiseLayer {
   const char* name;
   std::array<const char*, 3> channels;
 };
+// Motion vectors (FrameBuffers::motion), float, when present.
+inline constexpr std::array<const char*, 4> kMotionChannels{"motionPrev.X", "motionPrev.Y", "motionNext.X",
+                                                            "motionNext.Y"};
 inline constexpr std::array<DenoiseLayer, 6> kDenoiseLayers{{
     {"colorA", {"colorA.R", "colorA.G", "colorA.B"}},
     {"colorB", {"colorB.R", "colorB.G", "colorB.B"}},

@@ -12,7 +12,8 @@ namespace gt::pipeline {
 // The denoiser's view of a frame (spans into fb; fb must have half buffers).
 denoise::FeatureFrame feature_frame(const render::FrameBuffers& fb);
 
-// Denoises window[centre] using the frames of `window` (all the same size, with half buffers) and
+// Denoises window[centre] using the frames of `window` (consecutive frames, all the same size, with half
+// buffers; neighbours are resampled along the centre frame's motion vectors when it has them) and
 // returns its buffers with rgba RGB replaced by the denoised colour and `noisy` holding the raw beauty
 // (the frame's own `noisy` if it already had one). Alpha and every AOV are copied unchanged.
 render::FrameBuffers denoised_frame(std::span<const render::FrameBuffers* const> window, int centre, int threads);

@@ -29,6 +29,7 @@ render::RenderSettings effective_settings(const Scene& scene, const RenderReques
   s.threads = r.threads;
   if (r.material_override) s.material_override = *r.material_override;
   s.denoise_features = r.denoise || r.denoise_features || scene.output.denoise || scene.output.denoise_features;
+  s.motion_vectors = s.denoise_features;  // for `denoise --temporal`
   return s;
 }
 
@@ -118,6 +119,17 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
     const auto t0 = Clock::now();
     try {
       renderer.set_instance_transforms(instance_transforms(scene, geometry, settings, f));
+      if (settings.motion_vectors) {
+        // Exact transforms at the previous, this and the next frame time (no shutter).
+        render::RenderSettings still = settings;
+        still.shutter = 0;
+        const auto at = [&](int g) {
+          std::vector<Imath::M44d> one;
+          for (const auto& steps : instance_transforms(scene, geometry, still, std::clamp(g, 1, n))) one.push_back(steps[0]);
+          return one;
+        };
+        renderer.set_neighbour_transforms(at(f - 1), at(f), at(f + 1));
+      }
       renderer.render(f, fb);
       if (cancelled()) break;
       if (denoise) {

@@ -25,6 +25,10 @@ struct FrameBuffers {
   std::vector<float> color_half[2];   // 3 per pixel
   std::vector<float> albedo_half[2];  // 3 per pixel
   std::vector<float> normal_half[2];  // 3 per pixel, normalised like normal
+  // RenderSettings::motion_vectors (empty otherwise): 4 per pixel, the screen-space motion in pixels of
+  // the surface point seen through the pixel centre (at the frame time) to the previous frame (x, y)
+  // and to the next frame (x, y); +x right, +y down. 0 for the background and static geometry.
+  std::vector<float> motion;
   // When rgba holds a denoised image: the raw (noisy) beauty RGB, 3 per pixel; empty otherwise.
   std::vector<float> noisy;
 
@@ -47,6 +51,7 @@ struct FrameBuffers {
       normal_half[h].clear();
     }
     noisy.clear();
+    motion.clear();
   }
 
   bool has_halves() const { return !color_half[0].empty(); }

@@ -58,6 +58,8 @@ struct RenderSettings {
   // Also fill FrameBuffers' half buffers (colour, albedo, normal over even / odd sample indices) for
   // the denoiser. Off by default: the beauty and AOVs do not change either way.
   bool denoise_features = false;
+  // Also fill FrameBuffers::motion (needs Renderer::set_neighbour_transforms per frame).
+  bool motion_vectors = false;
 };
 
 // The number of samples after which adaptive sampling starts testing a pixel (spp when it is off).

@@ -42,6 +42,7 @@ struct Renderer::Impl {
   std::atomic<uint64_t> rays{0};
   std::atomic<uint64_t> samples{0};
   const std::atomic<bool>* cancel = nullptr;  // set_cancel_flag
+  std::vector<Imath::M44d> neighbour[3];      // set_neighbour_transforms: previous, current, next
 
   Impl(const SceneGeometry& g, const RenderParts& parts) : settings(parts.settings), geometry(g) {}
 };
@@ -158,6 +159,31 @@ void Renderer::set_instance_transforms(const std::vector<std::vector<Imath::M44d
   m.lights->update();
 }
 
+void Renderer::set_neighbour_transforms(const std::vector<Imath::M44d>& previous, const std::vector<Imath::M44d>& current,
+                                        const std::vector<Imath::M44d>& next) {
+  Impl& m = *impl_;
+  for (const auto* v : {&previous, &current, &next})
+    if (static_cast<int>(v->size()) != m.caller_instances)
+      throw std::invalid_argument("Renderer::set_neighbour_transforms: " + std::to_string(v->size()) +
+                                  " instances given, the scene has " + std::to_string(m.caller_instances));
+  m.neighbour[0] = previous;
+  m.neighbour[1] = current;
+  m.neighbour[2] = next;
+}
+
+namespace {
+// Pixel position (x right, y down, pixel centres at +0.5) of world point p; false behind the camera.
+bool project(const Imath::M44d& world_to_ndc, const Imath::V3d& p, int w, int h, double& px, double& py) {
+  const double x = p.x * world_to_ndc[0][0] + p.y * world_to_ndc[1][0] + p.z * world_to_ndc[2][0] + world_to_ndc[3][0];
+  const double y = p.x * world_to_ndc[0][1] + p.y * world_to_ndc[1][1] + p.z * world_to_ndc[2][1] + world_to_ndc[3][1];
+  const double ww = p.x * world_to_ndc[0][3] + p.y * world_to_ndc[1][3] + p.z * world_to_ndc[2][3] + world_to_ndc[3][3];
+  if (!(ww > 1e-9)) return false;
+  px = (x / ww + 1.0) * 0.5 * w;
+  py = (1.0 - y / ww) * 0.5 * h;
+  return true;
+}
+}  // namespace
+
 void Renderer::set_cancel_flag(const std::atomic<bool>* flag) { impl_->cancel = flag; }
 
 void Renderer::render(int frame, FrameBuffers& fb) {
@@ -166,6 +192,34 @@ void Renderer::render(int frame, FrameBuffers& fb) {
   fb.resize(s.width, s.height);
   const bool halves = s.denoise_features;
   if (halves) fb.resize_halves();
+  const bool motion_vectors = s.motion_vectors && !m.neighbour[1].empty();
+  if (motion_vectors) fb.motion.assign(4 * static_cast<size_t>(s.width) * s.height, 0.0f);
+  const Imath::M44d w2ndc = m.camera.world_to_ndc();
+  // The surface point seen through the pixel centre at the frame time, exactly: the object-space point
+  // of the hit triangle at Embree's barycentrics, carried by each frame's exact instance transform.
+  auto motion_of = [&](int x, int y, float* out) {
+    Imath::V3f o, d;
+    m.camera.generate_ray(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f, Imath::V2f(0.5f, 0.5f), o, d);
+    Ray ray;
+    ray.org = o;
+    ray.dir = d;
+    ray.time = 0.5f;
+    const std::optional<Hit> hit = m.scene->intersect(ray);
+    if (!hit || hit->instance < 0 || hit->instance >= m.caller_instances) return;  // background, rig, backdrop
+    const MeshInstance& inst = m.geometry.instances[hit->instance];
+    const Mesh& mesh = m.geometry.meshes[inst.mesh];
+    const uint32_t* tri = &mesh.indices[3 * hit->prim];
+    const Imath::V3f X = mesh.positions[tri[0]] * (1.0f - hit->u - hit->v) + mesh.positions[tri[1]] * hit->u +
+                         mesh.positions[tri[2]] * hit->v;
+    const Imath::V3d Xd(X.x, X.y, X.z);
+    double px[3], py[3];
+    for (int k = 0; k < 3; ++k)
+      if (!project(w2ndc, Xd * m.neighbour[k][hit->instance], s.width, s.height, px[k], py[k])) return;
+    out[0] = static_cast<float>(px[0] - px[1]);
+    out[1] = static_cast<float>(py[0] - py[1]);
+    out[2] = static_cast<float>(px[2] - px[1]);
+    out[3] = static_cast<float>(py[2] - py[1]);
+  };
   const int tile = std::max(4, s.tile_size);
   const int tiles_x = (s.width + tile - 1) / tile, tiles_y = (s.height + tile - 1) / tile;
   const PathIntegrator integrator(*m.scene, *m.lights, m.environment, m.flags, s);
@@ -223,6 +277,7 @@ void Renderer::render(int frame, FrameBuffers& fb) {
         }
         acc.write(fb, x, y, !s.transparent);
         if (halves) acc.write_halves(fb, x, y);
+        if (motion_vectors) motion_of(x, y, &fb.motion[4 * (static_cast<size_t>(y) * s.width + x)]);
         samples += static_cast<uint64_t>(acc.samples);
       }
     }

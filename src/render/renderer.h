@@ -42,6 +42,11 @@ class Renderer {
   // instances may pass 1 step). Throws std::invalid_argument on a size mismatch.
   void set_instance_transforms(const std::vector<std::vector<Imath::M44d>>& per_instance_steps);
 
+  // For RenderSettings::motion_vectors: each caller instance's world transform at the previous, this
+  // and the next frame time (no shutter; at the sequence ends pass this frame's as the neighbour).
+  void set_neighbour_transforms(const std::vector<Imath::M44d>& previous, const std::vector<Imath::M44d>& current,
+                                const std::vector<Imath::M44d>& next);
+
   // Renders frame `frame` (its number enters the sample hashes) into fb (resized to the resolution).
   void render(int frame, FrameBuffers& fb);
 
