@@ -9,6 +9,7 @@
 #include "formats/atomic_file.h"
 #include "formats/labels_sidecar.h"
 #include "pipeline/skin_pose.h"
+#include "pipeline/frame_denoise.h"
 #include "pipeline/frame_labels.h"
 #include "pipeline/frame_pose.h"
 #include "pipeline/frame_spec.h"
@@ -31,6 +32,8 @@ render::RenderSettings effective_settings(const Scene& scene, const RenderReques
   if (r.height) s.height = *r.height;
   s.threads = r.threads;
   if (r.material_override) s.material_override = *r.material_override;
+  s.denoise_features = r.denoise || r.denoise_features || scene.output.denoise || scene.output.denoise_features;
+  s.motion_vectors = s.denoise_features;  // for `denoise --temporal`
   return s;
 }
 
@@ -64,6 +67,7 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
   check_limit(scene.path, "/render", "samples_per_frame", int64_t{settings.width} * settings.height * settings.spp,
               std::to_string(settings.width) + "x" + std::to_string(settings.height) + " pixels at " +
                   std::to_string(settings.spp) + " spp");
+  const bool denoise = request.denoise || scene.output.denoise;
   const std::vector<int> frames = parse_frame_spec(request.frames.empty() ? "1-" + std::to_string(n) : request.frames, 1, n);
 
   const std::string folder = request.output_folder.empty() ? scene.output.folder : request.output_folder;
@@ -135,8 +139,23 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
       for (const SkinnedHand::Deformed& d : skinned.pose(scene, settings, f))
         renderer.set_deformed_vertices(d.instance, d.positions, d.normals);
       renderer.set_instance_transforms(instance_transforms(scene, geometry, settings, f));
+      if (settings.motion_vectors) {
+        // Exact transforms at the previous, this and the next frame time (no shutter).
+        render::RenderSettings still = settings;
+        still.shutter = 0;
+        const auto at = [&](int g) {
+          std::vector<Imath::M44d> one;
+          for (const auto& steps : instance_transforms(scene, geometry, still, std::clamp(g, 1, n))) one.push_back(steps[0]);
+          return one;
+        };
+        renderer.set_neighbour_transforms(at(f - 1), at(f), at(f + 1));
+      }
       renderer.render(f, fb);
       if (cancelled()) break;
+      if (denoise) {
+        const render::FrameBuffers* window[] = {&fb};
+        fb = denoised_frame(window, 0, request.threads);
+      }
       formats::FrameMetadata meta;
       meta.frame = f;
       meta.gesture = gesture_description(scene, f);
@@ -148,6 +167,7 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
       meta.mean_spp = static_cast<double>(renderer.last_sample_count()) /
                       (static_cast<double>(settings.width) * settings.height);
       meta.seed = settings.seed;
+      meta.denoised = denoise;
       meta.render_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
       writer.write(fb, meta);
       formats::LabelRow row;

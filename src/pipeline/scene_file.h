@@ -37,6 +37,8 @@ struct OutputSettings {
   formats::ExrCompression compression = formats::ExrCompression::kZip;
   bool noise_aovs = false;            // EXR: also write variance.RGB and samples.count
   bool burn_labels = true;            // decoded label drawn below the hand in PNG frames
+  bool denoise = false;               // denoise every frame from its own half buffers (docs/denoising.md)
+  bool denoise_features = false;      // EXR: write the denoiser's half-buffer layers (implied by denoise)
 };
 
 // What of the hand file renders: its skinned meshes, its rigid (bone) meshes, or both (bones inside a

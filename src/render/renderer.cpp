@@ -22,6 +22,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 namespace gt::render {
@@ -41,6 +42,7 @@ struct Renderer::Impl {
   std::atomic<uint64_t> rays{0};
   std::atomic<uint64_t> samples{0};
   const std::atomic<bool>* cancel = nullptr;  // set_cancel_flag
+  std::vector<Imath::M44d> neighbour[3];      // set_neighbour_transforms: previous, current, next
 
   Impl(const SceneGeometry& g, const RenderParts& parts) : settings(parts.settings), geometry(g) {}
 };
@@ -164,12 +166,67 @@ void Renderer::set_deformed_vertices(int instance, const std::vector<std::vector
   impl_->scene->set_deformed_vertices(instance, positions, normals);
 }
 
+void Renderer::set_neighbour_transforms(const std::vector<Imath::M44d>& previous, const std::vector<Imath::M44d>& current,
+                                        const std::vector<Imath::M44d>& next) {
+  Impl& m = *impl_;
+  for (const auto* v : {&previous, &current, &next})
+    if (static_cast<int>(v->size()) != m.caller_instances)
+      throw std::invalid_argument("Renderer::set_neighbour_transforms: " + std::to_string(v->size()) +
+                                  " instances given, the scene has " + std::to_string(m.caller_instances));
+  m.neighbour[0] = previous;
+  m.neighbour[1] = current;
+  m.neighbour[2] = next;
+}
+
+namespace {
+// Pixel position (x right, y down, pixel centres at +0.5) of world point p; false behind the camera.
+bool project(const Imath::M44d& world_to_ndc, const Imath::V3d& p, int w, int h, double& px, double& py) {
+  const double x = p.x * world_to_ndc[0][0] + p.y * world_to_ndc[1][0] + p.z * world_to_ndc[2][0] + world_to_ndc[3][0];
+  const double y = p.x * world_to_ndc[0][1] + p.y * world_to_ndc[1][1] + p.z * world_to_ndc[2][1] + world_to_ndc[3][1];
+  const double ww = p.x * world_to_ndc[0][3] + p.y * world_to_ndc[1][3] + p.z * world_to_ndc[2][3] + world_to_ndc[3][3];
+  if (!(ww > 1e-9)) return false;
+  px = (x / ww + 1.0) * 0.5 * w;
+  py = (1.0 - y / ww) * 0.5 * h;
+  return true;
+}
+}  // namespace
+
 void Renderer::set_cancel_flag(const std::atomic<bool>* flag) { impl_->cancel = flag; }
 
 void Renderer::render(int frame, FrameBuffers& fb) {
   Impl& m = *impl_;
   const RenderSettings& s = m.settings;
   fb.resize(s.width, s.height);
+  const bool halves = s.denoise_features;
+  if (halves) fb.resize_halves();
+  const bool motion_vectors = s.motion_vectors && !m.neighbour[1].empty();
+  if (motion_vectors) fb.motion.assign(4 * static_cast<size_t>(s.width) * s.height, 0.0f);
+  const Imath::M44d w2ndc = m.camera.world_to_ndc();
+  // The surface point seen through the pixel centre at the frame time, exactly: the object-space point
+  // of the hit triangle at Embree's barycentrics, carried by each frame's exact instance transform.
+  auto motion_of = [&](int x, int y, float* out) {
+    Imath::V3f o, d;
+    m.camera.generate_ray(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f, Imath::V2f(0.5f, 0.5f), o, d);
+    Ray ray;
+    ray.org = o;
+    ray.dir = d;
+    ray.time = 0.5f;
+    const std::optional<Hit> hit = m.scene->intersect(ray);
+    if (!hit || hit->instance < 0 || hit->instance >= m.caller_instances) return;  // background, rig, backdrop
+    const MeshInstance& inst = m.geometry.instances[hit->instance];
+    const Mesh& mesh = m.geometry.meshes[inst.mesh];
+    const uint32_t* tri = &mesh.indices[3 * hit->prim];
+    const Imath::V3f X = mesh.positions[tri[0]] * (1.0f - hit->u - hit->v) + mesh.positions[tri[1]] * hit->u +
+                         mesh.positions[tri[2]] * hit->v;
+    const Imath::V3d Xd(X.x, X.y, X.z);
+    double px[3], py[3];
+    for (int k = 0; k < 3; ++k)
+      if (!project(w2ndc, Xd * m.neighbour[k][hit->instance], s.width, s.height, px[k], py[k])) return;
+    out[0] = static_cast<float>(px[0] - px[1]);
+    out[1] = static_cast<float>(py[0] - py[1]);
+    out[2] = static_cast<float>(px[2] - px[1]);
+    out[3] = static_cast<float>(py[2] - py[1]);
+  };
   const int tile = std::max(4, s.tile_size);
   const int tiles_x = (s.width + tile - 1) / tile, tiles_y = (s.height + tile - 1) / tile;
   const PathIntegrator integrator(*m.scene, *m.lights, m.environment, m.flags, s);
@@ -191,16 +248,27 @@ void Renderer::render(int frame, FrameBuffers& fb) {
       for (int x = x0; x < x1; ++x) {
         PixelAccumulator acc;
         // Pairs 0-2 camera, then 3 per vertex, then the split light samples (integrator.cpp).
+        const uint32_t pairs = static_cast<uint32_t>(6 + 3 * std::max(0, s.max_depth)) +
+                               (s.sample_all_lights ? 2u * (LightSet::kMaxSplitGroups - 1) : 0u);
         const PixelSeeds seeds(s.seed, static_cast<uint32_t>(frame), static_cast<uint32_t>(x), static_cast<uint32_t>(y),
-                               static_cast<uint32_t>(6 + 3 * std::max(0, s.max_depth)) +
-                                   (s.sample_all_lights ? 2u * (LightSet::kMaxSplitGroups - 1) : 0u));
+                               pairs);
+        // With half buffers, odd samples come from a second, independently scrambled sequence (seed
+        // hashed): sample i is index i/2 of sequence i%2, so each half is a well-stratified prefix of its
+        // own sequence and the halves are independent (their difference then estimates the variance of
+        // the mean; even/odd indices of one Owen-scrambled Sobol sequence are complementary strata and
+        // overestimated it 2.6x on counting).
+        const std::optional<PixelSeeds> odd_seeds =
+            halves ? std::optional<PixelSeeds>(std::in_place, hash_u32(s.seed ^ 0x68616c66u), static_cast<uint32_t>(frame),
+                                               static_cast<uint32_t>(x), static_cast<uint32_t>(y), pairs)
+                   : std::nullopt;
         for (int i = 0; i < s.spp; ++i) {
           // Adaptive sampling: the decision uses only this pixel's own samples, so it is the same for
           // any thread count, tile order or frame range.
           if (adaptive && i >= min_spp && (i - min_spp) % kAdaptiveStep == 0 &&
               acc.display_standard_error() < s.adaptive_threshold)
             break;
-          PixelSampler sampler(seeds, static_cast<uint32_t>(i));
+          PixelSampler sampler = halves ? PixelSampler((i & 1) ? *odd_seeds : seeds, static_cast<uint32_t>(i >> 1))
+                                        : PixelSampler(seeds, static_cast<uint32_t>(i));
           const Imath::V2f off = m.filter->sample(sampler.next_2d());
           const Imath::V2f lens = sampler.next_2d();
           const float time = motion ? sampler.next_1d() : 0.5f;
@@ -212,8 +280,11 @@ void Renderer::render(int frame, FrameBuffers& fb) {
           Imath::V3f L = r.radiance;
           if (!std::isfinite(L.x + L.y + L.z)) L = Imath::V3f(0, 0, 0);  // never let one NaN poison a pixel
           acc.add(L, r.hit ? 1.0f : 0.0f, r.hit, r.normal, r.albedo, r.depth, r.bone_id, off.length2());
+          if (halves) acc.add_half(i & 1, L, r.hit, r.normal, r.albedo);
         }
         acc.write(fb, x, y, !s.transparent);
+        if (halves) acc.write_halves(fb, x, y);
+        if (motion_vectors) motion_of(x, y, &fb.motion[4 * (static_cast<size_t>(y) * s.width + x)]);
         samples += static_cast<uint64_t>(acc.samples);
       }
     }

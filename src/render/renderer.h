@@ -46,6 +46,11 @@ class Renderer {
   void set_deformed_vertices(int instance, const std::vector<std::vector<Imath::V3f>>& positions,
                              const std::vector<std::vector<Imath::V3f>>& normals);
 
+  // For RenderSettings::motion_vectors: each caller instance's world transform at the previous, this
+  // and the next frame time (no shutter; at the sequence ends pass this frame's as the neighbour).
+  void set_neighbour_transforms(const std::vector<Imath::M44d>& previous, const std::vector<Imath::M44d>& current,
+                                const std::vector<Imath::M44d>& next);
+
   // Renders frame `frame` (its number enters the sample hashes) into fb (resized to the resolution).
   void render(int frame, FrameBuffers& fb);
 
