@@ -40,9 +40,7 @@ using Clock = std::chrono::steady_clock;
 // Process CPU seconds (all threads): the machine is shared, so wall time alone misleads.
 double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 // Ellipsoid bone between a joint and its child, in the joint's local frame (-Z along the bone).
 render::Mesh bone_mesh(double length, double radius) {
@@ -108,8 +106,8 @@ PosedScene synthetic_hand() {
     s.geometry.meshes.push_back(std::move(m));
     s.geometry.instances.push_back(inst);
     const handmodel::Frame& f = frames[j];
-    s.world.push_back(Imath::M44d(f.x.x, f.x.y, f.x.z, 0, f.y.x, f.y.y, f.y.z, 0, f.z.x, f.z.y, f.z.z, 0,
-                                  f.origin.x, f.origin.y, f.origin.z, 1));
+    s.world.push_back(Imath::M44d(f.x.x, f.x.y, f.x.z, 0, f.y.x, f.y.y, f.y.z, 0, f.z.x, f.z.y, f.z.z, 0, f.origin.x,
+                                  f.origin.y, f.origin.z, 1));
   }
   return s;
 }
@@ -143,8 +141,8 @@ void write_png(const render::FrameBuffers& fb, const std::string& path) {
 
 // Raw Embree throughput on the same scene: camera rays (coherent) and random rays through the hand's
 // bounds (incoherent), rtcIntersect1 and rtcIntersect8.
-void raw_embree(const render::SceneGeometry& g, const std::vector<Imath::M44d>& world,
-                const render::CameraDesc& cd, int w, int h) {
+void raw_embree(const render::SceneGeometry& g, const std::vector<Imath::M44d>& world, const render::CameraDesc& cd,
+                int w, int h) {
   render::EmbreeDevice device;
   render::TracingScene scene(device, g);
   std::vector<std::vector<Imath::M44d>> xf;
@@ -229,7 +227,8 @@ int main(int argc, char** argv) {
   double shutter = 0.0;
   bool no_raw = false;
   app.add_option("--model", model, "hand glTF (synthetic hand if missing)");
-  app.add_option("--scene", scene, "a scene file instead: its hand and props posed at --scene-frame, its camera and lights");
+  app.add_option("--scene", scene,
+                 "a scene file instead: its hand and props posed at --scene-frame, its camera and lights");
   app.add_option("--scene-frame", scene_frame_number, "frame of --scene to pose (default 1)");
   app.add_option("--width", width);
   app.add_option("--height", height);
@@ -245,8 +244,9 @@ int main(int argc, char** argv) {
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
 
   try {
-    PosedScene s = !scene.empty() ? scene_frame(scene, scene_frame_number)
-                   : std::filesystem::exists(model) ? gltf_hand(model) : synthetic_hand();
+    PosedScene s = !scene.empty()                   ? scene_frame(scene, scene_frame_number)
+                   : std::filesystem::exists(model) ? gltf_hand(model)
+                                                    : synthetic_hand();
     size_t tris = 0;
     for (const auto& inst : s.geometry.instances) tris += s.geometry.meshes[inst.mesh].indices.size() / 3;
     std::printf("scene: %s, %zu instances, %zu triangles (+ studio rig)\n", s.source.c_str(),
@@ -262,7 +262,8 @@ int main(int argc, char** argv) {
     render::Renderer renderer(s.geometry, parts);
     std::printf("scene build: %.3f s\n", seconds_since(t_build));
     std::vector<std::vector<Imath::M44d>> xf;
-    for (const auto& m : s.world) xf.push_back(shutter > 0 ? std::vector<Imath::M44d>{m, m} : std::vector<Imath::M44d>{m});
+    for (const auto& m : s.world)
+      xf.push_back(shutter > 0 ? std::vector<Imath::M44d>{m, m} : std::vector<Imath::M44d>{m});
     {
       // The per-frame scene update alone (transforms, flattened-bone vertex copies, top-level rebuild).
       constexpr int kUpdates = 20;
@@ -285,10 +286,11 @@ int main(int argc, char** argv) {
       rays += renderer.last_ray_count();
       std::printf("frame %d: %.3f s, %.2f Mrays/s\n", f, sec, renderer.last_ray_count() / sec * 1e-6);
     }
-    std::printf("path tracer %dx%d %d spp max_depth %d: %.3f s/frame wall, %.3f CPU-s/frame, %.2f Mrays/s wall, "
-                "%.2f Mrays per CPU-s, %.1f rays/sample\n",
-                width, height, spp, max_depth, total / frames, cpu_total / frames, rays / total * 1e-6,
-                rays / cpu_total * 1e-6, double(rays) / (double(frames) * width * height * spp));
+    std::printf(
+        "path tracer %dx%d %d spp max_depth %d: %.3f s/frame wall, %.3f CPU-s/frame, %.2f Mrays/s wall, "
+        "%.2f Mrays per CPU-s, %.1f rays/sample\n",
+        width, height, spp, max_depth, total / frames, cpu_total / frames, rays / total * 1e-6, rays / cpu_total * 1e-6,
+        double(rays) / (double(frames) * width * height * spp));
     if (!png.empty()) write_png(fb, png);
     if (!no_raw) raw_embree(s.geometry, s.world, parts.camera, width, height);
   } catch (const std::exception& e) {

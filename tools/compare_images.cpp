@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
   app.add_option("test", test, "rendered image")->required();
   app.add_option("reference", reference, "golden image")->required();
   app.add_option("--fail", t.fail_threshold, "per-channel difference for a failing pixel")->capture_default_str();
-  app.add_option("--failpercent", fail_percent, "percent of failing pixels that fails the image")->capture_default_str();
+  app.add_option("--failpercent", fail_percent, "percent of failing pixels that fails the image")
+      ->capture_default_str();
   app.add_option("--channels", t.channels, "channels to compare, by name (default: all of the test image)")
       ->delimiter(',');
   app.add_option("--diff", diff, "write |test - reference| * scale here when the check fails");
@@ -47,17 +48,20 @@ int main(int argc, char** argv) {
         return img;
       };
       const std::vector<std::string> ch = t.channels.empty() ? std::vector<std::string>{"R", "G", "B"} : t.channels;
-      const auto r = gt::golden::z_test(load(test), spp, load(reference), load(variance), alpha, min_pass_percent / 100.0, ch);
+      const auto r =
+          gt::golden::z_test(load(test), spp, load(reference), load(variance), alpha, min_pass_percent / 100.0, ch);
       if (!r.comparable) {
         std::printf("fail: %s\n", r.problem.c_str());
         return gt::kExitFrameFailed;
       }
       std::printf("%s: z-test %.4f%% of %llu pixels pass (need %.2f%%), Sidak alpha %.3g\n", r.passed ? "pass" : "fail",
-                  100.0 * r.fraction_passed, static_cast<unsigned long long>(r.pixels), min_pass_percent, r.alpha_sidak);
+                  100.0 * r.fraction_passed, static_cast<unsigned long long>(r.pixels), min_pass_percent,
+                  r.alpha_sidak);
       return r.passed ? gt::kExitOk : gt::kExitFrameFailed;
     }
     const auto r = gt::golden::compare_image_files(test, reference, t, diff, scale);
-    std::printf("%s%s\n", r.summary().c_str(), (!r.passed && !diff.empty() && r.comparable) ? (" diff: " + diff).c_str() : "");
+    std::printf("%s%s\n", r.summary().c_str(),
+                (!r.passed && !diff.empty() && r.comparable) ? (" diff: " + diff).c_str() : "");
     return r.passed ? gt::kExitOk : gt::kExitFrameFailed;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "compare_images: %s\n", e.what());

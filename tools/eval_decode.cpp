@@ -73,7 +73,6 @@ struct Options {
   std::vector<std::string> relabel;  // SOURCE=NAME: rows whose source label is SOURCE are NAME
 };
 
-
 // One CSV file: every row's truth and the decoder's answer.
 void evaluate_file(const fs::path& csv, const Options& opt, const gt::decode::DecodingLibrary& lib, Tally& t,
                    std::ofstream* dump) {
@@ -132,7 +131,8 @@ void evaluate_file(const fs::path& csv, const Options& opt, const gt::decode::De
     for (int i = 0; i < 21; ++i) p[i] = Imath::V3d(0, 0, 0);
     for (int k = 0; k < values; ++k) {
       if (!number(f[coords[k]], v))
-        throw gt::InputError(csv.string(), "line " + std::to_string(n), "coordinate column " + std::to_string(coords[k] + 1) + ": expected a number");
+        throw gt::InputError(csv.string(), "line " + std::to_string(n),
+                             "coordinate column " + std::to_string(coords[k] + 1) + ": expected a number");
       p[k / per][k % per] = v;
     }
     for (auto& q : p) {
@@ -158,9 +158,10 @@ void evaluate_file(const fs::path& csv, const Options& opt, const gt::decode::De
     if (dump) {
       const auto h = gt::decode::hand_shape(p, reading.up);
       *dump << csv.parent_path().lexically_normal().filename().string() << ',' << n << ',' << truth << ','
-            << (source.count(raw) ? source[raw] : raw) << ',' << e.label << ',' << e.margin << ',' << e.runner_up
-            << ',' << gt::decode::kThumbStateNames[int(h.states.thumb.state)] << ',' << h.states.thumb.pinch << ','
-            << h.states.thumb.angle << ',' << h.states.thumb.reach << ',' << h.states.thumb.lateral << ',' << h.fingers[0].curl * 57.29577951308232;
+            << (source.count(raw) ? source[raw] : raw) << ',' << e.label << ',' << e.margin << ',' << e.runner_up << ','
+            << gt::decode::kThumbStateNames[int(h.states.thumb.state)] << ',' << h.states.thumb.pinch << ','
+            << h.states.thumb.angle << ',' << h.states.thumb.reach << ',' << h.states.thumb.lateral << ','
+            << h.fingers[0].curl * 57.29577951308232;
       for (int k = 1; k < 5; ++k)
         *dump << ',' << gt::decode::kFingerStateNames[int(h.states.fingers[k].state)] << ',' << h.states.fingers[k].x
               << ',' << h.states.fingers[k].y;
@@ -174,7 +175,8 @@ std::vector<fs::path> landmark_files(const fs::path& input) {
   std::vector<fs::path> out;
   for (const char* name : {"keypoint.csv", "hand_landmarks.csv", "world_landmarks.csv", "image_landmarks.csv"})
     if (fs::exists(input / name)) out.push_back(input / name);
-  if (out.empty()) throw gt::InputError(input.string(), "", "no keypoint.csv, hand_landmarks.csv or *_landmarks.csv here");
+  if (out.empty())
+    throw gt::InputError(input.string(), "", "no keypoint.csv, hand_landmarks.csv or *_landmarks.csv here");
   return out;
 }
 
@@ -244,18 +246,22 @@ Score report(const std::string& name, const Tally& t, bool matrix) {
 int main(int argc, char** argv) {
   CLI::App app{"Per-class accuracy, negatives and confusion of the gesture decoder on labelled landmark folders"};
   Options opt;
-  app.add_option("INPUT", opt.inputs, "data set folders or CSV files (keypoint classifier or labelled landmarks)")->required();
+  app.add_option("INPUT", opt.inputs, "data set folders or CSV files (keypoint classifier or labelled landmarks)")
+      ->required();
   app.add_option("--library", opt.library, "decoding library (default: models/decoding.json of this source tree)");
-  app.add_option("--up", opt.up, "the input's up direction: -y for image landmarks (default), +y, ..., none")->capture_default_str();
+  app.add_option("--up", opt.up, "the input's up direction: -y for image landmarks (default), +y, ..., none")
+      ->capture_default_str();
   app.add_option("--min-margin", opt.min_margin, "answers below this margin count as unknown");
   app.add_option("--aspect", opt.aspect, "scale x and z by this (image width / height)");
-  app.add_option("--relabel", opt.relabel, "SOURCE=NAME: score rows of source label SOURCE as NAME (e.g. a set's "
+  app.add_option("--relabel", opt.relabel,
+                 "SOURCE=NAME: score rows of source label SOURCE as NAME (e.g. a set's "
                  "thumbs-down negatives once the library has thumbs-down)");
   app.add_flag("--matrix", opt.matrix, "print the full confusion matrix");
   app.add_option("--dump", opt.dump, "write one CSV row per hand: truth, answer, margin, thumb and finger readings");
   CLI11_PARSE(app, argc, argv);
   try {
-    const auto lib = gt::decode::load_decoding_library(opt.library.empty() ? GT_SOURCE_DIR "/models/decoding.json" : opt.library);
+    const auto lib =
+        gt::decode::load_decoding_library(opt.library.empty() ? GT_SOURCE_DIR "/models/decoding.json" : opt.library);
     std::ofstream dump;
     if (!opt.dump.empty()) {
       dump.open(opt.dump);
@@ -270,8 +276,8 @@ int main(int argc, char** argv) {
         evaluate_file(file, opt, lib, t, dump.is_open() ? &dump : nullptr);
         const fs::path dir = fs::path(input).lexically_normal();
         const std::string name = fs::is_directory(input)
-                                     ? (dir.has_filename() ? dir.filename() : dir.parent_path().filename()).string() + "/" +
-                                           file.filename().string()
+                                     ? (dir.has_filename() ? dir.filename() : dir.parent_path().filename()).string() +
+                                           "/" + file.filename().string()
                                      : file.string();
         const Score s = report(name, t, opt.matrix);
         all.gesture_rows += s.gesture_rows;

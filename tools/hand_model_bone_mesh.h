@@ -112,10 +112,10 @@ struct LongBoneSpec {
   double depth_ratio = 0.85;    // dorsal-palmar / radial-ulnar
   double palmar_flatten = 0.8;  // palmar half of the section is flatter than the dorsal half
   double base_flare = 1.5, head_flare = 1.4;
-  double taper = 1.0;           // shaft radius at the head end / at the base end (distal phalanx < 1)
+  double taper = 1.0;                       // shaft radius at the head end / at the base end (distal phalanx < 1)
   double base_cap = 0.35, head_cap = 0.75;  // cap length / end radius
-  double condyle_notch = 0.25;  // intercondylar notch depth / head cap length
-  double dorsal_bow = 0.015;    // centre-line bow toward dorsal / length
+  double condyle_notch = 0.25;              // intercondylar notch depth / head cap length
+  double dorsal_bow = 0.015;                // centre-line bow toward dorsal / length
 };
 
 inline MeshData make_long_bone(const LongBoneSpec& s, int around = 32, int shaft_rings = 24, int cap_rings = 8) {
@@ -130,7 +130,10 @@ inline MeshData make_long_bone(const LongBoneSpec& s, int around = 32, int shaft
   const double c0 = s.base_cap * r_base, c1 = s.head_cap * r_head;
   const double shaft_len = len - c0 - c1;
   // Ring table: axial distance from the base pole, radius scale, cap progress for the notch.
-  struct Ring { double axial, radius; double head_phi; };
+  struct Ring {
+    double axial, radius;
+    double head_phi;
+  };
   std::vector<Ring> rings;
   for (int k = 0; k <= cap_rings; ++k) {  // base pole -> base of shaft (quarter ellipse)
     const double phi = (kPi / 2) * k / cap_rings;
@@ -168,8 +171,8 @@ inline MeshData make_long_bone(const LongBoneSpec& s, int around = 32, int shaft
 
 // A rounded carpal bone: a squared-off ellipsoid with gentle deterministic lumps, given by a map from the unit
 // sphere's parameters to final (joint-local) coordinates.
-inline MeshData make_blob(const std::function<Imath::V3d(const Imath::V3d&)>& place, double lump_phase,
-                          int around = 24, int rings = 16) {
+inline MeshData make_blob(const std::function<Imath::V3d(const Imath::V3d&)>& place, double lump_phase, int around = 24,
+                          int rings = 16) {
   GridSpec g;
   g.rings = rings + 1;
   g.cols = around;

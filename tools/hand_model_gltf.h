@@ -56,16 +56,16 @@ class GltfAssembler {
       }
     p.attributes["POSITION"] = add_accessor(d.positions.data(), n * 12, TINYGLTF_COMPONENT_TYPE_FLOAT,
                                             TINYGLTF_TYPE_VEC3, n, TINYGLTF_TARGET_ARRAY_BUFFER, mn, mx);
-    p.attributes["NORMAL"] = add_accessor(d.normals.data(), n * 12, TINYGLTF_COMPONENT_TYPE_FLOAT,
-                                          TINYGLTF_TYPE_VEC3, n, TINYGLTF_TARGET_ARRAY_BUFFER);
-    p.attributes["TANGENT"] = add_accessor(d.tangents.data(), n * 16, TINYGLTF_COMPONENT_TYPE_FLOAT,
-                                           TINYGLTF_TYPE_VEC4, n, TINYGLTF_TARGET_ARRAY_BUFFER);
-    p.attributes["TEXCOORD_0"] = add_accessor(d.uvs.data(), n * 8, TINYGLTF_COMPONENT_TYPE_FLOAT,
-                                              TINYGLTF_TYPE_VEC2, n, TINYGLTF_TARGET_ARRAY_BUFFER);
+    p.attributes["NORMAL"] = add_accessor(d.normals.data(), n * 12, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3,
+                                          n, TINYGLTF_TARGET_ARRAY_BUFFER);
+    p.attributes["TANGENT"] = add_accessor(d.tangents.data(), n * 16, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4,
+                                           n, TINYGLTF_TARGET_ARRAY_BUFFER);
+    p.attributes["TEXCOORD_0"] = add_accessor(d.uvs.data(), n * 8, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, n,
+                                              TINYGLTF_TARGET_ARRAY_BUFFER);
     if (n < 65535) {
       std::vector<uint16_t> idx(d.indices.begin(), d.indices.end());
-      p.indices = add_accessor(idx.data(), idx.size() * 2, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
-                               TINYGLTF_TYPE_SCALAR, idx.size(), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+      p.indices = add_accessor(idx.data(), idx.size() * 2, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_SCALAR,
+                               idx.size(), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
     } else {
       p.indices = add_accessor(d.indices.data(), d.indices.size() * 4, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
                                TINYGLTF_TYPE_SCALAR, d.indices.size(), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
@@ -92,12 +92,12 @@ class GltfAssembler {
       }
     p.attributes["POSITION"] = add_accessor(d.positions.data(), n * 12, TINYGLTF_COMPONENT_TYPE_FLOAT,
                                             TINYGLTF_TYPE_VEC3, n, TINYGLTF_TARGET_ARRAY_BUFFER, mn, mx);
-    p.attributes["NORMAL"] = add_accessor(d.normals.data(), n * 12, TINYGLTF_COMPONENT_TYPE_FLOAT,
-                                          TINYGLTF_TYPE_VEC3, n, TINYGLTF_TARGET_ARRAY_BUFFER);
+    p.attributes["NORMAL"] = add_accessor(d.normals.data(), n * 12, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3,
+                                          n, TINYGLTF_TARGET_ARRAY_BUFFER);
     p.attributes["JOINTS_0"] = add_accessor(joints.data(), n * 4, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
                                             TINYGLTF_TYPE_VEC4, n, TINYGLTF_TARGET_ARRAY_BUFFER);
-    p.attributes["WEIGHTS_0"] = add_accessor(weights.data(), n * 16, TINYGLTF_COMPONENT_TYPE_FLOAT,
-                                             TINYGLTF_TYPE_VEC4, n, TINYGLTF_TARGET_ARRAY_BUFFER);
+    p.attributes["WEIGHTS_0"] = add_accessor(weights.data(), n * 16, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4,
+                                             n, TINYGLTF_TARGET_ARRAY_BUFFER);
     p.indices = add_accessor(d.indices.data(), d.indices.size() * 4, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
                              TINYGLTF_TYPE_SCALAR, d.indices.size(), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
     tinygltf::Mesh m;
@@ -143,7 +143,8 @@ class GltfAssembler {
     model_.defaultScene = 0;
     tinygltf::TinyGLTF io;
     std::ostringstream out;
-    if (!io.WriteGltfSceneToStream(&model_, out, false, true)) throw std::runtime_error("tinygltf failed to serialise GLB");
+    if (!io.WriteGltfSceneToStream(&model_, out, false, true))
+      throw std::runtime_error("tinygltf failed to serialise GLB");
     return out.str();
   }
 

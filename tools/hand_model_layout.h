@@ -17,8 +17,8 @@
 namespace gt::handmodel {
 
 struct HandModelParams {
-  double hand_length_mm = 190.0;   // wrist crease to middle fingertip (Buchholz HL)
-  double hand_breadth_mm = 85.0;   // across the MCPs (Buchholz HB)
+  double hand_length_mm = 190.0;  // wrist crease to middle fingertip (Buchholz HL)
+  double hand_breadth_mm = 85.0;  // across the MCPs (Buchholz HB)
   bool right = true;
 };
 
@@ -58,12 +58,12 @@ inline Frame frame_along(const Imath::V3d& origin, const Imath::V3d& along, cons
 // thumb off it; the MCP and IP hinges are pronated less, so they curl the pulp toward the index.
 struct ThumbLayout {
   double mc_radial_deg = 43.0;          // metacarpal direction: angle from the distal axis toward radial
-  double mc_palmar_deg = 1.0;          // ... and elevation toward palmar (out of the palm plane)
+  double mc_palmar_deg = 1.0;           // ... and elevation toward palmar (out of the palm plane)
   double cmc_pronation_deg = 35.0;      // CMC frame: nail turned from dorsal toward radial about the bone
   double phalanx_pronation_deg = 55.0;  // MCP / IP frames, same measure
   double mcp_rest_flex_deg = 0.0;       // small rest bends of MCP and IP about their flexion axes
   double ip_rest_flex_deg = 15.0;
-  double cmc_radial_mm = 20.7;          // CMC position in H at HL 190 / HB 85 (MANO: 26.7, 23.4, 15.2)
+  double cmc_radial_mm = 20.7;  // CMC position in H at HL 190 / HB 85 (MANO: 26.7, 23.4, 15.2)
   double cmc_distal_mm = 28.0;
   double cmc_palmar_mm = 18.0;
 };
@@ -109,7 +109,11 @@ class HandLayout {
     // proximal of the distal crease: MANO middle MCP at 94.7 vs Buchholz 84.7), MANO arch depth.
     const double HL = p_.hand_length_mm, HB = p_.hand_breadth_mm;
     const double crease = 10.0;
-    struct Ray { double cmc_x, mcp_x, mcp_y, cmc_z, mcp_z; double mc_a, mc_b; double pp, mp, dp; };
+    struct Ray {
+      double cmc_x, mcp_x, mcp_y, cmc_z, mcp_z;
+      double mc_a, mc_b;
+      double pp, mp, dp;
+    };
     const std::array<Ray, 4> rays = {{
         {10.7, 21.3, 84.9, 1.0, 3.8, 0.374, 0.126, 0.245, 0.143, 0.097},
         {0.0, 0.0, 84.7, 0.0, 0.0, 0.373, 0.0, 0.266, 0.170, 0.108},

@@ -20,7 +20,7 @@ namespace gt::handmodel {
 
 struct PreviewItem {
   const MeshData* mesh = nullptr;
-  Frame frame;                       // mesh-local -> world
+  Frame frame;  // mesh-local -> world
   Imath::V3f color{0.8f, 0.74f, 0.62f};
 };
 
@@ -30,7 +30,8 @@ struct PreviewCamera {
   int width = 960, height = 540;
 };
 
-inline void write_preview_png(const std::string& path, const std::vector<PreviewItem>& items, const PreviewCamera& cam) {
+inline void write_preview_png(const std::string& path, const std::vector<PreviewItem>& items,
+                              const PreviewCamera& cam) {
   using V = Imath::V3d;
   const V fwd = (cam.target - cam.eye).normalized();
   const V right = fwd.cross(V(0, 1, 0)).normalized();

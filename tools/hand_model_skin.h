@@ -22,7 +22,7 @@
 namespace gt::handmodel {
 
 struct SkinSpec {
-  double cell_m = 0.0015;   // surface-nets grid spacing
+  double cell_m = 0.0015;    // surface-nets grid spacing
   double falloff_m = 0.006;  // weight falloff (Gaussian sigma) beyond the nearest bone's distance
 };
 
@@ -148,7 +148,8 @@ class SkinField {
 // crosses (mean of its edge crossings, then projected onto the surface), two triangles per crossed edge.
 inline MeshData surface_nets(const SkinField& field, const Imath::V3d& lo, const Imath::V3d& hi, double h) {
   using V = Imath::V3d;
-  const int nx = static_cast<int>(std::ceil((hi.x - lo.x) / h)) + 1, ny = static_cast<int>(std::ceil((hi.y - lo.y) / h)) + 1,
+  const int nx = static_cast<int>(std::ceil((hi.x - lo.x) / h)) + 1,
+            ny = static_cast<int>(std::ceil((hi.y - lo.y) / h)) + 1,
             nz = static_cast<int>(std::ceil((hi.z - lo.z) / h)) + 1;
   auto at = [&](int i, int j, int k) { return lo + V(i * h, j * h, k * h); };
   std::vector<double> f(static_cast<size_t>(nx) * ny * nz);
@@ -159,8 +160,10 @@ inline MeshData surface_nets(const SkinField& field, const Imath::V3d& lo, const
   MeshData m;
   std::unordered_map<size_t, uint32_t> cell_vertex;
   auto cell_key = [&](int i, int j, int k) { return (static_cast<size_t>(k) * ny + j) * nx + i; };
-  static const int corner[8][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}};
-  static const int edge[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3}, {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+  static const int corner[8][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0},
+                                   {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}};
+  static const int edge[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3},
+                                  {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
   for (int k = 0; k + 1 < nz; ++k)
     for (int j = 0; j + 1 < ny; ++j)
       for (int i = 0; i + 1 < nx; ++i) {

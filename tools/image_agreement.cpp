@@ -116,7 +116,8 @@ int main(int argc, char** argv) {
     argc = 3;
   }
   if (argc != 3) {
-    std::fprintf(stderr, "usage: image_agreement A.exr B.exr [--roi X0,Y0,X1,Y1]   (B is the reference for relative numbers)\n");
+    std::fprintf(
+        stderr, "usage: image_agreement A.exr B.exr [--roi X0,Y0,X1,Y1]   (B is the reference for relative numbers)\n");
     return 2;
   }
   int wa, ha, wb, hb;
@@ -154,10 +155,11 @@ int main(int argc, char** argv) {
   const double mean_a = sum_a / std::max<size_t>(finite, 1), mean_b = sum_b / std::max<size_t>(finite, 1);
   const gt::golden::Region region{roi[0], roi[1], roi[2], roi[3]};
   const double rel_mse = gt::golden::rel_mse(a, b, wa, ha, region), ssim = gt::golden::ssim(a, b, wa, ha, region);
-  std::printf("{\"a\": \"%s\", \"b\": \"%s\", \"rmse\": %.6g, \"rel_rmse\": %.6g, \"mean_rel_diff\": %.6g, "
-              "\"mean_a\": %.6g, \"mean_b\": %.6g, \"mean_ratio\": %.6g, \"nonfinite\": %zu, \"rel_mse\": %.6g, "
-              "\"ssim\": %.6g}\n",
-              argv[1], argv[2], rmse, rmse / std::max(mean_b, 1e-12), rel / std::max<size_t>(finite, 1), mean_a, mean_b,
-              mean_a / std::max(mean_b, 1e-12), n - finite, rel_mse, ssim);
+  std::printf(
+      "{\"a\": \"%s\", \"b\": \"%s\", \"rmse\": %.6g, \"rel_rmse\": %.6g, \"mean_rel_diff\": %.6g, "
+      "\"mean_a\": %.6g, \"mean_b\": %.6g, \"mean_ratio\": %.6g, \"nonfinite\": %zu, \"rel_mse\": %.6g, "
+      "\"ssim\": %.6g}\n",
+      argv[1], argv[2], rmse, rmse / std::max(mean_b, 1e-12), rel / std::max<size_t>(finite, 1), mean_a, mean_b,
+      mean_a / std::max(mean_b, 1e-12), n - finite, rel_mse, ssim);
   return 0;
 }

@@ -33,19 +33,34 @@ void quat_from_axes(const V& a, const V& b, const V& c, double q[4]) {
   double x, y, z, w;
   if (tr > 0) {
     const double s = 2 * std::sqrt(1 + tr);
-    w = s / 4; x = (m[2][1] - m[1][2]) / s; y = (m[0][2] - m[2][0]) / s; z = (m[1][0] - m[0][1]) / s;
+    w = s / 4;
+    x = (m[2][1] - m[1][2]) / s;
+    y = (m[0][2] - m[2][0]) / s;
+    z = (m[1][0] - m[0][1]) / s;
   } else if (m[0][0] > m[1][1] && m[0][0] > m[2][2]) {
     const double s = 2 * std::sqrt(1 + m[0][0] - m[1][1] - m[2][2]);
-    w = (m[2][1] - m[1][2]) / s; x = s / 4; y = (m[0][1] + m[1][0]) / s; z = (m[0][2] + m[2][0]) / s;
+    w = (m[2][1] - m[1][2]) / s;
+    x = s / 4;
+    y = (m[0][1] + m[1][0]) / s;
+    z = (m[0][2] + m[2][0]) / s;
   } else if (m[1][1] > m[2][2]) {
     const double s = 2 * std::sqrt(1 + m[1][1] - m[0][0] - m[2][2]);
-    w = (m[0][2] - m[2][0]) / s; x = (m[0][1] + m[1][0]) / s; y = s / 4; z = (m[1][2] + m[2][1]) / s;
+    w = (m[0][2] - m[2][0]) / s;
+    x = (m[0][1] + m[1][0]) / s;
+    y = s / 4;
+    z = (m[1][2] + m[2][1]) / s;
   } else {
     const double s = 2 * std::sqrt(1 + m[2][2] - m[0][0] - m[1][1]);
-    w = (m[1][0] - m[0][1]) / s; x = (m[0][2] + m[2][0]) / s; y = (m[1][2] + m[2][1]) / s; z = s / 4;
+    w = (m[1][0] - m[0][1]) / s;
+    x = (m[0][2] + m[2][0]) / s;
+    y = (m[1][2] + m[2][1]) / s;
+    z = s / 4;
   }
   const double sign = w < 0 ? -1.0 : 1.0, n = std::sqrt(x * x + y * y + z * z + w * w);
-  q[0] = sign * x / n; q[1] = sign * y / n; q[2] = sign * z / n; q[3] = sign * w / n;
+  q[0] = sign * x / n;
+  q[1] = sign * y / n;
+  q[2] = sign * z / n;
+  q[3] = sign * w / n;
 }
 
 // §3 shaft radii (mm at HB 85) and Buryanov bone lengths (mm), per finger: MC, PP, MP, DP.
@@ -54,10 +69,8 @@ struct DigitBones {
   double buryanov[4];
 };
 const DigitBones kDigits[5] = {
-    {{4.6, 4.25, 0.0, 3.6}, {46.2, 31.6, 0.0, 21.7}},
-    {{4.25, 3.9, 3.2, 3.0}, {68.1, 39.8, 22.4, 15.8}},
-    {{4.5, 4.0, 3.25, 3.05}, {64.6, 44.6, 26.3, 17.4}},
-    {{4.1, 3.75, 3.1, 2.9}, {58.0, 41.4, 25.7, 17.3}},
+    {{4.6, 4.25, 0.0, 3.6}, {46.2, 31.6, 0.0, 21.7}},   {{4.25, 3.9, 3.2, 3.0}, {68.1, 39.8, 22.4, 15.8}},
+    {{4.5, 4.0, 3.25, 3.05}, {64.6, 44.6, 26.3, 17.4}}, {{4.1, 3.75, 3.1, 2.9}, {58.0, 41.4, 25.7, 17.3}},
     {{3.75, 3.4, 2.8, 2.6}, {53.7, 32.6, 18.1, 16.0}},
 };
 // Buryanov's radiographs imply a hand of about 178 mm (middle-ray bones + joints + soft tissue).
@@ -87,14 +100,30 @@ std::vector<BuiltBone> build_bones(const HandLayout& L) {
       s.shaft_radius = kDigits[f].radius[slot] * r_scale;
       s.start = metacarpal ? gap * 0.5 : prev_head + gap;
       if (metacarpal) {
-        s.depth_ratio = 0.92; s.palmar_flatten = 0.9; s.condyle_notch = 0.12; s.dorsal_bow = 0.025;
-        s.base_flare = 1.55; s.head_flare = 1.5; s.base_cap = 0.3;
+        s.depth_ratio = 0.92;
+        s.palmar_flatten = 0.9;
+        s.condyle_notch = 0.12;
+        s.dorsal_bow = 0.025;
+        s.base_flare = 1.55;
+        s.head_flare = 1.5;
+        s.base_cap = 0.3;
       } else if (!distal) {
-        s.depth_ratio = 0.78; s.palmar_flatten = 0.7; s.condyle_notch = 0.3; s.dorsal_bow = 0.012;
-        s.base_flare = 1.5; s.head_flare = 1.35;
+        s.depth_ratio = 0.78;
+        s.palmar_flatten = 0.7;
+        s.condyle_notch = 0.3;
+        s.dorsal_bow = 0.012;
+        s.base_flare = 1.5;
+        s.head_flare = 1.35;
       } else {
-        s.depth_ratio = 0.75; s.palmar_flatten = 0.7; s.condyle_notch = 0.0; s.dorsal_bow = 0.0;
-        s.base_flare = 1.45; s.head_flare = 1.6; s.taper = 0.62; s.head_cap = 0.9; s.base_cap = 0.3;  // spade tuft
+        s.depth_ratio = 0.75;
+        s.palmar_flatten = 0.7;
+        s.condyle_notch = 0.0;
+        s.dorsal_bow = 0.0;
+        s.base_flare = 1.45;
+        s.head_flare = 1.6;
+        s.taper = 0.62;
+        s.head_cap = 0.9;
+        s.base_cap = 0.3;  // spade tuft
       }
       if (distal) {
         // Tuft ends at the tip joint at most; Buryanov's length where it fits.
@@ -110,7 +139,9 @@ std::vector<BuiltBone> build_bones(const HandLayout& L) {
     }
   }
   // Carpus (H frame mm at HL 190 / HB 85: x radial, y distal, z palmar): two rows of rounded bones.
-  struct Carpal { double c[3], s[3], tilt_deg; };
+  struct Carpal {
+    double c[3], s[3], tilt_deg;
+  };
   // Proximal row around and below the wrist centre, distal row up to 2 mm short of the metacarpal bases;
   // the trapezium carries the (palmar) thumb CMC.
   const Carpal carpals[] = {
@@ -178,7 +209,8 @@ std::string hand_glb(const HandLayout& L, const std::vector<BuiltBone>& bones, s
   extras["hand_length_mm"] = tinygltf::Value(L.params().hand_length_mm);
   extras["hand_breadth_mm"] = tinygltf::Value(L.params().hand_breadth_mm);
   extras["handedness"] = tinygltf::Value(std::string(L.params().right ? "right" : "left"));
-  extras["joint_frames"] = tinygltf::Value(std::string("WebXR: -Z along the bone to the child joint, +Y dorsal, X = Y x Z"));
+  extras["joint_frames"] =
+      tinygltf::Value(std::string("WebXR: -Z along the bone to the child joint, +Y dorsal, X = Y x Z"));
   g.model().asset.extras = tinygltf::Value(extras);
   return g.glb({node[kWrist]});
 }
@@ -188,7 +220,8 @@ std::string hand_glb(const HandLayout& L, const std::vector<BuiltBone>& bones, s
 // bones or both), and one skinned mesh at the root whose inverse bind matrices undo the joints' rest.
 const float kSkinColor[4] = {0.80f, 0.56f, 0.46f, 1.0f};
 
-std::string skin_glb(const HandLayout& L, const std::vector<BuiltBone>& bones, const SkinMesh& skin, size_t* triangles) {
+std::string skin_glb(const HandLayout& L, const std::vector<BuiltBone>& bones, const SkinMesh& skin,
+                     size_t* triangles) {
   GltfAssembler g;
   const int bone_mat = g.add_material("bone", kBoneColor, 0.0, 0.55);
   const int carpal_mat = g.add_material("carpal", kCarpalColor, 0.0, 0.6);
@@ -232,7 +265,8 @@ std::string skin_glb(const HandLayout& L, const std::vector<BuiltBone>& bones, c
   extras["hand_length_mm"] = tinygltf::Value(L.params().hand_length_mm);
   extras["hand_breadth_mm"] = tinygltf::Value(L.params().hand_breadth_mm);
   extras["handedness"] = tinygltf::Value(std::string(L.params().right ? "right" : "left"));
-  extras["joint_frames"] = tinygltf::Value(std::string("WebXR: -Z along the bone to the child joint, +Y dorsal, X = Y x Z"));
+  extras["joint_frames"] =
+      tinygltf::Value(std::string("WebXR: -Z along the bone to the child joint, +Y dorsal, X = Y x Z"));
   extras["hierarchy"] = tinygltf::Value(std::string("joints flat under Armature (as the WebXR generic hand)"));
   g.model().asset.extras = tinygltf::Value(extras);
   return g.glb({armature, skin_node});
@@ -256,7 +290,11 @@ std::string backdrop_glb(const BackdropSpec& b, size_t* triangles) {
 // §5 poses in degrees (thumb, index, middle, ring, pinky).
 PoseDeg named_pose(const std::string& name) {
   PoseDeg p{};
-  auto curl = [&](int f) { p[f].flex[0] = 85; p[f].flex[1] = 100; p[f].flex[2] = 67; };
+  auto curl = [&](int f) {
+    p[f].flex[0] = 85;
+    p[f].flex[1] = 100;
+    p[f].flex[2] = 67;
+  };
   if (name == "rest") return p;
   if (name == "fist") {
     for (int f = 1; f < 5; ++f) curl(f);
@@ -270,7 +308,10 @@ PoseDeg named_pose(const std::string& name) {
     for (int f = 2; f < 5; ++f) curl(f);
     p[0].spread = 45;
   } else if (name == "five") {
-    p[0].spread = 20; p[1].spread = 12; p[3].spread = -10; p[4].spread = -20;
+    p[0].spread = 20;
+    p[1].spread = 12;
+    p[3].spread = -10;
+    p[4].spread = -20;
   } else {
     throw CLI::ValidationError("--preview-pose", "expected rest, fist, ok, L or five");
   }
@@ -331,22 +372,26 @@ bool check_poses(const std::string& glb, const HandLayout& L) {
   }
   const V tt = pos(fist, 4);
   const double front = tt.z - std::max(pos(fist, 7).z, pos(fist, 12).z);
-  std::printf("  thumb  tip (%6.1f %6.1f %6.1f)  %.1f mm in front of the index/middle PIPs\n", tt.x * 1e3,
-              tt.y * 1e3, tt.z * 1e3, front * 1e3);
+  std::printf("  thumb  tip (%6.1f %6.1f %6.1f)  %.1f mm in front of the index/middle PIPs\n", tt.x * 1e3, tt.y * 1e3,
+              tt.z * 1e3, front * 1e3);
   const double radial = L.params().right ? -1.0 : 1.0;  // world X sign of the thumb side
   report(front > 0.004 && (tt.x * radial) < 0.01, "tuck: thumb tip lies over the curled fingers, in front of them");
   const BonePose lp = sk.skeleton.solve(to_hand_pose(named_pose("L")));
-  auto angle = [](const V& a, const V& b) { return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180 / kPi; };
+  auto angle = [](const V& a, const V& b) {
+    return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180 / kPi;
+  };
   const BonePose rp = sk.skeleton.rest_pose();
   std::printf("thumb proximal phalanx vs index proximal phalanx: rest %.1f deg, L pose (+45) %.1f deg\n",
-              angle(pos(rp, 3) - pos(rp, 2), pos(rp, 7) - pos(rp, 6)), angle(pos(lp, 3) - pos(lp, 2), pos(lp, 7) - pos(lp, 6)));
+              angle(pos(rp, 3) - pos(rp, 2), pos(rp, 7) - pos(rp, 6)),
+              angle(pos(lp, 3) - pos(lp, 2), pos(lp, 7) - pos(lp, 6)));
   // The renderer's loader must attach every "<joint>.bone" mesh to that joint.
   const render::SceneGeometry geo = formats::load_gltf_geometry(model, "hand-bones.glb");
   int attached = 0;
   for (const auto& inst : geo.instances)
     if (inst.joint >= 0 && inst.node_name == std::string(kJointNames[inst.joint]) + ".bone") ++attached;
-  std::printf("gt::formats::load_gltf_geometry: %zu meshes, %zu instances, %d attached to their joints, %zu materials\n",
-              geo.meshes.size(), geo.instances.size(), attached, geo.materials.size());
+  std::printf(
+      "gt::formats::load_gltf_geometry: %zu meshes, %zu instances, %d attached to their joints, %zu materials\n",
+      geo.meshes.size(), geo.instances.size(), attached, geo.materials.size());
   report(attached == 20 && geo.instances.size() == 20, "every bone mesh instance hangs on its own joint");
   return ok;
 }
@@ -361,18 +406,22 @@ int main(int argc, char** argv) {
   std::string handedness = "right", out, preview, preview_pose = "rest", preview_view = "front";
   bool backdrop = false, check = false, skin = false;
   SkinSpec skin_spec;
-  app.add_option("--hand-length-mm", params.hand_length_mm, "wrist crease to middle fingertip")->check(CLI::Range(120.0, 260.0));
-  app.add_option("--hand-breadth-mm", params.hand_breadth_mm, "breadth across the knuckles")->check(CLI::Range(55.0, 120.0));
+  app.add_option("--hand-length-mm", params.hand_length_mm, "wrist crease to middle fingertip")
+      ->check(CLI::Range(120.0, 260.0));
+  app.add_option("--hand-breadth-mm", params.hand_breadth_mm, "breadth across the knuckles")
+      ->check(CLI::Range(55.0, 120.0));
   app.add_option("--handedness", handedness, "right or left")->check(CLI::IsMember({"right", "left"}));
   app.add_option("-o,--output", out, "output .glb")->required();
   app.add_flag("--backdrop", backdrop, "write the cyclorama prop instead of the hand");
-  app.add_flag("--skin", skin, "write the skin hand (skinned mesh over the skeleton, joints flat under an Armature, bones too)");
+  app.add_flag("--skin", skin,
+               "write the skin hand (skinned mesh over the skeleton, joints flat under an Armature, bones too)");
   double skin_cell_mm = 1.5;
   app.add_option("--skin-cell-mm", skin_cell_mm, "skin surface grid spacing, mm")->check(CLI::Range(0.5, 5.0));
   app.add_flag("--check-poses", check, "reload the hand and check fist / tuck / OK poses; exit 1 on failure");
   app.add_option("--preview", preview, "also write a PNG preview of the hand (and backdrop)");
   app.add_option("--preview-pose", preview_pose, "rest, fist, ok, L or five");
-  app.add_option("--preview-view", preview_view, "front (scene camera), close, finger, side or thumb")->check(CLI::IsMember({"front", "close", "finger", "side", "thumb"}));
+  app.add_option("--preview-view", preview_view, "front (scene camera), close, finger, side or thumb")
+      ->check(CLI::IsMember({"front", "close", "finger", "side", "thumb"}));
   CLI11_PARSE(app, argc, argv);
   params.right = handedness == "right";
   try {
@@ -389,9 +438,11 @@ int main(int argc, char** argv) {
       const SkinMesh sm = make_skin(layout, skin_spec);
       const std::string glb = skin_glb(layout, bones, sm, &tris);
       gt::formats::write_text_atomically(out, glb);
-      std::printf("wrote %s: %s skin hand, HL %.1f mm, HB %.1f mm, %zu skin vertices, %zu skin triangles, %zu bone meshes, %zu bytes\n",
-                  out.c_str(), handedness.c_str(), params.hand_length_mm, params.hand_breadth_mm, sm.mesh.positions.size(),
-                  tris, bones.size(), glb.size());
+      std::printf(
+          "wrote %s: %s skin hand, HL %.1f mm, HB %.1f mm, %zu skin vertices, %zu skin triangles, %zu bone meshes, %zu "
+          "bytes\n",
+          out.c_str(), handedness.c_str(), params.hand_length_mm, params.hand_breadth_mm, sm.mesh.positions.size(),
+          tris, bones.size(), glb.size());
       return 0;
     }
     const std::string glb = hand_glb(layout, bones, &tris);
@@ -406,12 +457,29 @@ int main(int argc, char** argv) {
       std::vector<PreviewItem> items;
       PreviewCamera cam;
       if (preview_view == "front") items.push_back({&back, Frame{}, {0.35f, 0.35f, 0.35f}});
-      if (preview_view == "close") { cam.eye = {0, 0.09, 0.40}; cam.target = {0, 0.085, 0}; cam.vfov_deg = 30; }
-      if (preview_view == "finger") { cam.eye = {0.0, 0.16, 0.12}; cam.target = {0, 0.16, 0}; cam.vfov_deg = 30; }
-      if (preview_view == "side") { cam.eye = {0.40, 0.10, 0.05}; cam.target = {0, 0.08, 0.02}; cam.vfov_deg = 24; }
-      if (preview_view == "thumb") { cam.eye = {params.right ? -0.30 : 0.30, 0.14, 0.30}; cam.target = {0, 0.08, 0.02}; cam.vfov_deg = 24; }
+      if (preview_view == "close") {
+        cam.eye = {0, 0.09, 0.40};
+        cam.target = {0, 0.085, 0};
+        cam.vfov_deg = 30;
+      }
+      if (preview_view == "finger") {
+        cam.eye = {0.0, 0.16, 0.12};
+        cam.target = {0, 0.16, 0};
+        cam.vfov_deg = 30;
+      }
+      if (preview_view == "side") {
+        cam.eye = {0.40, 0.10, 0.05};
+        cam.target = {0, 0.08, 0.02};
+        cam.vfov_deg = 24;
+      }
+      if (preview_view == "thumb") {
+        cam.eye = {params.right ? -0.30 : 0.30, 0.14, 0.30};
+        cam.target = {0, 0.08, 0.02};
+        cam.vfov_deg = 24;
+      }
       for (const auto& b : bones)
-        items.push_back({&b.mesh, posed[b.joint], b.carpal ? Imath::V3f(0.82f, 0.70f, 0.6f) : Imath::V3f(0.8f, 0.74f, 0.62f)});
+        items.push_back(
+            {&b.mesh, posed[b.joint], b.carpal ? Imath::V3f(0.82f, 0.70f, 0.6f) : Imath::V3f(0.8f, 0.74f, 0.62f)});
       write_preview_png(preview, items, cam);
       std::printf("wrote preview %s (%s pose, %s view)\n", preview.c_str(), preview_pose.c_str(), preview_view.c_str());
     }

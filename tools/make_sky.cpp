@@ -48,9 +48,11 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", out, "output EXR")->required();
   app.add_option("--width", width, "map width (height = width / 2)")->check(CLI::Range(16, 16384));
   app.add_option("--sun-elevation-deg", sun_el)->check(CLI::Range(-90.0, 90.0));
-  app.add_option("--sun-azimuth-deg", sun_az, "degrees from -Z (the map centre) toward +X")->check(CLI::Range(-360.0, 360.0));
+  app.add_option("--sun-azimuth-deg", sun_az, "degrees from -Z (the map centre) toward +X")
+      ->check(CLI::Range(-360.0, 360.0));
   app.add_option("--sun-radius-deg", sun_radius, "angular radius of the disc")->check(CLI::Range(0.05, 20.0));
-  app.add_option("--sun-irradiance", sun_irradiance, "irradiance of the disc at normal incidence (W/m^2 in scene units)")
+  app.add_option("--sun-irradiance", sun_irradiance,
+                 "irradiance of the disc at normal incidence (W/m^2 in scene units)")
       ->check(CLI::Range(0.0, 1e6));
   app.add_option("--sky-zenith", zenith_s, "sky radiance straight up, R,G,B");
   app.add_option("--sky-horizon", horizon_s, "sky radiance at the horizon, R,G,B");
@@ -95,7 +97,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "make_sky: cannot write %s\n", out.c_str());
     return 1;
   }
-  std::fprintf(stderr, "make_sky: %s: %dx%d, sun at elevation %.1f deg, azimuth %.1f deg, radius %.2f deg, radiance %.1f\n",
+  std::fprintf(stderr,
+               "make_sky: %s: %dx%d, sun at elevation %.1f deg, azimuth %.1f deg, radius %.2f deg, radiance %.1f\n",
                out.c_str(), width, height, sun_el, sun_az, sun_radius, sun_radiance);
   return 0;
 }

@@ -15,7 +15,7 @@ namespace {
 
 struct DecodeOptions {
   pipeline::DecodeRequest request;
-  std::string aspect;  // "W/H" or a number; empty: coordinates already isotropic
+  std::string aspect;    // "W/H" or a number; empty: coordinates already isotropic
   SafetyOptions safety;  // --limit only: decode reads only the files named on the command line
 };
 
@@ -32,14 +32,18 @@ void add_decode_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--library", r.library, "decoding library JSON (default: the shipped models/decoding.json)");
   cmd->add_option("-o,--output", r.output, "output CSV (default: standard output)");
   cmd->add_option("--moving-deg", r.detector.moving_deg_per_frame,
-                  "dead band: a joint moves above this many degrees per row")->capture_default_str();
+                  "dead band: a joint moves above this many degrees per row")
+      ->capture_default_str();
   cmd->add_option("--stop-fraction", r.detector.stop_fraction,
-                  "a joint has stopped below this fraction of its peak rate")->capture_default_str();
+                  "a joint has stopped below this fraction of its peak rate")
+      ->capture_default_str();
   cmd->add_option("--smoothing", r.detector.smoothing,
-                  "weight of the newest rate, 0 < w <= 1 (lower for noisy trackers)")->capture_default_str();
+                  "weight of the newest rate, 0 < w <= 1 (lower for noisy trackers)")
+      ->capture_default_str();
   cmd->add_option("--quiet-fraction", r.detector.quiet_fraction,
                   "noisy trackers: report a completion only once the summed joint rates fall below this fraction "
-                  "of their peak (0 = off)")->capture_default_str();
+                  "of their peak (0 = off)")
+      ->capture_default_str();
   cmd->add_option("--min-margin", r.min_margin,
                   "answers whose margin (confidence, column margin) is below this become unknown");
   cmd->add_option("--up", r.up,

@@ -36,9 +36,10 @@ int run_export(const ExportOptions& opt) {
   const auto scene = pipeline::load_scene(opt.scene);
   const tinygltf::Model model = pipeline::build_animation_gltf(*scene, opt.options);
   formats::write_glb(model, opt.out);
-  std::fprintf(stderr, "gesturetrace export: %s: %d frames at %g fps, %zu rotation channels, %zu nodes, %zu lights, %zu bytes\n",
-               opt.out.c_str(), scene->sequence.frame_count(), opt.options.fps, model.animations[0].channels.size(),
-               model.nodes.size(), model.lights.size(), static_cast<size_t>(std::filesystem::file_size(opt.out)));
+  std::fprintf(
+      stderr, "gesturetrace export: %s: %d frames at %g fps, %zu rotation channels, %zu nodes, %zu lights, %zu bytes\n",
+      opt.out.c_str(), scene->sequence.frame_count(), opt.options.fps, model.animations[0].channels.size(),
+      model.nodes.size(), model.lights.size(), static_cast<size_t>(std::filesystem::file_size(opt.out)));
   return kExitOk;
 }
 
@@ -46,7 +47,8 @@ int run_export(const ExportOptions& opt) {
 
 void add_export_command(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<ExportOptions>();
-  CLI::App* cmd = app.add_subcommand("export", "Export the scene's gesture sequence as one animated glTF binary (.glb)");
+  CLI::App* cmd =
+      app.add_subcommand("export", "Export the scene's gesture sequence as one animated glTF binary (.glb)");
   cmd->add_option("scene", opt->scene, "scene JSON")->required()->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", opt->out, "output .glb file")->required();
   cmd->add_option("--fps", opt->options.fps, "frames per second of the key times (default 24)")

@@ -28,7 +28,8 @@ struct MotionOptions {
 
 void add_motion_command(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<MotionOptions>();
-  CLI::App* cmd = app.add_subcommand("motion", "Write the motion model's joint positions, one row per minor frame per joint");
+  CLI::App* cmd =
+      app.add_subcommand("motion", "Write the motion model's joint positions, one row per minor frame per joint");
   cmd->add_option("scene", opt->scene, "scene JSON")->required()->check(CLI::ExistingFile);
   cmd->add_option("--csv", opt->csv, "output CSV ('-' for stdout)")->required();
   cmd->add_flag("--angles", opt->angles, "add each joint's flexion and spread (degrees)");

@@ -10,7 +10,9 @@
 namespace gt::app {
 
 Progress::Progress(int total, std::FILE* out, std::optional<bool> tty)
-    : out_(out), tty_(tty ? *tty : (::isatty(::fileno(out)) != 0)), total_(std::max(total, 0)),
+    : out_(out),
+      tty_(tty ? *tty : (::isatty(::fileno(out)) != 0)),
+      total_(std::max(total, 0)),
       start_(std::chrono::steady_clock::now()) {}
 
 Progress::~Progress() { finish(); }
@@ -19,8 +21,10 @@ std::string Progress::format_duration(double s) {
   if (!std::isfinite(s) || s < 0) return "--:--";
   const long t = std::lround(s);
   char buf[32];
-  if (t >= 3600) std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
-  else std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
+  if (t >= 3600)
+    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
   return buf;
 }
 
@@ -45,16 +49,20 @@ void Progress::frame_done(int frame, double seconds) {
   if (finished_) return;
   ++done_;
   last_seconds_ = seconds;
-  if (tty_) draw_bar_locked();
-  else std::fprintf(out_, "frame %d done %.1f s\n", frame, seconds);
+  if (tty_)
+    draw_bar_locked();
+  else
+    std::fprintf(out_, "frame %d done %.1f s\n", frame, seconds);
 }
 
 void Progress::frame_skipped(int frame) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (finished_) return;
   ++skipped_;
-  if (tty_) draw_bar_locked();
-  else std::fprintf(out_, "frame %d skipped (exists)\n", frame);
+  if (tty_)
+    draw_bar_locked();
+  else
+    std::fprintf(out_, "frame %d skipped (exists)\n", frame);
 }
 
 void Progress::message(const std::string& line) {

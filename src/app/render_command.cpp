@@ -60,7 +60,8 @@ class ProgressObserver : public pipeline::RenderObserver {
 void parse_resolution(const std::string& text, pipeline::RenderRequest& r) {
   static const std::regex re(R"((\d{1,6})[xX](\d{1,6}))");
   std::smatch m;
-  if (!std::regex_match(text, m, re)) throw InputError("", "--resolution", "expected WxH such as 1280x720, got '" + text + "'");
+  if (!std::regex_match(text, m, re))
+    throw InputError("", "--resolution", "expected WxH such as 1280x720, got '" + text + "'");
   const int w = std::stoi(m[1]), h = std::stoi(m[2]);
   if (w < 1 || h < 1 || w > 16384 || h > 16384 || static_cast<long long>(w) * h > 100'000'000LL)
     throw InputError("", "--resolution", "resolution " + text + " is outside 1x1 .. 16384x16384 (at most 100 Mpixel)");
@@ -142,7 +143,8 @@ void add_render_command(CLI::App& app, int& exit_code) {
     if (given("--light-sampling")) r.sample_all_lights = parse_name(render::kLightSamplingNames, opt->light_sampling);
     if (given("--format")) r.format = parse_name(formats::kImageFormatNames, opt->format);
     if (given("--view")) r.view = parse_name(formats::kViewTransformNames, opt->view);
-    if (given("--material-override")) r.material_override = parse_name(render::kMaterialOverrideNames, opt->material_override);
+    if (given("--material-override"))
+      r.material_override = parse_name(render::kMaterialOverrideNames, opt->material_override);
     if (given("--resolution")) parse_resolution(opt->resolution, r);
     exit_code = run_render(*opt);
   });

@@ -37,7 +37,8 @@ void parse_limit(InputLimits& limits, const std::string& text) {
     const char* e = text.data() + text.size();
     const auto r = std::from_chars(b, e, v);
     if (eq == std::string::npos || r.ec != std::errc() || r.ptr != e || v < 1 || v > (int64_t{1} << 62) / n.scale)
-      throw InputError("", "--limit", "expected " + name + "=N with a positive integer N (" + n.what + "), got " + quote(text));
+      throw InputError("", "--limit",
+                       "expected " + name + "=N with a positive integer N (" + n.what + "), got " + quote(text));
     limits.*(n.field) = v * n.scale;
     return;
   }

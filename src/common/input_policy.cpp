@@ -102,8 +102,7 @@ void check_limit(const std::string& file, const std::string& where, const char* 
   for (const LimitName& n : limit_names()) {
     if (std::string(n.name) != limit_name) continue;
     const int64_t limit = policy().limits.*(n.field);
-    if (value > limit)
-      throw InputError(file, where, what + " exceeds the " + limit_hint(limit_name));
+    if (value > limit) throw InputError(file, where, what + " exceeds the " + limit_hint(limit_name));
     return;
   }
 }

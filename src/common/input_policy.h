@@ -17,16 +17,16 @@ namespace gt {
 // Resource limits (docs/farm-safety.md "Limits"): defaults far above every shipped scene, raised with
 // `--limit NAME=VALUE` on the command line only (never by the scene: its author may be hostile).
 struct InputLimits {
-  int64_t image_pixels = 64LL << 20;           // image_mpixels: one glTF texture, width x height
-  int64_t texture_bytes = 2048LL << 20;        // texture_mb: all decoded glTF textures of a scene
-  int64_t mesh_triangles = 8LL << 20;          // mesh_triangles: one glTF mesh (all its primitives)
-  int64_t total_triangles = 32LL << 20;        // total_triangles: every mesh of every model of a scene
-  int64_t frames = 100000;                     // frames: one sequence
-  int64_t samples_per_frame = 64LL << 30;      // samples_per_frame: width x height x spp
-  int64_t environment_pixels = 64LL << 20;     // environment_mpixels: the environment map
-  int64_t file_bytes = 2048LL << 20;           // file_mb: one file a glTF names (buffer or image)
-  int64_t csv_line_bytes = 1LL << 20;          // csv_line_kb: one landmark CSV line (decode streams rows)
-  int64_t csv_columns = 4096;                  // csv_columns: fields of one landmark CSV line
+  int64_t image_pixels = 64LL << 20;        // image_mpixels: one glTF texture, width x height
+  int64_t texture_bytes = 2048LL << 20;     // texture_mb: all decoded glTF textures of a scene
+  int64_t mesh_triangles = 8LL << 20;       // mesh_triangles: one glTF mesh (all its primitives)
+  int64_t total_triangles = 32LL << 20;     // total_triangles: every mesh of every model of a scene
+  int64_t frames = 100000;                  // frames: one sequence
+  int64_t samples_per_frame = 64LL << 30;   // samples_per_frame: width x height x spp
+  int64_t environment_pixels = 64LL << 20;  // environment_mpixels: the environment map
+  int64_t file_bytes = 2048LL << 20;        // file_mb: one file a glTF names (buffer or image)
+  int64_t csv_line_bytes = 1LL << 20;       // csv_line_kb: one landmark CSV line (decode streams rows)
+  int64_t csv_columns = 4096;               // csv_columns: fields of one landmark CSV line
 };
 
 // One limit as the command line names it: "texture_mb" etc.; `scale` converts the user's unit.
@@ -43,8 +43,8 @@ std::string limit_hint(const char* name);
 int64_t limit_in_units(const InputLimits& limits, const char* name);
 
 struct InputPolicy {
-  bool confined = false;                          // false: every path allowed (library default)
-  std::vector<std::filesystem::path> roots;       // canonical folders; used when confined
+  bool confined = false;                     // false: every path allowed (library default)
+  std::vector<std::filesystem::path> roots;  // canonical folders; used when confined
   InputLimits limits;
 };
 

@@ -49,9 +49,12 @@ bool append_escaped(std::string& out, std::string_view text, bool quote, std::si
     ++chars;
     const auto c = static_cast<uint8_t>(text[i]);
     if (c < 0x20 || c == 0x7F) {
-      if (quote && c == '\n') out += "\\n";
-      else if (quote && c == '\t') out += "\\t";
-      else append_hex(out, c);
+      if (quote && c == '\n')
+        out += "\\n";
+      else if (quote && c == '\t')
+        out += "\\t";
+      else
+        append_hex(out, c);
       ++i;
       continue;
     }
@@ -95,7 +98,7 @@ std::string printable_cut(std::string_view text, std::size_t max_bytes) {
   if (s.size() <= max_bytes) return s;
   std::size_t cut = max_bytes;
   while (cut > 0 && (static_cast<uint8_t>(s[cut]) & 0xC0) == 0x80) --cut;  // not inside a character
-  for (std::size_t k = 1; k <= 3 && k <= cut; ++k)                          // not inside \xNN
+  for (std::size_t k = 1; k <= 3 && k <= cut; ++k)                         // not inside \xNN
     if (s[cut - k] == '\\' && cut - k + 1 < s.size() && s[cut - k + 1] == 'x') {
       cut -= k;
       break;

@@ -53,9 +53,15 @@ bool pointing_fits(const FingerCondition& c, const HandShape& h, int finger, dou
   const double along = std::clamp(h.direction[finger].dot(*h.up), -1.0, 1.0);
   double off = 0;  // angle from the asked direction
   switch (*c.pointing) {
-    case Pointing::Up: off = std::acos(along); break;
-    case Pointing::Down: off = std::acos(-along); break;
-    case Pointing::Sideways: off = std::fabs(std::asin(along)); break;
+    case Pointing::Up:
+      off = std::acos(along);
+      break;
+    case Pointing::Down:
+      off = std::acos(-along);
+      break;
+    case Pointing::Sideways:
+      off = std::fabs(std::asin(along));
+      break;
   }
   margin = clip(1 - off / c.pointing_tolerance);
   return off < c.pointing_tolerance;

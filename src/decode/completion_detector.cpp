@@ -3,8 +3,8 @@
 // moving -> reversed when the rate changes sign and exceeds the dead band again; a steady rate that changes
 // by over 10 %, or a joint starting while others move steadily, is a SpeedChange (linear timing only:
 // eased or noisy rates are never steady). A finger's spread is only
-// followed while its flexion A is below 45 deg: on a curled finger spread is ill-defined (docs/reference/hand-kinematics.md
-// section 8), and dropping it silently there keeps it from faking a stop.
+// followed while its flexion A is below 45 deg: on a curled finger spread is ill-defined
+// (docs/reference/hand-kinematics.md section 8), and dropping it silently there keeps it from faking a stop.
 #include "decode/completion_detector.h"
 #include "common/math.h"
 
@@ -16,7 +16,7 @@ constexpr double kSpreadTrackedBelow = 45 * kDegToRad;
 // Observations a rate must hold within 2 % to count as steady: three equal rates in a row, which an eased
 // movement only shows around its peak, and never followed there by a 10 % jump.
 constexpr int kSteady = 2;
-}
+}  // namespace
 
 CompletionDetector::CompletionDetector(DetectorSettings settings) : settings_(settings) {}
 
@@ -97,15 +97,14 @@ CompletionCause CompletionDetector::observe(const HandShape& shape) {
       m.peak = std::fmax(m.peak, speed);
     }
   }
-  const CompletionCause cause = reversed ? CompletionCause::Reversal
+  const CompletionCause cause = reversed  ? CompletionCause::Reversal
                                 : stopped ? CompletionCause::Stop
                                 : kinked  ? CompletionCause::SpeedChange
                                           : CompletionCause::None;
   if (settings_.quiet_fraction <= 0) return cause;
   hand_peak_ = std::fmax(hand_peak_, hand_speed);
   // The noise floor of the summed rates: follows every new low at once, creeps up slowly otherwise.
-  hand_floor_ = hand_floor_ < 0 ? hand_speed :
-                                 std::fmin(hand_floor_ * 1.02 + 1e-9, hand_speed);
+  hand_floor_ = hand_floor_ < 0 ? hand_speed : std::fmin(hand_floor_ * 1.02 + 1e-9, hand_speed);
   if (cause != CompletionCause::None && !pending_) {
     pending_ = true;
     pending_cause_ = cause == CompletionCause::SpeedChange ? CompletionCause::Stop : cause;

@@ -63,10 +63,10 @@ class CompletionDetector {
   DetectorSettings settings_;
   std::array<JointMotion, kTrackedJoints> joints_{};
   bool primed_ = false;
-  bool pending_ = false;      // a stop or reversal waiting for the hand to become quiet
+  bool pending_ = false;  // a stop or reversal waiting for the hand to become quiet
   CompletionCause pending_cause_ = CompletionCause::None;
-  double hand_peak_ = 0;      // peak of the summed joint rates since the last snapshot
-  double hand_floor_ = -1;    // their noise floor (-1: not yet seen)
+  double hand_peak_ = 0;    // peak of the summed joint rates since the last snapshot
+  double hand_floor_ = -1;  // their noise floor (-1: not yet seen)
 };
 
 }  // namespace gt::decode

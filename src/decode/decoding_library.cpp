@@ -33,7 +33,10 @@ bool state_condition(const std::optional<Value>& v, int finger_index, FingerCond
   const auto names = [&](auto& list) {
     for (auto n : list) expected += (expected.empty() ? "" : ", ") + std::string(n);
   };
-  if (finger_index == 0) names(kThumbStateNames); else names(kFingerStateNames);
+  if (finger_index == 0)
+    names(kThumbStateNames);
+  else
+    names(kFingerStateNames);
   auto one = [&](const Value& n) {
     if (!n.is_string()) n.fail("expected a state name (" + expected + ")");
     const std::string name = n.string();
@@ -77,7 +80,8 @@ bool pointing_condition(const std::optional<Value>& v, const std::optional<Value
 FingerCondition finger(const Value& v, int finger_index, double gesture_t) {
   if (!v.is_object()) v.fail("expected an object with flex_deg, spread_deg, curl_deg or gap_deg");
   Object o(v);
-  const auto flex = o.find("flex_deg"), spread = o.find("spread_deg"), curl = o.find("curl_deg"), gap = o.find("gap_deg");
+  const auto flex = o.find("flex_deg"), spread = o.find("spread_deg"), curl = o.find("curl_deg"),
+             gap = o.find("gap_deg");
   const auto tol = o.find("tolerance_deg"), flex_tol = o.find("flex_tolerance_deg");
   const auto spread_tol = o.find("spread_tolerance_deg"), curl_tol = o.find("curl_tolerance_deg");
   const auto gap_tol = o.find("gap_tolerance_deg"), state = o.find("state"), pointing = o.find("pointing");
@@ -98,7 +102,8 @@ FingerCondition finger(const Value& v, int finger_index, double gesture_t) {
   if (gap_tol) c.gap_tolerance = tolerance(*gap_tol);
   bool any = false;
   if (flex) {
-    if (!flex->is_array() || flex->raw().size() != 3) flex->fail("expected an array of 3 flexion angles in degrees (null = joint free)");
+    if (!flex->is_array() || flex->raw().size() != 3)
+      flex->fail("expected an array of 3 flexion angles in degrees (null = joint free)");
     const json::Array f(*flex);
     for (int k = 0; k < 3; ++k) {
       const Value a = f[static_cast<size_t>(k)];
@@ -122,7 +127,8 @@ FingerCondition finger(const Value& v, int finger_index, double gesture_t) {
   }
   any = state_condition(state, finger_index, c) || any;
   any = pointing_condition(pointing, pointing_tol, c) || any;
-  if (!any) v.fail("an essential finger needs at least one of flex_deg, spread_deg, curl_deg, gap_deg, state, pointing");
+  if (!any)
+    v.fail("an essential finger needs at least one of flex_deg, spread_deg, curl_deg, gap_deg, state, pointing");
   return c;
 }
 
@@ -168,8 +174,7 @@ DecodingGesture gesture(const Value& v) {
     p.finish();
     out.pinch_max = max.number(Range::closed(1e-6, 10), "palm units");
   }
-  for (int f = 0; f < kFingers; ++f)
-    out.essential_count += (out.fingers[f] || (out.pinch_max && f <= 1)) ? 1 : 0;
+  for (int f = 0; f < kFingers; ++f) out.essential_count += (out.fingers[f] || (out.pinch_max && f <= 1)) ? 1 : 0;
   if (out.essential_count == 0)
     throw InputError(v.file(), v.pointer() + "/essential", "a gesture needs at least one essential finger");
   return out;
@@ -184,7 +189,8 @@ bool implies(const FingerCondition& a, const FingerCondition& b) {
   for (int k = 0; k < 3; ++k)
     if (!same(a.flex[k], a.flex_tolerance[k], b.flex[k], b.flex_tolerance[k])) return false;
   if (!same(a.spread, a.spread_tolerance, b.spread, b.spread_tolerance) ||
-      !same(a.curl, a.curl_tolerance, b.curl, b.curl_tolerance) || !same(a.gap, a.gap_tolerance, b.gap, b.gap_tolerance))
+      !same(a.curl, a.curl_tolerance, b.curl, b.curl_tolerance) ||
+      !same(a.gap, a.gap_tolerance, b.gap, b.gap_tolerance))
     return false;
   if (b.state_mask && (!a.state_mask || (a.state_mask & ~b.state_mask))) return false;
   if (b.pointing && (a.pointing != b.pointing || a.pointing_tolerance > b.pointing_tolerance)) return false;
@@ -219,8 +225,9 @@ DecodingLibrary parse_decoding_library(const std::string& text, const std::strin
       throw InputError(source, list[i].pointer() + "/name", "duplicate gesture name " + quote(g.name));
     lib.gestures.push_back(std::move(g));
   }
-  std::stable_sort(lib.gestures.begin(), lib.gestures.end(),
-                   [](const DecodingGesture& a, const DecodingGesture& b) { return a.essential_count < b.essential_count; });
+  std::stable_sort(lib.gestures.begin(), lib.gestures.end(), [](const DecodingGesture& a, const DecodingGesture& b) {
+    return a.essential_count < b.essential_count;
+  });
   int at = 0;
   for (int n = 1; n <= kFingers + 1; ++n) {
     while (at < int(lib.gestures.size()) && lib.gestures[at].essential_count < n) ++at;

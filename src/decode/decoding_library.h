@@ -50,7 +50,7 @@ struct DecodingLibrary {
   std::vector<DecodingGesture> gestures;  // sorted by essential_count, stable
   // group_begin[n] .. group_begin[n + 1]: the gestures with n essential fingers (n = 1..5); [0] = [1] = 0.
   std::array<int, kFingers + 2> group_begin{};
-  std::string source;  // file it came from, for messages
+  std::string source;        // file it came from, for messages
   bool uses_states = false;  // some gesture has a state condition (the 2-D reading needs them)
 };
 

@@ -12,7 +12,6 @@
 namespace gt::decode {
 namespace {
 
-
 // --- 3-D fingers: PIP + DIP flexion B + C (docs/reference/hand-kinematics.md section 4) and reach (below) ---
 // PIP + DIP below which a finger is straight: a relaxed extended finger rests at up to about 20-25 deg per
 // joint (with DIP = 2/3 PIP coupling, PIP 30 + DIP 20).
@@ -78,7 +77,7 @@ constexpr double kKnuckleSpacingMin = 0.1;
 // within one middle phalanx of the PIP line: the middle finger's 32 mm over its 95 mm wrist -> knuckle
 // distance is 0.34 (docs/reference/hand-kinematics.md section 1). Further back it is under the fingers.
 constexpr double kTuckedBelowPip = 0.34;
-constexpr double kTuckedScale = 0.1;  // 10 mm, half a finger's width
+constexpr double kTuckedScale = 0.1;       // 10 mm, half a finger's width
 constexpr double kThumbLengthScale = 0.2;  // 18 mm, a fingertip's width
 constexpr double kThumbAngleScaleDeg = 15;
 
@@ -181,13 +180,14 @@ StateReading read_states(const Landmarks& p, bool planar, const std::array<std::
   auto xy = [&](int i) { return P2{p[i].x, p[i].y}; };
   const P2 wrist = xy(kWristLandmark);
   // Tip-to-thumb-tip distances in wrist -> index knuckle units, as the thumb's pinch (read_thumb).
-  const double L = planar ? length(sub(xy(chain_landmark(1, 0)), wrist))
-                          : (p[chain_landmark(1, 0)] - p[kWristLandmark]).length();
+  const double L =
+      planar ? length(sub(xy(chain_landmark(1, 0)), wrist)) : (p[chain_landmark(1, 0)] - p[kWristLandmark]).length();
   if (!(L > 1e-12)) return s;
   for (int finger = 1; finger < kFingers; ++finger) {
     FingerReading& f = s.fingers[finger];
     f.thumb_gap = (planar ? length(sub(xy(tip_landmark(finger)), xy(tip_landmark(0))))
-                          : (p[tip_landmark(finger)] - p[tip_landmark(0)]).length()) / L;
+                          : (p[tip_landmark(finger)] - p[tip_landmark(0)]).length()) /
+                  L;
     // Held by the thumb: the same contact bound as the thumb touching the index tip (kTouchPinch).
     const double touching = below(f.thumb_gap, kTouchPinch, kThumbLengthScale);
     if (planar) {
@@ -198,8 +198,10 @@ StateReading read_states(const Landmarks& p, bool planar, const std::array<std::
       if (!(l2 > 1e-24)) return s;
       f.x = dot(sub(tip, mcp), meta) / l2;
       f.y = std::fabs(angle_deg(sub(pip, mcp), sub(dip, pip))) + std::fabs(angle_deg(sub(dip, pip), sub(tip, dip)));
-      classify(f, f.x, {kFoldedBackReach, kCurledReach, kStraightReach, kStraightBend2dDeg, kCurledBend2dDeg, kReachScale,
-                        kBend2dScaleDeg}, touching);
+      classify(f, f.x,
+               {kFoldedBackReach, kCurledReach, kStraightReach, kStraightBend2dDeg, kCurledBend2dDeg, kReachScale,
+                kBend2dScaleDeg},
+               touching);
     } else {
       // 3-D: the same reach, exact now (the palm frame's wrist -> knuckle ray), and the true PIP + DIP bend.
       // Not MCP flexion: a real curled finger's MCP reads 15-50 deg from landmarks (the knuckle landmark
@@ -209,8 +211,10 @@ StateReading read_states(const Landmarks& p, bool planar, const std::array<std::
       if (!(l2 > 1e-24)) return s;
       f.x = (p[tip_landmark(finger)] - p[chain_landmark(finger, 0)]).dot(m) / l2;
       f.y = flex_deg[finger][1] + flex_deg[finger][2];
-      classify(f, f.x, {kFoldedBackReach, kCurledReach, kStraightReach, kStraightBendDeg, kCurledBendDeg, kReachScale,
-                        kFlexScaleDeg}, touching);
+      classify(f, f.x,
+               {kFoldedBackReach, kCurledReach, kStraightReach, kStraightBendDeg, kCurledBendDeg, kReachScale,
+                kFlexScaleDeg},
+               touching);
     }
   }
   // Index beside the middle finger (both straight): together, else it stays straight.
@@ -239,8 +243,8 @@ bool states_readable(const Landmarks& p, bool planar) {
   // Exactly the degenerate cases read_states gives up on.
   auto xy = [&](int i) { return P2{p[i].x, p[i].y}; };
   const P2 wrist = xy(kWristLandmark);
-  const double L = planar ? length(sub(xy(chain_landmark(1, 0)), wrist))
-                          : (p[chain_landmark(1, 0)] - p[kWristLandmark]).length();
+  const double L =
+      planar ? length(sub(xy(chain_landmark(1, 0)), wrist)) : (p[chain_landmark(1, 0)] - p[kWristLandmark]).length();
   if (!(L > 1e-12)) return false;
   for (int finger = 1; finger < kFingers; ++finger) {
     if (planar) {

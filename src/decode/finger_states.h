@@ -66,7 +66,8 @@ struct StateReading {
 // Landmarks (input coordinates) -> states. `planar`: the input has no depth (every z is 0); 3-D flexions
 // are then not used. `flex_deg[f]` are the 3-D flexions A, B, C of finger f in degrees (hand_shape), used
 // when not planar.
-StateReading read_states(const Landmarks& points, bool planar, const std::array<std::array<double, 3>, kFingers>& flex_deg);
+StateReading read_states(const Landmarks& points, bool planar,
+                         const std::array<std::array<double, 3>, kFingers>& flex_deg);
 
 // Whether read_states can read these palm-frame landmarks (the lengths it divides by are not degenerate).
 bool states_readable(const Landmarks& points, bool planar);

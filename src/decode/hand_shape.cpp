@@ -13,7 +13,6 @@ namespace {
 
 using Imath::V3d;
 
-
 bool normalise(V3d& v) {
   const double len = v.length();
   if (!(len > 1e-12)) return false;

@@ -21,9 +21,9 @@ namespace gt::decode {
 struct PalmFrame {
   Imath::V3d origin{0, 0, 0};
   Imath::V3d radial{1, 0, 0}, distal{0, 1, 0}, palmar{0, 0, 1};
-  double size = 1.0;     // same units as the landmarks
-  bool mirrored = false; // the landmarks were a left hand (or a mirrored right hand)
-  bool valid = false;    // false when the knuckles are degenerate (coincident or collinear)
+  double size = 1.0;      // same units as the landmarks
+  bool mirrored = false;  // the landmarks were a left hand (or a mirrored right hand)
+  bool valid = false;     // false when the knuckles are degenerate (coincident or collinear)
 };
 
 // Landmarks -> palm frame. Handedness: a right hand's thumb and curled fingers lie on the palmar side of

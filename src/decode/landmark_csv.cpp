@@ -61,9 +61,10 @@ LandmarkCsvReader::LandmarkCsvReader(std::istream& in, std::string file) : in_(i
     fail(line_, "too few columns: expected at least 42 (x0,y0 .. x20,y20) or 63 (x0,y0,z0 .. x20,y20,z20), got " +
                     std::to_string(columns_));
   if (header) {
-    values_ = named(fields_, "z0") ? kValues
-              : named(fields_, "x0") ? kValues2d
-              : columns_ >= size_t(kValues) ? kValues : kValues2d;
+    values_ = named(fields_, "z0")          ? kValues
+              : named(fields_, "x0")        ? kValues2d
+              : columns_ >= size_t(kValues) ? kValues
+                                            : kValues2d;
   } else {
     values_ = numeric >= size_t(kValues) ? kValues : kValues2d;
   }
@@ -112,7 +113,8 @@ bool LandmarkCsvReader::read_fields(std::vector<std::string>& fields) {
     while (true) {
       const size_t comma = text_.find(',', start);
       if (static_cast<int64_t>(fields.size()) >= limits.csv_columns)
-        fail(line_, "more than " + std::to_string(limits.csv_columns) + " fields exceeds the " + limit_hint("csv_columns"));
+        fail(line_,
+             "more than " + std::to_string(limits.csv_columns) + " fields exceeds the " + limit_hint("csv_columns"));
       fields.emplace_back(text_, start, comma == std::string::npos ? std::string::npos : comma - start);
       if (comma == std::string::npos) break;
       start = comma + 1;

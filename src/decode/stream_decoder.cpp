@@ -159,8 +159,8 @@ std::optional<DecodeEvent> StreamDecoder::observe_settling(const Landmarks& posi
     // it needs the hand still at two observations in a row, not at one (two is what a hold of four
     // observations leaves a 3-observation stillness span after the 3-median: exact input still decodes).
     const bool drop = id >= 0 && reported_ >= 0 && drops_[size_t(reported_) * labels_ + size_t(id)];
-    const bool commit = id >= 0 ? seen_still && (!drop || still_run_ >= 2)
-                                : unknown_run_ >= 2 * int(w) && still_run_ >= 2 * int(w);
+    const bool commit =
+        id >= 0 ? seen_still && (!drop || still_run_ >= 2) : unknown_run_ >= 2 * int(w) && still_run_ >= 2 * int(w);
     if (settled && commit) cause = CompletionCause::Stop;
   }
   if (cause != CompletionCause::None) {

@@ -19,9 +19,9 @@ struct DecodeEvent {
   std::string label;        // best guess, or "unknown"; between snapshots the last snapshot's label
   int fingers_matched = 0;  // essential fingers of that guess
   std::array<double, kFingers> finger_error_deg{};  // per finger of that guess, NaN when not compared
-  double margin = -1;       // confidence of that guess (BestFit::margin; <= 0 for unknown)
-  std::string runner_up;    // the best other answer it does not refine
-  bool snapshot = false;    // a completion was detected and decoded at this observation
+  double margin = -1;                               // confidence of that guess (BestFit::margin; <= 0 for unknown)
+  std::string runner_up;                            // the best other answer it does not refine
+  bool snapshot = false;                            // a completion was detected and decoded at this observation
   CompletionCause cause = CompletionCause::None;
   long long observation = 0;  // 0-based count of observe() calls
 };
@@ -68,15 +68,15 @@ class StreamDecoder {
   std::array<double, 20> bone_mean_{}, bone_var_{};
   long long bone_count_ = 0;
   int still_run_ = 0;
-  std::vector<char> still_;        // per answer in answers_: the hand was still at that observation
-  std::vector<int> answers_;       // ring of answer ids (label index, -1 unknown), settle_frames long
-  std::vector<int> label_of_;      // gesture index -> answer id (variants share their label's id)
-  std::vector<char> drops_;        // [a * labels + b]: answer a refines answer b (b asks less of the hand)
+  std::vector<char> still_;    // per answer in answers_: the hand was still at that observation
+  std::vector<int> answers_;   // ring of answer ids (label index, -1 unknown), settle_frames long
+  std::vector<int> label_of_;  // gesture index -> answer id (variants share their label's id)
+  std::vector<char> drops_;    // [a * labels + b]: answer a refines answer b (b asks less of the hand)
   size_t labels_ = 0;
-  int reported_ = -2;              // answer id last reported (-2: none yet)
+  int reported_ = -2;  // answer id last reported (-2: none yet)
   int unknown_run_ = 0;
   ShapeDetail detail_ = ShapeDetail::Full;  // what best_fit needs of a shape (shape_detail_for)
-  Landmarks previous_{};                     // the last usable observation (the paper detector's snapshot)
+  Landmarks previous_{};                    // the last usable observation (the paper detector's snapshot)
   bool has_previous_ = false;
   DecodeEvent current_;
   long long observations_ = 0;

@@ -22,12 +22,12 @@ namespace gt::denoise {
 
 namespace {
 
-constexpr int kFeatures = 7;      // albedo RGB, normal XYZ, inverse depth
-constexpr int kX = kFeatures + 1; // with the intercept
+constexpr int kFeatures = 7;       // albedo RGB, normal XYZ, inverse depth
+constexpr int kX = kFeatures + 1;  // with the intercept
 constexpr int kTile = 32;
-constexpr float kAlpha = 1.0f;    // NL-means variance cancellation (Rousselle et al. 2012)
+constexpr float kAlpha = 1.0f;  // NL-means variance cancellation (Rousselle et al. 2012)
 constexpr float kEpsilon = 1e-10f;
-constexpr double kRidge = 1e-7;   // relative to the total weight; on the feature terms only
+constexpr double kRidge = 1e-7;  // relative to the total weight; on the feature terms only
 constexpr int kVarianceRadius = 2;
 
 struct Prepared {
@@ -129,8 +129,10 @@ bool solve_intercept(const double (&m)[kX][kX], const double (&rhs)[kX][3], floa
       for (int k = i + 1; k < kX; ++k) s -= l[k][i] * b[k];
       b[i] = s / l[i][i];
     }
-    if (c < 3) out[c] = static_cast<float>(b[0]);
-    else inv00 = b[0];
+    if (c < 3)
+      out[c] = static_cast<float>(b[0]);
+    else
+      inv00 = b[0];
   }
   return true;
 }
@@ -141,8 +143,8 @@ struct TileOutput {
   std::vector<float> leverage;  // 4 per pixel
 };
 
-void filter_tile(const std::vector<Prepared>& frames, int centre, const Options& opt, int x0, int y0, int x1,
-                 int y1, TileOutput& out) {
+void filter_tile(const std::vector<Prepared>& frames, int centre, const Options& opt, int x0, int y0, int x1, int y1,
+                 TileOutput& out) {
   const Prepared& C = frames[centre];
   const int W = C.width, H = C.height;
   const int r = opt.radius, pr = opt.patch_radius;
@@ -251,7 +253,7 @@ void filter_tile(const std::vector<Prepared>& frames, int centre, const Options&
           ++dims;
         }
       constexpr int kTri = kX * (kX + 1) / 2;
-      double tri[kTri][4] = {};     // upper triangle of the four normal matrices, combos innermost
+      double tri[kTri][4] = {};  // upper triangle of the four normal matrices, combos innermost
       double rhs[4][kX][3] = {};
       for (int f = 0; f < nf; ++f) {
         const Prepared& F = frames[f];
@@ -306,8 +308,8 @@ void filter_tile(const std::vector<Prepared>& frames, int centre, const Options&
 
 }  // namespace
 
-void affine_fit(int dims, std::span<const float> features, std::span<const float> values, std::span<const float> weights,
-                std::span<const float> at, float out[3]) {
+void affine_fit(int dims, std::span<const float> features, std::span<const float> values,
+                std::span<const float> weights, std::span<const float> at, float out[3]) {
   if (dims < 0 || dims > kFeatures || at.size() != static_cast<size_t>(dims) ||
       features.size() != weights.size() * dims || values.size() != weights.size() * 3)
     throw std::invalid_argument("affine_fit: inconsistent sizes");

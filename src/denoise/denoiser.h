@@ -52,7 +52,7 @@ Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& 
 // Weighted least squares of values (3 per sample) on features (dims per sample), evaluated at `at`:
 // the affine fit's value there. Features are centred on `at` and scaled by their range; a feature that
 // does not vary is dropped; a small ridge keeps it defined. Exposed for tests.
-void affine_fit(int dims, std::span<const float> features, std::span<const float> values, std::span<const float> weights,
-                std::span<const float> at, float out[3]);
+void affine_fit(int dims, std::span<const float> features, std::span<const float> values,
+                std::span<const float> weights, std::span<const float> at, float out[3]);
 
 }  // namespace gt::denoise

@@ -16,8 +16,9 @@ bool ends_with(const std::string& s, const std::string& tail) {
 FramePattern::FramePattern(const std::string& pattern_in, const std::string& extension, const std::string& file,
                            const std::string& where) {
   const auto bad = [&](const std::string& what) {
-    throw InputError(file, where, "frame name pattern \"" + pattern_in + "\" " + what +
-                                      " (expected e.g. \"counting.####\" or \"counting.%04d\")");
+    throw InputError(file, where,
+                     "frame name pattern \"" + pattern_in + "\" " + what +
+                         " (expected e.g. \"counting.####\" or \"counting.%04d\")");
   };
   if (extension.empty() || extension.find('.') != std::string::npos || extension.find('/') != std::string::npos)
     throw InputError(file, where, "internal: extension \"" + extension + "\" must be a bare name like exr");

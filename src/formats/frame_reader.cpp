@@ -20,12 +20,14 @@ std::unique_ptr<OIIO::ImageInput> open_exr(const fs::path& path) {
   return in;
 }
 
-const char* const kBase[] = {"R", "G", "B", "A", "Z", "N.X", "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B",
-                             "boneid.id"};
+const char* const kBase[] = {"R",   "G",   "B",        "A",        "Z",        "N.X",
+                             "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B", "boneid.id"};
 
 }  // namespace
 
-bool ExrHeader::has(const std::string& c) const { return std::find(channels.begin(), channels.end(), c) != channels.end(); }
+bool ExrHeader::has(const std::string& c) const {
+  return std::find(channels.begin(), channels.end(), c) != channels.end();
+}
 
 ExrHeader read_exr_header(const fs::path& path) {
   auto in = open_exr(path);
@@ -95,7 +97,7 @@ ReadFrame read_exr_frame(const fs::path& path, bool require_denoise_layers) {
     for (int c = 0; c < 3; ++c) read_into(std::string("variance.") + rgb[c], f.variance, 3, c);
   if (missing.empty()) {
     f.resize_halves();
-    std::vector<float>* dst[] = {&f.color_half[0], &f.color_half[1], &f.albedo_half[0],
+    std::vector<float>* dst[] = {&f.color_half[0],  &f.color_half[1],  &f.albedo_half[0],
                                  &f.albedo_half[1], &f.normal_half[0], &f.normal_half[1]};
     for (size_t l = 0; l < kDenoiseLayers.size(); ++l)
       for (int c = 0; c < 3; ++c) read_into(kDenoiseLayers[l].channels[c], *dst[l], 3, c);

@@ -24,9 +24,12 @@ namespace fs = std::filesystem;
 
 std::string exr_compression_string(ExrCompression c) {
   switch (c) {
-    case ExrCompression::kDwaa: return "dwaa:45";
-    case ExrCompression::kNone: return "none";
-    default: return "zip";
+    case ExrCompression::kDwaa:
+      return "dwaa:45";
+    case ExrCompression::kNone:
+      return "none";
+    default:
+      return "zip";
   }
 }
 
@@ -40,8 +43,9 @@ void validate_exr_compression(const std::string& c, const std::string& file, con
                         std::all_of(level.begin(), level.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
     if ((base == "dwaa" || base == "dwab") && digits && std::stoi(level) >= 1) return;
   }
-  throw InputError(file, where,
-                   "unknown EXR compression \"" + c + "\" (expected zip, zips, piz, none, dwaa[:level] or dwab[:level])");
+  throw InputError(
+      file, where,
+      "unknown EXR compression \"" + c + "\" (expected zip, zips, piz, none, dwaa[:level] or dwab[:level])");
 }
 
 namespace {
@@ -50,9 +54,9 @@ void check_film(const render::FrameBuffers& f, const fs::path& path) {
   const size_t n = static_cast<size_t>(std::max(f.width, 0)) * static_cast<size_t>(std::max(f.height, 0));
   if (f.width <= 0 || f.height <= 0 || f.rgba.size() != 4 * n || f.depth.size() != n || f.normal.size() != 3 * n ||
       f.albedo.size() != 3 * n || f.bone_id.size() != n || f.variance.size() != 3 * n || f.samples.size() != n ||
-      (f.has_halves() && (f.color_half[0].size() != 3 * n || f.color_half[1].size() != 3 * n ||
-                          f.albedo_half[0].size() != 3 * n || f.albedo_half[1].size() != 3 * n ||
-                          f.normal_half[0].size() != 3 * n || f.normal_half[1].size() != 3 * n)) ||
+      (f.has_halves() &&
+       (f.color_half[0].size() != 3 * n || f.color_half[1].size() != 3 * n || f.albedo_half[0].size() != 3 * n ||
+        f.albedo_half[1].size() != 3 * n || f.normal_half[0].size() != 3 * n || f.normal_half[1].size() != 3 * n)) ||
       (!f.noisy.empty() && f.noisy.size() != 3 * n) || (!f.motion.empty() && f.motion.size() != 4 * n)) {
     throw std::runtime_error(path.string() + ": cannot write: frame buffers are empty or their sizes disagree with " +
                              std::to_string(f.width) + "x" + std::to_string(f.height));
@@ -122,9 +126,9 @@ void write_exr(const render::FrameBuffers& f, const FrameMetadata& meta, const E
   using OIIO::TypeDesc;
   std::vector<std::string> names = {"R",   "G",   "B",        "A",        "Z",        "N.X",
                                     "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B", "boneid.id"};
-  std::vector<TypeDesc> formats = {TypeDesc::HALF, TypeDesc::HALF, TypeDesc::HALF, TypeDesc::HALF,
+  std::vector<TypeDesc> formats = {TypeDesc::HALF,  TypeDesc::HALF, TypeDesc::HALF, TypeDesc::HALF,
                                    TypeDesc::FLOAT, TypeDesc::HALF, TypeDesc::HALF, TypeDesc::HALF,
-                                   TypeDesc::HALF, TypeDesc::HALF, TypeDesc::HALF, TypeDesc::UINT};
+                                   TypeDesc::HALF,  TypeDesc::HALF, TypeDesc::HALF, TypeDesc::UINT};
   if (opt.noise_aovs) {
     names.insert(names.end(), {"variance.R", "variance.G", "variance.B", "samples.count"});
     formats.insert(formats.end(), {TypeDesc::FLOAT, TypeDesc::FLOAT, TypeDesc::FLOAT, TypeDesc::UINT});
@@ -212,9 +216,8 @@ void write_exr(const render::FrameBuffers& f, const FrameMetadata& meta, const E
         p += 4;
       }
   }
-  write_file_atomically(path, [&](const fs::path& temp) {
-    write_with_oiio(path, temp, spec, TypeDesc::UNKNOWN, packed.data());
-  });
+  write_file_atomically(
+      path, [&](const fs::path& temp) { write_with_oiio(path, temp, spec, TypeDesc::UNKNOWN, packed.data()); });
 }
 
 OIIO::ImageBuf png_display_image(const render::FrameBuffers& f, const FrameMetadata& meta, const PngOptions& opt) {
@@ -270,8 +273,10 @@ void write_png(const render::FrameBuffers& f, const FrameMetadata& meta, const P
 
   std::vector<uint8_t> data8;
   std::vector<uint16_t> data16;
-  if (opt.bits == 8) data8.resize(n * nch);
-  else data16.resize(n * nch);
+  if (opt.bits == 8)
+    data8.resize(n * nch);
+  else
+    data16.resize(n * nch);
   OIIO::parallel_for(0, f.height, [&](int y) {
     for (int x = 0; x < f.width; ++x) {
       const size_t i = static_cast<size_t>(y) * f.width + x;
@@ -280,15 +285,20 @@ void write_png(const render::FrameBuffers& f, const FrameMetadata& meta, const P
       for (int c = 0; c < nch; ++c) {
         float v = p[c];
         if (c < 3 && nch == 4) v = a > 0.0f ? std::min(v / a, 1.0f) : 0.0f;  // straight alpha in the file
-        if (opt.bits == 16) data16[i * nch + c] = quantize16(v);
-        else if (opt.dither == Dither::kHash && c < 3) data8[i * nch + c] = quantize8_dithered(v, x, y, c);
-        else data8[i * nch + c] = quantize8(v);
+        if (opt.bits == 16)
+          data16[i * nch + c] = quantize16(v);
+        else if (opt.dither == Dither::kHash && c < 3)
+          data8[i * nch + c] = quantize8_dithered(v, x, y, c);
+        else
+          data8[i * nch + c] = quantize8(v);
       }
     }
   });
   write_file_atomically(path, [&](const fs::path& temp) {
-    if (opt.bits == 8) write_with_oiio(path, temp, spec, OIIO::TypeDesc::UINT8, data8.data());
-    else write_with_oiio(path, temp, spec, OIIO::TypeDesc::UINT16, data16.data());
+    if (opt.bits == 8)
+      write_with_oiio(path, temp, spec, OIIO::TypeDesc::UINT8, data8.data());
+    else
+      write_with_oiio(path, temp, spec, OIIO::TypeDesc::UINT16, data16.data());
   });
 }
 
@@ -329,8 +339,10 @@ bool FrameWriter::exists(int frame) const {
 
 fs::path FrameWriter::write(const render::FrameBuffers& film, const FrameMetadata& meta) const {
   const fs::path p = path_for(meta.frame);
-  if (options_.format == ImageFormat::kExr) write_exr(film, meta, options_.exr, p);
-  else write_png(film, meta, options_.png, p);
+  if (options_.format == ImageFormat::kExr)
+    write_exr(film, meta, options_.exr, p);
+  else
+    write_png(film, meta, options_.png, p);
   return p;
 }
 

@@ -34,17 +34,17 @@ std::string exr_compression_string(ExrCompression c);
 // What is known about the frame besides its pixels. Written as EXR attributes / PNG text chunks.
 struct FrameMetadata {
   int frame = 0;
-  std::string gesture;        // being rendered: "one -> two" while moving, "two" while held
-  std::string decoded_label;  // decoder's current label ("" if none yet)
-  Imath::M44d world_to_camera;  // Imath row-vector convention (p_cam = p_world * M), as OpenEXR's
-  Imath::M44d world_to_ndc;     // worldToCamera / worldToNDC standard attributes expect
-  int spp = 0;                    // maximum samples per pixel
-  float adaptive_threshold = 0;   // 0: every pixel took spp samples
-  double mean_spp = -1.0;         // samples actually taken per pixel on average; < 0 = unknown (not written)
+  std::string gesture;           // being rendered: "one -> two" while moving, "two" while held
+  std::string decoded_label;     // decoder's current label ("" if none yet)
+  Imath::M44d world_to_camera;   // Imath row-vector convention (p_cam = p_world * M), as OpenEXR's
+  Imath::M44d world_to_ndc;      // worldToCamera / worldToNDC standard attributes expect
+  int spp = 0;                   // maximum samples per pixel
+  float adaptive_threshold = 0;  // 0: every pixel took spp samples
+  double mean_spp = -1.0;        // samples actually taken per pixel on average; < 0 = unknown (not written)
   uint64_t seed = 0;
   double render_seconds = -1.0;  // wall-clock render time; < 0 = unknown (not written)
   std::string software = "gesturetrace";
-  bool denoised = false;          // the beauty is denoised (attribute gt:denoised = 1; absent otherwise)
+  bool denoised = false;  // the beauty is denoised (attribute gt:denoised = 1; absent otherwise)
 };
 
 // The denoiser's EXR layers, in this order (written as half when FrameBuffers has half buffers; read by
@@ -92,7 +92,7 @@ struct PngOptions {
   Dither dither = Dither::kHash;
   PngAlpha alpha = PngAlpha::kStraight;
   std::array<float, 3> background = {0.0f, 0.0f, 0.0f};  // linear Rec.709, for kOverBackground
-  bool burn_label = true;  // burn metadata.decoded_label into the image (paper Fig. 1d)
+  bool burn_label = true;                                // burn metadata.decoded_label into the image (paper Fig. 1d)
   LabelStyle label_style;
   bool deterministic_metadata = false;  // as ExrOptions
   // zlib level 0-9. 1 is the default: on noisy path-traced 1280x720 frames it gave the same size as

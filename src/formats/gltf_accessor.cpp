@@ -21,7 +21,8 @@ float component_as_float(const unsigned char* p, int type, bool normalized) {
       std::memcpy(&f, p, 4);
       return f;
     }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? p[0] / 255.0f : p[0];
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return normalized ? p[0] / 255.0f : p[0];
     case TINYGLTF_COMPONENT_TYPE_BYTE: {
       const float f = static_cast<int8_t>(p[0]);
       return normalized ? std::max(f / 127.0f, -1.0f) : f;
@@ -36,10 +37,10 @@ float component_as_float(const unsigned char* p, int type, bool normalized) {
       std::memcpy(&s, p, 2);
       return normalized ? std::max(s / 32767.0f, -1.0f) : s;
     }
-    default: return 0.0f;
+    default:
+      return 0.0f;
   }
 }
-
 
 }  // namespace
 
@@ -49,16 +50,19 @@ void gltf_warning(const std::string& path, const std::string& where, const std::
   std::cerr << "warning: " << path << ": " << where << ": " << what << "\n";
 }
 
-ElementView view_accessor(const tinygltf::Model& model, const std::string& path, int index, const std::string& used_as) {
+ElementView view_accessor(const tinygltf::Model& model, const std::string& path, int index,
+                          const std::string& used_as) {
   if (index < 0 || index >= static_cast<int>(model.accessors.size()))
-    throw InputError(path, used_as, "accessor index " + std::to_string(index) + " out of range (" +
-                                        std::to_string(model.accessors.size()) + " accessors)");
+    throw InputError(path, used_as,
+                     "accessor index " + std::to_string(index) + " out of range (" +
+                         std::to_string(model.accessors.size()) + " accessors)");
   const tinygltf::Accessor& a = model.accessors[index];
   const std::string where = gltf_pointer("accessors", index);
   if (a.sparse.isSparse) throw InputError(path, where, "sparse accessors are not supported");
   const int comp_size = tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(a.componentType));
   const int ncomp = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type));
-  if (comp_size <= 0) throw InputError(path, where + "/componentType", "unknown component type " + std::to_string(a.componentType));
+  if (comp_size <= 0)
+    throw InputError(path, where + "/componentType", "unknown component type " + std::to_string(a.componentType));
   if (ncomp <= 0) throw InputError(path, where + "/type", "unknown accessor type");
   if (a.count == 0 || a.count > kMaxAccessorCount)
     throw InputError(path, where + "/count", "count " + std::to_string(a.count) + " is not in [1, 2^27]");
@@ -77,21 +81,24 @@ ElementView view_accessor(const tinygltf::Model& model, const std::string& path,
     throw InputError(path, bv_where + "/buffer", "buffer " + std::to_string(bv.buffer) + " does not exist");
   const tinygltf::Buffer& buf = model.buffers[bv.buffer];
   if (bv.byteOffset > buf.data.size() || bv.byteLength > buf.data.size() - bv.byteOffset)
-    throw InputError(path, bv_where, "byteOffset " + std::to_string(bv.byteOffset) + " + byteLength " +
-                                         std::to_string(bv.byteLength) + " exceeds buffer " + std::to_string(bv.buffer) +
-                                         " of " + std::to_string(buf.data.size()) + " bytes (truncated or missing buffer?)");
+    throw InputError(path, bv_where,
+                     "byteOffset " + std::to_string(bv.byteOffset) + " + byteLength " + std::to_string(bv.byteLength) +
+                         " exceeds buffer " + std::to_string(bv.buffer) + " of " + std::to_string(buf.data.size()) +
+                         " bytes (truncated or missing buffer?)");
   const size_t stride = bv.byteStride ? bv.byteStride : elem;
   if (stride < elem || stride > 252 || stride % comp_size != 0)
-    throw InputError(path, bv_where + "/byteStride", "byteStride " + std::to_string(stride) +
-                                                         " invalid for elements of " + std::to_string(elem) + " bytes");
+    throw InputError(
+        path, bv_where + "/byteStride",
+        "byteStride " + std::to_string(stride) + " invalid for elements of " + std::to_string(elem) + " bytes");
   if (a.byteOffset % comp_size != 0)
     throw InputError(path, where + "/byteOffset", "not a multiple of the component size");
   // Last byte read: byteOffset + stride * (count - 1) + elem, all within the view.
   const size_t needed = a.byteOffset + stride * (a.count - 1) + elem;
   if (needed > bv.byteLength)
-    throw InputError(path, where, std::to_string(a.count) + " elements at stride " + std::to_string(stride) +
-                                      " need " + std::to_string(needed) + " bytes, buffer view " +
-                                      std::to_string(a.bufferView) + " has " + std::to_string(bv.byteLength));
+    throw InputError(path, where,
+                     std::to_string(a.count) + " elements at stride " + std::to_string(stride) + " need " +
+                         std::to_string(needed) + " bytes, buffer view " + std::to_string(a.bufferView) + " has " +
+                         std::to_string(bv.byteLength));
   v.data = buf.data.data() + bv.byteOffset + a.byteOffset;
   v.stride = stride;
   return v;
@@ -148,8 +155,9 @@ std::vector<uint32_t> read_indices(const tinygltf::Model& model, const std::stri
       std::memcpy(&idx, p, 4);
     }
     if (idx >= vertex_count)
-      throw InputError(path, where, "index " + std::to_string(idx) + " at element " + std::to_string(i) +
-                                        " >= vertex count " + std::to_string(vertex_count));
+      throw InputError(path, where,
+                       "index " + std::to_string(idx) + " at element " + std::to_string(i) + " >= vertex count " +
+                           std::to_string(vertex_count));
     out[i] = idx;
   }
   return out;

@@ -23,11 +23,15 @@ void shift(int& index, int offset) {
 
 tinygltf::Value to_gltf_value(const nlohmann::json& j) {
   switch (j.type()) {
-    case nlohmann::json::value_t::boolean: return Value(j.get<bool>());
+    case nlohmann::json::value_t::boolean:
+      return Value(j.get<bool>());
     case nlohmann::json::value_t::number_integer:
-    case nlohmann::json::value_t::number_unsigned: return Value(j.get<int>());
-    case nlohmann::json::value_t::number_float: return Value(j.get<double>());
-    case nlohmann::json::value_t::string: return Value(j.get<std::string>());
+    case nlohmann::json::value_t::number_unsigned:
+      return Value(j.get<int>());
+    case nlohmann::json::value_t::number_float:
+      return Value(j.get<double>());
+    case nlohmann::json::value_t::string:
+      return Value(j.get<std::string>());
     case nlohmann::json::value_t::array: {
       Value::Array a;
       for (const auto& e : j) a.push_back(to_gltf_value(e));
@@ -38,7 +42,8 @@ tinygltf::Value to_gltf_value(const nlohmann::json& j) {
       for (auto it = j.begin(); it != j.end(); ++it) o[it.key()] = to_gltf_value(it.value());
       return Value(std::move(o));
     }
-    default: return Value();
+    default:
+      return Value();
   }
 }
 
@@ -77,7 +82,6 @@ int add_float_accessor(tinygltf::Model& m, const std::vector<float>& values, int
   m.accessors.push_back(a);
   return static_cast<int>(m.accessors.size()) - 1;
 }
-
 
 AppendedModel append_model(tinygltf::Model& dst, const tinygltf::Model& src, const std::string& path) {
   AppendedModel out;
@@ -161,7 +165,8 @@ AppendedModel append_model(tinygltf::Model& dst, const tinygltf::Model& src, con
     dst.nodes.push_back(n);
   }
   for (const auto& e : src.extensionsUsed)
-    if (e != "KHR_lights_punctual" && std::find(dst.extensionsUsed.begin(), dst.extensionsUsed.end(), e) == dst.extensionsUsed.end())
+    if (e != "KHR_lights_punctual" &&
+        std::find(dst.extensionsUsed.begin(), dst.extensionsUsed.end(), e) == dst.extensionsUsed.end())
       dst.extensionsUsed.push_back(e);
   const int scene = src.defaultScene >= 0 ? src.defaultScene : 0;
   if (static_cast<size_t>(scene) < src.scenes.size()) {
@@ -197,8 +202,8 @@ void use_extension(tinygltf::Model& m, const std::string& extension) {
 int add_render_mesh(tinygltf::Model& m, const render::Mesh& mesh, const render::Material& mat) {
   tinygltf::Material gm;
   gm.name = mat.name;
-  gm.pbrMetallicRoughness.baseColorFactor = {mat.base_color_factor.x, mat.base_color_factor.y,
-                                             mat.base_color_factor.z, mat.base_color_factor.w};
+  gm.pbrMetallicRoughness.baseColorFactor = {mat.base_color_factor.x, mat.base_color_factor.y, mat.base_color_factor.z,
+                                             mat.base_color_factor.w};
   gm.pbrMetallicRoughness.metallicFactor = mat.metallic_factor;
   gm.pbrMetallicRoughness.roughnessFactor = mat.roughness_factor;
   gm.doubleSided = mat.double_sided;
@@ -226,9 +231,11 @@ int add_render_mesh(tinygltf::Model& m, const render::Mesh& mesh, const render::
   if (!nrm.empty())
     prim.attributes["NORMAL"] = add_float_accessor(m, nrm, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER, false);
   if (!uv.empty())
-    prim.attributes["TEXCOORD_0"] = add_float_accessor(m, uv, TINYGLTF_TYPE_VEC2, 2, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+    prim.attributes["TEXCOORD_0"] =
+        add_float_accessor(m, uv, TINYGLTF_TYPE_VEC2, 2, TINYGLTF_TARGET_ARRAY_BUFFER, false);
   tinygltf::Accessor ia;
-  ia.bufferView = add_buffer_view(m, mesh.indices.data(), mesh.indices.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+  ia.bufferView =
+      add_buffer_view(m, mesh.indices.data(), mesh.indices.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
   ia.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
   ia.type = TINYGLTF_TYPE_SCALAR;
   ia.count = mesh.indices.size();
@@ -242,7 +249,7 @@ int add_render_mesh(tinygltf::Model& m, const render::Mesh& mesh, const render::
 }
 
 int add_punctual_light(tinygltf::Model& m, const std::string& name, const std::string& type, const Imath::V3f& color,
-              double intensity, double range, double inner, double outer) {
+                       double intensity, double range, double inner, double outer) {
   tinygltf::Light l;
   l.name = name;
   l.type = type;
@@ -268,7 +275,8 @@ void write_glb(const tinygltf::Model& model, const std::string& path) {
     tinygltf::TinyGLTF writer;
     std::ofstream os(tmp, std::ios::binary);
     if (!os) throw std::runtime_error("cannot open " + tmp.string());
-    if (!writer.WriteGltfSceneToStream(&model, os, false, true)) throw std::runtime_error("tinygltf could not serialise the model");
+    if (!writer.WriteGltfSceneToStream(&model, os, false, true))
+      throw std::runtime_error("tinygltf could not serialise the model");
     os.flush();
     if (!os) throw std::runtime_error("write failed");
   });

@@ -43,18 +43,20 @@ std::string url_decoded(const std::string& s) {
   };
   std::string out;
   for (size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '+') out += ' ';
+    if (s[i] == '+')
+      out += ' ';
     else if (s[i] == '%' && s.size() > i + 2) {
       out += static_cast<char>(hex(s[i + 1]) << 4 | hex(s[i + 2]));
       i += 2;
-    } else out += s[i];
+    } else
+      out += s[i];
   }
   return out;
 }
 
 struct LoadContext {
-  std::string path;                 // the glTF file
-  std::string basedir;              // its folder as tinygltf joins it
+  std::string path;     // the glTF file
+  std::string basedir;  // its folder as tinygltf joins it
   GltfBudget* budget;
   std::optional<InputError> error;  // the first refusal, thrown after tinygltf returns
 };
@@ -95,8 +97,9 @@ bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::strin
     return false;
   }
   if (static_cast<int64_t>(size) > policy().limits.file_bytes) {
-    refuse(c, "", "file " + quote(p, 120) + " has " + std::to_string(size) + " bytes, which exceeds the " +
-                      limit_hint("file_mb"));
+    refuse(c, "",
+           "file " + quote(p, 120) + " has " + std::to_string(size) + " bytes, which exceeds the " +
+               limit_hint("file_mb"));
     if (err) *err = "too large";
     return false;
   }
@@ -161,8 +164,9 @@ bool load_image(tinygltf::Image* image, const int index, std::string* err, std::
   // Each side at most 2^24 (stb_image's own bound) before multiplying: two u32 sides would overflow.
   constexpr int64_t kMaxSide = int64_t{1} << 24;
   if (h->width > kMaxSide || h->height > kMaxSide) {
-    refuse(c, where, "image of " + std::to_string(h->width) + "x" + std::to_string(h->height) +
-                         " pixels exceeds the " + limit_hint("image_mpixels"));
+    refuse(c, where,
+           "image of " + std::to_string(h->width) + "x" + std::to_string(h->height) + " pixels exceeds the " +
+               limit_hint("image_mpixels"));
     if (err) *err = "image refused";
     return false;
   }
@@ -171,13 +175,15 @@ bool load_image(tinygltf::Image* image, const int index, std::string* err, std::
   if (h->width < 1 || h->height < 1) {
     refuse(c, where, "image header declares " + std::to_string(h->width) + "x" + std::to_string(h->height) + " pixels");
   } else if (pixels > lim.image_pixels) {
-    refuse(c, where, "image of " + std::to_string(h->width) + "x" + std::to_string(h->height) +
-                         " pixels exceeds the " + limit_hint("image_mpixels"));
+    refuse(c, where,
+           "image of " + std::to_string(h->width) + "x" + std::to_string(h->height) + " pixels exceeds the " +
+               limit_hint("image_mpixels"));
   } else if (c.budget->texture_bytes + decoded > lim.texture_bytes) {
-    refuse(c, where, "decoding this " + std::to_string(h->width) + "x" + std::to_string(h->height) +
-                         " image would bring the scene's textures to " +
-                         std::to_string((c.budget->texture_bytes + decoded) >> 20) + " MiB, which exceeds the " +
-                         limit_hint("texture_mb"));
+    refuse(c, where,
+           "decoding this " + std::to_string(h->width) + "x" + std::to_string(h->height) +
+               " image would bring the scene's textures to " +
+               std::to_string((c.budget->texture_bytes + decoded) >> 20) + " MiB, which exceeds the " +
+               limit_hint("texture_mb"));
   }
   if (c.error) {
     if (err) *err = "image refused";
@@ -207,8 +213,10 @@ void check_uris(const std::string& path, const std::string& json_text) {
       const std::string where = std::string("/") + section + "/" + std::to_string(i) + "/uri";
       const std::string decoded = url_decoded(u);
       if (fs::path(decoded).is_absolute())
-        throw InputError(path, where, "absolute path " + quote(u, 120) + " refused: a URI must be relative to the glTF");
-      if (const auto why = confinement_error(folder / decoded)) throw InputError(path, where, "path " + quote(u, 120) + " " + *why);
+        throw InputError(path, where,
+                         "absolute path " + quote(u, 120) + " refused: a URI must be relative to the glTF");
+      if (const auto why = confinement_error(folder / decoded))
+        throw InputError(path, where, "path " + quote(u, 120) + " " + *why);
     }
   }
 }
@@ -222,7 +230,8 @@ void check_triangles(const tinygltf::Model& m, const std::string& path, GltfBudg
       if (prim.indices >= 0 && static_cast<size_t>(prim.indices) < m.accessors.size()) {
         count = static_cast<int64_t>(m.accessors[prim.indices].count);
       } else if (const auto pos = prim.attributes.find("POSITION");
-                 pos != prim.attributes.end() && pos->second >= 0 && static_cast<size_t>(pos->second) < m.accessors.size()) {
+                 pos != prim.attributes.end() && pos->second >= 0 &&
+                 static_cast<size_t>(pos->second) < m.accessors.size()) {
         count = static_cast<int64_t>(m.accessors[pos->second].count);
       }
       per_mesh[mi] += prim.mode == TINYGLTF_MODE_TRIANGLES || prim.mode < 0 ? count / 3 : count;
@@ -263,15 +272,18 @@ tinygltf::Model load_gltf_model(const std::string& path, GltfBudget* budget) {
   f.seekg(0, std::ios::end);
   const auto file_size = static_cast<uint64_t>(f.tellg());
   if (static_cast<int64_t>(file_size) > policy().limits.file_bytes)
-    throw InputError(path, "", "glTF file of " + std::to_string(file_size) + " bytes exceeds the " + limit_hint("file_mb"));
+    throw InputError(path, "",
+                     "glTF file of " + std::to_string(file_size) + " bytes exceeds the " + limit_hint("file_mb"));
   std::string json_text;
   if (binary) {
     // GLB header: magic, version, total length (little-endian u32; spec 4.4.2).
     if (got < 12) throw InputError(path, "", "truncated GLB: shorter than its 12-byte header");
-    if (le32(header + 4) != 2) throw InputError(path, "", "GLB version " + std::to_string(le32(header + 4)) + ", expected 2");
+    if (le32(header + 4) != 2)
+      throw InputError(path, "", "GLB version " + std::to_string(le32(header + 4)) + ", expected 2");
     if (le32(header + 8) > file_size)
-      throw InputError(path, "", "truncated GLB: header declares " + std::to_string(le32(header + 8)) +
-                                     " bytes, file has " + std::to_string(file_size));
+      throw InputError(path, "",
+                       "truncated GLB: header declares " + std::to_string(le32(header + 8)) + " bytes, file has " +
+                           std::to_string(file_size));
     // The JSON chunk (first chunk, spec 4.4.3.1), for the URI check.
     if (got == 20 && le32(header + 16) == 0x4E4F534Au && le32(header + 12) <= file_size - 20) {
       json_text.resize(le32(header + 12));
@@ -300,7 +312,8 @@ tinygltf::Model load_gltf_model(const std::string& path, GltfBudget* budget) {
   const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warning, path)
                          : loader.LoadASCIIFromFile(&model, &err, &warning, path);
   if (ctx.error) throw *ctx.error;
-  if (!ok || !err.empty()) throw InputError(path, "", "cannot load glTF: " + trimmed(err.empty() ? "unknown error" : err));
+  if (!ok || !err.empty())
+    throw InputError(path, "", "cannot load glTF: " + trimmed(err.empty() ? "unknown error" : err));
   if (!warning.empty()) throw InputError(path, "", "glTF loader warning: " + trimmed(warning));
   check_triangles(model, path, *budget);
   return model;

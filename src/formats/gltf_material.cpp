@@ -43,8 +43,9 @@ class MaterialReader {
     if (img.image.empty() || img.width <= 0 || img.height <= 0)
       throw InputError(path_, iw, "image '" + img.uri + "' has no decoded pixels (missing file or undecodable data)");
     if (img.component < 1 || img.component > 4 || (img.bits != 8 && img.bits != 16))
-      throw InputError(path_, iw, "unsupported pixel layout: " + std::to_string(img.component) + " channels, " +
-                                      std::to_string(img.bits) + " bits");
+      throw InputError(path_, iw,
+                       "unsupported pixel layout: " + std::to_string(img.component) + " channels, " +
+                           std::to_string(img.bits) + " bits");
     try {
       geo_.textures.push_back(render::texture_from_pixels(img.width, img.height, img.component, img.bits,
                                                           img.image.data(), img.image.size(), srgb));
@@ -62,11 +63,13 @@ class MaterialReader {
     render::Material out;
     out.name = m.name;
     const auto& pbr = m.pbrMetallicRoughness;
-    if (pbr.baseColorFactor.size() != 4) throw InputError(path_, w + "/pbrMetallicRoughness/baseColorFactor", "expected 4 numbers");
+    if (pbr.baseColorFactor.size() != 4)
+      throw InputError(path_, w + "/pbrMetallicRoughness/baseColorFactor", "expected 4 numbers");
     for (int c = 0; c < 4; ++c) {
       const double v = pbr.baseColorFactor[c];
       if (!finite(v) || v < 0.0 || v > 1.0)
-        throw InputError(path_, w + "/pbrMetallicRoughness/baseColorFactor/" + std::to_string(c), "expected a number in [0, 1]");
+        throw InputError(path_, w + "/pbrMetallicRoughness/baseColorFactor/" + std::to_string(c),
+                         "expected a number in [0, 1]");
       out.base_color_factor[c] = static_cast<float>(v);
     }
     const auto unit = [&](double v, const std::string& field) {
@@ -86,7 +89,8 @@ class MaterialReader {
     if (m.emissiveFactor.size() != 3) throw InputError(path_, w + "/emissiveFactor", "expected 3 numbers");
     for (int c = 0; c < 3; ++c) {
       const double v = m.emissiveFactor[c];
-      if (!finite(v) || v < 0.0) throw InputError(path_, w + "/emissiveFactor/" + std::to_string(c), "expected a number >= 0");
+      if (!finite(v) || v < 0.0)
+        throw InputError(path_, w + "/emissiveFactor/" + std::to_string(c), "expected a number >= 0");
       out.emissive_factor[c] = static_cast<float>(v);
     }
     out.emissive_texture = texture(m.emissiveTexture.index, true, w + "/emissiveTexture", m.emissiveTexture.texCoord);
@@ -124,7 +128,8 @@ class MaterialReader {
 
 void read_gltf_materials(const tinygltf::Model& model, const std::string& path, render::SceneGeometry& geometry) {
   MaterialReader reader(model, path, geometry);
-  for (size_t i = 0; i < model.materials.size(); ++i) geometry.materials.push_back(reader.material(static_cast<int>(i)));
+  for (size_t i = 0; i < model.materials.size(); ++i)
+    geometry.materials.push_back(reader.material(static_cast<int>(i)));
 }
 
 }  // namespace gt::formats

@@ -88,7 +88,8 @@ void read_skin_attributes(const tinygltf::Model& model, const tinygltf::Primitiv
                           const std::string& aw, render::Mesh& m) {
   const size_t n = m.positions.size();
   int sets = 0;
-  while (p.attributes.count("JOINTS_" + std::to_string(sets)) || p.attributes.count("WEIGHTS_" + std::to_string(sets))) ++sets;
+  while (p.attributes.count("JOINTS_" + std::to_string(sets)) || p.attributes.count("WEIGHTS_" + std::to_string(sets)))
+    ++sets;
   if (sets == 0) return;
   m.skin.per_vertex = 4 * sets;
   m.skin.joint.assign(n * m.skin.per_vertex, 0);
@@ -101,7 +102,8 @@ void read_skin_attributes(const tinygltf::Model& model, const tinygltf::Primitiv
     const ElementView v = view_accessor(model, path, ji->second, aw + jn);
     const std::string where = gltf_pointer("accessors", ji->second);
     if (v.components != 4) throw InputError(path, where + "/type", "expected VEC4 for " + aw + jn);
-    if (v.component_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && v.component_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT)
+    if (v.component_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+        v.component_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT)
       throw InputError(path, where + "/componentType", "expected UNSIGNED_BYTE or UNSIGNED_SHORT for " + aw + jn);
     if (v.count != n)
       throw InputError(path, aw + jn, std::to_string(v.count) + " elements but POSITION has " + std::to_string(n));
@@ -132,14 +134,15 @@ void read_skin_attributes(const tinygltf::Model& model, const tinygltf::Primitiv
 }
 
 void convert_mesh(const tinygltf::Model& model_, const std::string& path_, int mi, render::SceneGeometry& geo_,
-                std::vector<int>& primitives) {
+                  std::vector<int>& primitives) {
   const tinygltf::Mesh& mesh = model_.meshes[mi];
   for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
     const tinygltf::Primitive& p = mesh.primitives[pi];
     const std::string w = gltf_pointer("meshes", mi) + "/primitives/" + std::to_string(pi);
     const int mode = p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
     if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
-      gltf_warning(path_, w + "/mode", "mode " + std::to_string(mode) + " (points or lines) is not renderable; primitive skipped");
+      gltf_warning(path_, w + "/mode",
+                   "mode " + std::to_string(mode) + " (points or lines) is not renderable; primitive skipped");
       continue;
     }
     render::Mesh m;

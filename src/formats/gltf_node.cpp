@@ -63,8 +63,8 @@ Imath::M44d gltf_node_local_transform(const tinygltf::Model& model, int index, c
                      m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
                      m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
   if (!(std::fabs(det) > 1e-18))
-    throw InputError(path, w + (nd.matrix.empty() ? "/scale" : "/matrix"), "transform is not invertible (determinant " +
-                                                                              std::to_string(det) + ")");
+    throw InputError(path, w + (nd.matrix.empty() ? "/scale" : "/matrix"),
+                     "transform is not invertible (determinant " + std::to_string(det) + ")");
   return m;
 }
 

@@ -76,7 +76,8 @@ class SceneBuilder {
     for (size_t r = roots.size(); r-- > 0;) {
       const int node = roots[r];
       if (node < 0 || node >= static_cast<int>(model_.nodes.size()))
-        throw InputError(path_, roots_where + "/" + std::to_string(r), "node " + std::to_string(node) + " does not exist");
+        throw InputError(path_, roots_where + "/" + std::to_string(r),
+                         "node " + std::to_string(node) + " does not exist");
       stack.push_back({node, M44d(), -1, M44d()});
     }
     while (!stack.empty()) {
@@ -96,7 +97,8 @@ class SceneBuilder {
       }
       if (nd.mesh >= 0) {
         if (nd.mesh >= static_cast<int>(model_.meshes.size()))
-          throw InputError(path_, gltf_pointer("nodes", v.node) + "/mesh", "mesh " + std::to_string(nd.mesh) + " does not exist");
+          throw InputError(path_, gltf_pointer("nodes", v.node) + "/mesh",
+                           "mesh " + std::to_string(nd.mesh) + " does not exist");
       }
       if (nd.mesh >= 0 && nd.skin >= 0 && node_joint_) {
         add_skinned(v.node, nd);
@@ -133,7 +135,8 @@ class SceneBuilder {
       for (size_t k = 0; k < sk.joints.size(); ++k) {
         const int node = sk.joints[k];
         if (node < 0 || node >= static_cast<int>(model_.nodes.size()))
-          throw InputError(path_, w + "/joints/" + std::to_string(k), "node " + std::to_string(node) + " does not exist");
+          throw InputError(path_, w + "/joints/" + std::to_string(k),
+                           "node " + std::to_string(node) + " does not exist");
         out.joint_nodes.push_back(node);
       }
       out.inverse_bind.assign(sk.joints.size(), M44d());
@@ -141,8 +144,9 @@ class SceneBuilder {
         const std::vector<float> m =
             read_float_attribute(model_, path_, sk.inverseBindMatrices, w + "/inverseBindMatrices", 16, false);
         if (m.size() / 16 != sk.joints.size())
-          throw InputError(path_, w + "/inverseBindMatrices",
-                           std::to_string(m.size() / 16) + " matrices for " + std::to_string(sk.joints.size()) + " joints");
+          throw InputError(
+              path_, w + "/inverseBindMatrices",
+              std::to_string(m.size() / 16) + " matrices for " + std::to_string(sk.joints.size()) + " joints");
         for (size_t k = 0; k < sk.joints.size(); ++k) {
           // Column-major for column vectors, element [c*4 + r]: the row-vector matrix reads it in order.
           for (int i = 0; i < 16; ++i) out.inverse_bind[k][i / 4][i % 4] = m[16 * k + i];
@@ -162,13 +166,16 @@ class SceneBuilder {
     for (int rm : mesh_primitives_[nd.mesh]) {
       const render::Mesh& m = geo_.meshes[rm];
       if (m.skin.per_vertex == 0)
-        throw InputError(path_, gltf_pointer("meshes", nd.mesh), "mesh of skinned node " + std::to_string(node) +
-                                                                     " has no JOINTS_0/WEIGHTS_0");
+        throw InputError(path_, gltf_pointer("meshes", nd.mesh),
+                         "mesh of skinned node " + std::to_string(node) + " has no JOINTS_0/WEIGHTS_0");
       for (size_t k = 0; k < m.skin.joint.size(); ++k)
         if (m.skin.joint[k] >= joints)
-          throw InputError(path_, gltf_pointer("meshes", nd.mesh) + "/primitives (JOINTS_" + std::to_string((k % m.skin.per_vertex) / 4) + ")",
-                           "vertex " + std::to_string(k / m.skin.per_vertex) + " names joint " + std::to_string(m.skin.joint[k]) +
-                               " but skin " + std::to_string(nd.skin) + " has " + std::to_string(joints));
+          throw InputError(path_,
+                           gltf_pointer("meshes", nd.mesh) + "/primitives (JOINTS_" +
+                               std::to_string((k % m.skin.per_vertex) / 4) + ")",
+                           "vertex " + std::to_string(k / m.skin.per_vertex) + " names joint " +
+                               std::to_string(m.skin.joint[k]) + " but skin " + std::to_string(nd.skin) + " has " +
+                               std::to_string(joints));
       geo_.skinned.push_back({rm, nd.skin, nd.name});
     }
   }
@@ -182,15 +189,18 @@ class SceneBuilder {
   void add_camera(int node, int ci, const M44d& world) {
     const std::string w = gltf_pointer("cameras", ci);
     if (ci >= static_cast<int>(model_.cameras.size()))
-      throw InputError(path_, gltf_pointer("nodes", node) + "/camera", "camera " + std::to_string(ci) + " does not exist");
+      throw InputError(path_, gltf_pointer("nodes", node) + "/camera",
+                       "camera " + std::to_string(ci) + " does not exist");
     const tinygltf::Camera& c = model_.cameras[ci];
     if (c.type != "perspective") {
       gltf_warning(path_, w, "camera type '" + c.type + "' is not supported; ignored");
       return;
     }
     const auto& p = c.perspective;
-    if (!finite(p.yfov) || p.yfov <= 0.0 || p.yfov >= kPi) throw InputError(path_, w + "/perspective/yfov", "expected (0, pi) radians");
-    if (!finite(p.aspectRatio) || p.aspectRatio < 0.0) throw InputError(path_, w + "/perspective/aspectRatio", "expected > 0");
+    if (!finite(p.yfov) || p.yfov <= 0.0 || p.yfov >= kPi)
+      throw InputError(path_, w + "/perspective/yfov", "expected (0, pi) radians");
+    if (!finite(p.aspectRatio) || p.aspectRatio < 0.0)
+      throw InputError(path_, w + "/perspective/aspectRatio", "expected > 0");
     if (!finite(p.znear) || p.znear <= 0.0) throw InputError(path_, w + "/perspective/znear", "expected > 0");
     render::GltfCamera cam;
     cam.yfov_rad = static_cast<float>(p.yfov);
@@ -223,7 +233,8 @@ class SceneBuilder {
     if (!l.color.empty()) {
       if (l.color.size() != 3) throw InputError(path_, w + "/color", "expected 3 numbers");
       for (int c = 0; c < 3; ++c) {
-        if (!finite(l.color[c]) || l.color[c] < 0.0) throw InputError(path_, w + "/color/" + std::to_string(c), "expected >= 0");
+        if (!finite(l.color[c]) || l.color[c] < 0.0)
+          throw InputError(path_, w + "/color/" + std::to_string(c), "expected >= 0");
         out.color[c] = static_cast<float>(l.color[c]);
       }
     }
@@ -241,7 +252,8 @@ class SceneBuilder {
     Imath::V3d pos, dir;
     world.multVecMatrix(Imath::V3d(0, 0, 0), pos);
     world.multDirMatrix(Imath::V3d(0, 0, -1), dir);
-    if (dir.length() <= 0.0) throw InputError(path_, gltf_pointer("nodes", node), "light node transform collapses its direction");
+    if (dir.length() <= 0.0)
+      throw InputError(path_, gltf_pointer("nodes", node), "light node transform collapses its direction");
     dir.normalize();
     out.position = V3f(float(pos.x), float(pos.y), float(pos.z));
     out.direction = V3f(float(dir.x), float(dir.y), float(dir.z));

@@ -34,8 +34,9 @@ std::vector<int> joint_nodes_by_name(const tinygltf::Model& model, const std::st
     for (size_t i = 0; i < model.nodes.size(); ++i) {
       if (model.nodes[i].name != e.node_name) continue;
       if (found >= 0)
-        throw InputError(e.file, e.where, "node name '" + e.node_name + "' is carried by two nodes (" +
-                                              std::to_string(found) + " and " + std::to_string(i) + ") of " + path);
+        throw InputError(e.file, e.where,
+                         "node name '" + e.node_name + "' is carried by two nodes (" + std::to_string(found) + " and " +
+                             std::to_string(i) + ") of " + path);
       found = static_cast<int>(i);
     }
     if (found < 0) throw InputError(e.file, e.where, "no node named '" + e.node_name + "' in " + path);
@@ -52,8 +53,9 @@ std::vector<int> joint_nodes_by_name(const tinygltf::Model& model, const std::st
     const int j = node_joint[i];
     if (j < 0) continue;
     if (first[j] >= 0) {
-      const std::string what = "joint '" + std::string(kJointNames[j]) + "' appears twice: " +
-                               node_label(model, first[j]) + " and " + node_label(model, static_cast<int>(i));
+      const std::string what = "joint '" + std::string(kJointNames[j]) +
+                               "' appears twice: " + node_label(model, first[j]) + " and " +
+                               node_label(model, static_cast<int>(i));
       for (const JointMapEntry& e : map)
         if (e.joint == j) throw InputError(e.file, e.where, what + " of " + path);
       throw InputError(path, "/nodes/" + std::to_string(i), what);
@@ -72,9 +74,10 @@ HandSkeletonGltf skeleton_from_gltf(const tinygltf::Model& model, const std::str
     if (out.node_joint[i] >= 0) out.node[out.node_joint[i]] = static_cast<int>(i);
   for (int j = 0; j < kJointCount; ++j)
     if (out.node[j] < 0)
-      throw InputError(path, "/nodes", "missing joint node '" + std::string(kJointNames[j]) +
-                                           "' (a hand model names its 25 joint nodes as WebXR or OpenXR does, "
-                                           "or the scene's joint_map names them)");
+      throw InputError(path, "/nodes",
+                       "missing joint node '" + std::string(kJointNames[j]) +
+                           "' (a hand model names its 25 joint nodes as WebXR or OpenXR does, "
+                           "or the scene's joint_map names them)");
 
   HandSide name_side = HandSide::Unknown;
   for (int j = 0; j < kJointCount; ++j) {

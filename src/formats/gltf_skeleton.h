@@ -37,8 +37,8 @@ struct HandSkeletonGltf {
   // Rotation taking the skeleton's joint frame to the node's (row vectors: node world rotation =
   // node_from_joint * skeleton rest world rotation); identity when the file's frames are used.
   std::array<Imath::M44d, kJointCount> node_from_joint;
-  std::vector<int> node_joint;                      // glTF node -> WebXR joint, -1 for other nodes
-  bool file_frames = true;                          // the file's joint frames follow WebXR and are used
+  std::vector<int> node_joint;  // glTF node -> WebXR joint, -1 for other nodes
+  bool file_frames = true;      // the file's joint frames follow WebXR and are used
   HandSide side = HandSide::Right;
 };
 

@@ -21,9 +21,9 @@ struct Layout {
 OIIO::ROI measure(const std::string& text, int font_px, const std::string& font) {
   OIIO::ROI r = OIIO::ImageBufAlgo::text_size(text, font_px, font);
   if (!r.defined()) {
-    throw std::runtime_error("label burn-in: font \"" + font +
-                             "\" not found (install the Debian package fonts-dejavu-core or name another font): " +
-                             OIIO::geterror());
+    throw std::runtime_error(
+        "label burn-in: font \"" + font +
+        "\" not found (install the Debian package fonts-dejavu-core or name another font): " + OIIO::geterror());
   }
   return r;
 }
@@ -75,9 +75,9 @@ void burn_label(OIIO::ImageBuf& image, const std::string& text, const LabelStyle
   // White text (premultiplied white with alpha 1); render_text blends by glyph coverage, which is
   // the premultiplied "over" for every channel including alpha.
   const float white[4] = {1.0f, 1.0f, 1.0f, 1.0f};
-  const bool ok = OIIO::ImageBufAlgo::render_text(image, cx, l.baseline, text, l.font_px, style.font,
-                                                  OIIO::cspan<float>(white, nch), OIIO::ImageBufAlgo::TextAlignX::Center,
-                                                  OIIO::ImageBufAlgo::TextAlignY::Baseline, 0);
+  const bool ok = OIIO::ImageBufAlgo::render_text(
+      image, cx, l.baseline, text, l.font_px, style.font, OIIO::cspan<float>(white, nch),
+      OIIO::ImageBufAlgo::TextAlignX::Center, OIIO::ImageBufAlgo::TextAlignY::Baseline, 0);
   if (!ok) throw std::runtime_error("label burn-in: render_text failed: " + image.geterror());
 }
 

@@ -120,7 +120,8 @@ std::vector<LabelRow> LabelsSidecar::rows() const {
     std::stringstream ss;
     ss << in.rdbuf();
     nlohmann::json j = nlohmann::json::parse(ss.str(), nullptr, false);
-    if (j.is_discarded() || !j.is_object()) throw InputError(entry.path().string(), "", "label row is not a JSON object");
+    if (j.is_discarded() || !j.is_object())
+      throw InputError(entry.path().string(), "", "label row is not a JSON object");
     rows.push_back(from_json(j, entry.path()));
   }
   std::sort(rows.begin(), rows.end(), [](const LabelRow& a, const LabelRow& b) { return a.frame < b.frame; });

@@ -17,13 +17,11 @@ float srgb_oetf(float x) {
 
 void aces_fitted(float c[3]) {
   // sRGB => XYZ => D65_2_D60 => AP1 => RRT_SAT (row-major, applied as M * c)
-  static constexpr float kIn[3][3] = {{0.59719f, 0.35458f, 0.04823f},
-                                      {0.07600f, 0.90834f, 0.01566f},
-                                      {0.02840f, 0.13383f, 0.83777f}};
+  static constexpr float kIn[3][3] = {
+      {0.59719f, 0.35458f, 0.04823f}, {0.07600f, 0.90834f, 0.01566f}, {0.02840f, 0.13383f, 0.83777f}};
   // ODT_SAT => XYZ => D60_2_D65 => sRGB
-  static constexpr float kOut[3][3] = {{1.60475f, -0.53108f, -0.07367f},
-                                       {-0.10208f, 1.10813f, -0.00605f},
-                                       {-0.00327f, -0.07276f, 1.07602f}};
+  static constexpr float kOut[3][3] = {
+      {1.60475f, -0.53108f, -0.07367f}, {-0.10208f, 1.10813f, -0.00605f}, {-0.00327f, -0.07276f, 1.07602f}};
   float a[3];
   for (int i = 0; i < 3; ++i) a[i] = kIn[i][0] * c[0] + kIn[i][1] * c[1] + kIn[i][2] * c[2];
   for (float& v : a) {
@@ -51,8 +49,9 @@ uint8_t quantize8(float v) {
 
 uint8_t quantize8_dithered(float v, int x, int y, int channel) {
   const float c = std::clamp(std::isfinite(v) ? v : 0.0f, 0.0f, 1.0f);
-  const uint32_t h = render::hash_u32(static_cast<uint32_t>(x) * 0x9E3779B1U ^ render::hash_u32(static_cast<uint32_t>(y) * 0x85EBCA77U +
-                                                                              static_cast<uint32_t>(channel)));
+  const uint32_t h =
+      render::hash_u32(static_cast<uint32_t>(x) * 0x9E3779B1U ^
+                       render::hash_u32(static_cast<uint32_t>(y) * 0x85EBCA77U + static_cast<uint32_t>(channel)));
   // Two uniforms from one hash -> triangular distribution on (-1, 1) LSB.
   const float u1 = static_cast<float>(h & 0xFFFFu) / 65536.0f;
   const float u2 = static_cast<float>(h >> 16) / 65536.0f;

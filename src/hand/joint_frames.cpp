@@ -35,7 +35,8 @@ JointFrames derive_joint_frames(const std::array<Imath::V3d, kJointCount>& p, Ha
   const int index_mcp = flex_joint(1, 0), pinky_mcp = flex_joint(4, 0), middle_mcp = flex_joint(2, 0);
   const int thumb_mcp = flex_joint(0, 1);
   Imath::V3d n0 = (p[index_mcp] - p[kWrist]).cross(p[pinky_mcp] - p[kWrist]);
-  if (n0.length() < 1e-12) throw std::invalid_argument("the wrist and the index and pinky knuckles are collinear; no palm plane");
+  if (n0.length() < 1e-12)
+    throw std::invalid_argument("the wrist and the index and pinky knuckles are collinear; no palm plane");
   n0.normalize();
   const double size = (p[middle_mcp] - p[kWrist]).length();
   const double thumb = (p[thumb_mcp] - p[kWrist]).dot(n0);

@@ -25,8 +25,8 @@ inline constexpr double kThumbPhalanxPronationDeg = 55.0;
 
 struct JointFrames {
   std::array<Imath::M44d, kJointCount> rotation;  // row vectors: world direction = local * rotation
-  Imath::V3d dorsal{0, 1, 0};                      // unit palm normal, back of the hand
-  HandSide side = HandSide::Right;                 // from the geometry (or the hint when flat)
+  Imath::V3d dorsal{0, 1, 0};                     // unit palm normal, back of the hand
+  HandSide side = HandSide::Right;                // from the geometry (or the hint when flat)
 };
 
 // Throws std::invalid_argument naming a joint when a bone has zero length.

@@ -19,13 +19,31 @@ bool ends_with(const std::string& s, std::string_view suffix) {
 }
 
 // OpenXR-style names of the WebXR joints, in WebXR order (XR_EXT_hand_tracking without the palm).
-constexpr std::array<std::string_view, kJointCount> kOpenXrNames = {
-    "wrist",
-    "thumb_metacarpal", "thumb_proximal", "thumb_distal", "thumb_tip",
-    "index_metacarpal", "index_proximal", "index_intermediate", "index_distal", "index_tip",
-    "middle_metacarpal", "middle_proximal", "middle_intermediate", "middle_distal", "middle_tip",
-    "ring_metacarpal", "ring_proximal", "ring_intermediate", "ring_distal", "ring_tip",
-    "little_metacarpal", "little_proximal", "little_intermediate", "little_distal", "little_tip"};
+constexpr std::array<std::string_view, kJointCount> kOpenXrNames = {"wrist",
+                                                                    "thumb_metacarpal",
+                                                                    "thumb_proximal",
+                                                                    "thumb_distal",
+                                                                    "thumb_tip",
+                                                                    "index_metacarpal",
+                                                                    "index_proximal",
+                                                                    "index_intermediate",
+                                                                    "index_distal",
+                                                                    "index_tip",
+                                                                    "middle_metacarpal",
+                                                                    "middle_proximal",
+                                                                    "middle_intermediate",
+                                                                    "middle_distal",
+                                                                    "middle_tip",
+                                                                    "ring_metacarpal",
+                                                                    "ring_proximal",
+                                                                    "ring_intermediate",
+                                                                    "ring_distal",
+                                                                    "ring_tip",
+                                                                    "little_metacarpal",
+                                                                    "little_proximal",
+                                                                    "little_intermediate",
+                                                                    "little_distal",
+                                                                    "little_tip"};
 
 }  // namespace
 
@@ -33,9 +51,13 @@ HandSide side_suffix(std::string_view name, std::string* stem) {
   std::string s = lower(name);
   HandSide side = HandSide::Unknown;
   for (const auto& [suffix, sd] : {std::pair<std::string_view, HandSide>{"_left", HandSide::Left},
-                                   {"_right", HandSide::Right}, {".left", HandSide::Left},
-                                   {".right", HandSide::Right}, {"_l", HandSide::Left}, {"_r", HandSide::Right},
-                                   {".l", HandSide::Left}, {".r", HandSide::Right}}) {
+                                   {"_right", HandSide::Right},
+                                   {".left", HandSide::Left},
+                                   {".right", HandSide::Right},
+                                   {"_l", HandSide::Left},
+                                   {"_r", HandSide::Right},
+                                   {".l", HandSide::Left},
+                                   {".r", HandSide::Right}}) {
     if (ends_with(s, suffix)) {
       s.resize(s.size() - suffix.size());
       side = sd;

@@ -16,7 +16,7 @@ namespace gt {
 enum class HandSide { Unknown, Left, Right };
 
 struct JointName {
-  int joint = -1;          // WebXR joint index, or -1 for the OpenXR "palm" (not a skeleton joint)
+  int joint = -1;  // WebXR joint index, or -1 for the OpenXR "palm" (not a skeleton joint)
   bool palm = false;
   HandSide side = HandSide::Unknown;  // from a side suffix, if any
 };

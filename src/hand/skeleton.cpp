@@ -63,7 +63,8 @@ Skeleton::Skeleton(const std::array<JointRest, kJointCount>& rest) : rest_(rest)
       throw std::invalid_argument("joint '" + std::string(kJointNames[j]) + "' has an invalid rest rotation");
     rest_[j].rotation = q / qn;
     if (j != kWrist && t.length() < 1e-7)
-      throw std::invalid_argument("joint '" + std::string(kJointNames[j]) + "' has zero length (coincides with its parent '" +
+      throw std::invalid_argument("joint '" + std::string(kJointNames[j]) +
+                                  "' has zero length (coincides with its parent '" +
                                   std::string(kJointNames[joint_parent(j)]) + "')");
   }
   // A positive rotation about a joint's +Y turns its -Z axis toward its -X axis. Spread is positive

@@ -27,7 +27,8 @@ const RangeOfMotion kRanges[kFingerCount] = {
 };
 
 double read_angle(const json::Value& v, const std::string& gesture) {
-  if (!v.is_number()) v.fail("gesture '" + gesture + "': expected a number of degrees, got " + json::Value::describe(v.raw()));
+  if (!v.is_number())
+    v.fail("gesture '" + gesture + "': expected a number of degrees, got " + json::Value::describe(v.raw()));
   const double d = v.raw().get<double>();
   if (!std::isfinite(d)) v.fail("gesture '" + gesture + "': angle is not finite");
   return d;
@@ -97,7 +98,8 @@ GestureLibrary parse_gesture_library(const nlohmann::json& doc, const std::strin
     gesture.name = name->nonempty_string("a non-empty gesture name");
     if (!names.insert(gesture.name).second) name->fail("duplicate gesture name '" + gesture.name + "'");
     if (!fv || !fv->is_object())
-      throw InputError(file, g.pointer() + "/fingers", "gesture '" + gesture.name + "': expected an object of five fingers");
+      throw InputError(file, g.pointer() + "/fingers",
+                       "gesture '" + gesture.name + "': expected an object of five fingers");
     json::Object fingers(*fv);
     for (auto it = fv->raw().begin(); it != fv->raw().end(); ++it)
       if (!finger_index(it.key()))
@@ -109,7 +111,9 @@ GestureLibrary parse_gesture_library(const nlohmann::json& doc, const std::strin
       std::optional<json::Value> fj = fingers.find(fname);
       if (!fj && f == 4) fj = fingers.find("little");
       fingers.allow({"little"});
-      if (!fj) throw InputError(file, fingers.pointer() + "/" + fname, "gesture '" + gesture.name + "': missing finger '" + fname + "'");
+      if (!fj)
+        throw InputError(file, fingers.pointer() + "/" + fname,
+                         "gesture '" + gesture.name + "': missing finger '" + fname + "'");
       if (!fj->is_object()) fj->fail("gesture '" + gesture.name + "': expected an object");
       json::Object finger(*fj);
       const std::optional<json::Value> flex = finger.find("flex_deg"), spread = finger.find("spread_deg");
@@ -119,7 +123,9 @@ GestureLibrary parse_gesture_library(const nlohmann::json& doc, const std::strin
                          "gesture '" + gesture.name + "': expected an array of 3 flexion angles (" +
                              flex_joint_label(f, 0) + ", " + flex_joint_label(f, 1) + ", " + flex_joint_label(f, 2) +
                              ")");
-      if (!spread) throw InputError(file, finger.pointer() + "/spread_deg", "gesture '" + gesture.name + "': missing spread angle");
+      if (!spread)
+        throw InputError(file, finger.pointer() + "/spread_deg",
+                         "gesture '" + gesture.name + "': missing spread angle");
       const RangeOfMotion& rom = kRanges[f];
       const json::Array flex_list(*flex);
       for (int k = 0; k < 3; ++k) {

@@ -15,21 +15,21 @@
 
 namespace gt::motion {
 
-struct SequenceStep {       // arrive at `gesture`, then hold it
-  int gesture = 0;          // index into the library
-  int minor_frames = 24;    // s: minor frames of the transition into this gesture (ignored for the first)
-  int hold_frames = 0;      // frames the gesture is held after it arrives
+struct SequenceStep {     // arrive at `gesture`, then hold it
+  int gesture = 0;        // index into the library
+  int minor_frames = 24;  // s: minor frames of the transition into this gesture (ignored for the first)
+  int hold_frames = 0;    // frames the gesture is held after it arrives
   Timing timing = Timing::Linear;
 };
 
 // What a given frame shows.
 struct FrameState {
   int frame = 1;
-  int step = 0;             // index of the step being moved toward or held
-  int from_gesture = 0;     // library indices
+  int step = 0;          // index of the step being moved toward or held
+  int from_gesture = 0;  // library indices
   int to_gesture = 0;
-  int k = 0;                // minor frames completed in this transition, 1..s (s = the arrival frame)
-  int s = 0;                // 0 while holding
+  int k = 0;  // minor frames completed in this transition, 1..s (s = the arrival frame)
+  int s = 0;  // 0 while holding
   bool holding() const { return s == 0; }
 };
 

@@ -69,8 +69,8 @@ nlohmann::json area_light_json(const render::AreaLightDesc& a) {
           {"two_sided", a.two_sided}};
 }
 
-void add_area_light(tinygltf::Model& m, const render::AreaLightDesc& a, AreaLightExport how,
-                    std::vector<int>& roots, nlohmann::json& listed) {
+void add_area_light(tinygltf::Model& m, const render::AreaLightDesc& a, AreaLightExport how, std::vector<int>& roots,
+                    nlohmann::json& listed) {
   listed.push_back(area_light_json(a));
   tinygltf::Node n;
   n.name = a.name.empty() ? "area-light" : a.name;
@@ -80,7 +80,7 @@ void add_area_light(tinygltf::Model& m, const render::AreaLightDesc& a, AreaLigh
     const Imath::V3d pos(a.position), dir = Imath::V3d(a.look_at - a.position).normalized();
     place(n, pos, looking_along(dir, Imath::V3d(a.up)));
     attach_light(n, add_punctual_light(m, n.name, "spot", a.color, double(a.intensity) * a.size.x * a.size.y, 0.0, 0.0,
-                              kPi / 2));
+                                       kPi / 2));
     use_extension(m, "KHR_lights_punctual");
   } else {
     render::SceneGeometry g;
@@ -231,10 +231,12 @@ tinygltf::Model build_animation_gltf(const Scene& scene, const AnimationExportOp
   for (const auto& l : parts.lights.punctual) {
     tinygltf::Node n;
     n.name = l.name.empty() ? "light" : l.name;
-    const char* type = l.type == render::PunctualLight::Type::Point ? "point"
-                       : l.type == render::PunctualLight::Type::Spot ? "spot" : "directional";
+    const char* type = l.type == render::PunctualLight::Type::Point  ? "point"
+                       : l.type == render::PunctualLight::Type::Spot ? "spot"
+                                                                     : "directional";
     place(n, Imath::V3d(l.position), looking_along(Imath::V3d(l.direction), {0, 1, 0}));
-    attach_light(n, add_punctual_light(m, n.name, type, l.color, l.intensity, l.range, l.inner_cone_rad, l.outer_cone_rad));
+    attach_light(
+        n, add_punctual_light(m, n.name, type, l.color, l.intensity, l.range, l.inner_cone_rad, l.outer_cone_rad));
     add_node(m, n, roots);
   }
   if (!m.lights.empty()) use_extension(m, "KHR_lights_punctual");
@@ -323,24 +325,25 @@ tinygltf::Model build_animation_gltf(const Scene& scene, const AnimationExportOp
   tinygltf::Scene sc;
   sc.name = std::filesystem::path(scene.path).stem().string();
   sc.nodes = roots;
-  sc.extras = formats::to_gltf_value({{"gesturetrace",
-                         {{"fps", opt.fps},
-                          {"frame_start", 1},
-                          {"frame_end", frames},
-                          {"time_start", 1 / opt.fps},
-                          {"time_end", frames / opt.fps},
-                          {"resolution", {s.width, s.height}},
-                          {"spp", s.spp},
-                          {"max_depth", s.max_depth},
-                          {"environment", environment_json(env, env_given)},
-                          {"area_lights", area_list},
-                          {"area_lights_as", opt.area_lights == AreaLightExport::Spot ? "spot" : "emissive-quad"},
-                          {"joint_nodes", [&] {
-                             nlohmann::json jn = nlohmann::json::object();
-                             for (int j = 0; j < kJointCount; ++j)
-                               jn[std::string(kJointNames[j])] = h.node_offset + hand.node[j];
-                             return jn;
-                           }()}}}});
+  sc.extras =
+      formats::to_gltf_value({{"gesturetrace",
+                               {{"fps", opt.fps},
+                                {"frame_start", 1},
+                                {"frame_end", frames},
+                                {"time_start", 1 / opt.fps},
+                                {"time_end", frames / opt.fps},
+                                {"resolution", {s.width, s.height}},
+                                {"spp", s.spp},
+                                {"max_depth", s.max_depth},
+                                {"environment", environment_json(env, env_given)},
+                                {"area_lights", area_list},
+                                {"area_lights_as", opt.area_lights == AreaLightExport::Spot ? "spot" : "emissive-quad"},
+                                {"joint_nodes", [&] {
+                                   nlohmann::json jn = nlohmann::json::object();
+                                   for (int j = 0; j < kJointCount; ++j)
+                                     jn[std::string(kJointNames[j])] = h.node_offset + hand.node[j];
+                                   return jn;
+                                 }()}}}});
   m.scenes.push_back(sc);
   m.defaultScene = 0;
   if (m.buffers[0].data.empty()) m.buffers.clear();

@@ -33,7 +33,7 @@ inline constexpr NameTable<AreaLightExport, 2> kAreaLightExportNames{
     {{"quad", AreaLightExport::EmissiveQuad}, {"spot", AreaLightExport::Spot}}};
 
 struct AnimationExportOptions {
-  double fps = 24.0;                 // key times are frame / fps (frame 1 at 1/fps)
+  double fps = 24.0;  // key times are frame / fps (frame 1 at 1/fps)
   AreaLightExport area_lights = AreaLightExport::EmissiveQuad;
   std::optional<int> width, height;  // the camera's aspect ratio (default: the scene's resolution)
 };
@@ -41,10 +41,10 @@ struct AnimationExportOptions {
 // One gesture event on the time line (animation.extras.markers).
 struct GestureMarker {
   int frame = 1;
-  double time = 0.0;                 // frame / fps
+  double time = 0.0;  // frame / fps
   std::string gesture;
-  std::string event;                 // "arrive": first frame showing the gesture exactly;
-                                     // "depart": last frame still showing it before the next transition
+  std::string event;  // "arrive": first frame showing the gesture exactly;
+                      // "depart": last frame still showing it before the next transition
 };
 
 // Markers of a sequence in frame order: one "arrive" per step (the first gesture arrives at frame 1) and
@@ -70,10 +70,10 @@ class JointNodeRotations {
   std::array<bool, kJointCount> translate_{};
   std::array<Imath::M44d, kJointCount> parent_inverse_{};  // inverse world transform of the node's parent
   const formats::HandSkeletonGltf* hand_ = nullptr;
-  std::array<int, kJointCount> parent_joint_{};     // nearest joint ancestor of the node's parent, -1 none
+  std::array<int, kJointCount> parent_joint_{};  // nearest joint ancestor of the node's parent, -1 none
   std::array<bool, kJointCount> parent_is_joint_{};
   std::array<Imath::M44d, kJointCount> parent_static_{};  // rotation of the parent node relative to
-                                                           // parent_joint_'s frame, or to world if none
+                                                          // parent_joint_'s frame, or to world if none
 };
 
 // Builds the animated glTF: hand (first, so its node/mesh/material indices are those of the hand file),

@@ -23,7 +23,8 @@ std::string default_library() {
   if (std::filesystem::exists(rel, ec)) return rel;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (!ec) {
-    for (const auto& cand : {exe.parent_path().parent_path() / rel, exe.parent_path().parent_path().parent_path() / rel})
+    for (const auto& cand :
+         {exe.parent_path().parent_path() / rel, exe.parent_path().parent_path().parent_path() / rel})
       if (std::filesystem::exists(cand, ec)) return cand.string();
   }
   return rel;
@@ -45,11 +46,16 @@ void write_errors(std::ostream& out, const decode::DecodeEvent& e) {
 
 const char* cause_name(decode::CompletionCause c) {
   switch (c) {
-    case decode::CompletionCause::Stop: return "stop";
-    case decode::CompletionCause::Reversal: return "reversal";
-    case decode::CompletionCause::SpeedChange: return "speed-change";
-    case decode::CompletionCause::Start: return "start";
-    default: return "";
+    case decode::CompletionCause::Stop:
+      return "stop";
+    case decode::CompletionCause::Reversal:
+      return "reversal";
+    case decode::CompletionCause::SpeedChange:
+      return "speed-change";
+    case decode::CompletionCause::Start:
+      return "start";
+    default:
+      return "";
   }
 }
 

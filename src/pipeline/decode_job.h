@@ -13,13 +13,13 @@ namespace gt::pipeline {
 
 struct DecodeRequest {
   std::string input;
-  std::string library;      // "" = the shipped models/decoding.json (found from the working directory or the binary)
-  std::string output;       // "" = standard output
-  double aspect = 1.0;      // image width / height for normalised image landmarks (x and z are scaled by it)
+  std::string library;  // "" = the shipped models/decoding.json (found from the working directory or the binary)
+  std::string output;   // "" = standard output
+  double aspect = 1.0;  // image width / height for normalised image landmarks (x and z are scaled by it)
   bool static_rows = false;
   decode::DetectorSettings detector;
-  double min_margin = -1;   // weaker answers become unknown
-  std::string up;           // "" = -y for wide (image) rows, +y for the long motion CSV (world)
+  double min_margin = -1;  // weaker answers become unknown
+  std::string up;          // "" = -y for wide (image) rows, +y for the long motion CSV (world)
 };
 
 // Throws InputError for an unreadable library or landmark file, a malformed row (naming its line) or an

@@ -14,11 +14,11 @@
 namespace gt::pipeline {
 
 struct DenoiseRequest {
-  std::string folder;         // the rendered EXR frames
-  std::string output_folder;  // "" = folder/denoised
-  int temporal = 0;           // filter over frames f-N .. f+N (clamped to the sequence); needs every frame
-  int first = 0, last = 0;    // only write frames first..last (0 = all; neighbours are still read)
-  bool skip_existing = false; // keep frames whose EXR and PNG both exist
+  std::string folder;          // the rendered EXR frames
+  std::string output_folder;   // "" = folder/denoised
+  int temporal = 0;            // filter over frames f-N .. f+N (clamped to the sequence); needs every frame
+  int first = 0, last = 0;     // only write frames first..last (0 = all; neighbours are still read)
+  bool skip_existing = false;  // keep frames whose EXR and PNG both exist
   int threads = 0;
   bool reproducible = false;  // no wall-clock metadata
   bool png = true;            // also write PNG frames

@@ -36,7 +36,8 @@ render::FrameBuffers warped(const render::FrameBuffers& src, const render::Frame
       const size_t p = static_cast<size_t>(y) * w + x;
       const float* mv = &centre.motion[4 * p + (distance < 0 ? 0 : 2)];
       const float k = static_cast<float>(std::abs(distance));
-      const int qx = static_cast<int>(std::floor(x + 0.5f + k * mv[0])), qy = static_cast<int>(std::floor(y + 0.5f + k * mv[1]));
+      const int qx = static_cast<int>(std::floor(x + 0.5f + k * mv[0])),
+                qy = static_cast<int>(std::floor(y + 0.5f + k * mv[1]));
       if (qx < 0 || qy < 0 || qx >= w || qy >= h) {
         out.bone_id[p] = 0xFFFFFFFFu;
         continue;

@@ -11,8 +11,8 @@
 namespace gt::pipeline {
 
 struct FrameLabel {
-  std::string label;         // "" when the scene has no decoding library
-  bool snapshot = false;     // the decoder took a snapshot (completion detected) at this frame
+  std::string label;      // "" when the scene has no decoding library
+  bool snapshot = false;  // the decoder took a snapshot (completion detected) at this frame
   int fingers_matched = 0;
 };
 

@@ -30,7 +30,8 @@ render::SceneGeometry scene_geometry(const Scene& scene) {
       inst.deforms = true;
       const render::Mesh& mesh = geo.meshes[s.mesh];
       inst.vertex_joint.resize(mesh.positions.size());
-      for (size_t v = 0; v < mesh.positions.size(); ++v) inst.vertex_joint[v] = bindings[s.skin].follow[mesh.skin.dominant(v)];
+      for (size_t v = 0; v < mesh.positions.size(); ++v)
+        inst.vertex_joint[v] = bindings[s.skin].follow[mesh.skin.dominant(v)];
       geo.instances.push_back(std::move(inst));
     }
   }

@@ -11,7 +11,6 @@ namespace gt::pipeline {
 // Parses spec against the sequence's frames first..last (inclusive). Throws InputError("", where, ...)
 // naming the offending item for: empty spec or item, non-numbers, negative numbers, reversed ranges
 // (20-10), zero or missing steps, and frames outside first..last. Returns sorted unique frames.
-std::vector<int> parse_frame_spec(const std::string& spec, int first, int last,
-                                  const std::string& where = "--frames");
+std::vector<int> parse_frame_spec(const std::string& spec, int first, int last, const std::string& where = "--frames");
 
 }  // namespace gt::pipeline

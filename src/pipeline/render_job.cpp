@@ -68,7 +68,8 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
               std::to_string(settings.width) + "x" + std::to_string(settings.height) + " pixels at " +
                   std::to_string(settings.spp) + " spp");
   const bool denoise = request.denoise || scene.output.denoise;
-  const std::vector<int> frames = parse_frame_spec(request.frames.empty() ? "1-" + std::to_string(n) : request.frames, 1, n);
+  const std::vector<int> frames =
+      parse_frame_spec(request.frames.empty() ? "1-" + std::to_string(n) : request.frames, 1, n);
 
   const std::string folder = request.output_folder.empty() ? scene.output.folder : request.output_folder;
   if (folder.empty())
@@ -91,8 +92,10 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
   observer.start(outcome.frames_requested);
   std::vector<int> todo;
   for (int f : frames) {
-    if (request.skip_existing && writer.exists(f)) observer.frame_skipped(f);
-    else todo.push_back(f);
+    if (request.skip_existing && writer.exists(f))
+      observer.frame_skipped(f);
+    else
+      todo.push_back(f);
   }
   if (todo.empty()) {
     // Nothing to render, but a run killed before its last merge left labels.csv/json behind the rows.
@@ -145,7 +148,8 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
         still.shutter = 0;
         const auto at = [&](int g) {
           std::vector<Imath::M44d> one;
-          for (const auto& steps : instance_transforms(scene, geometry, still, std::clamp(g, 1, n))) one.push_back(steps[0]);
+          for (const auto& steps : instance_transforms(scene, geometry, still, std::clamp(g, 1, n)))
+            one.push_back(steps[0]);
           return one;
         };
         renderer.set_neighbour_transforms(at(f - 1), at(f), at(f + 1));
@@ -164,8 +168,8 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
       meta.world_to_ndc = w2ndc;
       meta.spp = settings.spp;
       meta.adaptive_threshold = settings.adaptive_threshold;
-      meta.mean_spp = static_cast<double>(renderer.last_sample_count()) /
-                      (static_cast<double>(settings.width) * settings.height);
+      meta.mean_spp =
+          static_cast<double>(renderer.last_sample_count()) / (static_cast<double>(settings.width) * settings.height);
       meta.seed = settings.seed;
       meta.denoised = denoise;
       meta.render_seconds = std::chrono::duration<double>(Clock::now() - t0).count();

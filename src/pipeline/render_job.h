@@ -41,10 +41,10 @@ struct RenderRequest {
 class RenderObserver {
  public:
   virtual ~RenderObserver() = default;
-  virtual void start(int /*frames*/) {}                         // frames this run handles (rendered + kept)
-  virtual void frame_skipped(int /*frame*/) {}                  // --skip-existing kept it
+  virtual void start(int /*frames*/) {}                          // frames this run handles (rendered + kept)
+  virtual void frame_skipped(int /*frame*/) {}                   // --skip-existing kept it
   virtual void frame_done(int /*frame*/, double /*seconds*/) {}  // rendered and written
-  virtual void message(const std::string& /*line*/) {}          // a frame or the sidecar failed
+  virtual void message(const std::string& /*line*/) {}           // a frame or the sidecar failed
 };
 
 struct RenderOutcome {

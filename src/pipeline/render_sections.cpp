@@ -64,7 +64,8 @@ void parse_camera(const Value& v, render::CameraDesc& c) {
   if (focus) c.focus_m = focus->number(Range::open_closed(0, 1e6));
   if (c.gltf_camera.empty()) {
     const Imath::V3d fwd = c.look_at - c.position;
-    if (!(fwd.length() > 1e-9)) throw InputError(v.file(), v.pointer() + "/look_at", "expected look_at different from position");
+    if (!(fwd.length() > 1e-9))
+      throw InputError(v.file(), v.pointer() + "/look_at", "expected look_at different from position");
     if (fwd.normalized().cross(c.up.normalized()).length() < 1e-6)
       throw InputError(v.file(), v.pointer() + "/up", "expected an up vector not parallel to the view direction");
   }
@@ -168,7 +169,8 @@ void parse_punctual_light(Object& j, LightType type, const std::string& type_nam
   if (type == LightType::Spot) {
     const double o = outer ? outer->number(Range::open_closed(0, 90)) : 45.0;
     const double in = inner ? inner->number(Range::closed(0, 90)) : 0.0;
-    if (in >= o) throw InputError(j.file(), j.pointer() + "/inner_cone_deg", "expected inner_cone_deg < outer_cone_deg");
+    if (in >= o)
+      throw InputError(j.file(), j.pointer() + "/inner_cone_deg", "expected inner_cone_deg < outer_cone_deg");
     l.inner_cone_rad = static_cast<float>(in * kDegToRad);
     l.outer_cone_rad = static_cast<float>(o * kDegToRad);
   }
@@ -178,8 +180,7 @@ void parse_punctual_light(Object& j, LightType type, const std::string& type_nam
 void parse_light(const Value& v, render::RenderParts& parts, bool& dome_seen) {
   Object j(v);
   const std::string index = v.pointer().substr(v.pointer().rfind('/') + 1);
-  const LightType type =
-      j.at("type", "\"type\": point, spot, directional, area or dome").choice(kLightTypeNames);
+  const LightType type = j.at("type", "\"type\": point, spot, directional, area or dome").choice(kLightTypeNames);
   const std::string type_name(name_of(kLightTypeNames, type));
   if (type == LightType::Dome) {
     if (dome_seen) v.fail("only one dome light is allowed");
@@ -219,15 +220,18 @@ void parse_render(const Value& v, render::RenderSettings& s, render::LightRig& r
   if (filter) s.filter = filter->choice(render::kPixelFilterNames);
   if (radius) s.filter_radius_px = static_cast<float>(radius->number(Range::closed(0.5, 4)));
   if (clamp) {
-    if (clamp->is_null() || (clamp->is_bool() && !clamp->boolean())) s.clamp = 0;
-    else if (clamp->is_bool()) clamp->fail("expected false, null or a positive radiance limit");
-    else s.clamp = static_cast<float>(clamp->number(Range::closed(0, 1e12)));
+    if (clamp->is_null() || (clamp->is_bool() && !clamp->boolean()))
+      s.clamp = 0;
+    else if (clamp->is_bool())
+      clamp->fail("expected false, null or a positive radiance limit");
+    else
+      s.clamp = static_cast<float>(clamp->number(Range::closed(0, 1e12)));
   }
   if (transparent) s.transparent = transparent->boolean();
   if (lights) s.sample_all_lights = lights->choice(render::kLightSamplingNames);
   if (material)
-    s.material_override = material->is_null() ? render::MaterialOverride::kNone
-                                              : material->choice(render::kMaterialOverrideNames);
+    s.material_override =
+        material->is_null() ? render::MaterialOverride::kNone : material->choice(render::kMaterialOverrideNames);
   if (adaptive) {
     // "adaptive": false | null | {"threshold": 0.004, "min_spp": 32}
     if (adaptive->is_null() || (adaptive->is_bool() && !adaptive->boolean())) {

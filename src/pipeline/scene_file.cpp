@@ -165,7 +165,8 @@ std::unique_ptr<Scene> load_scene(const std::string& path) {
   }
   scene->hand = formats::skeleton_from_gltf(scene->hand_model, scene->hand_path, scene->joint_map);
   // Geometry too, so a bad mesh or skin fails here, before any output exists.
-  scene->hand_geometry = formats::load_gltf_geometry(scene->hand_model, scene->hand_path, Imath::M44d(), &scene->hand.node_joint);
+  scene->hand_geometry =
+      formats::load_gltf_geometry(scene->hand_model, scene->hand_path, Imath::M44d(), &scene->hand.node_joint);
   if (scene->hand_parts == HandParts::Skin && scene->hand_geometry.skinned.empty())
     throw InputError(path, "/hand_parts", "\"skin\", but " + scene->hand_path + " has no skinned mesh");
   bind_skins(scene->hand_model, scene->hand_path, scene->hand, scene->hand_geometry);  // skins follow hand joints

@@ -28,17 +28,17 @@
 namespace gt::pipeline {
 
 struct OutputSettings {
-  std::string folder;                 // absolute or relative to the working directory
-  std::string name = "frame.####";    // #### = zero-padded frame number
+  std::string folder;               // absolute or relative to the working directory
+  std::string name = "frame.####";  // #### = zero-padded frame number
   formats::ImageFormat format = formats::ImageFormat::kExr;
-  int png_bits = 8;                   // 8 | 16
+  int png_bits = 8;                                             // 8 | 16
   formats::ViewTransform view = formats::ViewTransform::kSrgb;  // PNG view transform
-  double exposure = 0.0;              // stops, PNG only
+  double exposure = 0.0;                                        // stops, PNG only
   formats::ExrCompression compression = formats::ExrCompression::kZip;
-  bool noise_aovs = false;            // EXR: also write variance.RGB and samples.count
-  bool burn_labels = true;            // decoded label drawn below the hand in PNG frames
-  bool denoise = false;               // denoise every frame from its own half buffers (docs/denoising.md)
-  bool denoise_features = false;      // EXR: write the denoiser's half-buffer layers (implied by denoise)
+  bool noise_aovs = false;        // EXR: also write variance.RGB and samples.count
+  bool burn_labels = true;        // decoded label drawn below the hand in PNG frames
+  bool denoise = false;           // denoise every frame from its own half buffers (docs/denoising.md)
+  bool denoise_features = false;  // EXR: write the denoiser's half-buffer layers (implied by denoise)
 };
 
 // What of the hand file renders: its skinned meshes, its rigid (bone) meshes, or both (bones inside a
@@ -48,26 +48,26 @@ inline constexpr NameTable<HandParts, 3> kHandPartsNames{
     {{"both", HandParts::Both}, {"skin", HandParts::Skin}, {"bones", HandParts::Bones}}};
 
 struct Prop {
-  std::string path;                   // glTF, resolved against the scene folder
-  Imath::M44d transform;              // placement in world (row vectors)
-  tinygltf::Model model;              // read once
+  std::string path;       // glTF, resolved against the scene folder
+  Imath::M44d transform;  // placement in world (row vectors)
+  tinygltf::Model model;  // read once
 };
 
 struct Scene {
-  std::string path;                   // the scene file
+  std::string path;  // the scene file
   std::string hand_path, gestures_path, decoding_path;
-  tinygltf::Model hand_model;         // the hand glTF, read once (images decoded once)
+  tinygltf::Model hand_model;  // the hand glTF, read once (images decoded once)
   formats::HandSkeletonGltf hand;
   render::SceneGeometry hand_geometry;  // the hand file's meshes, skins, materials (read once, checked at load)
-  std::vector<formats::JointMapEntry> joint_map;  // scene "joint_map": node name -> WebXR joint
+  std::vector<formats::JointMapEntry> joint_map;                     // scene "joint_map": node name -> WebXR joint
   render::SkinningMethod skinning = render::SkinningMethod::Linear;  // scene "skinning"
   HandParts hand_parts = HandParts::Both;  // scene "hand_parts": which of the hand file's meshes render
   motion::GestureLibrary library;
-  motion::Sequence sequence;          // refers to `library`: Scene is not copyable or movable
+  motion::Sequence sequence;                        // refers to `library`: Scene is not copyable or movable
   std::optional<decode::DecodingLibrary> decoding;  // absent when the scene names none
   std::vector<Prop> props;
   OutputSettings output;
-  render::RenderParts render;         // camera, lights, environment, render settings
+  render::RenderParts render;  // camera, lights, environment, render settings
 
   Scene() = default;
   Scene(const Scene&) = delete;

@@ -52,7 +52,8 @@ std::vector<SkinBinding> bind_skins(const tinygltf::Model& model, const std::str
 
 std::vector<Imath::M44d> skin_matrices(const SkinBinding& b, const BonePose& pose) {
   std::vector<Imath::M44d> m(b.follow.size());
-  for (size_t k = 0; k < m.size(); ++k) m[k] = b.follow[k] >= 0 ? b.to_skeleton[k] * pose.world[b.follow[k]] : b.to_skeleton[k];
+  for (size_t k = 0; k < m.size(); ++k)
+    m[k] = b.follow[k] >= 0 ? b.to_skeleton[k] * pose.world[b.follow[k]] : b.to_skeleton[k];
   return m;
 }
 
@@ -61,8 +62,8 @@ void pose_skinned_instance(const render::SceneGeometry& geo, const std::vector<S
                            std::vector<Imath::V3f>& normals) {
   const render::SkinnedInstance& s = geo.skinned[i];
   const render::Mesh& mesh = geo.meshes[s.mesh];
-  render::skin_vertices(mesh.skin, skin_matrices(bindings[s.skin], pose), method, mesh.positions, mesh.normals, positions,
-                        normals);
+  render::skin_vertices(mesh.skin, skin_matrices(bindings[s.skin], pose), method, mesh.positions, mesh.normals,
+                        positions, normals);
 }
 
 }  // namespace gt::pipeline

@@ -53,7 +53,7 @@ class SkinnedHand {
   bool empty() const { return instances_.empty(); }
 
   struct Deformed {
-    int instance = -1;                                 // index in geometry.instances
+    int instance = -1;                                        // index in geometry.instances
     std::vector<std::vector<Imath::V3f>> positions, normals;  // per motion step (one if it holds still)
   };
   std::vector<Deformed> pose(const Scene& scene, const render::RenderSettings& settings, int frame) const;

@@ -252,7 +252,8 @@ V3f Bsdf::eval_local(const V3f& l, float* pdf_out) const {
     h /= hl;
     d = ggx::D(h, alpha_);
     if (d > 0.0f)
-      result += schlick(f0_, f90w_, o.dot(h)) * (d * (1.0f / (1.0f + lambda_o_ + ggx::lambda(l, alpha_))) / (4.0f * o.z));
+      result +=
+          schlick(f0_, f90w_, o.dot(h)) * (d * (1.0f / (1.0f + lambda_o_ + ggx::lambda(l, alpha_))) / (4.0f * o.z));
   }
   if (pdf_out) {
     // pdf_local() with the half vector's D reused: G1(wo) D(m) / (4 wo.z) for the specular lobe.
@@ -310,8 +311,10 @@ bool Bsdf::sample(float u_lobe, const Imath::V2f& u, BsdfSample& out) const {
 bool Bsdf::sample(const Imath::V2f& u, BsdfSample& out) const {
   constexpr float kBelowOne = 0.99999994f;
   float x;
-  if (u.x < spec_weight_) x = u.x / spec_weight_;
-  else x = spec_weight_ < 1.0f ? (u.x - spec_weight_) / (1.0f - spec_weight_) : 0.0f;
+  if (u.x < spec_weight_)
+    x = u.x / spec_weight_;
+  else
+    x = spec_weight_ < 1.0f ? (u.x - spec_weight_) / (1.0f - spec_weight_) : 0.0f;
   return sample(u.x, Imath::V2f(std::clamp(x, 0.0f, kBelowOne), u.y), out);
 }
 

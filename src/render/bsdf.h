@@ -53,10 +53,10 @@ class Bsdf {
   float dielectric_f0_ = 0.04f, dielectric_f90w_ = 0.96f;  // the dielectric layer's terms (specular-scaled)
   Imath::V3f ms_color_{0, 0, 0};
   Imath::V3f diffuse_color_{0, 0, 0};
-  float e_o_ = 1.0f, e_avg_ = 1.0f;        // single-scatter GGX albedo (F = 1) at wo, cosine average
-  float ed_o_ = 0.0f, ed_avg_ = 0.0f;      // dielectric specular albedo seen by the diffuse layer
-  float table_r_ = 0.0f;                   // sqrt(alpha): the tables' roughness coordinate
-  float lambda_o_ = 0.0f;                  // Smith Lambda(wo), shared by G2 and the VNDF pdf
+  float e_o_ = 1.0f, e_avg_ = 1.0f;    // single-scatter GGX albedo (F = 1) at wo, cosine average
+  float ed_o_ = 0.0f, ed_avg_ = 0.0f;  // dielectric specular albedo seen by the diffuse layer
+  float table_r_ = 0.0f;               // sqrt(alpha): the tables' roughness coordinate
+  float lambda_o_ = 0.0f;              // Smith Lambda(wo), shared by G2 and the VNDF pdf
   bool ms_ = true;
 
   float spec_albedo_dielectric(float ea, float eb) const;  // from Ea, Eb looked up at one mu

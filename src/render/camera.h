@@ -18,10 +18,10 @@ struct CameraDesc {
   Imath::V3d position{0, 0.12, 0.45};
   Imath::V3d look_at{0, 0.09, 0};
   Imath::V3d up{0, 1, 0};
-  double fov_deg = 35.0;      // vertical
-  double f_stop = 0.0;        // 0 = pinhole
-  double focus_m = 0.0;       // focus distance; 0 = distance from position to look_at
-  std::string gltf_camera;    // non-empty: use the glTF camera of that name (position/look_at/up/fov ignored)
+  double fov_deg = 35.0;    // vertical
+  double f_stop = 0.0;      // 0 = pinhole
+  double focus_m = 0.0;     // focus distance; 0 = distance from position to look_at
+  std::string gltf_camera;  // non-empty: use the glTF camera of that name (position/look_at/up/fov ignored)
 };
 
 class Camera {
@@ -49,8 +49,8 @@ class Camera {
   Imath::M44d world_to_ndc() const;
 
  private:
-  void init(const Imath::V3d& pos, const Imath::V3d& fwd, const Imath::V3d& up, double fov_rad, int width,
-            int height, double f_stop, double focus_m);
+  void init(const Imath::V3d& pos, const Imath::V3d& fwd, const Imath::V3d& up, double fov_rad, int width, int height,
+            double f_stop, double focus_m);
   Imath::V3f position_{0, 0, 0}, forward_{0, 0, -1}, right_{1, 0, 0}, up_{0, 1, 0};
   float tan_half_y_ = 0.3f, aspect_ = 1.0f;
   float inv_width_ = 1.0f, inv_height_ = 1.0f;

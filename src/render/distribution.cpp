@@ -52,8 +52,8 @@ Distribution2D::Distribution2D(const std::vector<float>& values, int nu, int nv)
   rows_.reserve(nv);
   std::vector<float> marg(nv);
   for (int v = 0; v < nv; ++v) {
-    rows_.emplace_back(std::vector<float>(values.begin() + static_cast<long>(v) * nu,
-                                          values.begin() + static_cast<long>(v + 1) * nu));
+    rows_.emplace_back(
+        std::vector<float>(values.begin() + static_cast<long>(v) * nu, values.begin() + static_cast<long>(v + 1) * nu));
     // Rows that were all zero became uniform inside Distribution1D; their marginal weight stays zero.
     double s = 0;
     for (int u = 0; u < nu; ++u) {

@@ -15,7 +15,7 @@ class Distribution1D {
   explicit Distribution1D(const std::vector<float>& weights);
 
   int size() const { return static_cast<int>(func_.size()); }
-  float total() const { return total_; }            // sum of weights * (1/size) (the integral over [0,1))
+  float total() const { return total_; }  // sum of weights * (1/size) (the integral over [0,1))
   float weight_sum() const { return total_ * static_cast<float>(func_.size()); }
   // Discrete: index with probability weight / sum; remapped is u rescaled within the bin.
   struct Discrete {
@@ -36,7 +36,7 @@ class Distribution1D {
 
  private:
   std::vector<float> func_;
-  std::vector<float> cdf_;   // size + 1
+  std::vector<float> cdf_;  // size + 1
   float total_ = 0.0f;
 };
 

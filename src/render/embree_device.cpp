@@ -14,8 +14,7 @@ std::mutex g_error_mutex;
 EmbreeDevice::EmbreeDevice(const std::string& config) {
   device_ = rtcNewDevice(config.empty() ? nullptr : config.c_str());
   if (!device_) {
-    throw std::runtime_error("Embree: cannot create device (error " + std::to_string(rtcGetDeviceError(nullptr)) +
-                             ")");
+    throw std::runtime_error("Embree: cannot create device (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")");
   }
   rtcSetDeviceErrorFunction(device_, &EmbreeDevice::on_error, this);
 }

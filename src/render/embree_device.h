@@ -36,13 +36,20 @@ class EmbreeScene {
   ~EmbreeScene() { reset(); }
   EmbreeScene(EmbreeScene&& o) noexcept : scene_(o.scene_) { o.scene_ = nullptr; }
   EmbreeScene& operator=(EmbreeScene&& o) noexcept {
-    if (this != &o) { reset(); scene_ = o.scene_; o.scene_ = nullptr; }
+    if (this != &o) {
+      reset();
+      scene_ = o.scene_;
+      o.scene_ = nullptr;
+    }
     return *this;
   }
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
   RTCScene get() const { return scene_; }
-  void reset() { if (scene_) rtcReleaseScene(scene_); scene_ = nullptr; }
+  void reset() {
+    if (scene_) rtcReleaseScene(scene_);
+    scene_ = nullptr;
+  }
 
  private:
   RTCScene scene_ = nullptr;
@@ -55,13 +62,20 @@ class EmbreeGeometry {
   ~EmbreeGeometry() { reset(); }
   EmbreeGeometry(EmbreeGeometry&& o) noexcept : geom_(o.geom_) { o.geom_ = nullptr; }
   EmbreeGeometry& operator=(EmbreeGeometry&& o) noexcept {
-    if (this != &o) { reset(); geom_ = o.geom_; o.geom_ = nullptr; }
+    if (this != &o) {
+      reset();
+      geom_ = o.geom_;
+      o.geom_ = nullptr;
+    }
     return *this;
   }
   EmbreeGeometry(const EmbreeGeometry&) = delete;
   EmbreeGeometry& operator=(const EmbreeGeometry&) = delete;
   RTCGeometry get() const { return geom_; }
-  void reset() { if (geom_) rtcReleaseGeometry(geom_); geom_ = nullptr; }
+  void reset() {
+    if (geom_) rtcReleaseGeometry(geom_);
+    geom_ = nullptr;
+  }
 
  private:
   RTCGeometry geom_ = nullptr;

@@ -76,8 +76,7 @@ TracingScene::TracingScene(const EmbreeDevice& device, const SceneGeometry& geom
     if (mesh.indices.size() % 3 != 0)
       throw std::invalid_argument("mesh '" + mesh.name + "': index count is not a multiple of 3");
     for (uint32_t idx : mesh.indices)
-      if (idx >= mesh.positions.size())
-        throw std::invalid_argument("mesh '" + mesh.name + "': index out of range");
+      if (idx >= mesh.positions.size()) throw std::invalid_argument("mesh '" + mesh.name + "': index out of range");
     EmbreeScene scene(rtcNewScene(dev));
     rtcSetSceneBuildQuality(scene.get(), RTC_BUILD_QUALITY_HIGH);
     EmbreeGeometry tri(rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE));
@@ -172,8 +171,9 @@ void TracingScene::set_instance_transforms(const std::vector<std::vector<Imath::
     for (size_t s = 0; s < steps.size(); ++s) {
       RTCQuaternionDecomposition q = decompose_transform(steps[s]);
       // Keep consecutive quaternions in one hemisphere so interpolation takes the short way.
-      if (s > 0 && q.quaternion_r * prev[0] + q.quaternion_i * prev[1] + q.quaternion_j * prev[2] +
-                           q.quaternion_k * prev[3] < 0) {
+      if (s > 0 &&
+          q.quaternion_r * prev[0] + q.quaternion_i * prev[1] + q.quaternion_j * prev[2] + q.quaternion_k * prev[3] <
+              0) {
         q.quaternion_r = -q.quaternion_r;
         q.quaternion_i = -q.quaternion_i;
         q.quaternion_j = -q.quaternion_j;
@@ -288,7 +288,6 @@ Affine3f TracingScene::instance_transform(int inst, float time) const {
   rtcGetGeometryTransform(instances_[inst].get(), time, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, a.m);
   return a;
 }
-
 
 void TracingScene::set_deformed_vertices(int inst, const std::vector<std::vector<Imath::V3f>>& positions,
                                          const std::vector<std::vector<Imath::V3f>>& normals) {

@@ -65,12 +65,12 @@ struct Hit {
 };
 
 struct SurfacePoint {
-  Imath::V3f p{0, 0, 0};      // world position
-  Imath::V3f ng{0, 0, 1};     // world geometric normal, unit, by the triangle's winding (front side)
-  Imath::V3f n{0, 0, 1};      // world interpolated vertex normal, unit (ng if the mesh has none)
+  Imath::V3f p{0, 0, 0};   // world position
+  Imath::V3f ng{0, 0, 1};  // world geometric normal, unit, by the triangle's winding (front side)
+  Imath::V3f n{0, 0, 1};   // world interpolated vertex normal, unit (ng if the mesh has none)
   Imath::V2f uv{0, 0};
   Imath::V4f tangent{0, 0, 0, 0};  // world xyz + glTF bitangent sign; zero if the mesh has none
-  float area_scale = 1.0f;    // world area / object area of this triangle at this time
+  float area_scale = 1.0f;         // world area / object area of this triangle at this time
 };
 
 class TracingScene {
@@ -126,10 +126,10 @@ class TracingScene {
   const SceneGeometry& geometry_;
   std::vector<EmbreeScene> mesh_scenes_;
   std::vector<EmbreeGeometry> instances_;
-  std::vector<EmbreeGeometry> flat_;   // world-space copy of an instance's triangles, made on first use
-  std::vector<char> attached_flat_;    // per instance: 1 = flat geometry attached as ID i, 0 = instance
+  std::vector<EmbreeGeometry> flat_;  // world-space copy of an instance's triangles, made on first use
+  std::vector<char> attached_flat_;   // per instance: 1 = flat geometry attached as ID i, 0 = instance
   std::vector<int> steps_;
-  std::vector<Affine3f> static_xf_;  // valid when steps_ == 1
+  std::vector<Affine3f> static_xf_;   // valid when steps_ == 1
   std::vector<Affine3f> static_cof_;  // its cofactor matrix (normal transform), same layout, no translation
   // Per mesh, what surface_point reads at a hit, laid out for few cache misses: per triangle its three
   // vertices' positions and normals (18 floats, so one hit touches one or two cache lines instead of

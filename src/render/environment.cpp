@@ -13,8 +13,7 @@
 
 namespace gt::render {
 
-namespace {
-}
+namespace {}
 
 Environment::Environment(const EnvironmentDesc& desc) {
   strength_ = desc.strength;

@@ -17,9 +17,9 @@ namespace gt::render {
 
 struct EnvironmentDesc {
   enum class Type { Constant, Map } type = Type::Constant;
-  Imath::V3f color{0, 0, 0};   // Constant: radiance W / (sr m^2) before strength
+  Imath::V3f color{0, 0, 0};  // Constant: radiance W / (sr m^2) before strength
   float strength = 1.0f;
-  std::string map_path;        // Map: absolute or working-directory-relative path of an HDR image (EXR...)
+  std::string map_path;  // Map: absolute or working-directory-relative path of an HDR image (EXR...)
   float rotation_deg = 0.0f;
 };
 

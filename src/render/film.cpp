@@ -20,7 +20,7 @@ double sample_variance(double sum, double sum_sq, double n) {
   const double mean = sum / n;
   return std::max(0.0, (sum_sq - n * mean * mean) / (n - 1));
 }
-}
+}  // namespace
 
 int adaptive_min_samples(const RenderSettings& s) {
   if (!(s.adaptive_threshold > 0)) return s.spp;
@@ -66,8 +66,8 @@ float FilterSampler::sample_1d(float u) const {
 }
 
 float FilterSampler::invert_cdf(float u) const {
-  const int i = std::clamp(static_cast<int>(std::upper_bound(cdf_.begin(), cdf_.end(), u) - cdf_.begin()) - 1, 0,
-                           kTableSize - 1);
+  const int i =
+      std::clamp(static_cast<int>(std::upper_bound(cdf_.begin(), cdf_.end(), u) - cdf_.begin()) - 1, 0, kTableSize - 1);
   const float w = cdf_[i + 1] - cdf_[i];
   const float t = w > 0 ? (u - cdf_[i]) / w : 0.5f;
   return -radius_ + 2 * radius_ * (static_cast<float>(i) + t) / kTableSize;
@@ -157,7 +157,8 @@ void PixelAccumulator::write(FrameBuffers& fb, int x, int y, bool opaque_alpha) 
   fb.bone_id[p] = bone_id;
   fb.samples[p] = static_cast<uint32_t>(samples);
   for (int c = 0; c < 3; ++c)
-    fb.variance[3 * p + c] = samples > 1 ? static_cast<float>(sample_variance(rgb[c], rgb_sq[c], samples) / samples) : 0.0f;
+    fb.variance[3 * p + c] =
+        samples > 1 ? static_cast<float>(sample_variance(rgb[c], rgb_sq[c], samples) / samples) : 0.0f;
 }
 
 }  // namespace gt::render

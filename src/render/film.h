@@ -28,32 +28,33 @@ class FilterSampler {
   float invert_cdf(float u) const;
   PixelFilter filter_;
   float radius_;
-  std::vector<float> cdf_;  // tabulated CDF over [-radius, radius], piecewise linear inverse
+  std::vector<float> cdf_;      // tabulated CDF over [-radius, radius], piecewise linear inverse
   std::vector<float> inverse_;  // the inverse CDF at uniform u steps, interpolated linearly (O(1) sampling)
 };
 
 // Per-pixel accumulator for one pixel's samples (owned by the one task that renders the pixel).
 struct PixelAccumulator {
   double rgb[3] = {0, 0, 0};
-  double rgb_sq[3] = {0, 0, 0};   // sums of squares, for the variance of the mean
-  double lum_sq = 0;              // sum of squared Rec.709 luminance (adaptive sampling)
+  double rgb_sq[3] = {0, 0, 0};  // sums of squares, for the variance of the mean
+  double lum_sq = 0;             // sum of squared Rec.709 luminance (adaptive sampling)
   double alpha = 0;
   double normal[3] = {0, 0, 0};
   double albedo[3] = {0, 0, 0};
-  float best_offset2 = 1e30f;     // squared filter offset of the sample nearest the pixel centre
+  float best_offset2 = 1e30f;  // squared filter offset of the sample nearest the pixel centre
   float depth = FrameBuffers::kBackgroundDepth;
   uint32_t bone_id = 0;
   int samples = 0;
-  double half_rgb[2][3] = {};     // add_half: per parity sums
+  double half_rgb[2][3] = {};  // add_half: per parity sums
   double half_normal[2][3] = {};
   double half_albedo[2][3] = {};
   int half_samples[2] = {0, 0};
 
   // One camera sample: radiance, coverage, first-hit data (hit false = background).
-  void add(const Imath::V3f& radiance, float coverage, bool hit, const Imath::V3f& normal_w,
-           const Imath::V3f& albedo_c, float depth_m, uint32_t bone, float offset2);
+  void add(const Imath::V3f& radiance, float coverage, bool hit, const Imath::V3f& normal_w, const Imath::V3f& albedo_c,
+           float depth_m, uint32_t bone, float offset2);
   // Also the sample's share of the half buffers (denoiser features): parity = sample index % 2.
-  void add_half(int parity, const Imath::V3f& radiance, bool hit, const Imath::V3f& normal_w, const Imath::V3f& albedo_c);
+  void add_half(int parity, const Imath::V3f& radiance, bool hit, const Imath::V3f& normal_w,
+                const Imath::V3f& albedo_c);
   // Standard error of the mean luminance, carried to display values by the slope of Y^(1/2.2) at the
   // mean (Y floored at 1e-3 so black pixels do not need infinite precision). Infinite below 2 samples.
   double display_standard_error() const;

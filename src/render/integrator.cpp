@@ -54,9 +54,12 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
   // Weight of emission found by BSDF sampling (the light-sampling side uses the complement).
   auto mis_for_bsdf_hit = [&](float bsdf_pdf, float light_pdf) {
     switch (settings_.strategy) {
-      case SamplingStrategy::LightsOnly: return light_pdf > 0 ? 0.0f : 1.0f;
-      case SamplingStrategy::BsdfOnly: return 1.0f;
-      default: return power_heuristic(bsdf_pdf, light_pdf);
+      case SamplingStrategy::LightsOnly:
+        return light_pdf > 0 ? 0.0f : 1.0f;
+      case SamplingStrategy::BsdfOnly:
+        return 1.0f;
+      default:
+        return power_heuristic(bsdf_pdf, light_pdf);
     }
   };
   Imath::V3f L(0, 0, 0), beta(1, 1, 1);
@@ -70,7 +73,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
   float tnear = 0.0f;
   int passes = 0;
 
-  for (int depth = 0;; ) {
+  for (int depth = 0;;) {
     // Camera rays (depth 0, also past camera-invisible lights) are coherent, the rest are not.
     const std::optional<Hit> hit = scene_.intersect(Ray{org, dir, tnear, kInf, time}, depth == 0);
     ++result.rays;
@@ -143,9 +146,8 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
       const bool blocked = scene_.occluded(Ray{so, ls.wi, 0.0f, tfar, time});
       ++result.rays;
       if (blocked) return;
-      const float w = (ls.delta || settings_.strategy == SamplingStrategy::LightsOnly)
-                          ? 1.0f
-                          : power_heuristic(ls.pdf, bsdf_pdf);
+      const float w =
+          (ls.delta || settings_.strategy == SamplingStrategy::LightsOnly) ? 1.0f : power_heuristic(ls.pdf, bsdf_pdf);
       const Imath::V3f c = beta * f * ls.radiance * (w / ls.pdf);
       L += depth == 0 ? c : clamped(c, settings_.clamp);
     };

@@ -18,17 +18,17 @@ namespace gt::render {
 
 struct PathResult {
   Imath::V3f radiance{0, 0, 0};
-  bool hit = false;              // the camera ray hit (camera-visible) geometry
-  Imath::V3f normal{0, 0, 0};    // first hit: world shading normal
-  Imath::V3f albedo{0, 0, 0};    // first hit: Bsdf::albedo()
-  float depth = 0.0f;            // first hit: distance along the camera forward axis
-  uint32_t bone_id = 0;          // first hit: 1 + joint, 0 static
-  uint32_t rays = 0;             // rays traced for this path (camera, extension, shadow)
+  bool hit = false;            // the camera ray hit (camera-visible) geometry
+  Imath::V3f normal{0, 0, 0};  // first hit: world shading normal
+  Imath::V3f albedo{0, 0, 0};  // first hit: Bsdf::albedo()
+  float depth = 0.0f;          // first hit: distance along the camera forward axis
+  uint32_t bone_id = 0;        // first hit: 1 + joint, 0 static
+  uint32_t rays = 0;           // rays traced for this path (camera, extension, shadow)
 };
 
 struct InstanceFlags {
-  bool camera_visible = true;    // false: camera rays pass through (studio lights)
-  bool terminates_paths = false; // pure emitters: paths end after taking their emission
+  bool camera_visible = true;     // false: camera rays pass through (studio lights)
+  bool terminates_paths = false;  // pure emitters: paths end after taking their emission
 };
 
 class PathIntegrator {

@@ -26,8 +26,8 @@ struct AreaLightDesc {
 };
 
 struct LightRig {
-  bool use_studio_rig = true;      // the scene file named no "lights"
-  bool studio_backdrop = true;     // with the studio rig: add its grey cyclorama (off if the scene has one)
+  bool use_studio_rig = true;   // the scene file named no "lights"
+  bool studio_backdrop = true;  // with the studio rig: add its grey cyclorama (off if the scene has one)
   std::vector<PunctualLight> punctual;
   std::vector<AreaLightDesc> areas;
 };

@@ -193,7 +193,8 @@ float TriangleLight::pdf(const TracingScene& scene, const Imath::V3f& from, cons
   return pmf * d2 / (area * cos_l);
 }
 
-Imath::V3f TriangleLight::emitted(const TracingScene& scene, int instance, const SurfacePoint& sp, const Imath::V3f& wo) {
+Imath::V3f TriangleLight::emitted(const TracingScene& scene, int instance, const SurfacePoint& sp,
+                                  const Imath::V3f& wo) {
   const SceneGeometry& g = scene.geometry();
   const Material& m = material_of(g, instance);
   if (!m.is_emissive()) return {0, 0, 0};
@@ -283,9 +284,12 @@ float EnvironmentLight::pdf(const Imath::V3f& dir) const { return env_->pdf(dir)
 
 Light make_punctual_light(const PunctualLight& desc) {
   switch (desc.type) {
-    case PunctualLight::Type::Spot: return SpotLight(desc);
-    case PunctualLight::Type::Directional: return DirectionalLight(desc);
-    default: return PointLight(normalised(desc));
+    case PunctualLight::Type::Spot:
+      return SpotLight(desc);
+    case PunctualLight::Type::Directional:
+      return DirectionalLight(desc);
+    default:
+      return PointLight(normalised(desc));
   }
 }
 

@@ -23,8 +23,8 @@ LightSet::LightSet(const TracingScene& scene, const std::vector<PunctualLight>& 
   for (size_t i = 0; i < g.instances.size(); ++i) {
     const Mesh& mesh = g.meshes[g.instances[i].mesh];
     const int m = mesh.material;
-    const bool emissive = m >= 0 && m < static_cast<int>(g.materials.size()) ? g.materials[m].is_emissive()
-                                                                              : Material{}.is_emissive();
+    const bool emissive =
+        m >= 0 && m < static_cast<int>(g.materials.size()) ? g.materials[m].is_emissive() : Material{}.is_emissive();
     if (!emissive) continue;
     const unsigned tris = static_cast<unsigned>(mesh.indices.size() / 3);
     if (tris == 0) continue;
@@ -59,9 +59,12 @@ float LightSet::power(const Light& light) const {
   return std::visit(
       [&](const auto& l) -> float {
         using T = std::decay_t<decltype(l)>;
-        if constexpr (std::is_same_v<T, PointLight> || std::is_same_v<T, SpotLight>) return l.power();
-        else if constexpr (std::is_same_v<T, TriangleLight> || std::is_same_v<T, RectangleLight>) return l.power(scene_);
-        else return l.power(scene_radius_);
+        if constexpr (std::is_same_v<T, PointLight> || std::is_same_v<T, SpotLight>)
+          return l.power();
+        else if constexpr (std::is_same_v<T, TriangleLight> || std::is_same_v<T, RectangleLight>)
+          return l.power(scene_);
+        else
+          return l.power(scene_radius_);
       },
       light);
 }
@@ -99,11 +102,16 @@ std::optional<LightSample> LightSet::sample_chosen(int k, float pmf, const Imath
   return std::visit(
       [&](const auto& l) -> std::optional<LightSample> {
         using T = std::decay_t<decltype(l)>;
-        if constexpr (std::is_same_v<T, PointLight> || std::is_same_v<T, SpotLight>) return l.sample(p, pmf);
-        else if constexpr (std::is_same_v<T, DirectionalLight>) return l.sample(pmf);
-        else if constexpr (std::is_same_v<T, TriangleLight>) return l.sample(scene_, p, u, time, pmf);
-        else if constexpr (std::is_same_v<T, RectangleLight>) return l.sample(scene_, p, u, pmf);
-        else return l.sample(u, pmf);
+        if constexpr (std::is_same_v<T, PointLight> || std::is_same_v<T, SpotLight>)
+          return l.sample(p, pmf);
+        else if constexpr (std::is_same_v<T, DirectionalLight>)
+          return l.sample(pmf);
+        else if constexpr (std::is_same_v<T, TriangleLight>)
+          return l.sample(scene_, p, u, time, pmf);
+        else if constexpr (std::is_same_v<T, RectangleLight>)
+          return l.sample(scene_, p, u, pmf);
+        else
+          return l.sample(u, pmf);
       },
       lights_[k]);
 }

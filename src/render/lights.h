@@ -37,7 +37,9 @@ class LightSet {
   // at 16 spp the stratified pick gives a light 7 or 8 samples, a 9% swing. 0 when there are more groups
   // than kMaxSplitGroups (then pick one light).
   static constexpr int kMaxSplitGroups = 8;
-  int split_groups() const { return static_cast<int>(groups_.size()) <= kMaxSplitGroups ? static_cast<int>(groups_.size()) : 0; }
+  int split_groups() const {
+    return static_cast<int>(groups_.size()) <= kMaxSplitGroups ? static_cast<int>(groups_.size()) : 0;
+  }
   // One sample of light group g (its pdf without any selection between groups).
   std::optional<LightSample> sample_group(int g, const Imath::V3f& p, const Imath::V2f& u, float time) const;
 
@@ -61,9 +63,9 @@ class LightSet {
 
   const TracingScene& scene_;
   const Environment& environment_;
-  std::vector<Light> lights_;     // punctual lights, then triangle lights (by instance), then the environment
-  std::vector<int> tri_base_;     // per instance: index of its first triangle light (or its rectangle), -1 none
-  std::vector<char> rect_;        // per instance: lit by one RectangleLight instead of triangle lights
+  std::vector<Light> lights_;  // punctual lights, then triangle lights (by instance), then the environment
+  std::vector<int> tri_base_;  // per instance: index of its first triangle light (or its rectangle), -1 none
+  std::vector<char> rect_;     // per instance: lit by one RectangleLight instead of triangle lights
   int env_index_ = -1;
   float scene_radius_ = 1.0f;
   Distribution1D select_;

@@ -32,7 +32,9 @@ Material Material::lambert() {
 
 namespace {
 
-bool usable(const V3f& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && v.length2() > 1e-20f; }
+bool usable(const V3f& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && v.length2() > 1e-20f;
+}
 
 V4f lookup(const std::vector<Texture>& textures, int index, const V2f& uv) {
   if (index < 0 || index >= static_cast<int>(textures.size())) return V4f(1, 1, 1, 1);
@@ -46,8 +48,8 @@ V3f any_perpendicular(const V3f& n) {
 
 }  // namespace
 
-SurfaceSample evaluate_material(const Material& m, const std::vector<Texture>& textures, const V2f& uv,
-                                const V3f& n_in, const V4f& tangent, const V3f& ng_in, const V3f& wo) {
+SurfaceSample evaluate_material(const Material& m, const std::vector<Texture>& textures, const V2f& uv, const V3f& n_in,
+                                const V4f& tangent, const V3f& ng_in, const V3f& wo) {
   SurfaceSample s;
   const V4f bc = lookup(textures, m.base_color_texture, uv);
   s.base_color = V3f(m.base_color_factor.x * bc.x, m.base_color_factor.y * bc.y, m.base_color_factor.z * bc.z);
@@ -57,8 +59,8 @@ SurfaceSample evaluate_material(const Material& m, const std::vector<Texture>& t
   s.roughness = std::clamp(m.roughness_factor * mr.y, 0.0f, 1.0f);
   if (m.is_emissive()) {
     const V4f e = lookup(textures, m.emissive_texture, uv);
-    s.emission = V3f(m.emissive_factor.x * e.x, m.emissive_factor.y * e.y, m.emissive_factor.z * e.z) *
-                 m.emissive_strength;
+    s.emission =
+        V3f(m.emissive_factor.x * e.x, m.emissive_factor.y * e.y, m.emissive_factor.z * e.z) * m.emissive_strength;
   }
 
   V3f ng = usable(ng_in) ? ng_in.normalized() : V3f(0, 0, 1);
@@ -100,8 +102,8 @@ SurfaceSample evaluate_material(const Material& m, const std::vector<Texture>& t
   return s;
 }
 
-V4f triangle_tangent(const V3f& p0, const V3f& p1, const V3f& p2, const V2f& uv0, const V2f& uv1,
-                     const V2f& uv2, const V3f& n) {
+V4f triangle_tangent(const V3f& p0, const V3f& p1, const V3f& p2, const V2f& uv0, const V2f& uv1, const V2f& uv2,
+                     const V3f& n) {
   const V3f e1 = p1 - p0, e2 = p2 - p0;
   const float du1 = uv1.x - uv0.x, dv1 = uv1.y - uv0.y, du2 = uv2.x - uv0.x, dv2 = uv2.y - uv0.y;
   const float det = du1 * dv2 - du2 * dv1;

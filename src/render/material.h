@@ -15,22 +15,22 @@ namespace gt::render {
 struct Material {
   std::string name;
   Imath::V4f base_color_factor{1, 1, 1, 1};
-  int base_color_texture = -1;            // index into the scene's textures, -1 none
+  int base_color_texture = -1;  // index into the scene's textures, -1 none
   float metallic_factor = 1.0f;
   float roughness_factor = 1.0f;
-  int metallic_roughness_texture = -1;    // B = metallic, G = roughness (glTF)
+  int metallic_roughness_texture = -1;  // B = metallic, G = roughness (glTF)
   int normal_texture = -1;
   float normal_scale = 1.0f;
   Imath::V3f emissive_factor{0, 0, 0};
   int emissive_texture = -1;
-  float emissive_strength = 1.0f;         // KHR_materials_emissive_strength
-  float specular_factor = 1.0f;           // KHR_materials_specular specularFactor: scales the dielectric
-                                          // Fresnel (0 = no specular layer: a pure Lambertian base)
+  float emissive_strength = 1.0f;  // KHR_materials_emissive_strength
+  float specular_factor = 1.0f;    // KHR_materials_specular specularFactor: scales the dielectric
+                                   // Fresnel (0 = no specular layer: a pure Lambertian base)
   bool double_sided = false;
 
   bool is_emissive() const { return emissive_factor.x > 0 || emissive_factor.y > 0 || emissive_factor.z > 0; }
-  static Material white_clay();           // base colour 0.8, roughness 0.6, dielectric
-  static Material lambert();              // base colour 0.8, no specular layer: Lambertian (benchmarks)
+  static Material white_clay();  // base colour 0.8, roughness 0.6, dielectric
+  static Material lambert();     // base colour 0.8, no specular layer: Lambertian (benchmarks)
 };
 
 // A material evaluated at one hit point, in world space.
@@ -54,8 +54,7 @@ SurfaceSample evaluate_material(const Material& m, const std::vector<Texture>& t
 // against n, w = sign so that w * cross(n, t) = -dP/dv, i.e. toward the image's top row as in
 // MikkTSpace-exported glTF). Returns zero if the uv mapping is degenerate. The glTF loader uses it
 // to fill Mesh::tangents when a normal-mapped primitive has none; the renderer may use it per hit.
-Imath::V4f triangle_tangent(const Imath::V3f& p0, const Imath::V3f& p1, const Imath::V3f& p2,
-                            const Imath::V2f& uv0, const Imath::V2f& uv1, const Imath::V2f& uv2,
-                            const Imath::V3f& n);
+Imath::V4f triangle_tangent(const Imath::V3f& p0, const Imath::V3f& p1, const Imath::V3f& p2, const Imath::V2f& uv0,
+                            const Imath::V2f& uv1, const Imath::V2f& uv2, const Imath::V3f& n);
 
 }  // namespace gt::render

@@ -32,21 +32,23 @@ enum class SamplingStrategy { Mis, LightsOnly, BsdfOnly };
 struct RenderSettings {
   int width = 960, height = 540;
   int spp = 64;
-  int max_depth = 8;           // path vertices after the camera (1 = direct light only)
+  int max_depth = 8;  // path vertices after the camera (1 = direct light only)
   uint32_t seed = 1;
-  double shutter = 0.5;        // fraction of a frame, centred on the frame time; 0 = no motion blur
-  int motion_steps = 2;        // transforms per instance over the shutter (>= 2 when shutter > 0)
+  double shutter = 0.5;  // fraction of a frame, centred on the frame time; 0 = no motion blur
+  int motion_steps = 2;  // transforms per instance over the shutter (>= 2 when shutter > 0)
   PixelFilter filter = PixelFilter::BlackmanHarris;
   float filter_radius_px = 1.5f;
-  float clamp = 0.0f;          // max per-sample radiance component of indirect light; 0 = off
-  bool transparent = false;    // background alpha 0 and rgb 0 (environment still lights the scene)
+  float clamp = 0.0f;        // max per-sample radiance component of indirect light; 0 = off
+  bool transparent = false;  // background alpha 0 and rgb 0 (environment still lights the scene)
   MaterialOverride material_override = MaterialOverride::kNone;
-  int rr_start_depth = 8;      // Russian roulette from this path depth on (= the default max_depth: off unless a scene asks for longer paths; on the environment preset roulette from depth 3 cost 0.0803 -> 0.0729 rel. RMSE at 16 spp for no time saved)
+  int rr_start_depth = 8;  // Russian roulette from this path depth on (= the default max_depth: off unless a scene asks
+                           // for longer paths; on the environment preset roulette from depth 3 cost 0.0803 -> 0.0729
+                           // rel. RMSE at 16 spp for no time saved)
   // Next-event estimation: true samples every light group at every vertex when there are at most 8
   // (LightSet::split_groups; Arnold's practice), false picks one light by power (pbrt-v4, Cycles).
   // On the Cycles benchmark "all" gives 16-spp error 0.045 instead of 0.074 for ~25% more time.
   bool sample_all_lights = true;
-  int threads = 0;             // 0 = all cores (TBB default)
+  int threads = 0;  // 0 = all cores (TBB default)
   int tile_size = 16;
   SamplingStrategy strategy = SamplingStrategy::Mis;
   // Adaptive sampling (off when 0): a pixel stops taking samples once the standard error of its mean,
@@ -67,7 +69,7 @@ int adaptive_min_samples(const RenderSettings& s);
 
 struct RenderParts {
   CameraDesc camera;
-  LightRig lights;             // empty & use_studio_rig -> default studio rig
+  LightRig lights;  // empty & use_studio_rig -> default studio rig
   EnvironmentDesc environment;
   bool environment_given = false;  // false: the studio rig's dim environment (or black with explicit lights)
   RenderSettings settings;

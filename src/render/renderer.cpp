@@ -29,7 +29,7 @@ namespace gt::render {
 
 struct Renderer::Impl {
   RenderSettings settings;
-  SceneGeometry geometry;     // caller's instances first, then internal ones (rig lights, backdrop)
+  SceneGeometry geometry;  // caller's instances first, then internal ones (rig lights, backdrop)
   int caller_instances = 0;
   std::vector<InstanceFlags> flags;
   EmbreeDevice device;
@@ -63,9 +63,9 @@ Camera make_camera(const RenderParts& parts, const SceneGeometry& g) {
       return Camera::from_gltf(c, s.width, s.height, parts.camera.f_stop, parts.camera.focus_m);
     names += (names.empty() ? "" : ", ") + c.name;
   }
-  throw InputError("", "/camera/gltf_camera",
-                   "no glTF camera named '" + parts.camera.gltf_camera + "' (cameras: " +
-                       (names.empty() ? "none" : names) + ")");
+  throw InputError(
+      "", "/camera/gltf_camera",
+      "no glTF camera named '" + parts.camera.gltf_camera + "' (cameras: " + (names.empty() ? "none" : names) + ")");
 }
 }  // namespace
 
@@ -80,7 +80,8 @@ Renderer::Renderer(const SceneGeometry& geometry, const RenderParts& parts)
   m.caller_instances = static_cast<int>(m.geometry.instances.size());
   if (s.material_override != MaterialOverride::kNone) {
     // Emitters keep their material so glTF emissive props still light the scene.
-    const Material clay = s.material_override == MaterialOverride::kLambert ? Material::lambert() : Material::white_clay();
+    const Material clay =
+        s.material_override == MaterialOverride::kLambert ? Material::lambert() : Material::white_clay();
     for (Material& mat : m.geometry.materials)
       if (!mat.is_emissive()) mat = clay;
     bool uses_default = false;
@@ -144,8 +145,7 @@ uint64_t Renderer::last_sample_count() const { return impl_->samples.load(); }
 std::vector<double> Renderer::motion_step_frame_offsets(const RenderSettings& s) {
   if (s.shutter <= 0 || s.motion_steps <= 1) return {0.0};
   std::vector<double> t(s.motion_steps);
-  for (int k = 0; k < s.motion_steps; ++k)
-    t[k] = s.shutter * (static_cast<double>(k) / (s.motion_steps - 1) - 0.5);
+  for (int k = 0; k < s.motion_steps; ++k) t[k] = s.shutter * (static_cast<double>(k) / (s.motion_steps - 1) - 0.5);
   return t;
 }
 
@@ -166,8 +166,8 @@ void Renderer::set_deformed_vertices(int instance, const std::vector<std::vector
   impl_->scene->set_deformed_vertices(instance, positions, normals);
 }
 
-void Renderer::set_neighbour_transforms(const std::vector<Imath::M44d>& previous, const std::vector<Imath::M44d>& current,
-                                        const std::vector<Imath::M44d>& next) {
+void Renderer::set_neighbour_transforms(const std::vector<Imath::M44d>& previous,
+                                        const std::vector<Imath::M44d>& current, const std::vector<Imath::M44d>& next) {
   Impl& m = *impl_;
   for (const auto* v : {&previous, &current, &next})
     if (static_cast<int>(v->size()) != m.caller_instances)
@@ -258,9 +258,10 @@ void Renderer::render(int frame, FrameBuffers& fb) {
         // the mean; even/odd indices of one Owen-scrambled Sobol sequence are complementary strata and
         // overestimated it 2.6x on counting).
         const std::optional<PixelSeeds> odd_seeds =
-            halves ? std::optional<PixelSeeds>(std::in_place, hash_u32(s.seed ^ 0x68616c66u), static_cast<uint32_t>(frame),
-                                               static_cast<uint32_t>(x), static_cast<uint32_t>(y), pairs)
-                   : std::nullopt;
+            halves
+                ? std::optional<PixelSeeds>(std::in_place, hash_u32(s.seed ^ 0x68616c66u), static_cast<uint32_t>(frame),
+                                            static_cast<uint32_t>(x), static_cast<uint32_t>(y), pairs)
+                : std::nullopt;
         for (int i = 0; i < s.spp; ++i) {
           // Adaptive sampling: the decision uses only this pixel's own samples, so it is the same for
           // any thread count, tile order or frame range.
@@ -273,8 +274,7 @@ void Renderer::render(int frame, FrameBuffers& fb) {
           const Imath::V2f lens = sampler.next_2d();
           const float time = motion ? sampler.next_1d() : 0.5f;
           Imath::V3f o, d;
-          m.camera.generate_ray(static_cast<float>(x) + 0.5f + off.x, static_cast<float>(y) + 0.5f + off.y, lens, o,
-                                d);
+          m.camera.generate_ray(static_cast<float>(x) + 0.5f + off.x, static_cast<float>(y) + 0.5f + off.y, lens, o, d);
           const PathResult r = integrator.trace(o, d, time, sampler, m.camera.forward());
           rays += r.rays;
           Imath::V3f L = r.radiance;
@@ -293,11 +293,12 @@ void Renderer::render(int frame, FrameBuffers& fb) {
   };
 
   auto run = [&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1),
-                      [&](const tbb::blocked_range<int>& r) {
-                        for (int t = r.begin(); t != r.end(); ++t) render_tile(t);
-                      },
-                      tbb::simple_partitioner());
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, tiles_x * tiles_y, 1),
+        [&](const tbb::blocked_range<int>& r) {
+          for (int t = r.begin(); t != r.end(); ++t) render_tile(t);
+        },
+        tbb::simple_partitioner());
   };
   if (s.threads > 0) {
     tbb::task_arena arena(s.threads);

@@ -18,7 +18,9 @@ inline uint32_t hash_u32(uint32_t x) {  // lowbias32 (Chris Wellons)
   x ^= x >> 16;
   return x;
 }
-inline uint32_t hash_combine(uint32_t seed, uint32_t v) { return hash_u32(seed ^ (v + 0x9e3779b9U + (seed << 6) + (seed >> 2))); }
+inline uint32_t hash_combine(uint32_t seed, uint32_t v) {
+  return hash_u32(seed ^ (v + 0x9e3779b9U + (seed << 6) + (seed >> 2)));
+}
 
 // Byte swap plus three swap steps inside the bytes (the sampler's hot path reverses 3 times per pair).
 inline uint32_t reverse_bits_inline(uint32_t x) {

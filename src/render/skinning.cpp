@@ -68,7 +68,8 @@ long long normalise_skin_weights(SkinWeights& w) {
       sum += x;
     }
     if (!(sum > 0)) return static_cast<long long>(v);
-    for (int k = 0; k < w.per_vertex; ++k) w.weight[v * w.per_vertex + k] = static_cast<float>(w.weight[v * w.per_vertex + k] / sum);
+    for (int k = 0; k < w.per_vertex; ++k)
+      w.weight[v * w.per_vertex + k] = static_cast<float>(w.weight[v * w.per_vertex + k] / sum);
   }
   return -1;
 }

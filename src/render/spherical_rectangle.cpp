@@ -32,7 +32,9 @@ SphericalRectangle spherical_rectangle(const Imath::V3f& p, const Imath::V3f& co
   const Imath::V3f v00(r.x0, r.y0, r.z0), v01(r.x0, r.y1, r.z0), v10(r.x1, r.y0, r.z0), v11(r.x1, r.y1, r.z0);
   const Imath::V3f n0 = v00.cross(v10).normalized(), n1 = v10.cross(v11).normalized();
   const Imath::V3f n2 = v11.cross(v01).normalized(), n3 = v01.cross(v00).normalized();
-  const auto angle = [](const Imath::V3f& a, const Imath::V3f& b) { return std::acos(std::clamp(-a.dot(b), -1.0f, 1.0f)); };
+  const auto angle = [](const Imath::V3f& a, const Imath::V3f& b) {
+    return std::acos(std::clamp(-a.dot(b), -1.0f, 1.0f));
+  };
   const float g0 = angle(n0, n1), g1 = angle(n1, n2), g2 = angle(n2, n3), g3 = angle(n3, n0);
   r.b0 = n0.z;
   r.b1 = n2.z;

@@ -12,11 +12,11 @@ namespace gt::render {
 inline constexpr float kMinSphericalRectangle = 3.0e-4f;
 
 struct SphericalRectangle {
-  Imath::V3f o, x, y, z;    // the point, and the local frame: x, y along the edges, z toward the point's side
+  Imath::V3f o, x, y, z;  // the point, and the local frame: x, y along the edges, z toward the point's side
   float x0 = 0, y0 = 0, z0 = 0, x1 = 0, y1 = 0;  // the rectangle in that frame (z0 < 0)
   float b0 = 0, b1 = 0, k = 0;
   float solid_angle = 0;
-  bool usable = false;      // solid angle >= kMinSphericalRectangle and the point not in the plane
+  bool usable = false;  // solid angle >= kMinSphericalRectangle and the point not in the plane
 };
 
 // The rectangle corner + [0, 1] ex + [0, 1] ey (ex perpendicular to ey) seen from p.

@@ -37,8 +37,7 @@ SphericalTriangle spherical_triangle(const V3f& p, const V3f& v0, const V3f& v1,
   t.sin_alpha = std::min(1.0f, n_ab.cross(n_ac).length());
   const float triple = std::abs(t.a.dot(t.b.cross(t.c)));
   t.solid_angle = 2.0f * std::atan2(triple, 1.0f + t.a.dot(t.b) + t.b.dot(t.c) + t.c.dot(t.a));
-  t.usable = t.solid_angle >= kMinSphericalTriangle && t.solid_angle <= kMaxSphericalTriangle &&
-             t.sin_alpha > 0;
+  t.usable = t.solid_angle >= kMinSphericalTriangle && t.solid_angle <= kMaxSphericalTriangle && t.sin_alpha > 0;
   return t;
 }
 

@@ -15,10 +15,10 @@ inline constexpr float kMinSphericalTriangle = 3.0e-4f;
 inline constexpr float kMaxSphericalTriangle = 6.22f;
 
 struct SphericalTriangle {
-  Imath::V3f a, b, c;            // unit directions from the point to the vertices
+  Imath::V3f a, b, c;                  // unit directions from the point to the vertices
   float cos_alpha = 1, sin_alpha = 0;  // interior angle alpha at a
-  float solid_angle = 0;         // area on the unit sphere (steradians)
-  bool usable = false;           // solid angle inside [kMinSphericalTriangle, kMaxSphericalTriangle]
+  float solid_angle = 0;               // area on the unit sphere (steradians)
+  bool usable = false;                 // solid angle inside [kMinSphericalTriangle, kMaxSphericalTriangle]
 };
 
 // The spherical triangle of (v0, v1, v2) seen from p.

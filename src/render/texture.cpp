@@ -47,8 +47,8 @@ Imath::V4f Texture::sample(const Imath::V2f& uv) const {
   return out;
 }
 
-Texture texture_from_pixels(int width, int height, int channels, int bits, const unsigned char* data,
-                            size_t size_bytes, bool srgb) {
+Texture texture_from_pixels(int width, int height, int channels, int bits, const unsigned char* data, size_t size_bytes,
+                            bool srgb) {
   if (width <= 0 || height <= 0 || channels < 1 || channels > 4 || (bits != 8 && bits != 16))
     throw std::invalid_argument("texture_from_pixels: unsupported image layout");
   const size_t count = static_cast<size_t>(width) * height * channels;

@@ -42,7 +42,7 @@ TEST(Confinement, InsideARootPasses) {
   const Sandbox s;
   EXPECT_FALSE(confinement_error(s.dir / "root/sub/in.txt"));
   EXPECT_FALSE(confinement_error(s.dir / "root/sub/../sub/in.txt"));
-  EXPECT_FALSE(confinement_error(s.dir / "root/link-in.txt"));        // a symlink that stays inside
+  EXPECT_FALSE(confinement_error(s.dir / "root/link-in.txt"));          // a symlink that stays inside
   EXPECT_FALSE(confinement_error(s.dir / "root/not-yet-written.png"));  // output names need not exist
 }
 
@@ -84,7 +84,9 @@ TEST(Limits, CheckNamesTheLimitAndHowToRaiseIt) {
     check_limit("s.json", "/sequence", "frames", 11, "a sequence of 11 frames");
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "s.json: /sequence: a sequence of 11 frames exceeds the limit frames=10 (raise with --limit frames=N)");
+    EXPECT_STREQ(
+        e.what(),
+        "s.json: /sequence: a sequence of 11 frames exceeds the limit frames=10 (raise with --limit frames=N)");
   }
   set_policy(InputPolicy{});
 }
@@ -93,7 +95,8 @@ TEST(SafeText, NulEscapeSequenceAndInvalidUtf8PrintEscapedOnOneLine) {
   const std::string hostile = std::string("a\0b", 3) + "\x1b[31mred\n\xff\xc3(" + "\xe2\x82" + "ok\xc3\xa9";
   const InputError e("scene\x07.json", "/props/0/gltf", "file not found: " + hostile);
   const std::string m = e.what();
-  EXPECT_EQ(m, "scene\\x07.json: /props/0/gltf: file not found: a\\x00b\\x1b[31mred\\x0a\\xff\\xc3(\\xe2\\x82ok\xc3\xa9");
+  EXPECT_EQ(m,
+            "scene\\x07.json: /props/0/gltf: file not found: a\\x00b\\x1b[31mred\\x0a\\xff\\xc3(\\xe2\\x82ok\xc3\xa9");
   for (unsigned char c : m) EXPECT_TRUE(c >= 0x20 && c != 0x7f) << int(c);
   EXPECT_EQ(quote(hostile), "\"a\\x00b\\x1b[31mred\\n\\xff\\xc3(\\xe2\\x82ok\xc3\xa9\"");
 }

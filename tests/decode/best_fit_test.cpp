@@ -1,5 +1,6 @@
 // The paper's FIT and best-fit search (section 4) exactly as written, its literal reading (a failed n-group
-// does not end the search; docs/reference/paper-notes.md), best guesses for gestures absent from the library (section 5).
+// does not end the search; docs/reference/paper-notes.md), best guesses for gestures absent from the library (section
+// 5).
 #include "decode/best_fit.h"
 #include "decode/decoding_library.h"
 #include "synthetic_hand.h"

@@ -119,10 +119,12 @@ TEST(DecodingLibrary, MissingFileIsInputError) {
 }
 
 TEST(DecodingLibrary, StatePointingAndLabelKeys) {
-  const DecodingLibrary lib = parse_decoding_library(one_gesture(
-      R"({"name": "down", "label": "thumbs-down", "tolerance_deg": 10,
+  const DecodingLibrary lib =
+      parse_decoding_library(one_gesture(
+                                 R"({"name": "down", "label": "thumbs-down", "tolerance_deg": 10,
           "essential": {"thumb": {"state": "out", "pointing": "down", "pointing_tolerance_deg": 30},
-                        "index": {"state": ["curled", "hooked"]}}})"), "lib.json");
+                        "index": {"state": ["curled", "hooked"]}}})"),
+                             "lib.json");
   ASSERT_EQ(lib.gestures.size(), 1u);
   const DecodingGesture& g = lib.gestures[0];
   EXPECT_EQ(g.label, "thumbs-down");
@@ -166,8 +168,11 @@ TEST(DecodingLibrary, RejectsBadStatePointingAndLabel) {
   expect_error(one_gesture(R"({"name": "x", "tolerance_deg": 10,
                                "essential": {"index": {"pointing": "up", "pointing_tolerance_deg": 120}}})"),
                "/gestures/0/essential/index/pointing_tolerance_deg", "expected a number in [1, 90] deg, got 120");
-  expect_error(one_gesture(R"({"name": "x", "label": "unknown", "tolerance_deg": 10, "essential": {"index": {"state": "curled"}}})"),
-               "/gestures/0/label", "no-match answer");
-  expect_error(one_gesture(R"({"name": "x", "label": 5, "tolerance_deg": 10, "essential": {"index": {"state": "curled"}}})"),
-               "/gestures/0/label", "non-empty answer name");
+  expect_error(
+      one_gesture(
+          R"({"name": "x", "label": "unknown", "tolerance_deg": 10, "essential": {"index": {"state": "curled"}}})"),
+      "/gestures/0/label", "no-match answer");
+  expect_error(
+      one_gesture(R"({"name": "x", "label": 5, "tolerance_deg": 10, "essential": {"index": {"state": "curled"}}})"),
+      "/gestures/0/label", "non-empty answer name");
 }

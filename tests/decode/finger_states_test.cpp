@@ -14,7 +14,9 @@ using namespace gt::decode::test;
 
 namespace {
 
-DecodingLibrary default_library() { return load_decoding_library(std::string(GT_SOURCE_DIR) + "/models/decoding.json"); }
+DecodingLibrary default_library() {
+  return load_decoding_library(std::string(GT_SOURCE_DIR) + "/models/decoding.json");
+}
 
 HandPoseDeg pose_named(const std::string& name) {
   for (const auto& g : render_gestures())
@@ -59,7 +61,8 @@ TEST(FingerStates, HalfCurledFingerAtTheThumbTipIsHeld) {
   ASSERT_TRUE(h.valid);
   EXPECT_EQ(int(h.states.fingers[1].state), int(FingerState::Held)) << "thumb gap " << h.states.fingers[1].thumb_gap;
   EXPECT_LT(h.states.fingers[1].thumb_gap, 0.45);
-  EXPECT_EQ(int(h.states.fingers[4].state), int(FingerState::HalfCurled)) << "thumb gap " << h.states.fingers[4].thumb_gap;
+  EXPECT_EQ(int(h.states.fingers[4].state), int(FingerState::HalfCurled))
+      << "thumb gap " << h.states.fingers[4].thumb_gap;
 }
 
 TEST(FingerStates, ThumbStatesOfTheRenderGestures) {
@@ -67,9 +70,9 @@ TEST(FingerStates, ThumbStatesOfTheRenderGestures) {
     const char* gesture;
     ThumbState want;
   };
-  for (const Case& c : {Case{"L", ThumbState::Out}, Case{"thumbs-up", ThumbState::Out}, Case{"call", ThumbState::Out},
-                        Case{"five", ThumbState::Out}, Case{"OK", ThumbState::Touching},
-                        Case{"one-pointing", ThumbState::Alongside}}) {
+  for (const Case& c :
+       {Case{"L", ThumbState::Out}, Case{"thumbs-up", ThumbState::Out}, Case{"call", ThumbState::Out},
+        Case{"five", ThumbState::Out}, Case{"OK", ThumbState::Touching}, Case{"one-pointing", ThumbState::Alongside}}) {
     const HandShape h = hand_shape(pose_landmarks(pose_named(c.gesture)));
     EXPECT_EQ(int(h.states.thumb.state), int(c.want)) << c.gesture << " angle " << h.states.thumb.angle << " reach "
                                                       << h.states.thumb.reach << " lateral " << h.states.thumb.lateral;
@@ -86,8 +89,8 @@ TEST(FingerStates, MarginsTileTheReadings) {
   for (uint64_t i = 0; i < 2000; ++i) {
     HandPoseDeg pose;
     for (int f = 0; f < 5; ++f)
-      pose[f] = {100 * hash_uniform(9, i, 4 * f), 110 * hash_uniform(9, i, 4 * f + 1), 90 * hash_uniform(9, i, 4 * f + 2),
-                 40 * hash_uniform(9, i, 4 * f + 3) - 20};
+      pose[f] = {100 * hash_uniform(9, i, 4 * f), 110 * hash_uniform(9, i, 4 * f + 1),
+                 90 * hash_uniform(9, i, 4 * f + 2), 40 * hash_uniform(9, i, 4 * f + 3) - 20};
     Landmarks p = pose_landmarks(pose);
     if (i % 2) p = project(p);
     const HandShape h = hand_shape(p);
@@ -123,19 +126,21 @@ TEST(FingerStates, NonGesturesAreUnknown) {
   const FingerPose c_shape{30, 45, 30, 0};
   for (const Case& c : {Case{"C", {FingerPose{0, 20, 20, 10}, c_shape, c_shape, c_shape, c_shape}},
                         Case{"X", {tuck, FingerPose{0, 90, 45, 0}, curled, curled, curled}},
-                        Case{"bent B", {tuck, FingerPose{90, 0, 0, 0}, FingerPose{90, 0, 0, 0}, FingerPose{90, 0, 0, 0},
-                                        FingerPose{90, 0, 0, 0}}},
+                        Case{"bent B",
+                             {tuck, FingerPose{90, 0, 0, 0}, FingerPose{90, 0, 0, 0}, FingerPose{90, 0, 0, 0},
+                              FingerPose{90, 0, 0, 0}}},
                         Case{"U", {tuck, FingerPose{0, 0, 0, -12}, FingerPose{0, 0, 0, 10}, curled, curled}},
-                        Case{"E", {FingerPose{60, 50, 30, -45}, FingerPose{40, 110, 80, 0}, FingerPose{40, 110, 80, 0},
-                                   FingerPose{40, 110, 80, 0}, FingerPose{40, 110, 80, 0}}}}) {
+                        Case{"E",
+                             {FingerPose{60, 50, 30, -45}, FingerPose{40, 110, 80, 0}, FingerPose{40, 110, 80, 0},
+                              FingerPose{40, 110, 80, 0}, FingerPose{40, 110, 80, 0}}}}) {
     const BestFit fit = best_fit(lib, hand_shape(pose_landmarks(c.pose)));
     EXPECT_EQ(fit.label, kUnknownGesture) << c.name;
     EXPECT_LE(fit.margin, 0) << c.name;
   }
   // The thumb of E is tucked under the folded fingers, the render fist's lies on them.
-  const HandShape e = hand_shape(pose_landmarks({FingerPose{60, 50, 30, -45}, FingerPose{40, 110, 80, 0},
-                                                 FingerPose{40, 110, 80, 0}, FingerPose{40, 110, 80, 0},
-                                                 FingerPose{40, 110, 80, 0}}));
+  const HandShape e =
+      hand_shape(pose_landmarks({FingerPose{60, 50, 30, -45}, FingerPose{40, 110, 80, 0}, FingerPose{40, 110, 80, 0},
+                                 FingerPose{40, 110, 80, 0}, FingerPose{40, 110, 80, 0}}));
   EXPECT_EQ(int(e.states.thumb.state), int(ThumbState::Tucked)) << "below PIPs " << e.states.thumb.below_pips;
   EXPECT_GT(e.states.thumb.below_pips, 0.34);
   const HandShape fist = hand_shape(pose_landmarks({tuck, curled, curled, curled, curled}));
@@ -198,11 +203,11 @@ TEST(FingerStates, MarginRunnerUpAndMinMargin) {
   EXPECT_EQ(fit.label, "thumbs-up");
   EXPECT_GT(fit.margin, 0);
   EXPECT_LE(fit.margin, fit.fit_margin);
-  EXPECT_NE(fit.runner_up, "fist");       // thumbs-up refines fist: fist is no rival
+  EXPECT_NE(fit.runner_up, "fist");  // thumbs-up refines fist: fist is no rival
   EXPECT_NE(fit.runner_up, "thumbs-up");
   apply_min_margin(fit, fit.margin / 2);
   EXPECT_EQ(fit.label, "thumbs-up");
-  apply_min_margin(fit, 1.5);             // margins are at most 1
+  apply_min_margin(fit, 1.5);  // margins are at most 1
   EXPECT_EQ(fit.label, kUnknownGesture);
   EXPECT_EQ(fit.gesture, -1);
   // The same through decode_snapshot's reading settings.

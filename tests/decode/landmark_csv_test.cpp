@@ -45,8 +45,7 @@ void expect_error(const std::string& text, const std::string& where, const std::
 TEST(LandmarkCsv, WideWithHeaderAndPassThrough) {
   std::string header = "label,id";
   for (int i = 0; i < 63; ++i) header += "," + std::string(1, "xyz"[i % 3]) + std::to_string(i / 3);
-  std::istringstream in(header + "\nfist,a," + wide_values(1) +
-                        "\r\n\nfive,b," + wide_values(2) + "\n");
+  std::istringstream in(header + "\nfist,a," + wide_values(1) + "\r\n\nfive,b," + wide_values(2) + "\n");
   LandmarkCsvReader r(in, "in.csv");
   EXPECT_FALSE(r.long_format());
   ASSERT_EQ(r.passthrough_names().size(), 2u);
@@ -99,7 +98,8 @@ TEST(LandmarkCsv, BadInputNamesFileAndLine) {
   expect_error(good + "\n" + good.substr(0, good.rfind(',')) + ",1e999\n", "line 2", "expected a number");
   expect_error("1,2,3\n", "line 1", "too few columns");
   expect_error("", "line 1", "empty file");
-  expect_error("frame,from_gesture,to_gesture,joint,x,y,z,t\n" + long_frame(0, true), "line 2", "lacks joint 'pinky-finger-tip'");
+  expect_error("frame,from_gesture,to_gesture,joint,x,y,z,t\n" + long_frame(0, true), "line 2",
+               "lacks joint 'pinky-finger-tip'");
   expect_error("frame,from_gesture,to_gesture,joint,x,y,z\n0,a,b,elbow,1,2,3\n", "line 2", "unknown WebXR joint");
   expect_error("frame,from_gesture,to_gesture,joint,x,y,z\n0,a,b,wrist,1,2,3\n0,a,b,wrist,1,2,3\n", "line 3",
                "given twice");

@@ -78,8 +78,10 @@ SetScore score_keypoint_set(const std::string& dir) {
   std::string line;
   int dropped = 0;
   while (std::getline(file, line)) {
-    if (std::count(line.begin(), line.end(), ',') == 42) in << line << '\n';
-    else dropped += !line.empty();
+    if (std::count(line.begin(), line.end(), ',') == 42)
+      in << line << '\n';
+    else
+      dropped += !line.empty();
   }
   EXPECT_LE(dropped, 2) << dir;
   LandmarkCsvReader reader(in, dir + "/keypoint.csv");
@@ -116,8 +118,8 @@ TEST(RealHands, KeypointSetsOfManyPeople) {
   };
   SetScore all;
   for (const Bound& b : {Bound{"amnxd_8", 89, -1}, Bound{"bubupenguin_6", 89, -1}, Bound{"cfela_asl_digits", 93, 91},
-                         Bound{"guestchoop_5", 90, -1}, Bound{"kelhuynh_asl", 94, 53}, Bound{"ksackvil_trackpad", 77, 76},
-                         Bound{"sesaymb_counting", 61, -1}}) {
+                         Bound{"guestchoop_5", 90, -1}, Bound{"kelhuynh_asl", 94, 53},
+                         Bound{"ksackvil_trackpad", 77, 76}, Bound{"sesaymb_counting", 61, -1}}) {
     const std::string dir = root + "/" + b.set;
     if (!std::filesystem::exists(dir + "/keypoint.csv")) continue;
     const SetScore s = score_keypoint_set(dir);
@@ -131,7 +133,8 @@ TEST(RealHands, KeypointSetsOfManyPeople) {
     all.unknown += s.unknown;
   }
   std::printf("[ all 2-D sets ] %d gesture rows %.1f %% right; %d negatives %.1f %% unknown\n", all.gestures,
-              100.0 * all.right / std::max(1, all.gestures), all.negatives, 100.0 * all.unknown / std::max(1, all.negatives));
+              100.0 * all.right / std::max(1, all.gestures), all.negatives,
+              100.0 * all.unknown / std::max(1, all.negatives));
   if (all.gestures < 10000) GTEST_SKIP() << "not every shared keypoint set is present: totals not checked";
   EXPECT_GE(all.unknown, 0.60 * all.negatives);
   EXPECT_GE(all.right, 0.878 * all.gestures);

@@ -33,9 +33,12 @@ Accuracy measure(double noise_mm, int per_gesture, uint64_t seed) {
       if (noise_mm > 0) p = add_noise(p, noise_mm * 0.001, seed, id);
       const std::string label = best_fit(lib, hand_shape(p)).label;
       ++a.total;
-      if (label == expected_label(gestures[g].name)) ++a.correct;
-      else if (label == kUnknownGesture) ++a.unknown;
-      else ++a.wrong;
+      if (label == expected_label(gestures[g].name))
+        ++a.correct;
+      else if (label == kUnknownGesture)
+        ++a.unknown;
+      else
+        ++a.wrong;
     }
   }
   std::printf("[ noise %.0f mm ] %d snapshots: %.1f %% correct, %.1f %% unknown, %.1f %% wrong\n", noise_mm, a.total,

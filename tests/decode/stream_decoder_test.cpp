@@ -23,7 +23,7 @@ enum class Timing { Linear, MinimumJerk };
 
 struct SequenceResult {
   int gestures = 0, decoded = 0, wrong = 0, missed = 0, spurious = 0;
-  bool start_right = false;  // the first observation was decoded (cause start) as the gesture shown
+  bool start_right = false;                 // the first observation was decoded (cause start) as the gesture shown
   int max_late = -1000, max_early = -1000;  // first snapshot frame minus completion frame (late > 0)
   double mean_offset = 0;
 };
@@ -54,11 +54,15 @@ SequenceResult run_sequence(uint64_t seed, int count, Timing timing, int hold, d
   TrackerNoiseModel model(tracker ? *tracker : TrackerNoise{}, seed);
   auto observe = [&](const HandPoseDeg& pose) {
     Landmarks p = place(pose_landmarks(pose), pl);
-    if (tracker) p = model.apply(p);
-    else if (noise_mm > 0) p = add_noise(p, noise_mm * 0.001, seed, uint64_t(frame));
+    if (tracker)
+      p = model.apply(p);
+    else if (noise_mm > 0)
+      p = add_noise(p, noise_mm * 0.001, seed, uint64_t(frame));
     const auto e = decoder.observe(p);
-    if (e && e->snapshot && e->cause == CompletionCause::Start) start_label = e->label;
-    else if (e && e->snapshot) events.emplace_back(frame, e->label);
+    if (e && e->snapshot && e->cause == CompletionCause::Start)
+      start_label = e->label;
+    else if (e && e->snapshot)
+      events.emplace_back(frame, e->label);
     ++frame;
   };
   int current = int(hash_uniform(seed, 1, 0) * kinds);
@@ -116,9 +120,10 @@ SequenceResult run_sequence(uint64_t seed, int count, Timing timing, int hold, d
 }
 
 void print(const char* name, const SequenceResult& r) {
-  std::printf("[ %s ] %d gestures: %d decoded, %d wrong, %d missed, %d spurious; first snapshot late by <= %d, "
-              "early by <= %d frames, mean offset %.2f\n",
-              name, r.gestures, r.decoded, r.wrong, r.missed, r.spurious, r.max_late, r.max_early, r.mean_offset);
+  std::printf(
+      "[ %s ] %d gestures: %d decoded, %d wrong, %d missed, %d spurious; first snapshot late by <= %d, "
+      "early by <= %d frames, mean offset %.2f\n",
+      name, r.gestures, r.decoded, r.wrong, r.missed, r.spurious, r.max_late, r.max_early, r.mean_offset);
 }
 
 }  // namespace

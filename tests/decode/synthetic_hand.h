@@ -1,7 +1,7 @@
 // Test-only forward kinematics for the decoder tests: a right hand built from the reference tables
-// (docs/reference/hand-kinematics.md sections 1, 2, 5; knuckles and thumb base from MANO, lengths from Buchholz), posed by
-// per-finger flexions and spread with the spread-then-flex convention the decoder inverts. Independent of
-// src/hand and src/motion on purpose: test_decode links only gt_decode.
+// (docs/reference/hand-kinematics.md sections 1, 2, 5; knuckles and thumb base from MANO, lengths from Buchholz), posed
+// by per-finger flexions and spread with the spread-then-flex convention the decoder inverts. Independent of src/hand
+// and src/motion on purpose: test_decode links only gt_decode.
 #pragma once
 
 #include "decode/landmarks.h"
@@ -47,10 +47,12 @@ inline std::vector<NamedPose> render_gestures() {
       {"OK", {FingerPose{25, 30, 30, 10}, FingerPose{40, 55, 37, 0}, e(0), e(-8), e(-15)}},
       {"thumbs-up", {FingerPose{0, 0, 0, 0}, C, C, C, C}},
       {"call", {FingerPose{0, 0, 0, 40}, C, C, C, e(-25)}},
-      {"one-relaxed", {FingerPose{15, 40, 30, -20}, FingerPose{8, 10, 5, 3}, FingerPose{75, 95, 60, 0},
-                       FingerPose{80, 95, 60, -2}, FingerPose{85, 95, 60, -4}}},
-      {"one-pointing", {FingerPose{5, 20, 20, -5}, e(0), FingerPose{90, 100, 70, 0}, FingerPose{90, 100, 70, 0},
-                        FingerPose{90, 100, 70, 0}}},
+      {"one-relaxed",
+       {FingerPose{15, 40, 30, -20}, FingerPose{8, 10, 5, 3}, FingerPose{75, 95, 60, 0}, FingerPose{80, 95, 60, -2},
+        FingerPose{85, 95, 60, -4}}},
+      {"one-pointing",
+       {FingerPose{5, 20, 20, -5}, e(0), FingerPose{90, 100, 70, 0}, FingerPose{90, 100, 70, 0},
+        FingerPose{90, 100, 70, 0}}},
   };
 }
 
@@ -65,11 +67,8 @@ struct HandModel {
   V3d wrist{0, 0, 0};
   std::array<V3d, 5> base{V3d(26.7, 23.4, 15.2), V3d(23.8, 87.4, 3.8), V3d(0, 94.7, 0), V3d(-23.8, 82.7, 2.7),
                           V3d(-40.7, 70.4, 8.8)};
-  std::array<std::array<double, 3>, 5> length{{{47.7, 37.2, 30.0},
-                                               {46.5, 27.2, 18.4},
-                                               {50.5, 32.3, 20.5},
-                                               {46.4, 31.4, 20.3},
-                                               {38.8, 22.2, 17.7}}};
+  std::array<std::array<double, 3>, 5> length{
+      {{47.7, 37.2, 30.0}, {46.5, 27.2, 18.4}, {50.5, 32.3, 20.5}, {46.4, 31.4, 20.3}, {38.8, 22.2, 17.7}}};
 };
 
 inline V3d rotate_toward(const V3d& u, const V3d& toward, double angle) {

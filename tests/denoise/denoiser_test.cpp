@@ -132,7 +132,8 @@ TEST(Denoise, NoiseFreeInputComesBackUnchanged) {
   for (size_t i = 0; i < b.albedo.size(); ++i) b.albedo[i] = 0.25f * u(rng);
   const std::vector<float> out = run(b);
   double worst = 0;
-  for (size_t i = 0; i < out.size(); ++i) worst = std::max(worst, std::abs(static_cast<double>(out[i]) - b.color[0][i]));
+  for (size_t i = 0; i < out.size(); ++i)
+    worst = std::max(worst, std::abs(static_cast<double>(out[i]) - b.color[0][i]));
   EXPECT_LT(worst, 1e-4);
 }
 
@@ -225,8 +226,10 @@ TEST(Denoise, AFireflyStaysInsideTheFilterFootprint) {
       const int d = std::max(std::abs(x - 32), std::abs(y - 32));
       for (int c = 0; c < 3; ++c) {
         const size_t i = 3 * b.at(x, y) + c;
-        if (d > 11) outside_changed += fire[i] != clean[i];
-        else if (d > 5) inside_max = std::max(inside_max, std::abs(static_cast<double>(fire[i]) - clean[i]));
+        if (d > 11)
+          outside_changed += fire[i] != clean[i];
+        else if (d > 5)
+          inside_max = std::max(inside_max, std::abs(static_cast<double>(fire[i]) - clean[i]));
       }
     }
   EXPECT_EQ(outside_changed, 0);

@@ -44,8 +44,9 @@ TEST(AtomicFile, TempNameIsHiddenBesideFinal) {
 TEST(AtomicFile, OtherHostsTemporariesAreNeverJudged) {
   // Farm nodes share the output folder; a pid from another host says nothing about liveness here.
   const fs::path d = fresh_dir("hosts");
-  const std::string mine = temp_path_for(d / "x.exr").filename().string();        // ".x.exr.tmp.<host>-<pid>"
-  const std::string host = mine.substr(std::string(".x.exr.tmp.").size(), mine.rfind('-') - std::string(".x.exr.tmp.").size());
+  const std::string mine = temp_path_for(d / "x.exr").filename().string();  // ".x.exr.tmp.<host>-<pid>"
+  const std::string host =
+      mine.substr(std::string(".x.exr.tmp.").size(), mine.rfind('-') - std::string(".x.exr.tmp.").size());
   std::ofstream(d / (".a.exr.tmp." + host + "-999999999")) << "x";
   std::ofstream(d / ".b.exr.tmp.some-other-node-999999999") << "x";
   EXPECT_EQ(remove_stray_temp_files(d, StrayScope::kDeadProcesses), 1);
@@ -121,8 +122,8 @@ TEST(AtomicFile, RemovesStrayTempsByScope) {
   const fs::path d = fresh_dir("stray");
   fs::create_directories(d / ".labels");
   const std::string self = std::to_string(::getpid());
-  for (const std::string& n : std::vector<std::string>{".a.exr.tmp." + self, ".b.exr.tmp.999999999", ".c.exr.tmp.1", "keep.exr",
-                               ".not-ours.tmp.12x", "d.exr.tmp.5"})
+  for (const std::string& n : std::vector<std::string>{".a.exr.tmp." + self, ".b.exr.tmp.999999999", ".c.exr.tmp.1",
+                                                       "keep.exr", ".not-ours.tmp.12x", "d.exr.tmp.5"})
     std::ofstream(d / n) << "x";
   std::ofstream(d / ".labels" / (".00000001.json.tmp." + self)) << "x";
 

@@ -18,8 +18,8 @@ TEST(FramePattern, HashesAndPrintfPad) {
 }
 
 TEST(FramePattern, BadPatternsThrowWithField) {
-  for (const char* bad : {"counting", "a.##.b.##", "a.%04d.####", "a/b.####", "a.%4d", "a.%x", "a.####.png", ".hidden.####",
-                          "a%%.####", "a.%0d"}) {
+  for (const char* bad : {"counting", "a.##.b.##", "a.%04d.####", "a/b.####", "a.%4d", "a.%x", "a.####.png",
+                          ".hidden.####", "a%%.####", "a.%0d"}) {
     try {
       FramePattern(bad, "exr", "scene.json");
       ADD_FAILURE() << "accepted " << bad;

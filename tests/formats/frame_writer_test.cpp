@@ -84,10 +84,12 @@ TEST(FrameWriter, ExrRoundTripChannelsTypesIdsDepthMetadata) {
   const OIIO::ImageSpec& s = in->spec();
   ASSERT_EQ(s.nchannels, 16);
   const std::map<std::string, OIIO::TypeDesc> expected = {
-      {"R", OIIO::TypeDesc::HALF},        {"G", OIIO::TypeDesc::HALF},        {"B", OIIO::TypeDesc::HALF},
-      {"A", OIIO::TypeDesc::HALF},        {"Z", OIIO::TypeDesc::FLOAT},       {"N.X", OIIO::TypeDesc::HALF},
-      {"N.Y", OIIO::TypeDesc::HALF},      {"N.Z", OIIO::TypeDesc::HALF},      {"albedo.R", OIIO::TypeDesc::HALF},
-      {"albedo.G", OIIO::TypeDesc::HALF}, {"albedo.B", OIIO::TypeDesc::HALF}, {"boneid.id", OIIO::TypeDesc::UINT},
+      {"R", OIIO::TypeDesc::HALF},           {"G", OIIO::TypeDesc::HALF},
+      {"B", OIIO::TypeDesc::HALF},           {"A", OIIO::TypeDesc::HALF},
+      {"Z", OIIO::TypeDesc::FLOAT},          {"N.X", OIIO::TypeDesc::HALF},
+      {"N.Y", OIIO::TypeDesc::HALF},         {"N.Z", OIIO::TypeDesc::HALF},
+      {"albedo.R", OIIO::TypeDesc::HALF},    {"albedo.G", OIIO::TypeDesc::HALF},
+      {"albedo.B", OIIO::TypeDesc::HALF},    {"boneid.id", OIIO::TypeDesc::UINT},
       {"variance.R", OIIO::TypeDesc::FLOAT}, {"variance.G", OIIO::TypeDesc::FLOAT},
       {"variance.B", OIIO::TypeDesc::FLOAT}, {"samples.count", OIIO::TypeDesc::UINT}};
   for (const auto& [name, type] : expected) {

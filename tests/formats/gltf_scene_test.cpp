@@ -28,7 +28,8 @@ using Imath::V3f;
 class TempDir {
  public:
   TempDir() {
-    path_ = fs::temp_directory_path() / ("gt_gltf_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter_++));
+    path_ =
+        fs::temp_directory_path() / ("gt_gltf_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter_++));
     fs::create_directories(path_);
   }
   ~TempDir() {
@@ -82,7 +83,8 @@ struct ModelBuilder {
   template <typename T>
   int indices(const std::vector<T>& v) {
     const int ct = sizeof(T) == 1 ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE
-                                  : (sizeof(T) == 2 ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT : TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT);
+                                  : (sizeof(T) == 2 ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT
+                                                    : TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT);
     return accessor(view(v.data(), v.size() * sizeof(T)), ct, TINYGLTF_TYPE_SCALAR, v.size());
   }
   int mesh(tinygltf::Primitive p, const std::string& name) {
@@ -141,7 +143,8 @@ void expect_input_error(F&& f, const std::string& file, const std::string& where
     ADD_FAILURE() << "expected InputError at " << where_contains;
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), file) << e.what();
-    EXPECT_NE(std::string(e.where()).find(where_contains), std::string::npos) << "where = '" << e.where() << "' in " << e.what();
+    EXPECT_NE(std::string(e.where()).find(where_contains), std::string::npos)
+        << "where = '" << e.where() << "' in " << e.what();
   }
 }
 
@@ -607,7 +610,8 @@ TEST(GltfSceneErrors, IndexBeyondVertexCountAndBadReferences) {
   b.node("n");
   b.model.nodes[0].mesh = 0;
   b.finish();
-  expect_input_error([&] { load_gltf_geometry(b.model, "mem.glb"); }, "mem.glb", "/accessors/" + std::to_string(p.indices));
+  expect_input_error([&] { load_gltf_geometry(b.model, "mem.glb"); }, "mem.glb",
+                     "/accessors/" + std::to_string(p.indices));
   ModelBuilder c;
   tinygltf::Primitive q = triangle(c, true, 3);  // material 3 does not exist
   c.mesh(q, "tri");
@@ -668,7 +672,8 @@ TEST(GltfSceneErrors, NaNVertexAndBadLight) {
   o["light"] = tinygltf::Value(0);
   c.model.nodes[n].extensions["KHR_lights_punctual"] = tinygltf::Value(o);
   c.finish();
-  expect_input_error([&] { load_gltf_geometry(c.model, "mem.gltf"); }, "mem.gltf", "/extensions/KHR_lights_punctual/lights/0/type");
+  expect_input_error([&] { load_gltf_geometry(c.model, "mem.gltf"); }, "mem.gltf",
+                     "/extensions/KHR_lights_punctual/lights/0/type");
 }
 
 // ---- the project's hand model ----------------------------------------------------------------------

@@ -13,7 +13,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const gt::motion::GestureLibrary lib = gt::motion::load_gesture_library(path);
     nlohmann::json names = nlohmann::json::array();
     for (const auto& g : lib.gestures()) names.push_back(g.name);
-    const nlohmann::json sec = {{"gestures", names}, {"minor_frames", 3}, {"hold_frames", 1}, {"timing", "minimum-jerk"}};
+    const nlohmann::json sec = {
+        {"gestures", names}, {"minor_frames", 3}, {"hold_frames", 1}, {"timing", "minimum-jerk"}};
     const gt::motion::Sequence seq = gt::motion::parse_sequence(gt::json::Value(sec, "scene.json", "/sequence"), lib);
     for (int f = 1; f <= seq.frame_count(); ++f) (void)seq.pose(f - 0.5);
   } catch (const gt::InputError&) {

@@ -20,8 +20,8 @@ namespace gt::fuzz {
 inline const std::filesystem::path& scratch_folder() {
   // Leaked on purpose: the atexit cleanup below must still see it after static destructors ran.
   static const std::filesystem::path* dir = [] {
-    auto* d = new std::filesystem::path(std::filesystem::temp_directory_path() /
-                                        ("gt-fuzz-" + std::to_string(::getpid())));
+    auto* d =
+        new std::filesystem::path(std::filesystem::temp_directory_path() / ("gt-fuzz-" + std::to_string(::getpid())));
     std::error_code ec;
     std::filesystem::create_directories(*d / "scenes", ec);
     std::filesystem::create_symlink(std::filesystem::path(GT_SOURCE_DIR) / "models", *d / "models", ec);

@@ -88,9 +88,9 @@ TEST(Skeleton, ZeroLengthJointIsRejectedByName) {
 TEST(Joints, MediaPipeMappingAndParents) {
   EXPECT_EQ(landmark_joint(0), 0);
   EXPECT_EQ(landmark_joint(4), 4);
-  EXPECT_EQ(landmark_joint(5), 6);   // index MCP = index-finger-phalanx-proximal
-  EXPECT_EQ(landmark_joint(8), 9);   // index tip
-  EXPECT_EQ(landmark_joint(20), 24); // pinky tip
+  EXPECT_EQ(landmark_joint(5), 6);    // index MCP = index-finger-phalanx-proximal
+  EXPECT_EQ(landmark_joint(8), 9);    // index tip
+  EXPECT_EQ(landmark_joint(20), 24);  // pinky tip
   EXPECT_EQ(joint_parent(5), 0);
   EXPECT_EQ(joint_parent(6), 5);
   EXPECT_EQ(joint_parent(1), 0);

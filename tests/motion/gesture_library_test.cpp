@@ -54,7 +54,8 @@ TEST(GestureLibrary, RoundTripsThroughJson) {
   const auto again = parse_gesture_library(doc, "y.json");
   for (int f = 0; f < kFingerCount; ++f)
     for (int k = 0; k < 3; ++k)
-      EXPECT_NEAR(again.gestures()[0].pose.fingers[f].flex_rad[k], lib.gestures()[0].pose.fingers[f].flex_rad[k], 1e-12);
+      EXPECT_NEAR(again.gestures()[0].pose.fingers[f].flex_rad[k], lib.gestures()[0].pose.fingers[f].flex_rad[k],
+                  1e-12);
 }
 
 TEST(GestureLibrary, RejectsUnknownFinger) {
@@ -141,7 +142,8 @@ TEST(Sequence, SceneSectionErrorsNameTheField) {
     const nlohmann::json doc = nlohmann::json::parse(text);
     return parse_sequence(gt::json::Value(doc, "s.json", "/sequence"), lib);
   };
-  EXPECT_EQ(parse(R"({"gestures": ["one", "two"], "minor_frames": 10, "hold_frames": 2})").frame_count(), 1 + 2 + 10 + 2);
+  EXPECT_EQ(parse(R"({"gestures": ["one", "two"], "minor_frames": 10, "hold_frames": 2})").frame_count(),
+            1 + 2 + 10 + 2);
   EXPECT_EQ(parse(R"({"random": {"count": 20, "seed": 3}, "minor_frames": 5})").frame_count(), 1 + 19 * 5);
   auto expect_bad = [&](const char* text, const char* frag) {
     try {
@@ -154,7 +156,8 @@ TEST(Sequence, SceneSectionErrorsNameTheField) {
   expect_bad(R"({"gestures": ["one", "wave"]})", "/sequence/gestures/1: unknown gesture \"wave\"");
   expect_bad(R"({"gestures": ["one"], "minor_frames": 0})", "/sequence/minor_frames");
   expect_bad(R"({"gestures": ["one"], "minor_frames": -4})", "/sequence/minor_frames");
-  expect_bad(R"({"gestures": ["one"], "timing": "cubic"})", "/sequence/timing: expected \"linear\" or \"minimum-jerk\", got string \"cubic\"");
+  expect_bad(R"({"gestures": ["one"], "timing": "cubic"})",
+             "/sequence/timing: expected \"linear\" or \"minimum-jerk\", got string \"cubic\"");
   expect_bad(R"({"gestures": ["one"], "random": {"count": 3}})", "exactly one of");
   expect_bad(R"({"gestures": [{"gesture": "one", "hold_frames": -1}]})", "/sequence/gestures/0/hold_frames");
 }

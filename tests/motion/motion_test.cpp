@@ -50,7 +50,8 @@ TEST(Motion, EveryAngleStepsLinearlyAndArrivesExactlyAtMinorFrameS) {
   for (size_t a = 0; a < lib.size(); ++a) {
     for (size_t b = 0; b < lib.size(); ++b) {
       if (a == b) continue;
-      const Sequence seq(&lib, {{static_cast<int>(a), s, 0, Timing::Linear}, {static_cast<int>(b), s, 2, Timing::Linear}});
+      const Sequence seq(&lib,
+                         {{static_cast<int>(a), s, 0, Timing::Linear}, {static_cast<int>(b), s, 2, Timing::Linear}});
       const auto start = angles_of(lib.gestures()[a].pose), final_ = angles_of(lib.gestures()[b].pose);
       for (int k = 0; k <= s; ++k) {
         const int frame = 1 + k;  // frame 1 shows gesture a, the move takes frames 2 .. 1 + s

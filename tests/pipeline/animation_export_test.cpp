@@ -89,7 +89,7 @@ double max_joint_error(const Exported& e) {
   EXPECT_EQ(m.animations.size(), 1u);
   const auto& anim = m.animations.at(0);
   EXPECT_GE(anim.channels.size(), static_cast<size_t>(kJointCount));
-  std::map<int, std::vector<float>> keys;  // node -> xyzw per key
+  std::map<int, std::vector<float>> keys;   // node -> xyzw per key
   std::map<int, std::vector<float>> moves;  // node -> xyz per key (joints flat under an armature)
   std::vector<float> times;
   for (const auto& ch : anim.channels) {
@@ -117,7 +117,8 @@ double max_joint_error(const Exported& e) {
       if (auto it = keys.find(static_cast<int>(i)); it != keys.end()) {
         EXPECT_TRUE(n.matrix.empty()) << "animated node " << n.name << " uses a matrix";
         const float* q = &it->second[4 * k];
-        const double len = std::sqrt(double(q[0]) * q[0] + double(q[1]) * q[1] + double(q[2]) * q[2] + double(q[3]) * q[3]);
+        const double len =
+            std::sqrt(double(q[0]) * q[0] + double(q[1]) * q[1] + double(q[2]) * q[2] + double(q[3]) * q[3]);
         EXPECT_NEAR(len, 1.0, 1e-6) << "key " << k << " of " << n.name;
         std::vector<double> t = n.translation;
         if (auto mv = moves.find(static_cast<int>(i)); mv != moves.end())
@@ -225,9 +226,8 @@ TEST(GltfAnimationExport, MarkersNameEveryArrivalAndDeparture) {
   ASSERT_TRUE(markers.IsArray());
   int arrivals = 0, departures = 0;
   // Layout: fist arrives 1, holds to 3; one arrives 3+4=7, holds to 9; two arrives 14, holds to 16; five 20.
-  const std::vector<std::pair<int, std::string>> expect = {{1, "arrive"}, {3, "depart"},  {7, "arrive"},
-                                                           {9, "depart"}, {14, "arrive"}, {16, "depart"},
-                                                           {20, "arrive"}};
+  const std::vector<std::pair<int, std::string>> expect = {{1, "arrive"},  {3, "depart"},  {7, "arrive"}, {9, "depart"},
+                                                           {14, "arrive"}, {16, "depart"}, {20, "arrive"}};
   ASSERT_EQ(markers.ArrayLen(), expect.size());
   for (size_t i = 0; i < markers.ArrayLen(); ++i) {
     const auto& mk = markers.Get(static_cast<int>(i));
@@ -249,7 +249,8 @@ TEST(GltfAnimationExport, MarkersNameEveryArrivalAndDeparture) {
     const HandPose got = e.scene->sequence.pose(frame);
     double d = 0;
     for (int f = 0; f < kFingerCount; ++f)
-      for (int k = 0; k < kFlexJointsPerFinger; ++k) d = std::max(d, std::abs(want.fingers[f].flex_rad[k] - got.fingers[f].flex_rad[k]));
+      for (int k = 0; k < kFlexJointsPerFinger; ++k)
+        d = std::max(d, std::abs(want.fingers[f].flex_rad[k] - got.fingers[f].flex_rad[k]));
     return d < 1e-12;
   };
   for (size_t i = 0; i < markers.ArrayLen(); ++i) {

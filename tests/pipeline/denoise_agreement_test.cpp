@@ -89,7 +89,7 @@ TEST(DenoiseAgreement, DenoisedSixteenSppIsFarCloserToTheReferenceAndErrorFallsW
     const render::FrameBuffers noisy = s.render(12, kW, kH, spp, 1);
     const double raw = rel_mse(noisy, ref), den = rel_mse(denoised(noisy), ref);
     std::printf("%2d spp: relMSE noisy %.5f denoised %.5f (%.1fx lower)\n", spp, raw, den, raw / den);
-    EXPECT_LT(den, previous) << spp;  // error falls as spp rises
+    EXPECT_LT(den, previous) << spp;           // error falls as spp rises
     if (spp == 16) EXPECT_LT(den, 0.5 * raw);  // measured 2.6x at this size (docs/denoising.md: more at 640x360)
     previous = den;
   }
@@ -106,7 +106,8 @@ TEST(DenoiseAgreement, ANoiseFreeRenderComesBackUnchanged) {
   const render::FrameBuffers out = denoised(fb);
   double worst = 0;
   for (size_t i = 0; i < fb.color_half[0].size() / 3; ++i)
-    for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(static_cast<double>(out.rgba[4 * i + c]) - fb.color_half[0][3 * i + c]));
+    for (int c = 0; c < 3; ++c)
+      worst = std::max(worst, std::abs(static_cast<double>(out.rgba[4 * i + c]) - fb.color_half[0][3 * i + c]));
   EXPECT_LT(worst, 1e-4);
 }
 

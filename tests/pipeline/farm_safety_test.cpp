@@ -39,7 +39,8 @@ void write_triangle_gltf(const fs::path& folder, const std::string& buffer_uri =
     "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
                    "min": [0, 0, 0], "max": [0.1, 0.1, 0]}],
     "bufferViews": [{"buffer": 0, "byteLength": 36}],
-    "buffers": [{"uri": ")" << buffer_uri << R"(", "byteLength": 36}])";
+    "buffers": [{"uri": ")"
+    << buffer_uri << R"(", "byteLength": 36}])";
   if (!image_uri.empty()) g << R"(, "images": [{"uri": ")" << image_uri << R"("}])";
   g << "}\n";
 }
@@ -71,7 +72,8 @@ class FarmSafety : public ::testing::Test {
     const fs::path s = root / "scene.json";
     std::ofstream(s) << R"({"hand": ")" << kHand << R"(", "gestures": ")" << kSource.string()
                      << R"(/models/gestures.json", "sequence": {"gestures": ["fist", "one"], "minor_frames": 3},
-      "render": {"resolution": [16, 12], "spp": 1}, "props": [{"gltf": ")" << prop << R"("}])" << extra << "}\n";
+      "render": {"resolution": [16, 12], "spp": 1}, "props": [{"gltf": ")"
+                     << prop << R"("}])" << extra << "}\n";
     return s.string();
   }
 
@@ -114,8 +116,10 @@ TEST_F(FarmSafety, PropOutsideByDotDotAbsoluteOrSymlinkIsRefused) {
 TEST_F(FarmSafety, GltfBufferNamingEtcShadowIsRefusedUnread) {
   write_triangle_gltf(root / "evil", "../../../../../../../../../../etc/shadow");
   const std::string m = error_of(scene("evil/tri.gltf"));
-  EXPECT_NE(m.find("evil/tri.gltf: /buffers/0/uri: path \"../../../../../../../../../../etc/shadow\" resolves to \"/etc/shadow\""),
-            std::string::npos) << m;
+  EXPECT_NE(m.find("evil/tri.gltf: /buffers/0/uri: path \"../../../../../../../../../../etc/shadow\" resolves to "
+                   "\"/etc/shadow\""),
+            std::string::npos)
+      << m;
   EXPECT_EQ(m.find("bytes"), std::string::npos) << "the message must not reveal the file's size: " << m;
   // Percent-encoding is decoded as tinygltf decodes it, then checked.
   write_triangle_gltf(root / "evil2", "..%2F..%2F..%2F..%2F..%2F..%2F..%2F..%2Fetc%2Fpasswd");
@@ -127,7 +131,8 @@ TEST_F(FarmSafety, GltfBufferNamingEtcShadowIsRefusedUnread) {
   write_triangle_gltf(root / "props", (outside / "secret.bin").string());
   EXPECT_NE(error_of(scene("props/tri.gltf")).find("absolute path"), std::string::npos);
   // The glTF's own folder still works, and a data: URI needs no file at all.
-  write_triangle_gltf(root / "props", "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAzczMPQAAAAAAAAAAAAAAAM3MzD0AAAAA");
+  write_triangle_gltf(root / "props",
+                      "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAzczMPQAAAAAAAAAAAAAAAM3MzD0AAAAA");
   EXPECT_EQ(error_of(scene("props/tri.gltf")), "");
 }
 
@@ -143,25 +148,30 @@ TEST_F(FarmSafety, SceneOutputFolderAndEnvironmentMapAreConfined) {
     ADD_FAILURE() << "output folder outside the roots accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("scene.json: /output/folder: path \"" + elsewhere.string() + "\" resolves to"),
-              std::string::npos) << e.what();
+              std::string::npos)
+        << e.what();
   }
   EXPECT_FALSE(fs::exists(elsewhere));
   r.output_folder = (root / "frames").string();
   EXPECT_EQ(run_render_job(*sc, r, quiet).frames_failed, 0);
   const std::string env = error_of(scene("props/tri.gltf", R"(, "environment": {"map": "../outside/secret.bin"})"));
   EXPECT_NE(env.find("/environment/map: path \"../outside/secret.bin\""), std::string::npos) << env;
-  EXPECT_EQ(error_of(scene("props/tri.gltf", R"(, "environment": {"map": ")" + (kSource / "models/sky-sun.exr").string() + "\"}")), "");
+  EXPECT_EQ(error_of(scene("props/tri.gltf",
+                           R"(, "environment": {"map": ")" + (kSource / "models/sky-sun.exr").string() + "\"}")),
+            "");
 }
 
 // An image whose PNG header declares 100000 x 100000 pixels (40 GB decoded as RGBA) is refused from its
 // header: the process never comes near the memory it would need.
 TEST_F(FarmSafety, FortyGigabyteTextureIsRefusedFromItsHeader) {
-  unsigned char png[33] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13, 'I', 'H', 'D', 'R',
-                           0, 1, 0x86, 0xA0, 0, 1, 0x86, 0xA0, 8, 6, 0, 0, 0, 0, 0, 0, 0};
+  unsigned char png[33] = {0x89, 'P',  'N',  'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13, 'I', 'H', 'D', 'R', 0,
+                           1,    0x86, 0xA0, 0,   1,    0x86, 0xA0, 8,    6, 0, 0, 0,  0,   0,   0,   0};
   std::ofstream(root / "props/huge.png", std::ios::binary).write(reinterpret_cast<const char*>(png), sizeof png);
   write_triangle_gltf(root / "props", "tri.bin", "huge.png");
   const std::string m = error_of(scene("props/tri.gltf"));
-  EXPECT_NE(m.find("tri.gltf: /images/0: image of 100000x100000 pixels exceeds the limit image_mpixels=64"), std::string::npos) << m;
+  EXPECT_NE(m.find("tri.gltf: /images/0: image of 100000x100000 pixels exceeds the limit image_mpixels=64"),
+            std::string::npos)
+      << m;
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   EXPECT_LT(u.ru_maxrss, 1024L * 1024) << "max RSS in KiB";
@@ -207,7 +217,8 @@ TEST_F(FarmSafety, TriangleLimitsPerMeshAndInTotal) {
     formats::load_gltf_model(tri, &budget);
     ADD_FAILURE() << "third triangle accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("3 triangles exceeds the limit total_triangles=2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("3 triangles exceeds the limit total_triangles=2"), std::string::npos)
+        << e.what();
   }
   l.mesh_triangles = 0;
   confine({}, l);
@@ -215,7 +226,9 @@ TEST_F(FarmSafety, TriangleLimitsPerMeshAndInTotal) {
     formats::load_gltf_model(tri);
     ADD_FAILURE() << "mesh accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("/meshes/0: mesh of 1 triangles exceeds the limit mesh_triangles"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/meshes/0: mesh of 1 triangles exceeds the limit mesh_triangles"),
+              std::string::npos)
+        << e.what();
   }
 }
 
@@ -229,7 +242,8 @@ TEST_F(FarmSafety, FramesLimit) {
   l.frames = n - 1;
   confine({}, l);
   EXPECT_NE(error_of(s).find("/sequence: a sequence of " + std::to_string(n) + " frames exceeds the limit frames="),
-            std::string::npos) << error_of(s);
+            std::string::npos)
+      << error_of(s);
 }
 
 TEST_F(FarmSafety, EnvironmentMapLimitIsCheckedFromTheHeader) {
@@ -247,7 +261,8 @@ TEST_F(FarmSafety, EnvironmentMapLimitIsCheckedFromTheHeader) {
     ADD_FAILURE() << "map accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("environment map of 1024x512 pixels exceeds the limit environment_mpixels"),
-              std::string::npos) << e.what();
+              std::string::npos)
+        << e.what();
   }
 }
 
@@ -269,7 +284,9 @@ TEST_F(FarmSafety, SamplesPerFrameLimitBeforeAnyFilm) {
     (void)run_render_job(*sc, r, quiet);
     ADD_FAILURE() << "render accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("16x12 pixels at 1 spp exceeds the limit samples_per_frame"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("16x12 pixels at 1 spp exceeds the limit samples_per_frame"),
+              std::string::npos)
+        << e.what();
   }
   EXPECT_FALSE(fs::exists(dir.file("frames/frame.0001.exr")));
 }

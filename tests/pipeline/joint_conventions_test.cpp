@@ -84,8 +84,8 @@ std::array<Imath::M44d, kJointCount> y_along_bone(const std::array<Imath::M44d, 
   for (int j = 0; j < kJointCount; ++j) {
     const Imath::M44d& f = webxr[j];
     const Imath::V3d x(f[0][0], f[0][1], f[0][2]), y(f[1][0], f[1][1], f[1][2]), z(f[2][0], f[2][1], f[2][2]);
-    const Imath::V3d ny = -z;                     // along the bone
-    const double roll = 0.37 * j + 0.2;           // arbitrary roll about the bone
+    const Imath::V3d ny = -z;            // along the bone
+    const double roll = 0.37 * j + 0.2;  // arbitrary roll about the bone
     const Imath::V3d nx = x * std::cos(roll) + y * std::sin(roll);
     const Imath::V3d nz = nx.cross(ny);
     out[j] = Imath::M44d(nx.x, nx.y, nx.z, 0, ny.x, ny.y, ny.z, 0, nz.x, nz.y, nz.z, 0, 0, 0, 0, 1);
@@ -106,7 +106,8 @@ void expect_same_poses(const Skeleton& a, const Skeleton& b, const std::string& 
   for (const auto& g : lib.gestures()) {
     const BonePose pa = a.solve(g.pose), pb = b.solve(g.pose);
     for (int j = 0; j < kJointCount; ++j)
-      EXPECT_NEAR((pa.position[j] - pb.position[j]).length(), 0.0, tol) << what << ": " << g.name << " " << kJointNames[j];
+      EXPECT_NEAR((pa.position[j] - pb.position[j]).length(), 0.0, tol)
+          << what << ": " << g.name << " " << kJointNames[j];
   }
 }
 
@@ -138,12 +139,31 @@ TEST(JointConventions, FlatUnderArmatureAndScaledHelperPoseExactlyAsNested) {
 }
 
 TEST(JointConventions, OpenXrNamesAnyCaseAndSideSuffixes) {
-  const char* openxr[kJointCount] = {
-      "Wrist_R", "thumb_metacarpal_r", "THUMB_PROXIMAL.R", "Thumb_Distal_R", "thumb_tip.r",
-      "index_metacarpal_R", "index_proximal_R", "index_intermediate_R", "index_distal_R", "index_tip_R",
-      "middle_metacarpal_R", "middle_proximal_R", "middle_intermediate_R", "middle_distal_R", "middle_tip_R",
-      "ring_metacarpal_R", "ring_proximal_R", "ring_intermediate_R", "ring_distal_R", "ring_tip_R",
-      "little_metacarpal_R", "little_proximal_R", "little_intermediate_R", "little_distal_R", "little_tip_R"};
+  const char* openxr[kJointCount] = {"Wrist_R",
+                                     "thumb_metacarpal_r",
+                                     "THUMB_PROXIMAL.R",
+                                     "Thumb_Distal_R",
+                                     "thumb_tip.r",
+                                     "index_metacarpal_R",
+                                     "index_proximal_R",
+                                     "index_intermediate_R",
+                                     "index_distal_R",
+                                     "index_tip_R",
+                                     "middle_metacarpal_R",
+                                     "middle_proximal_R",
+                                     "middle_intermediate_R",
+                                     "middle_distal_R",
+                                     "middle_tip_R",
+                                     "ring_metacarpal_R",
+                                     "ring_proximal_R",
+                                     "ring_intermediate_R",
+                                     "ring_distal_R",
+                                     "ring_tip_R",
+                                     "little_metacarpal_R",
+                                     "little_proximal_R",
+                                     "little_intermediate_R",
+                                     "little_distal_R",
+                                     "little_tip_R"};
   tinygltf::Model m = flattened();
   const HandSkeletonGltf ref = skeleton_from_gltf(m, "ref.glb");
   for (int j = 0; j < kJointCount; ++j) m.nodes[ref.node[j]].name = openxr[j];
@@ -193,7 +213,7 @@ TEST(JointConventions, LeftHandIsTheMirrorImageUnderTheSameLibrary) {
   std::array<Imath::V3d, kJointCount> q;
   for (int j = 0; j < kJointCount; ++j) q[j] = Imath::V3d(-p[j].x, p[j].y, p[j].z);
   const JointFrames fr = derive_joint_frames(p), fl = derive_joint_frames(q);
-  EXPECT_EQ(fr.side, HandSide::Left);   // see ShippedModelKeepsItsOwnFrames
+  EXPECT_EQ(fr.side, HandSide::Left);  // see ShippedModelKeepsItsOwnFrames
   EXPECT_EQ(fl.side, HandSide::Right);
   auto names_l = webxr_names();
   for (auto& n : names_l) n += "_L";
@@ -209,7 +229,8 @@ TEST(JointConventions, LeftHandIsTheMirrorImageUnderTheSameLibrary) {
       const Imath::V3d mirrored(-a.position[j].x, a.position[j].y, a.position[j].z);
       EXPECT_NEAR((mirrored - b.position[j]).length(), 0.0, 1e-9) << g.name << " " << kJointNames[j];
     }
-    EXPECT_EQ(decode::decode_snapshot(dec, landmarks(a)).label, decode::decode_snapshot(dec, landmarks(b)).label) << g.name;
+    EXPECT_EQ(decode::decode_snapshot(dec, landmarks(a)).label, decode::decode_snapshot(dec, landmarks(b)).label)
+        << g.name;
   }
 }
 

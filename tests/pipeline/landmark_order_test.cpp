@@ -25,7 +25,8 @@ TEST(LandmarkOrder, DecoderCopiesMatchTheJointTable) {
   for (int f = 0; f < gt::kFingerCount; ++f) {
     // The chain runs base, two joints, tip: the tip landmark is the finger's last joint.
     EXPECT_EQ(gt::landmark_joint(gt::decode::tip_landmark(f)),
-              gt::finger_first_joint(f) + gt::finger_joint_count(f) - 1) << f;
+              gt::finger_first_joint(f) + gt::finger_joint_count(f) - 1)
+        << f;
   }
 }
 

@@ -57,7 +57,8 @@ TEST(RenderJob, ExrCameraMatricesAreTheGltfCameras) {
     gltf.precision(17);
     gltf << R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
       "nodes": [{"name": "camera-node", "camera": 0, "translation": [0.3, 0.2, 0.5],
-                 "rotation": [)" << q.v.x << ", " << q.v.y << ", " << q.v.z << ", " << q.r << R"(]}],
+                 "rotation": [)"
+         << q.v.x << ", " << q.v.y << ", " << q.v.z << ", " << q.r << R"(]}],
       "cameras": [{"name": "cam", "type": "perspective", "perspective": {"yfov": 0.7, "znear": 0.01}}]})";
   }
   std::ofstream(dir.file("scene.json")) << R"({"hand": ")" << kHand << R"(", "gestures": ")" << kGestures << R"(",

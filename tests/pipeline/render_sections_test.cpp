@@ -105,11 +105,13 @@ TEST(RenderSceneJson, ErrorsNameTheField) {
   EXPECT_EQ(error_at(json::parse(R"({"lights": [{"type": "point", "position": [0, 0, 0], "intensity": -1}]})")),
             "/lights/0/intensity");
   EXPECT_EQ(error_at(json::parse(R"({"lights": [{"type": "spot", "position": [0, 1, 0], "direction": [0, -1, 0],
-             "intensity": 1, "inner_cone_deg": 40, "outer_cone_deg": 30}]})")), "/lights/0/inner_cone_deg");
+             "intensity": 1, "inner_cone_deg": 40, "outer_cone_deg": 30}]})")),
+            "/lights/0/inner_cone_deg");
   EXPECT_EQ(error_at(json::parse(R"({"lights": [{"type": "directional", "direction": [0, 0, 0], "intensity": 1}]})")),
             "/lights/0/direction");
   EXPECT_EQ(error_at(json::parse(R"({"lights": [{"type": "area", "position": [0, 1, 0], "look_at": [0, 0, 0],
-             "size": [0, 1], "intensity": 1}]})")), "/lights/0/size/0");
+             "size": [0, 1], "intensity": 1}]})")),
+            "/lights/0/size/0");
   EXPECT_EQ(error_at(json::parse(R"({"environment": {"color": [1, 1, 1]}, "lights": [{"type": "dome"}]})")),
             "/lights/0");
   EXPECT_EQ(error_at(json::parse(R"({"environment": {"color": [1, -1, 1]}})")), "/environment/color/1");

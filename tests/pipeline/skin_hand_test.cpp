@@ -231,7 +231,8 @@ TEST(SkinHand, MeasurePerFrameUpdate) {
     }
     std::printf("per frame (%zu triangles, 2 motion steps, %s): skinning %.2f ms, Embree update + commit %.2f ms CPU\n",
                 geo.meshes[geo.skinned[0].mesh].indices.size() / 3,
-                method == render::SkinningMethod::Linear ? "LBS" : "DQS", 1e3 * skin_s / frames, 1e3 * embree_s / frames);
+                method == render::SkinningMethod::Linear ? "LBS" : "DQS", 1e3 * skin_s / frames,
+                1e3 * embree_s / frames);
   }
 }
 

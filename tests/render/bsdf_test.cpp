@@ -224,10 +224,12 @@ ChiSquareResult chi_square(const Bsdf& bsdf, const Binning& bin, int samples, ui
 
 const std::vector<Config>& chi_square_configs() {
   static const std::vector<Config> c = {
-      {{1, 1, 1}, 0.0f, 1.0f, 30},        {{1, 1, 1}, 0.0f, 1.0f, 88},       {{0.8f, 0.2f, 0.1f}, 0.0f, 0.3f, 60},
-      {{1, 1, 1}, 0.0f, 0.05f, 45},       {{1, 1, 1}, 0.0f, 0.05f, 85},      {{1.0f, 0.78f, 0.34f}, 1.0f, 0.3f, 45},
-      {{1, 1, 1}, 1.0f, 1.0f, 0},         {{1, 1, 1}, 1.0f, 1.0f, 80},       {{1, 1, 1}, 1.0f, 0.05f, 20},
-      {{0.9f, 0.9f, 0.9f}, 1.0f, 0.05f, 86}, {{0.5f, 0.5f, 0.5f}, 0.5f, 0.5f, 70}, {{0.2f, 0.6f, 0.9f}, 0.3f, 0.3f, 5},
+      {{1, 1, 1}, 0.0f, 1.0f, 30},          {{1, 1, 1}, 0.0f, 1.0f, 88},
+      {{0.8f, 0.2f, 0.1f}, 0.0f, 0.3f, 60}, {{1, 1, 1}, 0.0f, 0.05f, 45},
+      {{1, 1, 1}, 0.0f, 0.05f, 85},         {{1.0f, 0.78f, 0.34f}, 1.0f, 0.3f, 45},
+      {{1, 1, 1}, 1.0f, 1.0f, 0},           {{1, 1, 1}, 1.0f, 1.0f, 80},
+      {{1, 1, 1}, 1.0f, 0.05f, 20},         {{0.9f, 0.9f, 0.9f}, 1.0f, 0.05f, 86},
+      {{0.5f, 0.5f, 0.5f}, 0.5f, 0.5f, 70}, {{0.2f, 0.6f, 0.9f}, 0.3f, 0.3f, 5},
   };
   return c;
 }
@@ -355,15 +357,14 @@ V3f uniform_albedo(const Bsdf& bsdf, int res, uint32_t seed) {
 
 TEST(BsdfWeights, MeanWeightEqualsIntegralOfEval) {
   const std::vector<Config> configs = {
-      {{1, 1, 1}, 0.0f, 1.0f, 30},   {{0.8f, 0.3f, 0.1f}, 0.0f, 0.3f, 75}, {{1, 1, 1}, 1.0f, 1.0f, 60},
+      {{1, 1, 1}, 0.0f, 1.0f, 30},          {{0.8f, 0.3f, 0.1f}, 0.0f, 0.3f, 75}, {{1, 1, 1}, 1.0f, 1.0f, 60},
       {{0.9f, 0.6f, 0.3f}, 1.0f, 0.3f, 30}, {{0.5f, 0.5f, 0.5f}, 0.5f, 0.6f, 80}, {{1, 1, 1}, 1.0f, 0.6f, 0},
   };
   for (size_t k = 0; k < configs.size(); ++k) {
     const Bsdf bsdf = make_bsdf(configs[k]);
     const V3f a = sampled_albedo(bsdf, 1000000, 11u + uint32_t(k));
     const V3f b = uniform_albedo(bsdf, 1000, 99u + uint32_t(k));
-    for (int c = 0; c < 3; ++c)
-      EXPECT_NEAR(a[c], b[c], 0.01 * b[c] + 1e-4) << describe(configs[k]) << " channel " << c;
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(a[c], b[c], 0.01 * b[c] + 1e-4) << describe(configs[k]) << " channel " << c;
   }
 }
 
@@ -393,9 +394,10 @@ TEST(BsdfEnergy, WhiteFurnace) {
     const float metal_ss = uniform_albedo(make_bsdf({{1, 1, 1}, 1.0f, 1.0f, th}, false), 800, 3).x;
     const float metal_ss_half = uniform_albedo(make_bsdf({{1, 1, 1}, 1.0f, 0.5f, th}, false), 800, 3).x;
     const float metal_ms_half = uniform_albedo(make_bsdf({{1, 1, 1}, 1.0f, 0.5f, th}, true), 800, 3).x;
-    std::printf("  theta_o %2.0f: white dielectric r=1 %.4f | white metal r=1 with MS %.4f without %.4f | "
-                "r=0.5 with %.4f without %.4f\n",
-                th, dielectric, metal_ms, metal_ss, metal_ms_half, metal_ss_half);
+    std::printf(
+        "  theta_o %2.0f: white dielectric r=1 %.4f | white metal r=1 with MS %.4f without %.4f | "
+        "r=0.5 with %.4f without %.4f\n",
+        th, dielectric, metal_ms, metal_ss, metal_ms_half, metal_ss_half);
     EXPECT_NEAR(dielectric, 1.0f, 0.02f) << th;
     EXPECT_NEAR(metal_ms, 1.0f, 0.02f) << th;
     EXPECT_NEAR(metal_ms_half, 1.0f, 0.02f) << th;

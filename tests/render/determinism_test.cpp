@@ -69,8 +69,10 @@ TEST(Determinism, FrameRenderedAloneMatchesSequence) {
   FrameBuffers fb_seq, fb_alone, fb_prev;
   for (int f = 1; f <= 3; ++f) {
     seq.set_instance_transforms(frame_transforms(f));
-    if (f == 2) seq.render(f, fb_prev);
-    else seq.render(f, fb_seq);
+    if (f == 2)
+      seq.render(f, fb_prev);
+    else
+      seq.render(f, fb_seq);
   }
   Renderer alone(g, parts(2));
   alone.set_instance_transforms(frame_transforms(3));

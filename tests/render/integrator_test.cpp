@@ -184,8 +184,8 @@ TEST(Integrator, SampleAllLightsAgreesWithPickingOneAndIsQuieter) {
     EXPECT_NEAR(mean[mode], expected, 0.03 * expected) << (mode == 0 ? "all lights" : "one light");
   }
   EXPECT_NEAR(mean[1], mean[0], 0.01 * mean[0]);
-  std::printf("all lights: mean %.4f seed-to-seed rms %.5f; one light: mean %.4f rms %.5f (expected %.4f)\n",
-              mean[0], rms_seed_diff[0], mean[1], rms_seed_diff[1], expected);
+  std::printf("all lights: mean %.4f seed-to-seed rms %.5f; one light: mean %.4f rms %.5f (expected %.4f)\n", mean[0],
+              rms_seed_diff[0], mean[1], rms_seed_diff[1], expected);
   EXPECT_LT(rms_seed_diff[0], 0.5 * rms_seed_diff[1]);
 }
 

@@ -24,7 +24,8 @@ std::vector<V3f> sphere_points(int n) {
   const double golden = kPi * (3.0 - std::sqrt(5.0));
   for (int i = 0; i < n; ++i) {
     const double z = 1.0 - (i + 0.5) * 2.0 / n, r = std::sqrt(1.0 - z * z), phi = golden * i;
-    out.emplace_back(static_cast<float>(r * std::cos(phi)), static_cast<float>(r * std::sin(phi)), static_cast<float>(z));
+    out.emplace_back(static_cast<float>(r * std::cos(phi)), static_cast<float>(r * std::sin(phi)),
+                     static_cast<float>(z));
   }
   return out;
 }

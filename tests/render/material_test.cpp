@@ -146,8 +146,7 @@ TEST(NormalMap, FlatMapLeavesNormalUnchanged) {
   const std::vector<Texture> tex = {constant(V4f(0.5f, 0.5f, 1.0f, 1))};
   const V3f n = V3f(0.2f, -0.3f, 1.0f).normalized();
   const V3f t = V3f(1, 0, 0) - n * n.x;
-  const SurfaceSample s = evaluate_material(normal_mapped(), tex, V2f(0, 0), n,
-                                            V4f(t.x, t.y, t.z, 1), n, n);
+  const SurfaceSample s = evaluate_material(normal_mapped(), tex, V2f(0, 0), n, V4f(t.x, t.y, t.z, 1), n, n);
   EXPECT_NEAR((s.shading_normal - n).length(), 0.0f, 1e-6f);
 }
 
@@ -189,8 +188,8 @@ TEST(NormalMap, MissingTangentStillGivesAUnitNormalAtTheEncodedAngle) {
 TEST(Material, NormalsFlipToTheViewerSide) {
   const Material m;
   // Viewer behind the surface: both normals flip.
-  const SurfaceSample back = evaluate_material(m, {}, V2f(0, 0), V3f(0.1f, 0, 1).normalized(), kTangent, kN,
-                                               V3f(0, 0, -1));
+  const SurfaceSample back =
+      evaluate_material(m, {}, V2f(0, 0), V3f(0.1f, 0, 1).normalized(), kTangent, kN, V3f(0, 0, -1));
   EXPECT_LT(back.geometric_normal.z, 0.0f);
   EXPECT_LT(back.shading_normal.z, 0.0f);
   EXPECT_NEAR(back.shading_normal.x, -0.1f / std::sqrt(1.01f), 1e-6f);

@@ -32,8 +32,10 @@ inline Mesh make_sphere(float r, int rings = 48, int segments = 96, bool inward 
     for (uint32_t j = 0; j < static_cast<uint32_t>(segments); ++j) {
       const uint32_t a = i * w + j, b = a + 1, c = a + w, d = c + 1;
       // With y up and phi growing toward +z, (a, b, c) winds outward... checked by the tests' normals.
-      if (!inward) m.indices.insert(m.indices.end(), {a, b, c, b, d, c});
-      else m.indices.insert(m.indices.end(), {a, c, b, b, c, d});
+      if (!inward)
+        m.indices.insert(m.indices.end(), {a, b, c, b, d, c});
+      else
+        m.indices.insert(m.indices.end(), {a, c, b, b, c, d});
     }
   return m;
 }

@@ -21,14 +21,15 @@ using Imath::V3f;
 const V3f kCorner(-0.2f, -0.1f, 0.0f), kEx(0.4f, 0.0f, 0.0f), kEy(0.0f, 0.3f, 0.0f);
 
 TEST(SphericalRectangle, SolidAngleIsTheTwoTrianglesSum) {
-  for (const V3f& p : {V3f(0.05f, 0.02f, 0.3f), V3f(1.0f, -0.5f, 0.2f), V3f(0.0f, 0.0f, -2.0f), V3f(0.3f, 0.2f, 0.01f)}) {
+  for (const V3f& p :
+       {V3f(0.05f, 0.02f, 0.3f), V3f(1.0f, -0.5f, 0.2f), V3f(0.0f, 0.0f, -2.0f), V3f(0.3f, 0.2f, 0.01f)}) {
     const SphericalRectangle r = spherical_rectangle(p, kCorner, kEx, kEy);
     ASSERT_TRUE(r.usable) << p;
     const V3f a = kCorner, b = kCorner + kEx, c = kCorner + kEx + kEy, d = kCorner + kEy;
     const float two = spherical_triangle(p, a, b, c).solid_angle + spherical_triangle(p, a, c, d).solid_angle;
     EXPECT_NEAR(r.solid_angle, two, 1e-4f * two + 1e-6f) << p;
   }
-  EXPECT_FALSE(spherical_rectangle(V3f(0, 0, 0), kCorner, kEx, kEy).usable);  // in the plane
+  EXPECT_FALSE(spherical_rectangle(V3f(0, 0, 0), kCorner, kEx, kEy).usable);    // in the plane
   EXPECT_FALSE(spherical_rectangle(V3f(0, 0, 500), kCorner, kEx, kEy).usable);  // too far: area sampling
 }
 

@@ -120,8 +120,7 @@ TEST(SphericalTriangle, DensityIsUniformOverTheSolidAngle) {
       ++count[best];
     }
     double chi2 = 0, total = 0;
-    for (size_t k = 0; k < tris.size(); ++k)
-      total += oosterom_solid_angle(c.p, tris[k][0], tris[k][1], tris[k][2]);
+    for (size_t k = 0; k < tris.size(); ++k) total += oosterom_solid_angle(c.p, tris[k][0], tris[k][1], tris[k][2]);
     EXPECT_NEAR(total, st.solid_angle, 2e-3 * st.solid_angle);
     for (size_t k = 0; k < tris.size(); ++k) {
       const double expected = kSamples * oosterom_solid_angle(c.p, tris[k][0], tris[k][1], tris[k][2]) / total;

@@ -30,7 +30,8 @@ bool select_channels(const OIIO::ImageBuf& img, const std::vector<std::string>& 
     order.push_back(c);
   }
   OIIO::ImageBuf sel = IBA::channels(img, static_cast<int>(order.size()), order, {}, names);
-  out = OIIO::ImageBuf(OIIO::ImageSpec(sel.spec().width, sel.spec().height, sel.spec().nchannels, OIIO::TypeDesc::FLOAT));
+  out =
+      OIIO::ImageBuf(OIIO::ImageSpec(sel.spec().width, sel.spec().height, sel.spec().nchannels, OIIO::TypeDesc::FLOAT));
   out.specmod().channelnames = names;
   if (!out.copy_pixels(sel)) {
     problem = std::string(which) + " image: " + out.geterror();
@@ -154,9 +155,12 @@ ZTestResult z_test(const OIIO::ImageBuf& test, int test_spp, const OIIO::ImageBu
       const size_t k = i * nch + c;
       const double d = static_cast<double>(pa[k]) - pb[k];
       const double var = std::max(0.0, static_cast<double>(pv[k])) / test_spp;
-      if (!std::isfinite(d)) ok = false;
-      else if (var <= 0.0) ok = std::abs(d) <= 1e-6;
-      else ok = std::erfc(std::abs(d) / std::sqrt(2.0 * var)) > r.alpha_sidak;  // two-sided p-value
+      if (!std::isfinite(d))
+        ok = false;
+      else if (var <= 0.0)
+        ok = std::abs(d) <= 1e-6;
+      else
+        ok = std::erfc(std::abs(d) / std::sqrt(2.0 * var)) > r.alpha_sidak;  // two-sided p-value
     }
     if (!ok) ++r.pixels_failed;
   }

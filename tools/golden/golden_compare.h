@@ -39,8 +39,8 @@ CompareResult compare_images(const OIIO::ImageBuf& test, const OIIO::ImageBuf& r
 // Reads both files (throws InputError naming a file that cannot be read) and compares them. If the
 // comparison fails and diff_path is not empty, writes |test - reference| * diff_scale there.
 CompareResult compare_image_files(const std::filesystem::path& test, const std::filesystem::path& reference,
-                                  const CompareThresholds& thresholds = {},
-                                  const std::filesystem::path& diff_path = {}, float diff_scale = 10.0f);
+                                  const CompareThresholds& thresholds = {}, const std::filesystem::path& diff_path = {},
+                                  float diff_scale = 10.0f);
 
 // |a - b| * scale over the compared channels (alpha, if compared, shown as its difference too).
 void write_diff_image(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b, const std::filesystem::path& path,
