@@ -183,7 +183,7 @@ def render(args):
     r.use_persistent_data = True
     r.use_motion_blur = False
     r.film_transparent = False
-    r.filter_size = 1.5  # Blackman-Harris, as gesturetrace
+    r.filter_size = 3.0  # Blackman-Harris over the whole support: gesturetrace's filter_radius_px 1.5 is half of it
     c = scene.cycles
     c.device = "CPU"
     c.samples = args.spp
@@ -200,7 +200,7 @@ def render(args):
     c.blur_glossy = 0.0
     c.light_sampling_threshold = 0.0
     c.pixel_filter_type = "BLACKMAN_HARRIS"
-    c.filter_width = 1.5
+    c.filter_width = 3.0  # Cycles' width is the whole support (gesturetrace: radius 1.5 = width 3)
     c.film_exposure = 1.0  # multiplier 1 = 0 stops
     scene.view_settings.view_transform = "Standard"
     scene.view_settings.look = "None"
