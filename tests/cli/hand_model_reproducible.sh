@@ -5,28 +5,21 @@
 # Args: $1 gesturetrace binary (unused), $2 source dir, $3 build dir.
 set -euo pipefail
 src="$2"
-build="$3"
-tool="$build/tools/make_hand_model"
-out="$build/cli-hand-model"
-[ -x "$tool" ] || { echo "missing $tool"; exit 1; }
-rm -rf "$out"
-mkdir -p "$out"
+source "$src/tests/support/reproducible.sh"
+reproducible_setup "$3" make_hand_model cli-hand-model
 
 "$tool" -o "$out/hand-bones.glb" --check-poses
-cmp "$out/hand-bones.glb" "$src/models/hand-bones.glb" ||
-  { echo "FAIL: regenerated hand-bones.glb differs from models/hand-bones.glb (run: $tool -o models/hand-bones.glb)"; exit 1; }
+expect_committed "$out/hand-bones.glb" "$src" models/hand-bones.glb
 "$tool" --skin -o "$out/hand-skin.glb"
-cmp "$out/hand-skin.glb" "$src/models/hand-skin.glb" ||
-  { echo "FAIL: regenerated hand-skin.glb differs from models/hand-skin.glb (run: $tool --skin -o models/hand-skin.glb)"; exit 1; }
+expect_committed "$out/hand-skin.glb" "$src" models/hand-skin.glb --skin
 "$tool" --backdrop -o "$out/backdrop.glb"
-cmp "$out/backdrop.glb" "$src/models/backdrop.glb" ||
-  { echo "FAIL: regenerated backdrop.glb differs from models/backdrop.glb (run: $tool --backdrop -o models/backdrop.glb)"; exit 1; }
+expect_committed "$out/backdrop.glb" "$src" models/backdrop.glb --backdrop
 
 # Other parameters: deterministic too, and actually different from the default.
 "$tool" --hand-length-mm 175 --hand-breadth-mm 78 --handedness left -o "$out/left-a.glb" --check-poses
 "$tool" --hand-length-mm 175 --hand-breadth-mm 78 --handedness left -o "$out/left-b.glb"
 cmp "$out/left-a.glb" "$out/left-b.glb" || { echo "FAIL: two runs with equal parameters differ"; exit 1; }
-if cmp -s "$out/left-a.glb" "$out/hand-bones.glb"; then echo "FAIL: parameters had no effect"; exit 1; fi
+expect_differs "$out/left-a.glb" "$out/hand-bones.glb" "--hand-length-mm/--hand-breadth-mm/--handedness"
 # The parameters used are recorded in asset.extras.
 grep -aq '"hand_length_mm":175' "$out/left-a.glb" || { echo "FAIL: asset.extras lacks hand_length_mm 175"; exit 1; }
 grep -aq '"handedness":"left"' "$out/left-a.glb" || { echo "FAIL: asset.extras lacks handedness left"; exit 1; }

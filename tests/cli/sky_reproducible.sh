@@ -5,15 +5,10 @@
 # Args: $1 gesturetrace binary (unused), $2 source dir, $3 build dir.
 set -euo pipefail
 src="$2"
-build="$3"
-tool="$build/tools/make_sky"
-out="$build/cli-sky"
-[ -x "$tool" ] || { echo "missing $tool"; exit 1; }
-rm -rf "$out"
-mkdir -p "$out"
+source "$src/tests/support/reproducible.sh"
+reproducible_setup "$3" make_sky cli-sky
 "$tool" -o "$out/sky-sun.exr"
-cmp "$out/sky-sun.exr" "$src/models/sky-sun.exr" ||
-  { echo "FAIL: regenerated sky-sun.exr differs from models/sky-sun.exr (run: $tool -o models/sky-sun.exr)"; exit 1; }
+expect_committed "$out/sky-sun.exr" "$src" models/sky-sun.exr
 "$tool" -o "$out/low-sun.exr" --sun-elevation-deg 10
-if cmp -s "$out/low-sun.exr" "$out/sky-sun.exr"; then echo "FAIL: --sun-elevation-deg had no effect"; exit 1; fi
+expect_differs "$out/low-sun.exr" "$out/sky-sun.exr" --sun-elevation-deg
 echo "PASS"
