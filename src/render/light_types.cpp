@@ -51,6 +51,38 @@ std::optional<LightSample> toward(const PunctualLight& l, const Imath::V3f& p, f
   return s;
 }
 
+// The sample toward the emitter point sp (normal sp.ng) chosen from p on an area light of `area`: direction,
+// distance, emitted radiance and pdf. by_solid_angle: the point was sampled uniformly in `solid_angle`;
+// otherwise uniformly by area, and the area pdf is converted to solid angle.
+std::optional<LightSample> toward_emitter(const TracingScene& scene, int instance, const Imath::V3f& p,
+                                          const SurfacePoint& sp, float area, bool by_solid_angle, float solid_angle,
+                                          float pmf) {
+  const Imath::V3f d = sp.p - p;
+  const float d2 = d.length2();
+  if (!(d2 > 0)) return std::nullopt;
+  const float dist = std::sqrt(d2);
+  LightSample s;
+  s.wi = d / dist;
+  s.distance = dist;
+  const float cos_l = std::abs(sp.ng.dot(s.wi));
+  if (!(cos_l > 0) || !(area > 0)) return std::nullopt;
+  s.radiance = TriangleLight::emitted(scene, instance, sp, -s.wi);
+  s.pdf = by_solid_angle ? pmf / solid_angle : pmf * d2 / (area * cos_l);
+  if (!(s.radiance.x > 0 || s.radiance.y > 0 || s.radiance.z > 0)) return std::nullopt;
+  return s;
+}
+
+// The solid-angle pdf (times pmf) of choosing the point sp (normal ng) by area on an emitter of `area`, seen
+// from `from`.
+float area_pdf_as_solid_angle(const Imath::V3f& from, const Imath::V3f& p, const Imath::V3f& ng, float area,
+                              float pmf) {
+  const Imath::V3f d = p - from;
+  const float d2 = d.length2();
+  const float cos_l = std::abs(ng.dot(d)) / std::sqrt(d2);
+  if (!(cos_l > 0) || !(area > 0)) return 0.0f;
+  return pmf * d2 / (area * cos_l);
+}
+
 }  // namespace
 
 float PointLight::power() const {
@@ -164,19 +196,7 @@ std::optional<LightSample> TriangleLight::sample(const TracingScene& scene, cons
     sp = scene.surface_point(instance_, prim_, b1, b2, time);
     area = scene.object_area(scene.geometry().instances[instance_].mesh, prim_) * sp.area_scale;
   }
-  const Imath::V3f d = sp.p - p;
-  const float d2 = d.length2();
-  if (!(d2 > 0)) return std::nullopt;
-  const float dist = std::sqrt(d2);
-  LightSample s;
-  s.wi = d / dist;
-  s.distance = dist;
-  const float cos_l = std::abs(sp.ng.dot(s.wi));
-  if (!(cos_l > 0) || !(area > 0)) return std::nullopt;
-  s.radiance = emitted(scene, instance_, sp, -s.wi);
-  s.pdf = st.usable ? pmf / st.solid_angle : pmf * d2 / (area * cos_l);
-  if (!(s.radiance.x > 0 || s.radiance.y > 0 || s.radiance.z > 0)) return std::nullopt;
-  return s;
+  return toward_emitter(scene, instance_, p, sp, area, st.usable, st.solid_angle, pmf);
 }
 
 float TriangleLight::pdf(const TracingScene& scene, const Imath::V3f& from, const SurfacePoint& sp, float time,
@@ -185,12 +205,8 @@ float TriangleLight::pdf(const TracingScene& scene, const Imath::V3f& from, cons
   vertices(scene, time, v);
   const SphericalTriangle st = spherical_triangle(from, v[0], v[1], v[2]);
   if (st.usable) return pmf / st.solid_angle;
-  const Imath::V3f d = sp.p - from;
-  const float d2 = d.length2();
-  const float cos_l = std::abs(sp.ng.dot(d)) / std::sqrt(d2);
   const float area = scene.object_area(scene.geometry().instances[instance_].mesh, prim_) * sp.area_scale;
-  if (!(cos_l > 0) || !(area > 0)) return 0.0f;
-  return pmf * d2 / (area * cos_l);
+  return area_pdf_as_solid_angle(from, sp.p, sp.ng, area, pmf);
 }
 
 Imath::V3f TriangleLight::emitted(const TracingScene& scene, int instance, const SurfacePoint& sp,
@@ -240,29 +256,13 @@ std::optional<LightSample> RectangleLight::sample(const TracingScene& scene, con
   SurfacePoint sp;
   sp.p = sr.usable ? sample_spherical_rectangle(sr, u) : corner_ + ex_ * u.x + ey_ * u.y;
   sp.ng = ng_;
-  const Imath::V3f d = sp.p - p;
-  const float d2 = d.length2();
-  if (!(d2 > 0)) return std::nullopt;
-  const float dist = std::sqrt(d2);
-  LightSample s;
-  s.wi = d / dist;
-  s.distance = dist;
-  const float cos_l = std::abs(ng_.dot(s.wi));
-  if (!(cos_l > 0)) return std::nullopt;
-  s.radiance = TriangleLight::emitted(scene, instance_, sp, -s.wi);
-  s.pdf = sr.usable ? pmf / sr.solid_angle : pmf * d2 / (area_ * cos_l);
-  if (!(s.radiance.x > 0 || s.radiance.y > 0 || s.radiance.z > 0)) return std::nullopt;
-  return s;
+  return toward_emitter(scene, instance_, p, sp, area_, sr.usable, sr.solid_angle, pmf);
 }
 
 float RectangleLight::pdf(const Imath::V3f& from, const SurfacePoint& sp, float pmf) const {
   const SphericalRectangle sr = rectangular_ ? spherical_rectangle(from, corner_, ex_, ey_) : SphericalRectangle{};
   if (sr.usable) return pmf / sr.solid_angle;
-  const Imath::V3f d = sp.p - from;
-  const float d2 = d.length2();
-  const float cos_l = std::abs(ng_.dot(d)) / std::sqrt(d2);
-  if (!(cos_l > 0) || !(area_ > 0)) return 0.0f;
-  return pmf * d2 / (area_ * cos_l);
+  return area_pdf_as_solid_angle(from, sp.p, ng_, area_, pmf);
 }
 
 float EnvironmentLight::power(float scene_radius) const {
