@@ -138,9 +138,11 @@ def setup_world(env):
         bg.inputs["Color"].default_value = (c[0], c[1], c[2], 1)
         bg.inputs["Strength"].default_value = float(env.get("strength", 1.0))
     else:
-        # A lat-long map in gesturetrace's convention (render/environment.h): u = 0.5 + atan2(x, -z) / 2pi
-        # in glTF axes, rotated by rotation_deg about +Y. Blender's equirectangular lookup in its Z-up world
-        # matches after a rotation about Z of 90 deg minus rotation_deg (glTF +Y is Blender +Z).
+        # A lat-long map in gesturetrace's convention (render/environment.cpp): u = 0.5 + (psi + r) / 2pi for
+        # the glTF direction (sin psi, 0, -cos psi) and the map rotation r = rotation_deg about +Y. Blender's
+        # equirectangular lookup of its Z-up direction (x, -z, y) rotated by a about Z gives
+        # u = 0.25 + (psi - a) / 2pi, so a = -(90 deg + rotation_deg). Checked per quadrant with a four-colour
+        # map by cli.cycles_env_orientation (--env-orientation-check) (the earlier 90 - rotation_deg turned the sky 180 deg).
         nt = world.node_tree
         tex = nt.nodes.new("ShaderNodeTexEnvironment")
         tex.image = bpy.data.images.load(os.path.abspath(env["map"]))
@@ -149,7 +151,7 @@ def setup_world(env):
         coord = nt.nodes.new("ShaderNodeTexCoord")
         mapping = nt.nodes.new("ShaderNodeMapping")
         mapping.vector_type = "POINT"
-        mapping.inputs["Rotation"].default_value = (0.0, 0.0, math.radians(90.0 - float(env.get("rotation_deg", 0.0))))
+        mapping.inputs["Rotation"].default_value = (0.0, 0.0, -math.radians(90.0 + float(env.get("rotation_deg", 0.0))))
         nt.links.new(coord.outputs["Generated"], mapping.inputs["Vector"])
         nt.links.new(mapping.outputs["Vector"], tex.inputs["Vector"])
         nt.links.new(tex.outputs["Color"], bg.inputs["Color"])
@@ -225,10 +227,73 @@ def render(args):
     return 0
 
 
+def env_orientation_check(args):
+    """Renders a lat-long map of 4 x 2 coloured cells (a quadrant of u by a half of v each) through setup_world
+    and looks along glTF directions at four azimuths, 30 deg above and below the horizon at rotation 0 and
+    above it at rotation 90 deg: each must show the cell gesturetrace's lookup picks (render/environment.cpp:
+    u = 0.5 + (psi + r) / 2pi for the glTF direction (sin psi, ., -cos psi), v = polar angle from +Y / pi,
+    row 0 at the top)."""
+    from mathutils import Vector
+    import tempfile
+    w, h = 64, 32
+    def cell_colour(q, top):  # the eight 0/1 colours, one per cell (0 and 1 survive any transfer curve)
+        i = q * 2 + (1 if top else 0)
+        return (float(i & 1), float((i >> 1) & 1), float((i >> 2) & 1))
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    img = bpy.data.images.new("cells", w, h, float_buffer=True)
+    px = []
+    for row in range(h):  # Blender rows run bottom to top
+        top = row >= h // 2
+        for col in range(w):
+            px += list(cell_colour(col * 4 // w, top)) + [1.0]
+    img.pixels = px
+    tmp = tempfile.mkdtemp(prefix="gt-env-orientation-")
+    path = os.path.join(tmp, "cells.exr")
+    img.filepath_raw = path
+    img.file_format = "OPEN_EXR"
+    img.save()
+    failures, checked = [], 0
+    for rot, elevations in ((0.0, (30.0, -30.0)), (90.0, (30.0,))):  # 0: offset and up/down; 90: the sense
+        bpy.ops.wm.read_factory_settings(use_empty=True)
+        scene = bpy.context.scene
+        setup_world({"type": "map", "map": path, "rotation_deg": rot})
+        cam = bpy.data.objects.new("cam", bpy.data.cameras.new("cam"))
+        scene.collection.objects.link(cam)
+        scene.camera = cam
+        cam.data.angle = math.radians(2)
+        r = scene.render
+        r.engine = "CYCLES"
+        r.resolution_x = r.resolution_y = 2
+        r.image_settings.file_format = "OPEN_EXR"
+        r.filepath = os.path.join(tmp, "view.exr")
+        scene.cycles.samples = 1
+        scene.cycles.use_denoising = False
+        scene.view_settings.view_transform = "Standard"
+        for psi_deg in (-135.0, -45.0, 45.0, 135.0):
+            for el_deg in elevations:
+                psi, el = math.radians(psi_deg), math.radians(el_deg)
+                g = (math.cos(el) * math.sin(psi), math.sin(el), -math.cos(el) * math.cos(psi))
+                u = (0.5 + (psi + math.radians(rot)) / (2 * math.pi)) % 1.0
+                want = cell_colour(int(u * 4) % 4, el > 0)
+                cam.rotation_euler = Vector((g[0], -g[2], g[1])).to_track_quat("-Z", "Y").to_euler()
+                bpy.ops.render.render(write_still=True)
+                view = bpy.data.images.load(r.filepath, check_existing=False)
+                got = tuple(view.pixels[:3])
+                bpy.data.images.remove(view)
+                checked += 1
+                if max(abs(a - b) for a, b in zip(got, want)) > 1e-3:
+                    failures.append({"rotation_deg": rot, "psi_deg": psi_deg, "elevation_deg": el_deg,
+                                     "want": want, "got": [round(v, 3) for v in got]})
+    print("ENV-ORIENTATION " + json.dumps({"checked": checked, "failures": failures}))
+    return 0 if not failures else 1
+
+
 def main():
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
     ap = argparse.ArgumentParser(prog="cycles_render.py")
     ap.add_argument("--import-check", metavar="GLB")
+    ap.add_argument("--env-orientation-check", action="store_true",
+                    help="check that environment maps face the same way in Cycles as in gesturetrace")
     ap.add_argument("--csv", help="gesturetrace motion SCENE --csv output (world metres, glTF axes)")
     ap.add_argument("--frames", help="e.g. 1-24 or 1,12,24 (default: all)")
     ap.add_argument("--joints", help="comma list of WebXR joint names (default: all in the CSV)")
@@ -248,11 +313,13 @@ def main():
         if not args.csv:
             ap.error("--import-check needs --csv")
         return import_check(args)
+    if args.env_orientation_check:
+        return env_orientation_check(args)
     if args.render:
         if not args.out:
             ap.error("--render needs --out")
         return render(args)
-    ap.error("give --import-check or --render")
+    ap.error("give --import-check, --env-orientation-check or --render")
 
 
 if __name__ == "__main__":
