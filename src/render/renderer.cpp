@@ -78,21 +78,6 @@ Renderer::Renderer(const SceneGeometry& geometry, const RenderParts& parts)
   if (!(s.adaptive_threshold >= 0) || !std::isfinite(s.adaptive_threshold) || s.adaptive_min_spp < 0)
     throw std::invalid_argument("Renderer: adaptive_threshold must be finite and >= 0, adaptive_min_spp >= 0");
   m.caller_instances = static_cast<int>(m.geometry.instances.size());
-  if (s.material_override != MaterialOverride::kNone) {
-    // Emitters keep their material so glTF emissive props still light the scene.
-    const Material clay =
-        s.material_override == MaterialOverride::kLambert ? Material::lambert() : Material::white_clay();
-    for (Material& mat : m.geometry.materials)
-      if (!mat.is_emissive()) mat = clay;
-    bool uses_default = false;
-    for (const Mesh& mesh : m.geometry.meshes) uses_default |= mesh.material < 0;
-    if (uses_default) {
-      const int idx = static_cast<int>(m.geometry.materials.size());
-      m.geometry.materials.push_back(clay);
-      for (Mesh& mesh : m.geometry.meshes)
-        if (mesh.material < 0) mesh.material = idx;
-    }
-  }
   m.flags.assign(m.geometry.instances.size(), InstanceFlags{});
 
   EnvironmentDesc env_desc = parts.environment;
@@ -108,6 +93,22 @@ Renderer::Renderer(const SceneGeometry& geometry, const RenderParts& parts)
     if (rig.cyclorama && parts.lights.studio_backdrop) {
       append_cyclorama(m.geometry);
       m.flags.push_back(InstanceFlags{});
+    }
+  }
+  if (s.material_override != MaterialOverride::kNone) {
+    // Every surface but the emitters, the studio cyclorama included (as Cycles' override in
+    // tools/cycles_render.py); emitters keep their material so glTF emissive props still light the scene.
+    const Material clay =
+        s.material_override == MaterialOverride::kLambert ? Material::lambert() : Material::white_clay();
+    for (Material& mat : m.geometry.materials)
+      if (!mat.is_emissive()) mat = clay;
+    bool uses_default = false;
+    for (const Mesh& mesh : m.geometry.meshes) uses_default |= mesh.material < 0;
+    if (uses_default) {
+      const int idx = static_cast<int>(m.geometry.materials.size());
+      m.geometry.materials.push_back(clay);
+      for (Mesh& mesh : m.geometry.meshes)
+        if (mesh.material < 0) mesh.material = idx;
     }
   }
   for (const AreaLightDesc& a : areas) {

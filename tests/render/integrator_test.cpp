@@ -205,5 +205,25 @@ TEST(Integrator, StudioRigLightsObjectWithoutClipping) {
   for (int i = 0; i < 32 * 18; ++i) EXPECT_LT(fb.depth[i], 10.0f);
 }
 
+// A material override covers every non-emissive surface, the studio cyclorama the renderer adds included (the
+// Cycles comparison overrides it too; before, the cyclorama kept its 0.42 grey and the studio preset's
+// Lambertian level disagreed with Cycles by 2x). The albedo AOV of the backdrop shows which material it has.
+TEST(Integrator, MaterialOverrideCoversTheStudioCyclorama) {
+  SceneGeometry g;
+  add_object(g, make_box(0.01f), diffuse(0.3f), translate(0, 0.09, 0));
+  RenderParts p = basic_parts(32, 18, 1);
+  p.lights.use_studio_rig = true;
+  for (const MaterialOverride o : {MaterialOverride::kNone, MaterialOverride::kLambert}) {
+    p.settings.material_override = o;
+    Renderer r(g, p);
+    FrameBuffers fb;
+    r.render(0, fb);
+    const float want = o == MaterialOverride::kNone ? 0.42f : Material::lambert().base_color_factor.x;
+    for (const int x : {1, 30}) {  // the corners: backdrop, not the box
+      EXPECT_NEAR(fb.albedo[3 * (1 * 32 + x)], want, 1e-3f) << "override " << static_cast<int>(o) << " x " << x;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace gt::render
