@@ -128,6 +128,38 @@ def lambert_materials(albedo, clay=False):
             nt.links.new(d.outputs[0], out.inputs["Surface"])
 
 
+def one_sided_emitters():
+    """glTF emitters that are not doubleSided emit from their front face only in gesturetrace (the studio
+    rig's and the benchmark's area lights), while a Cycles emission shader emits from both faces: wrap each
+    such material's surface in a Mix Shader that shows black diffuse on back faces. Blender's glTF importer
+    marks single-sided materials with use_backface_culling."""
+    for mat in bpy.data.materials:
+        if not mat.use_nodes or not mat.use_backface_culling:
+            continue
+        nt = mat.node_tree
+        emits = False
+        for n in nt.nodes:
+            if n.type == "BSDF_PRINCIPLED":
+                e = n.inputs["Emission"].default_value
+                emits |= max(e[0], e[1], e[2]) * n.inputs["Emission Strength"].default_value > 0
+            elif n.type == "EMISSION":
+                e = n.inputs["Color"].default_value
+                emits |= max(e[0], e[1], e[2]) * n.inputs["Strength"].default_value > 0
+        outs = [n for n in nt.nodes if n.type == "OUTPUT_MATERIAL"]
+        if not emits or not outs or not outs[0].inputs["Surface"].links:
+            continue
+        out = outs[0]
+        front = out.inputs["Surface"].links[0].from_socket
+        mix = nt.nodes.new("ShaderNodeMixShader")
+        geo = nt.nodes.new("ShaderNodeNewGeometry")
+        back = nt.nodes.new("ShaderNodeBsdfDiffuse")
+        back.inputs["Color"].default_value = (0, 0, 0, 1)
+        nt.links.new(geo.outputs["Backfacing"], mix.inputs["Fac"])
+        nt.links.new(front, mix.inputs[1])
+        nt.links.new(back.outputs[0], mix.inputs[2])
+        nt.links.new(mix.outputs[0], out.inputs["Surface"])
+
+
 def setup_world(env):
     world = bpy.data.worlds.new("gesturetrace-environment")
     bpy.context.scene.world = world
@@ -175,6 +207,7 @@ def render(args):
             o.visible_camera = False
     if args.lambert or args.clay:
         lambert_materials(args.albedo, clay=args.clay)
+    one_sided_emitters()
     setup_world(extras.get("environment", {}))
     w, h = (int(v) for v in args.resolution.lower().split("x"))
     r = scene.render
