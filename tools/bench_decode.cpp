@@ -65,6 +65,21 @@ void BM_StreamObserve(benchmark::State& state) {
 }
 BENCHMARK(BM_StreamObserve);
 
+// Settle mode (noisy trackers, --settle 5): every observation is filtered, read and decoded, and the hand's
+// stillness measured against its bone-length noise.
+void BM_StreamObserveSettle(benchmark::State& state) {
+  gt::decode::DetectorSettings settle;
+  settle.settle_frames = 5;
+  gt::decode::StreamDecoder decoder(gt::decode::load_decoding_library(library_path()), settle);
+  Landmarks p = victory();
+  long long i = 0;
+  for (auto _ : state) {
+    p[8].y += 0.0001 * std::sin(0.05 * double(i++));
+    benchmark::DoNotOptimize(decoder.observe(p));
+  }
+}
+BENCHMARK(BM_StreamObserveSettle);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -12,15 +12,25 @@
 namespace gt::decode {
 namespace {
 
-// --- 3-D fingers: PIP + DIP flexion B + C (docs/reference/hand-kinematics.md section 4) and reach (below) ---
-// PIP + DIP below which a finger is straight: a relaxed extended finger rests at up to about 20-25 deg per
-// joint (with DIP = 2/3 PIP coupling, PIP 30 + DIP 20).
-constexpr double kStraightBendDeg = 50;
-// PIP + DIP from which a finger is fully bent (curled or hooked): about half their combined range
-// (PIP 0-100/110, DIP 0-90), and the middle of the half-curled C/O shapes (PIP ~45-60, DIP ~30-40) and a tight
-// fist (PIP 91-105 + DIP 84-102, SteamVR squeeze pose).
-constexpr double kCurledBendDeg = 100;
-constexpr double kFlexScaleDeg = 30;  // margin 1 = 30 deg inside a boundary: a third of a joint's range
+// --- 3-D fingers: the bend at PIP + DIP (docs/reference/hand-kinematics.md sections 1, 4) and reach (below) ---
+// The bend is read from the chord: the angle between the proximal phalanx (knuckle -> PIP) and the PIP -> tip
+// chord, in the finger's flexion plane, not as the sum of the PIP and DIP hinge angles. Both say how far the
+// finger bends beyond its knuckle and agree on exact poses up to a factor (below), but the hinge sum is the
+// angle between the proximal and the distal phalanx, and the distal phalanx is the shortest bone (18 mm;
+// 13 mm on a small hand), so every millimetre of landmark noise turns it by about 3-4 degrees: under 5 mm
+// tracker jitter a straight finger's hinge sum spreads over -60..+100 deg (10th-90th percentile) and reads
+// half-curled or hooked one time in five. The chord (45 mm) and the proximal phalanx (47 mm) turn about
+// a third as much. Thresholds: the anatomical bounds below, expressed as chord angles by forward kinematics
+// on the reference lengths (section 1) with DIP = 2/3 PIP coupling (section 4); the chord angle is then
+// 0.76 of PIP + DIP for every finger (index 0.762, middle 0.754, ring 0.755, little 0.777).
+// Straight below PIP + DIP = 50 deg: a relaxed extended finger rests at up to about 20-25 deg per joint
+// (PIP 30 + DIP 20) -> chord 38 deg.
+constexpr double kStraightBendDeg = 38;
+// Fully bent (curled or hooked) from PIP + DIP = 100 deg: about half their combined range (PIP 0-100/110,
+// DIP 0-90), between the half-curled C/O shapes (PIP ~45-60, DIP ~30-40) and a tight fist (PIP 91-105 +
+// DIP 84-102, SteamVR squeeze pose) -> chord 76 deg.
+constexpr double kCurledBendDeg = 76;
+constexpr double kFlexScaleDeg = 23;  // margin 1 = 30 deg of PIP + DIP inside a boundary (a third of a joint's range)
 
 // --- reach, and the 2-D reading from projection invariants ---
 // Under weak perspective (a hand is small against its camera distance) ratios of parallel lengths survive
@@ -57,8 +67,14 @@ constexpr double kOutAngleDeg = 0;
 constexpr double kOutReach = 0.4;
 // ... and, with depth, it is straight: a thumb held out reads -20..+25 deg of MCP + IP flexion on real
 // landmarks, a relaxed one rests at about 20 deg each (the render library's pointing hand: 40), a tucked one
-// more. Without depth the thumb's flexion (across the palm, towards the camera) does not project reliably.
-constexpr double kOutStraightDeg = 35;
+// more; the bound MCP + IP = 35 deg is read from the chord as the fingers' bend is (the metacarpal against
+// the MCP -> tip chord). No MCP-IP coupling is known for the thumb (their ranges, 0-55 and 0-80, are
+// alike), so the bound is split equally: MCP 17.5 + IP 17.5 on the proximal 37 mm and distal 30 mm
+// phalanges gives a chord angle of 25 deg (the pointing hand's 20 + 20: 29 deg); the margin scale, 15 deg
+// of MCP + IP, is 11 deg of chord. Without depth the thumb's flexion (across the palm, towards the camera)
+// does not project reliably.
+constexpr double kOutStraightDeg = 25;
+constexpr double kThumbBendScaleDeg = 11;
 // Across the palm: the tip has crossed the wrist -> index knuckle line to the ulnar side (over the palm or
 // the fingers); alongside: it stays on the radial side, laid against the index.
 constexpr double kAcrossLateral = 0.0;
@@ -80,6 +96,19 @@ constexpr double kTuckedBelowPip = 0.34;
 constexpr double kTuckedScale = 0.1;       // 10 mm, half a finger's width
 constexpr double kThumbLengthScale = 0.2;  // 18 mm, a fingertip's width
 constexpr double kThumbAngleScaleDeg = 15;
+
+// The flexion (deg) from bone a to chord b about the unit axis `lateral`: the angle between their projections
+// onto the flexion plane (normal `lateral`), + = flexion. Only the in-plane part counts: a straight digit's
+// landmark noise turns the chord sideways as much as along the plane, and a magnitude taken from the full
+// cross product would read that sideways part as bend (under 5 mm jitter a straight thumb then read
+// flexed past the out bound one time in seven). Nothing hyperextends past -90 deg (section 4), so a reading
+// beyond that is flexion that wrapped around.
+double chord_bend_deg(const Imath::V3d& a, const Imath::V3d& b, const Imath::V3d& lateral) {
+  const Imath::V3d ap = a - lateral * a.dot(lateral), bp = b - lateral * b.dot(lateral);
+  double angle = std::atan2(ap.cross(bp).dot(lateral), ap.dot(bp));
+  if (angle < -kPi / 2) angle += 2 * kPi;
+  return angle * kRadToDeg;
+}
 
 double clip(double m) { return std::clamp(m, -1.0, 1.0); }
 double above(double v, double threshold, double scale) { return clip((v - threshold) / scale); }
@@ -144,7 +173,7 @@ void read_thumb(ThumbReading& t, const Landmarks& p, bool planar, double thumb_b
     t.pinch = (p[tip_landmark(0)] - p[tip_landmark(1)]).length() / L3;
   }
   const double touching = below(t.pinch, kTouchPinch, kThumbLengthScale);
-  const double straight = planar ? 1.0 : below(thumb_bend_deg, kOutStraightDeg, kThumbAngleScaleDeg);
+  const double straight = planar ? 1.0 : below(thumb_bend_deg, kOutStraightDeg, kThumbBendScaleDeg);
   const double out = std::min({-touching, above(t.angle, kOutAngleDeg, kThumbAngleScaleDeg),
                                above(t.reach, kOutReach, kThumbLengthScale), straight});
   // Tucked under the folded fingers: with at least three fingers folded, the tip lies further proximal
@@ -174,7 +203,7 @@ void read_thumb(ThumbReading& t, const Landmarks& p, bool planar, double thumb_b
 
 }  // namespace
 
-StateReading read_states(const Landmarks& p, bool planar, const std::array<std::array<double, 3>, kFingers>& flex_deg) {
+StateReading read_states(const Landmarks& p, bool planar) {
   StateReading s;
   s.planar = planar;
   auto xy = [&](int i) { return P2{p[i].x, p[i].y}; };
@@ -206,11 +235,16 @@ StateReading read_states(const Landmarks& p, bool planar, const std::array<std::
       // 3-D: the same reach, exact now (the palm frame's wrist -> knuckle ray), and the true PIP + DIP bend.
       // Not MCP flexion: a real curled finger's MCP reads 15-50 deg from landmarks (the knuckle landmark
       // sits on the bone's dorsal side), so only where the tip ends up tells curled from hooked.
+      // The bend about the palm's flexion axis for this finger, lateral = m x n (n the palmar normal z made
+      // orthogonal to the metacarpal ray m): the palm fixes it, so it stays put when a curled finger's own
+      // spread is lost in noise; it ignores the finger's spread (up to 20-25 deg: under 10 % of its bend).
       const Imath::V3d m = p[chain_landmark(finger, 0)] - p[kWristLandmark];
       const double l2 = m.dot(m);
       if (!(l2 > 1e-24)) return s;
       f.x = (p[tip_landmark(finger)] - p[chain_landmark(finger, 0)]).dot(m) / l2;
-      f.y = flex_deg[finger][1] + flex_deg[finger][2];
+      const Imath::V3d n = Imath::V3d(0, 0, l2) - m * m.z;  // (z - m^ (z . m^)) |m|^2
+      f.y = chord_bend_deg(p[chain_landmark(finger, 1)] - p[chain_landmark(finger, 0)],
+                           p[tip_landmark(finger)] - p[chain_landmark(finger, 1)], m.cross(n).normalized());
       classify(f, f.x,
                {kFoldedBackReach, kCurledReach, kStraightReach, kStraightBendDeg, kCurledBendDeg, kReachScale,
                 kFlexScaleDeg},
@@ -234,7 +268,27 @@ StateReading read_states(const Landmarks& p, bool planar, const std::array<std::
     index.margin[int(FingerState::Together)] = std::min(straight, together);
     if (index.state == FingerState::Straight && together >= 0) index.state = FingerState::Together;
   }
-  read_thumb(s.thumb, p, planar, flex_deg[0][1] + flex_deg[0][2], s.fingers);
+  // The thumb's MCP + IP bend from the chord. Its flexion axis is the metacarpal's own (CMC -> MCP) crossed
+  // with the direction it bends towards, n = z + ulnar of its rest ray (45 deg radial of the index
+  // metacarpal; the thumb's axial rotation: hand_shape's thumb axes): the thumb abducts by up to 45 deg
+  // either side of that ray, so unlike a finger's a fixed axis would be off by that much; its CMC flexion
+  // stays far from 90 deg (0-40), so the cross product is well defined.
+  double thumb_bend = 0;
+  if (!planar) {
+    Imath::V3d idx(p[chain_landmark(1, 0)].x, p[chain_landmark(1, 0)].y, 0);
+    const Imath::V3d meta = p[chain_landmark(0, 1)] - p[chain_landmark(0, 0)];
+    const double len = idx.length();
+    if (len > 1e-12) {
+      idx /= len;
+      const double c = std::sqrt(0.5);
+      const Imath::V3d m(c * (idx.x + idx.y), c * (idx.y - idx.x), 0), z(0, 0, 1);
+      Imath::V3d lateral = meta.cross(z + z.cross(m));
+      const double l = lateral.length();
+      if (l > 1e-12 * meta.length())
+        thumb_bend = chord_bend_deg(meta, p[tip_landmark(0)] - p[chain_landmark(0, 1)], lateral / l);
+    }
+  }
+  read_thumb(s.thumb, p, planar, thumb_bend, s.fingers);
   s.valid = true;
   return s;
 }

@@ -32,7 +32,8 @@ inline constexpr std::array<std::string_view, kThumbStates> kThumbStateNames = {
 
 // The two numbers a finger's state is read from: x = reach, the tip's advance past the knuckle along the
 // metacarpal ray (wrist -> knuckle) in units of that ray's length (2-D: both projected); y = the bend at
-// PIP plus DIP, deg (3-D: flexions B + C; 2-D: the projected angles).
+// PIP plus DIP, deg (3-D: the angle from the proximal phalanx to the PIP -> tip chord, about 0.76 of PIP +
+// DIP flexion, robust to landmark noise; 2-D: the sum of the projected PIP and DIP angles).
 struct FingerReading {
   double x = 0, y = 0;
   double thumb_gap = 0;  // tip to thumb tip, in wrist -> index knuckle units (3-D distance with depth)
@@ -63,11 +64,9 @@ struct StateReading {
   bool valid = false;
 };
 
-// Landmarks (input coordinates) -> states. `planar`: the input has no depth (every z is 0); 3-D flexions
-// are then not used. `flex_deg[f]` are the 3-D flexions A, B, C of finger f in degrees (hand_shape), used
-// when not planar.
-StateReading read_states(const Landmarks& points, bool planar,
-                         const std::array<std::array<double, 3>, kFingers>& flex_deg);
+// Palm-frame landmarks (hand_shape: right hand, +z palmar) -> states. `planar`: the input has no depth
+// (every z is 0); only the image x, y are then read.
+StateReading read_states(const Landmarks& points, bool planar);
 
 // Whether read_states can read these palm-frame landmarks (the lengths it divides by are not degenerate).
 bool states_readable(const Landmarks& points, bool planar);

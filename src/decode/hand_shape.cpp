@@ -26,21 +26,16 @@ double wrap(double a) {
   return a;
 }
 
-// One chain read against base direction m and palmar normal n (both unit, orthogonal). bends_only: only
-// the hinge flexions B and C (all the 3-D states need); spread and A stay 0. B and C are the same values
-// either way (the same operations on the same inputs).
-FingerShape read_chain(const V3d& base, const V3d& p1, const V3d& p2, const V3d& p3, const V3d& m, const V3d& n,
-                       bool bends_only = false) {
+// One chain read against base direction m and palmar normal n (both unit, orthogonal).
+FingerShape read_chain(const V3d& base, const V3d& p1, const V3d& p2, const V3d& p3, const V3d& m, const V3d& n) {
   FingerShape s;
   V3d u1 = p1 - base, u2 = p2 - p1, u3 = p3 - p2;
   if (!normalise(u1) || !normalise(u2) || !normalise(u3)) return s;
   const V3d lateral = m.cross(n);  // + radial; flexion about it turns m towards n
-  if (!bends_only) {
-    const V3d q = u1 - n * u1.dot(n);
-    if (q.length() > 1e-9) s.spread = std::atan2(q.dot(lateral), q.dot(m));
-    // A against the spread-turned base direction q/|q|: atan2(u1.n, |q|) stays well defined as A nears 90 deg.
-    s.flex[0] = std::atan2(u1.dot(n), q.length());
-  }
+  const V3d q = u1 - n * u1.dot(n);
+  if (q.length() > 1e-9) s.spread = std::atan2(q.dot(lateral), q.dot(m));
+  // A against the spread-turned base direction q/|q|: atan2(u1.n, |q|) stays well defined as A nears 90 deg.
+  s.flex[0] = std::atan2(u1.dot(n), q.length());
   // B and C: the hinge angle between consecutive bones, signed by the finger's lateral axis. Taking the
   // magnitude from the full cross product keeps a curled finger's angles stable when its spread (and with
   // it the spread-turned axis) is lost in tracker noise; exact poses with |spread| < 90 deg come back exactly.
@@ -127,8 +122,8 @@ HandShape hand_shape(const Landmarks& points, const std::optional<V3d>& up, Shap
   if (!h.frame.valid) return h;
   const bool angles = detail != ShapeDetail::States;
   const bool states = detail != ShapeDetail::Angles;
-  // States without angles: 2-D states read no 3-D angle, 3-D states only the hinge flexions B and C.
-  const bool chains = angles || !h.planar;
+  // States read no angle of their own (finger_states.cpp reads bends from chords).
+  const bool chains = angles;
   const V3d z(0, 0, 1);
   for (int finger = 1; finger < kFingers && chains; ++finger) {
     const V3d& base = p[chain_landmark(finger, 0)];
@@ -136,8 +131,8 @@ HandShape hand_shape(const Landmarks& points, const std::optional<V3d>& up, Shap
     if (!normalise(m)) return h;
     V3d n = z - m * z.dot(m);
     if (!normalise(n)) return h;
-    h.fingers[finger] = read_chain(base, p[chain_landmark(finger, 1)], p[chain_landmark(finger, 2)],
-                                   p[tip_landmark(finger)], m, n, !angles);
+    h.fingers[finger] =
+        read_chain(base, p[chain_landmark(finger, 1)], p[chain_landmark(finger, 2)], p[tip_landmark(finger)], m, n);
   }
   // Thumb: landmark 0 is the wrist centre, not the thumb's base (section 9), so its rest ray is fixed in the
   // palm frame instead: 45 deg radial of the index metacarpal in the palm plane, bending across the palm
@@ -149,8 +144,8 @@ HandShape hand_shape(const Landmarks& points, const std::optional<V3d>& up, Shap
     const V3d m(idx.x * c + idx.y * s, -idx.x * s + idx.y * c, 0);
     const V3d ulnar = z.cross(m);
     const V3d n = (z + ulnar).normalized();
-    h.fingers[0] = read_chain(p[chain_landmark(0, 0)], p[chain_landmark(0, 1)], p[chain_landmark(0, 2)],
-                              p[tip_landmark(0)], m, n, !angles);
+    h.fingers[0] =
+        read_chain(p[chain_landmark(0, 0)], p[chain_landmark(0, 1)], p[chain_landmark(0, 2)], p[tip_landmark(0)], m, n);
   }
   if (angles) {
     for (int finger = 0; finger < kFingers; ++finger) {
@@ -169,10 +164,7 @@ HandShape hand_shape(const Landmarks& points, const std::optional<V3d>& up, Shap
   }
   h.pinch = (p[tip_landmark(0)] - p[tip_landmark(1)]).length();
   if (states) {
-    std::array<std::array<double, 3>, kFingers> flex_deg{};
-    for (int finger = 0; finger < kFingers; ++finger)
-      for (int k = 0; k < 3; ++k) flex_deg[finger][k] = h.fingers[finger].flex[k] * (180 / kPi);
-    h.states = read_states(p, h.planar, flex_deg);
+    h.states = read_states(p, h.planar);
     if (!h.states.valid) return h;
   } else if (!states_readable(p, h.planar)) {
     return h;  // the same hands Full rejects

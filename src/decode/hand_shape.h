@@ -63,10 +63,9 @@ struct HandShape {
 bool is_planar(const Landmarks& points);
 
 // How much of a HandShape to read. Full: everything. Angles: the per-joint angles, curl, gap and pinch, no
-// states (the completion detector follows angles only). States: the states, pinch and directions, and only
-// the angles the 3-D states are read from (flexions B and C; spread, A, curl and gap stay 0, `angles` is
-// false): enough for a library whose conditions are all states, pointing and pinch (best_fit.h
-// shape_detail_for). Every value a level reads is the same as Full's.
+// states (the completion detector follows angles only). States: the states, pinch and directions, no angle
+// (flexions, spread, curl and gap stay 0, `angles` is false): enough for a library whose conditions are all
+// states, pointing and pinch (best_fit.h shape_detail_for). Every value a level reads is the same as Full's.
 enum class ShapeDetail { Full, Angles, States };
 
 // `up`: the input's up direction (unit), when known; orientation conditions never fit without it.

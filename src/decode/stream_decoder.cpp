@@ -17,19 +17,22 @@ bool finite(const Landmarks& p) {
 }
 
 // Settle mode's stillness test (issue 16). The hand is still when no digit's distal half (thumb MCP, IP,
-// tip; finger PIP, DIP, tip, averaged) has moved, relative to the wrist, by more than kStillSigmas times
+// tip; finger PIP, DIP, tip, averaged) has moved, relative to the palm, by more than kStillSigmas times
 // the tracker's noise over the last kStillSpan observations. The noise is measured on the input itself:
 // bone lengths are constant on a real hand, so their spread over the last ~kNoiseWindow observations is
 // landmark noise alone (a bone length differs by two landmarks' noise along the bone: sigma * sqrt 2),
-// whatever the hand does. For a still hand under the test's noise model (AR(1) jitter, 1-5 mm) that
-// motion measures a median 2.3, 90th percentile 3.5 and 99th 4.8 noise sigmas (three landmarks averaged
-// per digit, the worst of five digits); 4 sigma passes about 19 still observations in 20, and a moving
-// finger covers many noise widths in 3 observations except when the noise is as large as its speed (5 mm
-// tracker noise against 3 mm per observation), which is where
-// settle mode still errs (README). Relative to the wrist, not the palm frame: the frame's own noise
-// (a rotation from the knuckles' noise) would double the still-hand figure; the cost is that a hand
-// turning as a whole counts as moving and commits once it stops turning.
-constexpr double kStillSigmas = 4;
+// whatever the hand does. "Relative to the palm" = to the mean of the six landmarks on the rigid palm
+// (wrist, thumb CMC, four knuckles), translation only: against the wrist alone, the wrist's own noise
+// entered every digit's motion undivided; against the palm frame, the frame's rotation noise (from the
+// knuckles) doubled it. For a still hand under the test's noise model (AR(1) jitter, 1-5 mm, 2 % outlier
+// frames; hands 0.6-1.5x, 40 hands x 160 observations) that motion measures a median 2.0, 90th percentile
+// 3.0, 95th 3.4 and 99th 4.3 noise sigmas whatever the noise level (against the wrist: 2.5, 3.7, 4.1,
+// 5.0). kStillSigmas is the 95th percentile, the rule the wrist-relative version used (4 there): 19 still
+// observations in 20 pass, and a moving finger covers many noise widths in 3 observations except when the
+// noise is as large as its speed (5 mm jitter against 2-3 mm per observation on a small hand), which is
+// where settle mode still errs (docs/decoding.md). A hand turning as a whole counts as moving and commits
+// once it stops turning.
+constexpr double kStillSigmas = 3.4;
 constexpr int kNoiseWindow = 32;
 
 void fill(DecodeEvent& e, BestFit fit, const ReadingSettings& r) {
@@ -105,7 +108,10 @@ std::optional<DecodeEvent> StreamDecoder::observe_settling(const Landmarks& posi
   if (!shape.valid) return std::nullopt;
   // Stillness: the input's noise from bone lengths, then each digit's distal motion against it.
   Landmarks& rel = relative_[size_t(relative_count_ % relative_.size())];
-  for (int i = 0; i < kLandmarks; ++i) rel[i] = (filtered[i] - filtered[kWristLandmark]) / shape.frame.size;
+  Imath::V3d ref = filtered[kWristLandmark] + filtered[chain_landmark(0, 0)];
+  for (int f = 1; f < kFingers; ++f) ref += filtered[chain_landmark(f, 0)];
+  ref /= 6;
+  for (int i = 0; i < kLandmarks; ++i) rel[i] = (filtered[i] - ref) / shape.frame.size;
   ++relative_count_;
   double variance = 0;
   const double alpha = 1.0 / double(std::min<long long>(++bone_count_, kNoiseWindow));
