@@ -161,7 +161,7 @@ void evaluate_file(const fs::path& csv, const Options& opt, const gt::decode::De
             << (source.count(raw) ? source[raw] : raw) << ',' << e.label << ',' << e.margin << ',' << e.runner_up << ','
             << gt::decode::kThumbStateNames[int(h.states.thumb.state)] << ',' << h.states.thumb.pinch << ','
             << h.states.thumb.angle << ',' << h.states.thumb.reach << ',' << h.states.thumb.lateral << ','
-            << h.fingers[0].curl * 57.29577951308232;
+            << h.fingers[0].curl * 57.29577951308232 << ',' << h.states.thumb.bend;
       for (int k = 1; k < 5; ++k)
         *dump << ',' << gt::decode::kFingerStateNames[int(h.states.fingers[k].state)] << ',' << h.states.fingers[k].x
               << ',' << h.states.fingers[k].y;
@@ -265,7 +265,7 @@ int main(int argc, char** argv) {
     std::ofstream dump;
     if (!opt.dump.empty()) {
       dump.open(opt.dump);
-      dump << "set,line,truth,source,answer,margin,runner_up,thumb,pinch,angle,reach,lateral,thumb_curl";
+      dump << "set,line,truth,source,answer,margin,runner_up,thumb,pinch,angle,reach,lateral,thumb_curl,thumb_bend";
       for (const char* f : {"index", "middle", "ring", "pinky"}) dump << ',' << f << ',' << f << "_x," << f << "_y";
       dump << '\n';
     }

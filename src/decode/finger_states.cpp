@@ -164,6 +164,7 @@ void read_thumb(ThumbReading& t, const Landmarks& p, bool planar, double thumb_b
   const double side = cross(u, sub(pinky, wrist)) < 0 ? 1.0 : -1.0;
   const P2 tip = xy(tip_landmark(0)), mcp = xy(chain_landmark(0, 1));
   t.lateral = side * cross(u, sub(tip, wrist)) / L;
+  t.bend = thumb_bend_deg;
   t.reach = length(sub(tip, index)) / L;
   t.angle = side * angle_deg(u, sub(tip, mcp));
   if (planar) {

@@ -50,6 +50,7 @@ struct FingerReading {
 // to index knuckle, lateral = the tip's signed distance from the wrist -> index knuckle line (+ radial).
 struct ThumbReading {
   double pinch = 0, angle = 0, reach = 0, lateral = 0;
+  double bend = 0;  // 3-D: MCP + IP bend, the metacarpal against the MCP -> tip chord, deg (0 without depth)
   // How far the tip lies proximal of the folded fingers' mean PIP joint, along wrist -> middle knuckle in
   // units of that length (0 when no finger is folded).
   double below_pips = 0;

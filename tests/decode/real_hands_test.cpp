@@ -126,7 +126,9 @@ TEST(RealHands, KeypointSetsOfManyPeople) {
     std::printf("[ %s ] %d gesture rows %.1f %% right; %d negatives %.1f %% unknown\n", b.set, s.gestures,
                 100.0 * s.right / std::max(1, s.gestures), s.negatives, 100.0 * s.unknown / std::max(1, s.negatives));
     EXPECT_GE(s.right, b.gestures / 100 * s.gestures) << b.set;
-    if (b.negatives >= 0) EXPECT_GE(s.unknown, b.negatives / 100 * s.negatives) << b.set;
+    if (b.negatives >= 0) {
+      EXPECT_GE(s.unknown, b.negatives / 100 * s.negatives) << b.set;
+    }
     all.gestures += s.gestures;
     all.right += s.right;
     all.negatives += s.negatives;
