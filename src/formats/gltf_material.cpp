@@ -7,6 +7,7 @@
 #include "render/material.h"
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <utility>
 
@@ -15,6 +16,12 @@ namespace gt::formats {
 namespace {
 
 bool finite(double v) { return std::isfinite(v); }
+
+std::string short_number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
 
 class MaterialReader {
  public:
@@ -113,8 +120,58 @@ class MaterialReader {
         out.specular_factor = static_cast<float>(s.GetNumberAsDouble());
       }
     }
+    read_subsurface(m, w, out);
     out.double_sided = m.doubleSided;
     return out;
+  }
+
+  // Random-walk subsurface scattering (render/subsurface.h), from either
+  //   "extras": {"subsurface": {"radius_mm": [r, g, b], "ior": 1.4}} (albedo: the base colour), or
+  //   KHR_materials_diffuse_transmission (diffuseTransmissionFactor > 0) with KHR_materials_volume: the
+  //   mean free path per channel is attenuationDistance x attenuationColor (metres), the coat's index
+  //   KHR_materials_ior's (default 1.4, skin).
+  void read_subsurface(const tinygltf::Material& m, const std::string& w, render::Material& out) {
+    const auto number = [&](const tinygltf::Value& v, const std::string& field, double lo, double hi) {
+      if (!v.IsNumber() || !finite(v.GetNumberAsDouble()) || v.GetNumberAsDouble() < lo || v.GetNumberAsDouble() > hi)
+        throw InputError(path_, field, "expected a number in " + short_number(lo) + " .. " + short_number(hi));
+      return static_cast<float>(v.GetNumberAsDouble());
+    };
+    const auto triple = [&](const tinygltf::Value& v, const std::string& field, double lo, double hi) {
+      if (!v.IsArray() || v.ArrayLen() != 3) throw InputError(path_, field, "expected 3 numbers");
+      Imath::V3f r;
+      for (int c = 0; c < 3; ++c) r[c] = number(v.Get(c), field + "/" + std::to_string(c), lo, hi);
+      return r;
+    };
+    float ior = 1.4f;
+    if (auto it = m.extensions.find("KHR_materials_ior"); it != m.extensions.end() && it->second.Has("ior"))
+      ior = number(it->second.Get("ior"), w + "/extensions/KHR_materials_ior/ior", 1.0, 3.0);
+    if (m.extras.IsObject() && m.extras.Has("subsurface")) {
+      const std::string ew = w + "/extras/subsurface";
+      const tinygltf::Value& e = m.extras.Get("subsurface");
+      if (!e.IsObject() || !e.Has("radius_mm"))
+        throw InputError(path_, ew, "expected {\"radius_mm\": [r, g, b], \"ior\": 1.4}");
+      out.subsurface.enabled = true;
+      out.subsurface.radius = triple(e.Get("radius_mm"), ew + "/radius_mm", 1e-6, 1000.0) * 1e-3f;
+      out.subsurface.ior = e.Has("ior") ? number(e.Get("ior"), ew + "/ior", 1.0, 3.0) : ior;
+      return;
+    }
+    const auto dt = m.extensions.find("KHR_materials_diffuse_transmission");
+    const auto vol = m.extensions.find("KHR_materials_volume");
+    if (dt == m.extensions.end() || vol == m.extensions.end()) return;
+    const std::string dw = w + "/extensions/KHR_materials_diffuse_transmission/diffuseTransmissionFactor";
+    const float factor = dt->second.Has("diffuseTransmissionFactor")
+                             ? number(dt->second.Get("diffuseTransmissionFactor"), dw, 0.0, 1.0)
+                             : 0.0f;
+    if (!(factor > 0.0f)) return;
+    const std::string vw = w + "/extensions/KHR_materials_volume";
+    if (!vol->second.Has("attenuationDistance")) return;  // infinite: no medium to walk in
+    const float distance = number(vol->second.Get("attenuationDistance"), vw + "/attenuationDistance", 1e-9, 1e6);
+    Imath::V3f color(1, 1, 1);
+    if (vol->second.Has("attenuationColor"))
+      color = triple(vol->second.Get("attenuationColor"), vw + "/attenuationColor", 0.0, 1.0);
+    out.subsurface.enabled = true;
+    out.subsurface.radius = color * distance;
+    out.subsurface.ior = ior;
   }
 
  private:

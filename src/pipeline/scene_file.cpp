@@ -10,6 +10,7 @@
 #include "common/math.h"
 #include "formats/gltf_file.h"
 #include "formats/gltf_scene.h"
+#include "pipeline/skin_material.h"
 #include "pipeline/skin_pose.h"
 #include "pipeline/render_sections.h"
 #include "hand/joint_names.h"
@@ -129,6 +130,8 @@ std::unique_ptr<Scene> load_scene(const std::string& path) {
   }
   if (const auto k = root.find("skinning")) scene->skinning = k->choice(render::kSkinningMethodNames);
   if (const auto k = root.find("hand_parts")) scene->hand_parts = k->choice(kHandPartsNames);
+  std::optional<SkinMaterial> skin_material;
+  if (const auto k = root.find("skin")) skin_material = parse_skin_material(*k);
   if (const auto pv = root.find("props")) {
     if (!pv->is_array()) pv->fail("expected an array of {\"gltf\": path, ...}");
     const json::Array props(*pv);
@@ -170,6 +173,11 @@ std::unique_ptr<Scene> load_scene(const std::string& path) {
   if (scene->hand_parts == HandParts::Skin && scene->hand_geometry.skinned.empty())
     throw InputError(path, "/hand_parts", "\"skin\", but " + scene->hand_path + " has no skinned mesh");
   bind_skins(scene->hand_model, scene->hand_path, scene->hand, scene->hand_geometry);  // skins follow hand joints
+  if (skin_material) {
+    if (scene->hand_geometry.skinned.empty())
+      throw InputError(path, "/skin", "a skin material, but " + scene->hand_path + " has no skinned mesh");
+    apply_skin_material(*skin_material, scene->hand_geometry);
+  }
   scene->library = motion::load_gesture_library(scene->gestures_path);
   scene->sequence = motion::parse_sequence(sequence, scene->library);
   check_limit(path, "/sequence", "frames", scene->sequence.frame_count(),

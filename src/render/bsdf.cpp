@@ -185,8 +185,11 @@ Bsdf::Bsdf(const SurfaceSample& s, const V3f& wo, bool multiple_scattering) : s_
   V3f base(std::clamp(s.base_color.x, 0.0f, 1.0f), std::clamp(s.base_color.y, 0.0f, 1.0f),
            std::clamp(s.base_color.z, 0.0f, 1.0f));
   const float specular = std::clamp(s.specular, 0.0f, 1.0f);
-  dielectric_f0_ = kDielectricF0 * specular;
-  dielectric_f90w_ = (1.0f - kDielectricF0) * specular;
+  const bool sss = s.layer != SurfaceSample::Layer::Surface;
+  const float coat_f0 = sss ? std::clamp(s.coat_f0, 0.0f, 1.0f) : kDielectricF0;
+  if (sss) base = V3f(1.0f);  // the walk's albedo carries the colour
+  dielectric_f0_ = coat_f0 * specular;
+  dielectric_f90w_ = (1.0f - coat_f0) * specular;
   f0_ = V3f(dielectric_f0_) * (1.0f - metallic) + base * metallic;
   f90w_ = V3f(dielectric_f90w_) * (1.0f - metallic) + (V3f(1.0f) - base) * metallic;
 
@@ -212,6 +215,19 @@ Bsdf::Bsdf(const SurfaceSample& s, const V3f& wo, bool multiple_scattering) : s_
     ed_avg_ = std::clamp(e, 0.0f, 1.0f - 1.0e-4f);
   }
   diffuse_color_ = base * (1.0f - metallic);
+  if (s.layer == SurfaceSample::Layer::SubsurfaceExit) {
+    // Transmission out through the coat only: no reflection lobes, white, and wo plays no part.
+    f0_ = f90w_ = ms_color_ = V3f(0.0f);
+    diffuse_color_ = V3f(1.0f);
+    ed_o_ = 0.0f;
+    spec_weight_ = 0.0f;
+    return;
+  }
+  if (s.layer == SurfaceSample::Layer::SubsurfaceEntry) {
+    // What the diffuse base would reflect goes into the walk instead (see bsdf.h).
+    sss_weight_ = diffuse_color_ * (1.0f - ed_o_);
+    diffuse_color_ = V3f(0.0f);
+  }
 
   // Lobe selection in proportion to each lobe's albedo at wo, so eval / pdf stays near the albedo.
   const V3f spec_ss = f0_ * e_o_ + f90w_ * eb_o;
@@ -223,6 +239,10 @@ Bsdf::Bsdf(const SurfaceSample& s, const V3f& wo, bool multiple_scattering) : s_
     spec_weight_ = 0.0f;
   } else {
     spec_weight_ = w_spec / (w_spec + w_cos);
+  }
+  if (s.layer == SurfaceSample::Layer::SubsurfaceEntry) {
+    const float w_sss = luminance(sss_weight_);
+    sss_prob_ = w_sss > 0.0f ? w_sss / (w_sss + w_spec + w_cos) : 0.0f;
   }
 }
 
@@ -260,7 +280,7 @@ V3f Bsdf::eval_local(const V3f& l, float* pdf_out) const {
     float p = 0.0f;
     if (spec_weight_ > 0.0f) p += spec_weight_ * ((1.0f / (1.0f + lambda_o_)) * d / (4.0f * o.z));
     if (spec_weight_ < 1.0f) p += (1.0f - spec_weight_) * l.z / kPiF;
-    *pdf_out = p;
+    *pdf_out = sss_prob_ > 0.0f ? p * (1.0f - sss_prob_) : p;
   }
   const float cos_pi = l.z / kPiF;
   const bool ms = ms_color_ != V3f(0.0f), diffuse = diffuse_color_ != V3f(0.0f);
@@ -285,7 +305,7 @@ float Bsdf::pdf_local(const V3f& l) const {
   float p = 0.0f;
   if (spec_weight_ > 0.0f) p += spec_weight_ * ggx::reflected_pdf(wo_local_, l, alpha_);
   if (spec_weight_ < 1.0f) p += (1.0f - spec_weight_) * l.z / kPiF;
-  return p;
+  return sss_prob_ > 0.0f ? p * (1.0f - sss_prob_) : p;
 }
 
 bool Bsdf::sample(float u_lobe, const Imath::V2f& u, BsdfSample& out) const {
@@ -310,6 +330,28 @@ bool Bsdf::sample(float u_lobe, const Imath::V2f& u, BsdfSample& out) const {
 
 bool Bsdf::sample(const Imath::V2f& u, BsdfSample& out) const {
   constexpr float kBelowOne = 0.99999994f;
+  if (sss_prob_ > 0.0f) {
+    if (u.x < sss_prob_) {
+      // Into the object: cosine-weighted about the inward shading normal, below the geometric surface.
+      const float x = std::min(u.x / sss_prob_, kBelowOne);
+      const float r = std::sqrt(x), phi = 2.0f * kPiF * u.y;
+      const float cz = std::sqrt(std::max(0.0f, 1.0f - x));
+      V3f wi = (r * std::cos(phi) * t_ + r * std::sin(phi) * b_ - cz * n_).normalized();
+      if (wi.dot(ng_) >= 0.0f) wi = wi - 2.0f * wi.dot(ng_) * ng_;  // keep it inside the geometric surface
+      out.wi = wi;
+      out.pdf = sss_prob_ * cz / kPiF;
+      out.weight = sss_weight_ / sss_prob_;
+      out.subsurface = true;
+      return cz > 0.0f;
+    }
+    const float x = std::clamp((u.x - sss_prob_) / (1.0f - sss_prob_), 0.0f, kBelowOne);
+    return sample(Imath::V2f(x, u.y), out, true);
+  }
+  return sample(u, out, true);
+}
+
+bool Bsdf::sample(const Imath::V2f& u, BsdfSample& out, bool) const {
+  constexpr float kBelowOne = 0.99999994f;
   float x;
   if (u.x < spec_weight_)
     x = u.x / spec_weight_;
@@ -322,6 +364,11 @@ V3f Bsdf::albedo() const {
   const float m = std::clamp(s_.metallic, 0.0f, 1.0f);
   const float eb_o = lookup2(tables().eb, wo_local_.z, table_r_);
   const V3f metal = f0_ * e_o_ + f90w_ * eb_o + ms_color_ * (1.0f - e_o_);
+  if (s_.layer != SurfaceSample::Layer::Surface) {  // the surface colour the walk reproduces
+    const V3f base(std::clamp(s_.base_color.x, 0.0f, 1.0f), std::clamp(s_.base_color.y, 0.0f, 1.0f),
+                   std::clamp(s_.base_color.z, 0.0f, 1.0f));
+    return base * (1.0f - m) + metal * m;
+  }
   return diffuse_color_ + metal * m;
 }
 

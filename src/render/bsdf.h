@@ -13,6 +13,8 @@ struct BsdfSample {
   Imath::V3f wi{0, 0, 1};
   Imath::V3f weight{0, 0, 0};  // f(wo, wi) |cos theta_i| / pdf
   float pdf = 0.0f;            // solid-angle pdf of wi
+  bool subsurface = false;     // the diffuse base of a subsurface material: wi points into the object
+                               // (cosine-weighted about the inward normal) and starts a random walk
 };
 
 class Bsdf {
@@ -37,6 +39,14 @@ class Bsdf {
   // Hemispherical albedo estimate used for the albedo AOV (base colour for dielectrics).
   Imath::V3f albedo() const;
 
+  // Layers (SurfaceSample::layer): Surface is the glTF BSDF above. SubsurfaceEntry: the same coat, but
+  // the energy its diffuse base would reflect, (1 - E_coat(wo)) per unit white base, is sampled as a
+  // walk into the object (BsdfSample::subsurface) instead of being reflected; eval() and pdf() cover the
+  // coat's reflection only. SubsurfaceExit: the coat's transmission out of the object alone, f =
+  // (1 - E_coat(wi)) / (1 - E_coat_avg) cos / pi, which integrates to exactly 1 (the walk's throughput
+  // carries the colour), sampled cosine-weighted.
+  float subsurface_probability() const { return sss_prob_; }
+
  private:
   SurfaceSample s_;
   Imath::V3f wo_;
@@ -58,8 +68,11 @@ class Bsdf {
   float table_r_ = 0.0f;               // sqrt(alpha): the tables' roughness coordinate
   float lambda_o_ = 0.0f;              // Smith Lambda(wo), shared by G2 and the VNDF pdf
   bool ms_ = true;
+  float sss_prob_ = 0.0f;           // SubsurfaceEntry: probability of starting a walk
+  Imath::V3f sss_weight_{0, 0, 0};  // its weight before the selection probability
 
-  float spec_albedo_dielectric(float ea, float eb) const;  // from Ea, Eb looked up at one mu
+  bool sample(const Imath::V2f& u, BsdfSample& out, bool reflection_only) const;  // the reflection lobes
+  float spec_albedo_dielectric(float ea, float eb) const;                         // from Ea, Eb looked up at one mu
   // l: wi in the shading frame, l.z > 0, above ng. With pdf_out, also the sampling density (the half
   // vector and D are shared; the same values as pdf_local).
   Imath::V3f eval_local(const Imath::V3f& l, float* pdf_out = nullptr) const;

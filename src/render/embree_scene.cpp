@@ -78,6 +78,7 @@ TracingScene::TracingScene(const EmbreeDevice& device, const SceneGeometry& geom
     for (uint32_t idx : mesh.indices)
       if (idx >= mesh.positions.size()) throw std::invalid_argument("mesh '" + mesh.name + "': index out of range");
     EmbreeScene scene(rtcNewScene(dev));
+    rtcSetSceneFlags(scene.get(), RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);  // intersect_instance, instanced too
     rtcSetSceneBuildQuality(scene.get(), RTC_BUILD_QUALITY_HIGH);
     EmbreeGeometry tri(rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE));
     rtcSetGeometryBuildQuality(tri.get(), RTC_BUILD_QUALITY_HIGH);
@@ -118,6 +119,7 @@ TracingScene::TracingScene(const EmbreeDevice& device, const SceneGeometry& geom
   }
 
   top_ = EmbreeScene(rtcNewScene(dev));
+  rtcSetSceneFlags(top_.get(), RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);  // intersect_instance
   // Rebuilt every frame; medium quality: a HIGH build of the flattened hand costs more than it saves.
   rtcSetSceneBuildQuality(top_.get(), RTC_BUILD_QUALITY_MEDIUM);
   const size_t n = geometry.instances.size();
@@ -264,6 +266,43 @@ std::optional<Hit> TracingScene::intersect(const Ray& ray, bool coherent) const 
   return Hit{hit_instance(rh.hit), rh.hit.primID, rh.hit.u, rh.hit.v, rh.ray.tfar};
 }
 
+namespace {
+// rtcIntersect1 with a context filter that keeps hits on one instance (and never on one of its
+// triangles, the walk's entry triangle): Embree goes on looking behind every rejected hit, so a surface
+// of another object that coincides with the instance's own (touching objects) cannot hide it.
+struct ConfinedContext {
+  RTCIntersectContext ctx;  // first: Embree passes &ctx back to the filter
+  unsigned instance;
+  unsigned skip_prim;
+};
+
+void confine_to_instance(const RTCFilterFunctionNArguments* args) {
+  const auto* c = reinterpret_cast<const ConfinedContext*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const unsigned iid = RTCHitN_instID(args->hit, args->N, i, 0);
+    const unsigned id = iid != RTC_INVALID_GEOMETRY_ID ? iid : RTCHitN_geomID(args->hit, args->N, i);
+    if (id != c->instance || RTCHitN_primID(args->hit, args->N, i) == c->skip_prim) args->valid[i] = 0;
+  }
+}
+}  // namespace
+
+std::optional<Hit> TracingScene::intersect_instance(const Ray& ray, int inst, int skip_prim) const {
+  ConfinedContext c;
+  rtcInitIntersectContext(&c.ctx);
+  c.ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  c.ctx.filter = confine_to_instance;
+  c.instance = static_cast<unsigned>(inst);
+  c.skip_prim = skip_prim < 0 ? RTC_INVALID_GEOMETRY_ID : static_cast<unsigned>(skip_prim);
+  RTCRayHit rh;
+  init_ray(rh.ray, ray);
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(top_.get(), &c.ctx, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  return Hit{hit_instance(rh.hit), rh.hit.primID, rh.hit.u, rh.hit.v, rh.ray.tfar};
+}
+
 bool TracingScene::occluded(const Ray& ray) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
@@ -315,7 +354,24 @@ void TracingScene::set_deformed_vertices(int inst, const std::vector<std::vector
     std::copy(mesh.indices.begin(), mesh.indices.end(), ix);
     rtcDetachGeometry(top_.get(), static_cast<unsigned>(inst));
     d.geometry = std::move(tri);
-    rtcAttachGeometryByID(top_.get(), d.geometry.get(), static_cast<unsigned>(inst));
+    // Its own scene, instanced into the top scene, so a frame rebuilds only the skin's BVH, or refits it
+    // when the skin holds still over the shutter (one step; Embree refits REFIT-quality geometry in a
+    // DYNAMIC, LOW-quality scene). Measured by tools/bench_skin_update (docs/skinned-hands.md): the
+    // 57k-triangle skin hand's update 2.0 ms CPU refitted, 4.2 rebuilt LOW, 18.7 rebuilt in the
+    // top scene; a motion-blurred skin (2 steps) is rebuilt, ~30 ms, whatever the quality.
+    const bool refit = positions.size() == 1;
+    d.scene = EmbreeScene(rtcNewScene(device_.get()));
+    rtcSetSceneFlags(d.scene.get(), RTC_SCENE_FLAG_DYNAMIC | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
+    rtcSetSceneBuildQuality(d.scene.get(), RTC_BUILD_QUALITY_LOW);
+    rtcSetGeometryBuildQuality(d.geometry.get(), refit ? RTC_BUILD_QUALITY_REFIT : RTC_BUILD_QUALITY_LOW);
+    rtcAttachGeometryByID(d.scene.get(), d.geometry.get(), 0);
+    d.instance = EmbreeGeometry(rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_INSTANCE));
+    rtcSetGeometryInstancedScene(d.instance.get(), d.scene.get());
+    rtcSetGeometryTimeStepCount(d.instance.get(), 1);
+    RTCQuaternionDecomposition q = decompose_transform(Imath::M44d());
+    rtcSetGeometryTransformQuaternion(d.instance.get(), 0, &q);
+    rtcCommitGeometry(d.instance.get());
+    rtcAttachGeometryByID(top_.get(), d.instance.get(), static_cast<unsigned>(inst));
     attached_flat_[inst] = 0;
   }
   RTCGeometry g = d.geometry.get();
@@ -329,6 +385,7 @@ void TracingScene::set_deformed_vertices(int inst, const std::vector<std::vector
     rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, static_cast<unsigned>(s));
   }
   rtcCommitGeometry(g);
+  rtcCommitScene(d.scene.get());
   steps_[inst] = static_cast<int>(positions.size());
   static_xf_[inst] = Affine3f{};
   static_cof_[inst] = Affine3f{};

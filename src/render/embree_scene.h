@@ -95,6 +95,10 @@ class TracingScene {
 
   // The closest hit in (tnear, tfar), or nothing. `coherent` marks camera rays (a traversal hint).
   std::optional<Hit> intersect(const Ray& ray, bool coherent = false) const;
+  // The closest hit on instance inst alone (others are passed through, coincident surfaces too), never
+  // on its triangle skip_prim (>= 0: a ray leaving that triangle): subsurface walks stay in the object
+  // they entered.
+  std::optional<Hit> intersect_instance(const Ray& ray, int inst, int skip_prim = -1) const;
   // Whether anything lies in (tnear, tfar): shadow rays.
   bool occluded(const Ray& ray) const;
 
@@ -143,6 +147,8 @@ class TracingScene {
   struct Deformed {
     std::vector<std::vector<Imath::V3f>> p, n;
     EmbreeGeometry geometry;
+    EmbreeScene scene;  // the skin's own BVH (instanced into the top scene by `instance`)
+    EmbreeGeometry instance;
   };
   std::vector<Deformed> deformed_;
   bool deformed_set(int inst) const { return !deformed_[inst].p.empty(); }

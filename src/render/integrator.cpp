@@ -3,6 +3,7 @@
 
 #include "render/bsdf.h"
 #include "render/material.h"
+#include "render/subsurface.h"
 
 #include <algorithm>
 #include <cmath>
@@ -40,6 +41,13 @@ const Material& material_of(const SceneGeometry& g, int inst) {
   return (m >= 0 && m < static_cast<int>(g.materials.size())) ? g.materials[m] : kDefault;
 }
 
+// Sampler pairs of the walk that starts at path depth `depth`: past every vertex's pairs and the split
+// light groups' (integrator.h), one block of WalkLimits::kMaxSteps steps per depth.
+inline uint32_t walk_dimension(int depth) {
+  constexpr uint32_t kBlock = WalkLimits::kPairsPerStep * WalkLimits::kMaxSteps;
+  return (1u << 20) + static_cast<uint32_t>(depth) * kBlock;
+}
+
 }  // namespace
 
 PathIntegrator::PathIntegrator(const TracingScene& scene, const LightSet& lights, const Environment& environment,
@@ -73,59 +81,78 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
   float tnear = 0.0f;
   int passes = 0;
 
+  // A subsurface walk's exit: the next vertex, reached through the object instead of by a ray.
+  std::optional<SurfacePoint> walk_exit;
+  int walk_inst = -1;
+
   for (int depth = 0;;) {
-    // Camera rays (depth 0, also past camera-invisible lights) are coherent, the rest are not.
-    const std::optional<Hit> hit = scene_.intersect(Ray{org, dir, tnear, kInf, time}, depth == 0);
-    ++result.rays;
+    int inst;
+    unsigned prim = 0;
+    SurfacePoint sp;
+    SurfaceSample s;
+    Imath::V3f wo;
+    if (walk_exit) {
+      // The walk's exit vertex: the coat's transmission out of the object (white: the walk's weight
+      // carries the colour); it sees no emission (the walk is inside) and is never a camera hit.
+      inst = walk_inst;
+      sp = *walk_exit;
+      walk_exit.reset();
+      wo = sp.ng;
+      s = evaluate_material(material_of(g, inst), g.textures, sp.uv, sp.n, sp.tangent, sp.ng, wo);
+      s.layer = SurfaceSample::Layer::SubsurfaceExit;
+    } else {
+      // Camera rays (depth 0, also past camera-invisible lights) are coherent, the rest are not.
+      const std::optional<Hit> hit = scene_.intersect(Ray{org, dir, tnear, kInf, time}, depth == 0);
+      ++result.rays;
 
-    if (!hit) {
-      if (depth == 0) {
-        if (!settings_.transparent) L += environment_.eval(dir);
-      } else {
-        const Imath::V3f Le = environment_.eval(dir);
-        if (Le.x > 0 || Le.y > 0 || Le.z > 0) {
-          const float w = mis_for_bsdf_hit(prev_bsdf_pdf, lights_.pdf_environment(dir, split));
-          L += clamped(beta * Le * w, settings_.clamp);
-        }
-      }
-      break;
-    }
-    const int inst = hit->instance;
-    const InstanceFlags& fl = flags_[inst];
-    if (depth == 0 && !fl.camera_visible && passes < 8) {
-      // Camera rays pass through studio lights: continue from the same origin past this hit.
-      tnear = std::nextafter(hit->t, kInf) * 1.0001f;
-      ++passes;
-      continue;
-    }
-    tnear = 0.0f;
-    const unsigned prim = hit->prim;
-    const SurfacePoint sp = scene_.surface_point(inst, prim, hit->u, hit->v, time);
-    const Imath::V3f wo = -dir;
-
-    if (lights_.is_emitter(inst)) {
-      const Imath::V3f Le = lights_.emitted(inst, sp, wo);
-      if (Le.x > 0 || Le.y > 0 || Le.z > 0) {
+      if (!hit) {
         if (depth == 0) {
-          L += Le;
+          if (!settings_.transparent) L += environment_.eval(dir);
         } else {
-          const float w = mis_for_bsdf_hit(prev_bsdf_pdf, lights_.pdf_emitter(inst, prim, prev_p, sp, time, split));
-          L += clamped(beta * Le * w, settings_.clamp);
+          const Imath::V3f Le = environment_.eval(dir);
+          if (Le.x > 0 || Le.y > 0 || Le.z > 0) {
+            const float w = mis_for_bsdf_hit(prev_bsdf_pdf, lights_.pdf_environment(dir, split));
+            L += clamped(beta * Le * w, settings_.clamp);
+          }
+        }
+        break;
+      }
+      inst = hit->instance;
+      if (depth == 0 && !flags_[inst].camera_visible && passes < 8) {
+        // Camera rays pass through studio lights: continue from the same origin past this hit.
+        tnear = std::nextafter(hit->t, kInf) * 1.0001f;
+        ++passes;
+        continue;
+      }
+      tnear = 0.0f;
+      prim = hit->prim;
+      sp = scene_.surface_point(inst, prim, hit->u, hit->v, time);
+      wo = -dir;
+
+      if (lights_.is_emitter(inst)) {
+        const Imath::V3f Le = lights_.emitted(inst, sp, wo);
+        if (Le.x > 0 || Le.y > 0 || Le.z > 0) {
+          if (depth == 0) {
+            L += Le;
+          } else {
+            const float w = mis_for_bsdf_hit(prev_bsdf_pdf, lights_.pdf_emitter(inst, prim, prev_p, sp, time, split));
+            L += clamped(beta * Le * w, settings_.clamp);
+          }
         }
       }
+      s = evaluate_material(material_of(g, inst), g.textures, sp.uv, sp.n, sp.tangent, sp.ng, wo);
+      if (depth == 0) {
+        result.hit = true;
+        result.normal = s.shading_normal;
+        result.depth = (sp.p - origin).dot(forward);
+        const int joint = scene_.hit_joint(inst, prim, hit->u, hit->v);  // skinned: the vertex's dominant joint
+        result.bone_id = joint >= 0 ? static_cast<uint32_t>(joint + 1) : 0u;
+      }
     }
-
+    const InstanceFlags& fl = flags_[inst];
     const Material& mat = material_of(g, inst);
-    const SurfaceSample s = evaluate_material(mat, g.textures, sp.uv, sp.n, sp.tangent, sp.ng, wo);
     const Bsdf bsdf(s, wo);
-    if (depth == 0) {
-      result.hit = true;
-      result.normal = s.shading_normal;
-      result.albedo = bsdf.albedo();
-      result.depth = (sp.p - origin).dot(forward);
-      const int joint = scene_.hit_joint(inst, prim, hit->u, hit->v);  // skinned: the vertex's dominant joint
-      result.bone_id = joint >= 0 ? static_cast<uint32_t>(joint + 1) : 0u;
-    }
+    if (depth == 0) result.albedo = bsdf.albedo();
     if (fl.terminates_paths || depth + 1 > settings_.max_depth) break;
 
     // Three pairs per vertex. The light and the BSDF lobe are each picked by the first coordinate of
@@ -172,6 +199,25 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
     if (!bsdf.sample(u_bsdf, bs) || !(bs.pdf > 0)) break;
     beta *= bs.weight;
     if (!(max_component(beta) > 0) || !std::isfinite(beta.x + beta.y + beta.z)) break;
+    if (bs.subsurface) {
+      // The diffuse base of a subsurface material: a random walk through this object; its exit is the
+      // next vertex (one path depth), where the coat's transmission lobe continues the path.
+      const MediumCoefficients medium = medium_coefficients(s.base_color, mat.subsurface.radius);
+      const std::optional<WalkExit> exit =
+          random_walk(scene_, inst, prim, sp.p, bs.wi, time, medium, sampler, walk_dimension(depth), result.rays);
+      if (!exit) break;
+      beta *= exit->weight;
+      if (!(max_component(beta) > 0) || !std::isfinite(beta.x + beta.y + beta.z)) break;
+      ++depth;
+      if (depth >= settings_.rr_start_depth) {
+        const float q = std::min(1.0f, max_component(beta));
+        if (u_rr.x >= q) break;
+        beta /= q;
+      }
+      walk_exit = exit->point;
+      walk_inst = inst;
+      continue;
+    }
     prev_bsdf_pdf = bs.pdf;
     prev_p = sp.p;
     ++depth;

@@ -57,6 +57,11 @@ SurfaceSample evaluate_material(const Material& m, const std::vector<Texture>& t
   s.metallic = std::clamp(m.metallic_factor * mr.z, 0.0f, 1.0f);
   s.specular = std::clamp(m.specular_factor, 0.0f, 1.0f);
   s.roughness = std::clamp(m.roughness_factor * mr.y, 0.0f, 1.0f);
+  if (m.subsurface.enabled) {
+    s.layer = SurfaceSample::Layer::SubsurfaceEntry;
+    const float r = (m.subsurface.ior - 1.0f) / (m.subsurface.ior + 1.0f);
+    s.coat_f0 = r * r;
+  }
   if (m.is_emissive()) {
     const V4f e = lookup(textures, m.emissive_texture, uv);
     s.emission =

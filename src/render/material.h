@@ -12,6 +12,16 @@
 
 namespace gt::render {
 
+// Random-walk subsurface scattering (Chiang, Kutz, Burley 2016; Cycles' Principled "random walk"): the
+// base colour is the surface (multiple-scattering) albedo the artist sees, radius the mean free path per
+// channel, under a dielectric coat of index ior (render/subsurface.h).
+struct Subsurface {
+  bool enabled = false;
+  Imath::V3f radius{0.005f, 0.001f,
+                    0.0005f};  // mean free path per channel, metres (Cycles' default 1, 0.2, 0.1 x 0.05)
+  float ior = 1.4f;            // the coat's index of refraction
+};
+
 struct Material {
   std::string name;
   Imath::V4f base_color_factor{1, 1, 1, 1};
@@ -27,6 +37,7 @@ struct Material {
   float specular_factor = 1.0f;    // KHR_materials_specular specularFactor: scales the dielectric
                                    // Fresnel (0 = no specular layer: a pure Lambertian base)
   bool double_sided = false;
+  Subsurface subsurface;  // scene "skin" override, glTF extras "gesturetrace_subsurface", KHR_materials_volume
 
   bool is_emissive() const { return emissive_factor.x > 0 || emissive_factor.y > 0 || emissive_factor.z > 0; }
   static Material white_clay();  // base colour 0.8, roughness 0.6, dielectric
@@ -42,6 +53,11 @@ struct SurfaceSample {
   Imath::V3f emission{0, 0, 0};          // emitted radiance, W / (sr m^2)
   Imath::V3f shading_normal{0, 0, 1};    // unit, after normal mapping, facing the incoming ray's side
   Imath::V3f geometric_normal{0, 0, 1};  // unit, same side as shading_normal
+  // Subsurface: the diffuse base becomes a random walk into the object (SubsurfaceEntry); at the walk's
+  // exit the surface is the coat's transmission lobe alone (SubsurfaceExit, white: the walk carries the
+  // colour). coat_f0 is the coat's normal-incidence Fresnel ((ior - 1) / (ior + 1))^2.
+  enum class Layer { Surface, SubsurfaceEntry, SubsurfaceExit } layer = Layer::Surface;
+  float coat_f0 = 0.04f;
 };
 
 // uv: TEXCOORD_0; n: interpolated unit vertex normal (world); tangent: xyz world tangent, w = bitangent

@@ -54,6 +54,14 @@ scene map_twice "{$ok_hand, $base_seq, \"joint_map\": {\"a\": \"index_tip\", \"b
 scene map_not_joint "{$ok_hand, $base_seq, \"joint_map\": {\"a\": \"elbow\"}}"
 scene parts_no_skin "{$ok_hand, $base_seq, \"hand_parts\": \"skin\"}"
 scene bad_skinning "{$ok_hand, $base_seq, \"skinning\": \"spline\"}"
+scene skin_radius "{$ok_hand, $base_seq, \"skin\": {\"radius_mm\": [0, 1, 1]}}"
+scene skin_albedo "{$ok_hand, $base_seq, \"skin\": {\"albedo\": [1.5, 0.5, 0.5]}}"
+scene skin_key "{$ok_hand, $base_seq, \"skin\": {\"radius\": [1, 1, 1]}}"
+scene skin_no_skin "{$ok_hand, $base_seq, \"skin\": {}}"
+# A material asking for subsurface scattering with a negative mean free path (glTF extras).
+sed 's/"pbrMetallicRoughness":{"baseColorFactor":\[0.8,0.6,0.5,1\]/"extras":{"subsurface":{"radius_mm":[-1,1,1]}},&/' \
+  "$H/hand-one-triangle.gltf" >"$W/sss-negative.gltf"
+scene sss_extras "{\"hand\": \"$W/sss-negative.gltf\", \"gestures\": \"$M/gestures.json\", $base_seq}"
 
 # Gesture libraries.
 printf '{"gestures": [' >"$W/gestures-malformed.json"
@@ -239,6 +247,11 @@ joint map one joint twice    | map_twice.json: /joint_map/b                  | r
 joint map not a joint name   | map_not_joint.json: /joint_map/a              | render $W/map_not_joint.json -o $W/out
 hand_parts skin, no skin     | parts_no_skin.json: /hand_parts               | render $W/parts_no_skin.json -o $W/out
 unknown skinning method      | bad_skinning.json: /skinning                  | render $W/bad_skinning.json -o $W/out
+skin mean free path zero     | skin_radius.json: /skin/radius_mm/0           | render $W/skin_radius.json -o $W/out
+skin albedo above 1          | skin_albedo.json: /skin/albedo/0              | render $W/skin_albedo.json -o $W/out
+skin unknown key             | skin_key.json: /skin                          | render $W/skin_key.json -o $W/out
+skin material, no skin       | skin_no_skin.json: /skin                      | render $W/skin_no_skin.json -o $W/out
+glTF subsurface radius < 0   | sss-negative.gltf: /materials/0/extras/subsurface/radius_mm/0 | render $W/sss_extras.json -o $W/out
 csv ragged row               | ragged.csv: line 3                            | decode $W/ragged.csv -o $W/out.csv
 csv non-number               | nonnumber.csv: line 3                         | decode $W/nonnumber.csv -o $W/out.csv
 csv NaN                      | nan.csv: line 3                               | decode $W/nan.csv -o $W/out.csv

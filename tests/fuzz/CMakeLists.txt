@@ -14,7 +14,7 @@ if(GT_FUZZ)
   file(GLOB _slice CONFIGURE_DEPENDS
        ${PROJECT_SOURCE_DIR}/src/common/*.cpp ${PROJECT_SOURCE_DIR}/src/hand/*.cpp ${PROJECT_SOURCE_DIR}/src/motion/*.cpp
        ${PROJECT_SOURCE_DIR}/src/decode/*.cpp ${PROJECT_SOURCE_DIR}/src/formats/gltf_*.cpp)
-  foreach(_f pipeline/scene_file pipeline/render_sections pipeline/decode_job pipeline/skin_pose formats/atomic_file render/scene_geometry render/skinning
+  foreach(_f pipeline/scene_file pipeline/render_sections pipeline/decode_job pipeline/skin_pose pipeline/skin_material formats/atomic_file render/scene_geometry render/skinning
              render/material render/texture)
     if(EXISTS ${PROJECT_SOURCE_DIR}/src/${_f}.cpp)
       list(APPEND _slice ${PROJECT_SOURCE_DIR}/src/${_f}.cpp)
@@ -25,7 +25,7 @@ if(GT_FUZZ)
   target_include_directories(gt_fuzz_slice PUBLIC ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(gt_fuzz_slice PRIVATE ${_fuzz_flags})
   target_link_libraries(gt_fuzz_slice PUBLIC TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json Imath::Imath
-                        OpenImageIO::OpenImageIO)
+                        OpenImageIO::OpenImageIO TBB::tbb)  # TBB: render/skinning's parallel vertex loop
   add_custom_target(fuzzers)
   foreach(_t IN LISTS GT_FUZZ_TARGETS)
     add_executable(fuzz_${_t} fuzz_${_t}.cpp)
