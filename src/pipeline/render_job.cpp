@@ -153,6 +153,7 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
           return one;
         };
         renderer.set_neighbour_transforms(at(f - 1), at(f), at(f + 1));
+        skinned.set_neighbour_vertices(renderer, scene, settings, f, n);  // skins: from their skinned vertices
       }
       renderer.render(f, fb);
       if (cancelled()) break;

@@ -19,6 +19,10 @@ namespace tinygltf {
 class Model;
 }
 
+namespace gt::render {
+class Renderer;
+}
+
 namespace gt::pipeline {
 
 // One skin's joints bound to the skeleton: skin matrix k at a pose = to_skeleton[k] * pose.world[follow[k]]
@@ -57,6 +61,10 @@ class SkinnedHand {
     std::vector<std::vector<Imath::V3f>> positions, normals;  // per motion step (one if it holds still)
   };
   std::vector<Deformed> pose(const Scene& scene, const render::RenderSettings& settings, int frame) const;
+  // For motion vectors: every skinned instance's vertices at frames frame - 1, frame, frame + 1 (clamped
+  // to 1 .. last_frame, no shutter) into renderer.set_neighbour_vertices.
+  void set_neighbour_vertices(render::Renderer& renderer, const Scene& scene, const render::RenderSettings& settings,
+                              int frame, int last_frame) const;
 
  private:
   const render::SceneGeometry& geometry_;

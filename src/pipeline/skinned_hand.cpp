@@ -5,6 +5,8 @@
 #include "pipeline/scene_file.h"
 #include "render/renderer.h"
 
+#include <algorithm>
+
 namespace gt::pipeline {
 
 SkinnedHand::SkinnedHand(const Scene& scene, const render::SceneGeometry& geometry) : geometry_(geometry) {
@@ -37,6 +39,18 @@ std::vector<SkinnedHand::Deformed> SkinnedHand::pose(const Scene& scene, const r
     }
   }
   return out;
+}
+
+void SkinnedHand::set_neighbour_vertices(render::Renderer& renderer, const Scene& scene,
+                                         const render::RenderSettings& settings, int frame, int last_frame) const {
+  if (instances_.empty()) return;
+  render::RenderSettings still = settings;
+  still.shutter = 0;
+  std::vector<Deformed> at[3];
+  for (int k = 0; k < 3; ++k) at[k] = pose(scene, still, std::clamp(frame - 1 + k, 1, std::max(1, last_frame)));
+  for (size_t i = 0; i < instances_.size(); ++i)
+    renderer.set_neighbour_vertices(instances_[i], std::move(at[0][i].positions[0]), std::move(at[1][i].positions[0]),
+                                    std::move(at[2][i].positions[0]));
 }
 
 }  // namespace gt::pipeline

@@ -2,6 +2,8 @@
 // the tiled, deterministic TBB render loop with FTZ/DAZ set on every worker.
 #include "render/renderer.h"
 
+#include <array>
+
 #include "common/input_error.h"
 #include "render/camera.h"
 #include "render/embree_device.h"
@@ -20,6 +22,7 @@
 #include <pmmintrin.h>
 #include <xmmintrin.h>
 
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <optional>
@@ -43,6 +46,8 @@ struct Renderer::Impl {
   std::atomic<uint64_t> samples{0};
   const std::atomic<bool>* cancel = nullptr;  // set_cancel_flag
   std::vector<Imath::M44d> neighbour[3];      // set_neighbour_transforms: previous, current, next
+  // set_neighbour_vertices: per caller instance, world vertices at previous, current, next (empty: none)
+  std::vector<std::array<std::vector<Imath::V3f>, 3>> neighbour_vertices;
 
   Impl(const SceneGeometry& g, const RenderParts& parts) : settings(parts.settings), geometry(g) {}
 };
@@ -178,6 +183,21 @@ void Renderer::set_neighbour_transforms(const std::vector<Imath::M44d>& previous
   m.neighbour[2] = next;
 }
 
+void Renderer::set_neighbour_vertices(int instance, std::vector<Imath::V3f> previous, std::vector<Imath::V3f> current,
+                                      std::vector<Imath::V3f> next) {
+  Impl& m = *impl_;
+  if (instance < 0 || instance >= m.caller_instances || !m.geometry.instances[instance].deforms)
+    throw std::invalid_argument("Renderer::set_neighbour_vertices: instance " + std::to_string(instance) +
+                                " does not deform");
+  const size_t n = m.geometry.meshes[m.geometry.instances[instance].mesh].positions.size();
+  for (const auto* v : {&previous, &current, &next})
+    if (v->size() != n)
+      throw std::invalid_argument("Renderer::set_neighbour_vertices: " + std::to_string(v->size()) +
+                                  " vertices given, the mesh has " + std::to_string(n));
+  m.neighbour_vertices.resize(m.caller_instances);
+  m.neighbour_vertices[instance] = {std::move(previous), std::move(current), std::move(next)};
+}
+
 namespace {
 // Pixel position (x right, y down, pixel centres at +0.5) of world point p; false behind the camera.
 bool project(const Imath::M44d& world_to_ndc, const Imath::V3d& p, int w, int h, double& px, double& py) {
@@ -216,10 +236,24 @@ void Renderer::render(int frame, FrameBuffers& fb) {
     const MeshInstance& inst = m.geometry.instances[hit->instance];
     const Mesh& mesh = m.geometry.meshes[inst.mesh];
     const uint32_t* tri = &mesh.indices[3 * hit->prim];
+    double px[3], py[3];
+    if (inst.deforms && static_cast<size_t>(hit->instance) < m.neighbour_vertices.size() &&
+        !m.neighbour_vertices[hit->instance][1].empty()) {
+      // A skin: the same barycentric point of the triangle in each frame's skinned vertices (world).
+      for (int k = 0; k < 3; ++k) {
+        const std::vector<Imath::V3f>& v = m.neighbour_vertices[hit->instance][k];
+        const Imath::V3f W = v[tri[0]] * (1.0f - hit->u - hit->v) + v[tri[1]] * hit->u + v[tri[2]] * hit->v;
+        if (!project(w2ndc, Imath::V3d(W.x, W.y, W.z), s.width, s.height, px[k], py[k])) return;
+      }
+      out[0] = static_cast<float>(px[0] - px[1]);
+      out[1] = static_cast<float>(py[0] - py[1]);
+      out[2] = static_cast<float>(px[2] - px[1]);
+      out[3] = static_cast<float>(py[2] - py[1]);
+      return;
+    }
     const Imath::V3f X = mesh.positions[tri[0]] * (1.0f - hit->u - hit->v) + mesh.positions[tri[1]] * hit->u +
                          mesh.positions[tri[2]] * hit->v;
     const Imath::V3d Xd(X.x, X.y, X.z);
-    double px[3], py[3];
     for (int k = 0; k < 3; ++k)
       if (!project(w2ndc, Xd * m.neighbour[k][hit->instance], s.width, s.height, px[k], py[k])) return;
     out[0] = static_cast<float>(px[0] - px[1]);

@@ -51,6 +51,12 @@ class Renderer {
   void set_neighbour_transforms(const std::vector<Imath::M44d>& previous, const std::vector<Imath::M44d>& current,
                                 const std::vector<Imath::M44d>& next);
 
+  // For RenderSettings::motion_vectors on a deforming (skinned) caller instance: its world vertices at
+  // the previous, this and the next frame time (no shutter), so its vectors follow the skin exactly.
+  // Without them a deforming instance's vectors come from set_neighbour_transforms like any other.
+  void set_neighbour_vertices(int instance, std::vector<Imath::V3f> previous, std::vector<Imath::V3f> current,
+                              std::vector<Imath::V3f> next);
+
   // Renders frame `frame` (its number enters the sample hashes) into fb (resized to the resolution).
   void render(int frame, FrameBuffers& fb);
 

@@ -4,6 +4,7 @@
 // that pixel's "previous" vector leads back to where it came from (within 0.5 px).
 #include "pipeline/frame_pose.h"
 #include "pipeline/scene_file.h"
+#include "pipeline/skin_pose.h"
 #include "render/renderer.h"
 
 #include <gtest/gtest.h>
@@ -17,14 +18,18 @@ namespace gt::pipeline {
 namespace {
 
 render::FrameBuffers render_with_motion(const Scene& scene, const render::SceneGeometry& geometry, int frame, int w,
-                                        int h) {
+                                        int h, const SkinnedHand* skinned = nullptr) {
   render::RenderParts parts = scene.render;
   parts.settings.width = w;
   parts.settings.height = h;
   parts.settings.spp = 4;  // the bone-id AOV comes from the sample nearest the pixel centre
   parts.settings.motion_vectors = true;
   render::Renderer r(geometry, parts);
+  if (skinned)
+    for (const SkinnedHand::Deformed& d : skinned->pose(scene, parts.settings, frame))
+      r.set_deformed_vertices(d.instance, d.positions, d.normals);
   r.set_instance_transforms(instance_transforms(scene, geometry, parts.settings, frame));
+  if (skinned) skinned->set_neighbour_vertices(r, scene, parts.settings, frame, scene.sequence.frame_count());
   render::RenderSettings still = parts.settings;
   still.shutter = 0;
   const auto at = [&](int g) {
@@ -38,12 +43,12 @@ render::FrameBuffers render_with_motion(const Scene& scene, const render::SceneG
   return fb;
 }
 
-TEST(MotionVectors, FollowTheSurfaceToTheNextFrameAndBack) {
-  const auto scene = load_scene(std::string(GT_SOURCE_DIR) + "/scenes/counting.json");
-  const render::SceneGeometry geometry = scene_geometry(*scene);
-  constexpr int kW = 640, kH = 360, kFrame = 10;  // frames 5-16: fist -> one, the index finger rises
-  const render::FrameBuffers a = render_with_motion(*scene, geometry, kFrame, kW, kH);
-  const render::FrameBuffers b = render_with_motion(*scene, geometry, kFrame + 1, kW, kH);
+// Follows each moving hand pixel's "next" vector into frame + 1 and back by that pixel's "previous" one.
+void check_round_trip(const Scene& scene, const render::SceneGeometry& geometry, int kFrame,
+                      const SkinnedHand* skinned) {
+  constexpr int kW = 640, kH = 360;
+  const render::FrameBuffers a = render_with_motion(scene, geometry, kFrame, kW, kH, skinned);
+  const render::FrameBuffers b = render_with_motion(scene, geometry, kFrame + 1, kW, kH, skinned);
   ASSERT_EQ(a.motion.size(), 4u * kW * kH);
   int hand = 0, moving = 0, smooth_moving = 0, same_bone = 0, round_trip_ok = 0, background_nonzero = 0;
   double max_motion = 0;
@@ -101,6 +106,22 @@ TEST(MotionVectors, FollowTheSurfaceToTheNextFrameAndBack) {
   // each other as they move (measured 124 of 156).
   EXPECT_GE(same_bone, 0.7 * smooth_moving);
   EXPECT_GE(round_trip_ok, 0.95 * same_bone);
+}
+
+TEST(MotionVectors, FollowTheSurfaceToTheNextFrameAndBack) {
+  const auto scene = load_scene(std::string(GT_SOURCE_DIR) + "/scenes/counting.json");
+  const render::SceneGeometry geometry = scene_geometry(*scene);
+  check_round_trip(*scene, geometry, 10, nullptr);  // frames 5-16: fist -> one, the index finger rises
+}
+
+// A skinned hand (issue 13): the vectors come from the skinned vertices of the neighbouring frames, not
+// from the (identity) instance transform of the deforming mesh, which would give zero everywhere.
+TEST(MotionVectors, SkinnedHandFollowsItsSkinnedVertices) {
+  const auto scene = load_scene(std::string(GT_SOURCE_DIR) + "/scenes/skin-counting.json");
+  const render::SceneGeometry geometry = scene_geometry(*scene);
+  const SkinnedHand skinned(*scene, geometry);
+  ASSERT_FALSE(skinned.empty());
+  check_round_trip(*scene, geometry, 10, &skinned);
 }
 
 TEST(MotionVectors, OffByDefault) {
