@@ -20,6 +20,11 @@ if(TARGET bench_decode)
   target_link_libraries(bench_decode PRIVATE benchmark::benchmark)
   target_compile_definitions(bench_decode PRIVATE GT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+# bench_skin_update (per-frame skinning + Embree update of a skinned hand) defaults to scenes/skin-counting.json.
+if(TARGET bench_skin_update)
+  target_link_libraries(bench_skin_update PRIVATE benchmark::benchmark)
+  target_compile_definitions(bench_skin_update PRIVATE GT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 # eval_decode (decoder accuracy on labelled landmark folders) defaults to models/decoding.json of the source tree.
 if(TARGET eval_decode)
   target_compile_definitions(eval_decode PRIVATE GT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -3,6 +3,8 @@
 
 #include <Imath/ImathMatrixAlgo.h>
 #include <Imath/ImathQuat.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <cmath>
 #include <stdexcept>
@@ -89,7 +91,9 @@ void skin_vertices(const SkinWeights& w, const std::vector<M44d>& jm, SkinningMe
     dq.reserve(jm.size());
     for (const M44d& m : jm) dq.push_back(to_dual_quat(m));
   }
-  for (size_t v = 0; v < n; ++v) {
+  // Each vertex on its own (the same arithmetic in any order, so the result does not depend on the
+  // thread count); blocks of 2048 vertices over TBB.
+  const auto one = [&](size_t v) {
     const V3d p(positions[v].x, positions[v].y, positions[v].z);
     const V3d nn = normals.empty() ? V3d(0, 0, 1) : V3d(normals[v].x, normals[v].y, normals[v].z);
     const size_t base = v * w.per_vertex;
@@ -111,7 +115,7 @@ void skin_vertices(const SkinWeights& w, const std::vector<M44d>& jm, SkinningMe
         t = len > 0 ? t / len : nn;
         out_n[v] = Imath::V3f(float(t.x), float(t.y), float(t.z));
       }
-      continue;
+      return;
     }
     // Dual quaternions: antipodality against the first influence, blend, normalise.
     Quatd bq(0, 0, 0, 0), bd(0, 0, 0, 0);
@@ -140,7 +144,10 @@ void skin_vertices(const SkinWeights& w, const std::vector<M44d>& jm, SkinningMe
       rn.normalize();
       out_n[v] = Imath::V3f(float(rn.x), float(rn.y), float(rn.z));
     }
-  }
+  };
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 2048), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t v = r.begin(); v < r.end(); ++v) one(v);
+  });
 }
 
 }  // namespace gt::render
