@@ -43,6 +43,10 @@ const Material& material_of(const SceneGeometry& g, int inst) {
 
 // Sampler pairs of the walk that starts at path depth `depth`: past every vertex's pairs and the split
 // light groups' (integrator.h), one block of WalkLimits::kMaxSteps steps per depth.
+// The exit vertices' pairs (NEE, BSDF, roulette and split light groups, laid out as the surface
+// vertices' from 3), below the walks'.
+constexpr uint32_t kExitDimension = 1u << 19;
+
 inline uint32_t walk_dimension(int depth) {
   constexpr uint32_t kBlock = WalkLimits::kPairsPerStep * WalkLimits::kMaxSteps;
   return (1u << 20) + static_cast<uint32_t>(depth) * kBlock;
@@ -91,7 +95,8 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
     SurfacePoint sp;
     SurfaceSample s;
     Imath::V3f wo;
-    if (walk_exit) {
+    const bool at_exit = walk_exit.has_value();
+    if (at_exit) {
       // The walk's exit vertex: the coat's transmission out of the object (white: the walk's weight
       // carries the colour); it sees no emission (the walk is inside) and is never a camera hit.
       inst = walk_inst;
@@ -157,7 +162,9 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
 
     // Three pairs per vertex. The light and the BSDF lobe are each picked by the first coordinate of
     // their pair, which is then rescaled and reused (LightSet::sample, Bsdf::sample with one 2-D point).
-    sampler.set_dimension(3 + 3 * static_cast<uint32_t>(depth));
+    // A walk's exit vertex takes the pairs of its depth from a range of its own (exit_dimension).
+    const uint32_t dim0 = at_exit ? kExitDimension : 3u;
+    sampler.set_dimension(dim0 + 3 * static_cast<uint32_t>(depth));
     const Imath::V2f u_light = sampler.next_2d();
     const Imath::V2f u_bsdf = sampler.next_2d();
     const Imath::V2f u_rr = sampler.next_2d();
@@ -180,7 +187,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
     };
     if (split) {
       // Group 0 uses this vertex's light pair; the others pairs of their own past every vertex's three.
-      const uint32_t extra = 3 + 3 * static_cast<uint32_t>(settings_.max_depth + 1) +
+      const uint32_t extra = dim0 + 3 * static_cast<uint32_t>(settings_.max_depth + 1) +
                              static_cast<uint32_t>(depth) * (LightSet::kMaxSplitGroups - 1);
       for (int gi = 0; gi < split_groups; ++gi) {
         Imath::V2f u = u_light;
@@ -200,20 +207,15 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
     beta *= bs.weight;
     if (!(max_component(beta) > 0) || !std::isfinite(beta.x + beta.y + beta.z)) break;
     if (bs.subsurface) {
-      // The diffuse base of a subsurface material: a random walk through this object; its exit is the
-      // next vertex (one path depth), where the coat's transmission lobe continues the path.
+      // The diffuse base of a subsurface material: a random walk through this object. Its exit is a
+      // vertex of the same path depth (the walk is part of this bounce, as in Cycles), with sampler pairs
+      // of its own, where the coat's transmission lobe continues the path.
       const MediumCoefficients medium = medium_coefficients(s.base_color, mat.subsurface.radius);
       const std::optional<WalkExit> exit =
           random_walk(scene_, inst, prim, sp.p, bs.wi, time, medium, sampler, walk_dimension(depth), result.rays);
       if (!exit) break;
       beta *= exit->weight;
       if (!(max_component(beta) > 0) || !std::isfinite(beta.x + beta.y + beta.z)) break;
-      ++depth;
-      if (depth >= settings_.rr_start_depth) {
-        const float q = std::min(1.0f, max_component(beta));
-        if (u_rr.x >= q) break;
-        beta /= q;
-      }
       walk_exit = exit->point;
       walk_inst = inst;
       continue;

@@ -198,10 +198,14 @@ TEST(Subsurface, EnergyNeverAboveOne) {
     for (const V3f& radius : {V3f(1e-2f, 1e-3f, 1e-4f), V3f(1e-4f, 3e-3f, 3e-2f)}) {
       SceneGeometry g;
       add_object(g, make_sphere(0.01f), skin(a, radius, 0.3f));
-      Renderer r(g, furnace(16));
+      Renderer r(g, furnace(128));
       FrameBuffers fb;
       r.render(0, fb);
-      for (int c = 0; c < 3; ++c) EXPECT_LT(mean_channel(fb, c, 0, 0, 32, 32), 0.5 * 1.01) << a << " " << c;
+      for (int c = 0; c < 3; ++c) {
+        const double m = mean_channel(fb, c, 0, 0, 32, 32);
+        std::printf("albedo %.1f radius %g %g %g channel %d: %.5f\n", a, radius.x, radius.y, radius.z, c, m);
+        EXPECT_LT(m, 0.5 * 1.01) << a << " " << c;
+      }
     }
   EmbreeDevice device;
   SceneGeometry g;
@@ -245,6 +249,28 @@ TEST(Subsurface, EntryAndExitLayersConserveEnergy) {
       EXPECT_NEAR(e_exit, 1.0, 0.01) << rough;
       EXPECT_GT(entry.subsurface_probability(), 0.5f);
     }
+}
+
+}  // namespace
+}  // namespace gt::render
+
+namespace gt::render {
+namespace {
+
+// Walks draw every number from the pixel's sample stream: the image is the same for any thread count.
+TEST(Subsurface, SameImageForAnyThreadCount) {
+  SceneGeometry g;
+  testing::add_object(g, testing::make_sphere(0.01f), skin(0.7f, V3f(3e-3f, 1e-3f, 5e-4f)));
+  testing::add_object(g, testing::make_box(0.004f), testing::diffuse(0.5f));  // a bone inside
+  RenderParts p = furnace(8);
+  p.settings.width = p.settings.height = 24;
+  p.lights.areas.push_back(testing::area_light({0.05f, 0.05f, -0.05f}, {0, 0, 0}, {0.02f, 0.02f}, 50.0f));
+  FrameBuffers a, b;
+  p.settings.threads = 1;
+  Renderer(g, p).render(3, a);
+  p.settings.threads = 2;
+  Renderer(g, p).render(3, b);
+  EXPECT_EQ(a.rgba, b.rgba);
 }
 
 }  // namespace
