@@ -4,6 +4,9 @@
 // its triangles, transformed to world space, go straight into the top scene, which is rebuilt per frame
 // (medium quality, ~20 ms for the 54k-triangle hand). Bone bounds overlap at every joint, so a two-level
 // BVH visits several instances per ray; one level traces the benchmark's incoherent rays ~2x faster.
+// A deforming (skinned) instance has a scene of its own, instanced into the top scene with the identity:
+// its world vertices per motion step are Embree vertex time steps, refitted when it holds still, rebuilt
+// (LOW) when it moves (set_deformed_vertices). Every scene allows a context filter (intersect_instance).
 // Either way geometry ID i (flat) or instance ID i is instance i: hit_instance() reads it.
 // surface_point() rebuilds world data from the object-space mesh at the ray time for both kinds.
 #pragma once
