@@ -4,6 +4,9 @@
 // its triangles, transformed to world space, go straight into the top scene, which is rebuilt per frame
 // (medium quality, ~20 ms for the 54k-triangle hand). Bone bounds overlap at every joint, so a two-level
 // BVH visits several instances per ray; one level traces the benchmark's incoherent rays ~2x faster.
+// A deforming (skinned) instance has a scene of its own, instanced into the top scene with the identity:
+// its world vertices per motion step are Embree vertex time steps, refitted when it holds still, rebuilt
+// (LOW) when it moves (set_deformed_vertices). Every scene allows a context filter (intersect_instance).
 // Either way geometry ID i (flat) or instance ID i is instance i: hit_instance() reads it.
 // surface_point() rebuilds world data from the object-space mesh at the ray time for both kinds.
 #pragma once
@@ -95,6 +98,10 @@ class TracingScene {
 
   // The closest hit in (tnear, tfar), or nothing. `coherent` marks camera rays (a traversal hint).
   std::optional<Hit> intersect(const Ray& ray, bool coherent = false) const;
+  // The closest hit on instance inst alone (others are passed through, coincident surfaces too), never
+  // on its triangle skip_prim (>= 0: a ray leaving that triangle): subsurface walks stay in the object
+  // they entered.
+  std::optional<Hit> intersect_instance(const Ray& ray, int inst, int skip_prim = -1) const;
   // Whether anything lies in (tnear, tfar): shadow rays.
   bool occluded(const Ray& ray) const;
 
@@ -143,6 +150,8 @@ class TracingScene {
   struct Deformed {
     std::vector<std::vector<Imath::V3f>> p, n;
     EmbreeGeometry geometry;
+    EmbreeScene scene;  // the skin's own BVH (instanced into the top scene by `instance`)
+    EmbreeGeometry instance;
   };
   std::vector<Deformed> deformed_;
   bool deformed_set(int inst) const { return !deformed_[inst].p.empty(); }
