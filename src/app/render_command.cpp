@@ -82,6 +82,13 @@ int run_render(const RenderOptions& opt) {
   ProgressObserver progress;
   const pipeline::RenderOutcome outcome = pipeline::run_render_job(*scene, opt.request, progress, &g_interrupted);
   progress.finish();
+  if ((opt.request.annotations || scene->output.annotations) && outcome.frame_seconds > 0) {
+    char line[160];
+    std::snprintf(line, sizeof line, "annotations: %.3f s of %.3f s in the frame loop (%.2f%%)\n",
+                  outcome.annotation_seconds, outcome.frame_seconds,
+                  100.0 * outcome.annotation_seconds / outcome.frame_seconds);
+    std::cerr << line;
+  }
   if (outcome.interrupted) {
     std::cerr << "gesturetrace: interrupted; finished frames are complete, rerun with --skip-existing to resume\n";
     return kExitInterrupted;
@@ -128,6 +135,9 @@ void add_render_command(CLI::App& app, int& exit_code) {
                 "denoise every frame from its own half buffers (EXR keeps the raw beauty as layer noisy)");
   cmd->add_flag("--denoise-features", r.denoise_features,
                 "EXR: write the denoiser's half-buffer layers (colorA/B, albedoA/B, NA/NB) for `gesturetrace denoise`");
+  cmd->add_flag("--annotations", r.annotations,
+                "write per-frame ground truth: keypoints, visibility, camera, boxes, gesture (annotations.coco.json, "
+                "keypoints.csv, parts.json; docs/training-data.md)");
   cmd->add_flag("--no-labels", r.no_labels, "do not burn the decoded label into PNG frames");
   cmd->add_flag("--reproducible", r.reproducible,
                 "omit wall-clock metadata (render time, date) so reruns give byte-identical files");

@@ -3,17 +3,15 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <fcntl.h>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-#include <sys/file.h>
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
 #include "common/input_error.h"
 #include "formats/atomic_file.h"
+#include "formats/folder_lock.h"
 
 namespace gt::formats {
 namespace fs = std::filesystem;
@@ -59,26 +57,6 @@ std::string csv_field(const std::string& s) {
   }
   return q + "\"";
 }
-
-// RAII flock on a lock file.
-class FolderLock {
- public:
-  explicit FolderLock(const fs::path& lock_file) {
-    fd_ = ::open(lock_file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ >= 0) ::flock(fd_, LOCK_EX);  // best effort: a file system without flock still works alone
-  }
-  ~FolderLock() {
-    if (fd_ >= 0) {
-      ::flock(fd_, LOCK_UN);
-      ::close(fd_);
-    }
-  }
-  FolderLock(const FolderLock&) = delete;
-  FolderLock& operator=(const FolderLock&) = delete;
-
- private:
-  int fd_ = -1;
-};
 
 }  // namespace
 

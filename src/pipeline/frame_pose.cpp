@@ -3,6 +3,7 @@
 #include "pipeline/frame_pose.h"
 
 #include "formats/gltf_scene.h"
+#include "pipeline/scene_frames.h"
 #include "pipeline/skin_pose.h"
 #include "common/input_error.h"
 #include "render/renderer.h"
@@ -48,7 +49,7 @@ std::vector<std::vector<Imath::M44d>> instance_transforms(const Scene& scene, co
   const std::vector<double> offsets = render::Renderer::motion_step_frame_offsets(settings);
   std::vector<BonePose> poses;
   poses.reserve(offsets.size());
-  for (double dt : offsets) poses.push_back(scene.hand.skeleton.solve(scene.sequence.pose(frame + dt)));
+  for (double dt : offsets) poses.push_back(scene_bones(scene, frame, dt));
   std::vector<std::vector<Imath::M44d>> out(geo.instances.size());
   for (size_t i = 0; i < geo.instances.size(); ++i) {
     const auto& inst = geo.instances[i];
@@ -63,10 +64,10 @@ std::vector<std::vector<Imath::M44d>> instance_transforms(const Scene& scene, co
 }
 
 std::string gesture_description(const Scene& scene, int frame) {
-  const motion::FrameState st = scene.sequence.state(frame);
+  const FrameGesture st = scene_gesture(scene, frame);
   const auto& g = scene.library.gestures();
-  if (st.from_gesture == st.to_gesture) return g[st.to_gesture].name;
-  return g[st.from_gesture].name + " -> " + g[st.to_gesture].name;
+  if (st.from == st.to) return g[st.to].name;
+  return g[st.from].name + " -> " + g[st.to].name;
 }
 
 }  // namespace gt::pipeline

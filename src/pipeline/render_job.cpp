@@ -7,12 +7,15 @@
 #include "common/input_policy.h"
 #include "common/printable.h"
 #include "formats/atomic_file.h"
+#include "formats/annotation_sidecar.h"
 #include "formats/labels_sidecar.h"
-#include "pipeline/skin_pose.h"
+#include "pipeline/annotations.h"
 #include "pipeline/frame_denoise.h"
 #include "pipeline/frame_labels.h"
 #include "pipeline/frame_pose.h"
 #include "pipeline/frame_spec.h"
+#include "pipeline/scene_frames.h"
+#include "pipeline/skin_pose.h"
 #include "render/renderer.h"
 
 #include <chrono>
@@ -86,6 +89,8 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
   const formats::FrameWriter writer(folder, scene.output.name, output_options(scene, request));
   formats::remove_stray_temp_files(writer.folder(), formats::StrayScope::kDeadProcesses);
   const formats::LabelsSidecar sidecar(writer.folder());
+  const bool annotate = request.annotations || scene.output.annotations;
+  const formats::AnnotationSidecar annotation_sidecar(writer.folder());
 
   RenderOutcome outcome;
   outcome.frames_requested = static_cast<int>(frames.size());
@@ -100,6 +105,7 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
   if (todo.empty()) {
     // Nothing to render, but a run killed before its last merge left labels.csv/json behind the rows.
     if (!sidecar.rows().empty()) sidecar.rebuild();
+    if (annotate && !annotation_sidecar.rows().empty()) annotation_sidecar.rebuild();
     return outcome;
   }
 
@@ -115,7 +121,6 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
   render::Renderer renderer(geometry, parts);
   renderer.set_cancel_flag(cancel);
   if (stop_early()) return outcome;
-  const Imath::M44d w2c = renderer.camera().world_to_camera(), w2ndc = renderer.camera().world_to_ndc();
 
   render::FrameBuffers fb;
   // labels.csv/json are merged from the per-frame rows at most every few seconds and at the end, so a
@@ -124,6 +129,11 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
   using Clock = std::chrono::steady_clock;
   Clock::time_point last_merge = Clock::now();
   bool merge_pending = false;
+  bool annotated_any = false;
+  const auto seconds_since = [](Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+  };
+  const Clock::time_point loop_start = Clock::now();
   auto merge_labels = [&] {
     if (!merge_pending) return;
     try {
@@ -141,6 +151,7 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
     try {
       for (const SkinnedHand::Deformed& d : skinned.pose(scene, settings, f))
         renderer.set_deformed_vertices(d.instance, d.positions, d.normals);
+      if (camera_varies(scene)) renderer.set_camera(scene_camera(scene, f));
       renderer.set_instance_transforms(instance_transforms(scene, geometry, settings, f));
       if (settings.motion_vectors) {
         // Exact transforms at the previous, this and the next frame time (no shutter).
@@ -164,8 +175,8 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
       meta.frame = f;
       meta.gesture = gesture_description(scene, f);
       meta.decoded_label = labels[f].label;
-      meta.world_to_camera = w2c;
-      meta.world_to_ndc = w2ndc;
+      meta.world_to_camera = renderer.camera().world_to_camera();
+      meta.world_to_ndc = renderer.camera().world_to_ndc();
       meta.spp = settings.spp;
       meta.adaptive_threshold = settings.adaptive_threshold;
       meta.mean_spp =
@@ -182,6 +193,12 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
       row.snapshot = labels[f].snapshot;
       row.fingers_matched = labels[f].fingers_matched;
       sidecar.record(row, /*rebuild_merged=*/false);
+      if (annotate) {
+        const auto ta = Clock::now();
+        annotation_sidecar.record(annotate_frame(scene, renderer, f, row.file, labels[f], fb));
+        annotated_any = true;
+        outcome.annotation_seconds += seconds_since(ta);
+      }
       merge_pending = true;
       if (Clock::now() - last_merge > std::chrono::seconds(5)) merge_labels();
       observer.frame_done(f, std::chrono::duration<double>(Clock::now() - t0).count());
@@ -191,6 +208,20 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
     }
   }
   merge_labels();
+  // The annotation files are merged once, at the end: a merge reads every row (kilobytes each), which
+  // for a large data set folder would cost more than the frames. The rows are the truth; whichever farm
+  // task merges last (under the folder lock) includes every row recorded before it.
+  if (annotate && annotated_any) {
+    const auto ta = Clock::now();
+    try {
+      annotation_sidecar.rebuild();
+    } catch (const std::exception& e) {
+      ++outcome.frames_failed;
+      observer.message(std::string("annotations: ") + e.what());
+    }
+    outcome.annotation_seconds += seconds_since(ta);
+  }
+  outcome.frame_seconds = seconds_since(loop_start);
   if (cancelled()) {
     formats::remove_stray_temp_files(writer.folder(), formats::StrayScope::kThisProcess);
     outcome.interrupted = true;

@@ -35,6 +35,7 @@ struct RenderRequest {
   bool noise_aovs = false;
   bool denoise = false;           // --denoise (or the scene's output.denoise)
   bool denoise_features = false;  // --denoise-features: EXR half-buffer layers without denoising
+  bool annotations = false;       // --annotations (or the scene's output.annotations): docs/training-data.md
 };
 
 // Progress of a job, reported from the thread that runs it (the command's progress bar).
@@ -49,8 +50,10 @@ class RenderObserver {
 
 struct RenderOutcome {
   int frames_requested = 0;
-  int frames_failed = 0;     // could not be rendered or written (the others are complete)
-  bool interrupted = false;  // *cancel became true: temporaries removed, finished frames complete
+  int frames_failed = 0;          // could not be rendered or written (the others are complete)
+  bool interrupted = false;       // *cancel became true: temporaries removed, finished frames complete
+  double frame_seconds = 0;       // wall-clock time of the frame loop (render, write, annotate, merge)
+  double annotation_seconds = 0;  // of which computing, writing and merging annotations
 };
 
 // The scene's settings with the request applied (what the renderer and the EXR metadata get).

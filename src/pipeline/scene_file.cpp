@@ -69,6 +69,7 @@ OutputSettings parse_output(const json::Value& v) {
   const auto view = j.find("view"), exposure = j.find("exposure"), compression = j.find("compression");
   const auto labels = j.find("labels"), noise = j.find("noise_aovs");
   const auto denoise = j.find("denoise"), denoise_features = j.find("denoise_features");
+  const auto annotations = j.find("annotations");
   j.finish();
   // Checked where it is used (pipeline/render_job.cpp): only a default, -o overrides it.
   if (folder) o.folder = resolve_relative(v.file(), path_string(*folder));
@@ -88,6 +89,7 @@ OutputSettings parse_output(const json::Value& v) {
   if (noise) o.noise_aovs = noise->boolean();
   if (denoise) o.denoise = denoise->boolean();
   if (denoise_features) o.denoise_features = denoise_features->boolean();
+  if (annotations) o.annotations = annotations->boolean();
   return o;
 }
 
@@ -119,7 +121,12 @@ std::unique_ptr<Scene> load_scene(const std::string& path) {
   scene->hand_path = confined_path(root.at("hand", "the hand model glTF path"));
   scene->gestures_path = confined_path(root.at("gestures", "the gesture library path"));
   if (const auto d = root.find("decoding")) scene->decoding_path = confined_path(*d);
-  const json::Value sequence = root.at("sequence", "the gesture sequence");
+  // A data set instead of a sequence: N independent frames (pipeline/dataset.h).
+  const std::optional<json::Value> dataset = root.find("dataset");
+  const std::optional<json::Value> sequence =
+      dataset ? root.find("sequence") : root.at("sequence", "the gesture sequence");
+  if (dataset && sequence) sequence->fail("a scene has either a sequence or a dataset, not both");
+  if (const auto r = root.find("randomize")) scene->randomize = parse_randomize(*r);
   if (const auto m = root.find("joint_map")) scene->joint_map = parse_joint_map(*m);
   std::optional<Imath::M44d> hand_placement;
   if (const auto hp = root.find("hand_placement")) {
@@ -147,6 +154,8 @@ std::unique_ptr<Scene> load_scene(const std::string& path) {
   if (const auto o = root.find("output")) scene->output = parse_output(*o);
   parse_render_sections(root, scene->render);
   root.finish();
+  if (scene->randomize && scene->randomize->camera && !scene->render.camera.gltf_camera.empty())
+    throw InputError(path, "/randomize/camera", "the randomised camera is the scene camera: remove camera.gltf_camera");
 
   // 2. The files it names, each read once.
   formats::GltfBudget budget;  // textures and triangles of all the scene's models together
@@ -171,7 +180,13 @@ std::unique_ptr<Scene> load_scene(const std::string& path) {
     throw InputError(path, "/hand_parts", "\"skin\", but " + scene->hand_path + " has no skinned mesh");
   bind_skins(scene->hand_model, scene->hand_path, scene->hand, scene->hand_geometry);  // skins follow hand joints
   scene->library = motion::load_gesture_library(scene->gestures_path);
-  scene->sequence = motion::parse_sequence(sequence, scene->library);
+  if (dataset) {
+    scene->dataset = parse_dataset(*dataset, scene->library);
+    // The frame range of the rest of the pipeline: one step held for N frames (poses come from the data set).
+    scene->sequence = motion::Sequence(&scene->library, {{0, 1, scene->dataset->frames - 1, motion::Timing::Linear}});
+  } else {
+    scene->sequence = motion::parse_sequence(*sequence, scene->library);
+  }
   check_limit(path, "/sequence", "frames", scene->sequence.frame_count(),
               "a sequence of " + std::to_string(scene->sequence.frame_count()) + " frames");
   if (!scene->decoding_path.empty()) scene->decoding = decode::load_decoding_library(scene->decoding_path);

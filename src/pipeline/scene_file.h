@@ -11,6 +11,7 @@
 #include "formats/view_transform.h"
 #include "motion/gesture_library.h"
 #include "motion/sequence.h"
+#include "pipeline/dataset.h"
 #include "render/render_settings.h"
 #include "render/scene_geometry.h"
 #include "render/skinning.h"
@@ -39,6 +40,7 @@ struct OutputSettings {
   bool burn_labels = true;        // decoded label drawn below the hand in PNG frames
   bool denoise = false;           // denoise every frame from its own half buffers (docs/denoising.md)
   bool denoise_features = false;  // EXR: write the denoiser's half-buffer layers (implied by denoise)
+  bool annotations = false;       // per-frame keypoints, camera, boxes, gesture (docs/training-data.md)
 };
 
 // What of the hand file renders: its skinned meshes, its rigid (bone) meshes, or both (bones inside a
@@ -63,7 +65,9 @@ struct Scene {
   render::SkinningMethod skinning = render::SkinningMethod::Linear;  // scene "skinning"
   HandParts hand_parts = HandParts::Both;  // scene "hand_parts": which of the hand file's meshes render
   motion::GestureLibrary library;
-  motion::Sequence sequence;                        // refers to `library`: Scene is not copyable or movable
+  motion::Sequence sequence;           // refers to `library`: Scene is not copyable or movable
+  std::optional<DatasetSpec> dataset;  // "dataset" instead of "sequence": N independent frames (sequence holds N)
+  std::optional<Randomize> randomize;  // "randomize": camera, hand scale, wrist (pipeline/dataset.h)
   std::optional<decode::DecodingLibrary> decoding;  // absent when the scene names none
   std::vector<Prop> props;
   OutputSettings output;

@@ -1,5 +1,6 @@
 // SkinnedHand (pipeline/skin_pose.h): the scene's skinned meshes posed for every motion step of a frame. Apart
 // from skin_pose.cpp so the loaders (and the fuzz targets that link only them) need no renderer.
+#include "pipeline/scene_frames.h"
 #include "pipeline/skin_pose.h"
 
 #include "pipeline/scene_file.h"
@@ -19,7 +20,7 @@ std::vector<SkinnedHand::Deformed> SkinnedHand::pose(const Scene& scene, const r
                                                      int frame) const {
   const std::vector<double> offsets = render::Renderer::motion_step_frame_offsets(settings);
   std::vector<BonePose> poses;
-  for (double dt : offsets) poses.push_back(scene.hand.skeleton.solve(scene.sequence.pose(frame + dt)));
+  for (double dt : offsets) poses.push_back(scene_bones(scene, frame, dt));
   std::vector<Deformed> out(instances_.size());
   for (size_t k = 0; k < instances_.size(); ++k) {
     Deformed& d = out[k];

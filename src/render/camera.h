@@ -41,6 +41,8 @@ class Camera {
   float focal_length_m() const { return focal_length_; }
   float aperture_radius_m() const { return aperture_radius_; }
   float focus_distance_m() const { return focus_distance_; }
+  // tan of half the vertical field of view (render/camera_projection.h derives K from it).
+  double tan_half_fov() const { return tan_half_fov_; }
 
   // The camera as OpenEXR's standard attributes describe it (Imath row vectors, p_cam = p_world * M):
   // world to camera space (looking down -Z, +Y up), and world to NDC [-1, 1]^2 by an OpenGL-style

@@ -138,6 +138,30 @@ Renderer::~Renderer() = default;
 
 const RenderSettings& Renderer::settings() const { return impl_->settings; }
 const Camera& Renderer::camera() const { return impl_->camera; }
+
+void Renderer::set_camera(const CameraDesc& desc) {
+  try {
+    impl_->camera = Camera(desc, impl_->settings.width, impl_->settings.height);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("", "/camera", e.what());
+  }
+}
+
+std::optional<Renderer::Probe> Renderer::first_hit(const Imath::V3f& origin, const Imath::V3f& dir, float tfar) const {
+  const Impl& m = *impl_;
+  Ray ray;
+  ray.org = origin;
+  ray.dir = dir;
+  ray.tfar = tfar;
+  ray.time = 0.5f;
+  const std::optional<Hit> hit = m.scene->intersect(ray);
+  if (!hit) return std::nullopt;
+  Probe p;
+  p.t = hit->t;
+  if (hit->instance >= 0 && hit->instance < m.caller_instances)
+    p.joint = m.scene->hit_joint(hit->instance, hit->prim, hit->u, hit->v);
+  return p;
+}
 int Renderer::instance_count() const { return impl_->caller_instances; }
 uint64_t Renderer::last_ray_count() const { return impl_->rays.load(); }
 uint64_t Renderer::last_sample_count() const { return impl_->samples.load(); }

@@ -12,6 +12,7 @@
 
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace gt::render {
@@ -31,6 +32,9 @@ class Renderer {
   const RenderSettings& settings() const;
   // The camera rays come from (scene camera or glTF camera): its matrices are the EXR metadata's.
   const Camera& camera() const;
+  // Replaces the scene camera for the next frames (data sets: a camera per frame). Throws
+  // gt::InputError("", "/camera", ...) for a degenerate view.
+  void set_camera(const CameraDesc& desc);
   // Number of instances the caller transforms (those of the geometry given to the constructor).
   int instance_count() const;
 
@@ -57,6 +61,16 @@ class Renderer {
   // While *flag is true, render() starts no further tile row and returns early, leaving fb incomplete
   // (SIGINT/SIGTERM in the render command: stop within a second, whatever the resolution). nullptr = never.
   void set_cancel_flag(const std::atomic<bool>* flag);
+
+  // The first surface along a ray at the frame time (ray time 0.5, the shutter's centre), for queries
+  // outside the image loop (pipeline/annotations: keypoint visibility): its distance and the hand joint
+  // it belongs to (TracingScene::hit_joint; -1 for props, the rig and the backdrop). Read-only; valid
+  // after set_instance_transforms.
+  struct Probe {
+    float t = 0;
+    int joint = -1;
+  };
+  std::optional<Probe> first_hit(const Imath::V3f& origin, const Imath::V3f& dir, float tfar) const;
 
   // Rays traced by the last render() (camera + extension + shadow), for benchmarks.
   uint64_t last_ray_count() const;
