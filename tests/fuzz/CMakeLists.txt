@@ -14,7 +14,7 @@ if(GT_FUZZ)
   file(GLOB _slice CONFIGURE_DEPENDS
        ${PROJECT_SOURCE_DIR}/src/common/*.cpp ${PROJECT_SOURCE_DIR}/src/hand/*.cpp ${PROJECT_SOURCE_DIR}/src/motion/*.cpp
        ${PROJECT_SOURCE_DIR}/src/decode/*.cpp ${PROJECT_SOURCE_DIR}/src/formats/gltf_*.cpp)
-  foreach(_f pipeline/scene_file pipeline/render_sections pipeline/decode_job pipeline/skin_pose formats/atomic_file render/scene_geometry render/skinning
+  foreach(_f pipeline/scene_file pipeline/dataset pipeline/render_sections pipeline/decode_job pipeline/skin_pose formats/atomic_file render/scene_geometry render/skinning
              render/material render/texture)
     if(EXISTS ${PROJECT_SOURCE_DIR}/src/${_f}.cpp)
       list(APPEND _slice ${PROJECT_SOURCE_DIR}/src/${_f}.cpp)
