@@ -123,7 +123,10 @@ double parse_aspect(const std::string& text) {
 }
 
 void run_decode_job(const DecodeRequest& r) {
-  const decode::DecodingLibrary lib = decode::load_decoding_library(r.library.empty() ? default_library() : r.library);
+  run_decode_job(r, decode::load_decoding_library(r.library.empty() ? default_library() : r.library));
+}
+
+void run_decode_job(const DecodeRequest& r, const decode::DecodingLibrary& lib) {
   std::ifstream in(r.input, std::ios::binary);
   if (!in) throw InputError(r.input, "", "cannot open landmark file");
   decode::LandmarkCsvReader reader(in, r.input);

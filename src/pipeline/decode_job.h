@@ -5,6 +5,7 @@
 #pragma once
 
 #include "decode/completion_detector.h"
+#include "decode/decoding_library.h"
 #include "decode/stream_decoder.h"
 
 #include <string>
@@ -25,6 +26,9 @@ struct DecodeRequest {
 // Throws InputError for an unreadable library or landmark file, a malformed row (naming its line) or an
 // unwritable output (naming -o); a failed run leaves no output file.
 void run_decode_job(const DecodeRequest& request);
+// The same with a library already loaded (request.library is not read): for callers that decode many
+// files with one library, such as the keypoint_csv fuzz target.
+void run_decode_job(const DecodeRequest& request, const decode::DecodingLibrary& library);
 
 // "W/H" (16/9) or a number, > 0; throws InputError("", "--aspect", ...).
 double parse_aspect(const std::string& text);

@@ -1,6 +1,9 @@
 // Shared by the fuzz targets (tests/fuzz/): writes one fuzz input to a file in a private scratch
 // folder, because the loaders under test take paths exactly as the gesturetrace command does. The
-// folder /tmp/gt-fuzz-<pid>/ also holds `models` -> the source tree's models/ so scene inputs can name
+// folder gt-fuzz-<pid>/ lives in memory (/dev/shm) where there is one: on ext4 each input rewritten
+// in place (truncate + write + close) starts a writeback, which made the file-reading targets 1.5x
+// slower per CPU second (docs/farm-safety.md). It also holds `models` -> the source tree's models/ so scene inputs can
+// name
 // "../models/gestures.json" like the shipped scenes, and `gltf` -> tests/fuzz/corpus/gltf/.
 #pragma once
 
@@ -20,9 +23,13 @@ namespace gt::fuzz {
 inline const std::filesystem::path& scratch_folder() {
   // Leaked on purpose: the atexit cleanup below must still see it after static destructors ran.
   static const std::filesystem::path* dir = [] {
-    auto* d =
-        new std::filesystem::path(std::filesystem::temp_directory_path() / ("gt-fuzz-" + std::to_string(::getpid())));
     std::error_code ec;
+    std::filesystem::path base = std::filesystem::temp_directory_path();
+    if (const char* s = std::getenv("GT_FUZZ_SCRATCH"); s && *s)
+      base = s;
+    else if (std::filesystem::is_directory("/dev/shm", ec) && ::access("/dev/shm", W_OK) == 0)
+      base = "/dev/shm";
+    auto* d = new std::filesystem::path(base / ("gt-fuzz-" + std::to_string(::getpid())));
     std::filesystem::create_directories(*d / "scenes", ec);
     std::filesystem::create_symlink(std::filesystem::path(GT_SOURCE_DIR) / "models", *d / "models", ec);
     // Small glTF hands for scene inputs ("../gltf/hand-skeleton.gltf"): loading the 1.7 MB shipped

@@ -2,7 +2,10 @@
 // CSVs in every layout, aimed at the 2-D keypoint-classifier layouts (42 values x0,y0..x20,y20, with or
 // without a header and pass-through columns): the first input byte picks the options the command line
 // would (static rows, --aspect, --up, --min-margin), the rest is the CSV. Output goes to a scratch file
-// through the atomic writer. Anything but success or gt::InputError is a finding.
+// through the atomic writer. The shipped decoding library is loaded once (the decoding_library target
+// fuzzes its loader): loading it per input took 88% of this target's time. Anything but success or
+// gt::InputError is a finding.
+#include "decode/decoding_library.h"
 #include "fuzz_input.h"
 #include "pipeline/decode_job.h"
 
@@ -10,16 +13,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size == 0) return 0;
   static const char* kUp[] = {"", "+x", "-x", "+y", "-y", "+z", "-z", "none"};
   static const double kAspect[] = {1.0, 16.0 / 9.0, 0.75, 1e-6};
+  static const gt::decode::DecodingLibrary library =
+      gt::decode::load_decoding_library(std::string(GT_SOURCE_DIR) + "/models/decoding.json");
   gt::pipeline::DecodeRequest r;
   r.input = gt::fuzz::write_input(data + 1, size - 1, "input.csv");
-  r.library = std::string(GT_SOURCE_DIR) + "/models/decoding.json";
   r.output = (gt::fuzz::scratch_folder() / "decoded.csv").string();
   r.static_rows = data[0] & 1;
   r.aspect = kAspect[(data[0] >> 1) & 3];
   r.up = kUp[(data[0] >> 3) & 7];
   if (data[0] & 0x40) r.min_margin = 0.05;
   try {
-    gt::pipeline::run_decode_job(r);
+    gt::pipeline::run_decode_job(r, library);
   } catch (const gt::InputError&) {
   }
   return 0;
