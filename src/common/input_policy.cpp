@@ -4,6 +4,12 @@
 #include "common/input_error.h"
 #include "common/printable.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <mutex>
 
 namespace gt {
@@ -41,6 +47,7 @@ const std::vector<LimitName>& limit_names() {
       {"file_mb", &InputLimits::file_bytes, 1LL << 20, "MiB of one file a glTF names"},
       {"csv_line_kb", &InputLimits::csv_line_bytes, 1LL << 10, "KiB of one landmark CSV line"},
       {"csv_columns", &InputLimits::csv_columns, 1, "fields of one landmark CSV line"},
+      {"frame_mpixels", &InputLimits::frame_pixels, 1LL << 20, "megapixels of one EXR frame denoise reads"},
   };
   return names;
 }
@@ -75,6 +82,92 @@ std::optional<fs::path> canonical_root(const fs::path& dir) {
 
 std::optional<std::string> confinement_error(const fs::path& path) { return confinement_error(path, {}); }
 
+namespace {
+
+std::string outside_roots(const fs::path& real) {
+  return "resolves to " + quote(real.string(), 120) +
+         ", outside the allowed roots (the scene's folder, the folders of files named on the command line, "
+         "models/; --allow-path DIR adds one)";
+}
+
+// The real path of the file open as `fd`; nullopt if it cannot be told (no /proc, or the name was
+// changed after the open so that it names another file).
+std::optional<fs::path> opened_real_path(int fd, const fs::path& path, const struct stat& opened) {
+  std::error_code ec;
+  const fs::path link = fs::read_symlink("/proc/self/fd/" + std::to_string(fd), ec);
+  if (!ec && link.is_absolute()) return link;
+  const fs::path real = fs::canonical(path, ec);
+  struct stat now {};
+  if (ec || ::stat(real.c_str(), &now) != 0 || now.st_dev != opened.st_dev || now.st_ino != opened.st_ino)
+    return std::nullopt;
+  return real;
+}
+
+}  // namespace
+
+OpenedFile& OpenedFile::operator=(OpenedFile&& o) noexcept {
+  if (this != &o) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = o.fd_;
+    size_ = o.size_;
+    o.fd_ = -1;
+  }
+  return *this;
+}
+
+OpenedFile::~OpenedFile() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+std::string OpenedFile::proc_path() const { return "/proc/self/fd/" + std::to_string(fd_); }
+
+std::string OpenedFile::read_all(const std::string& file, const std::string& where) const {
+  std::string out(static_cast<size_t>(size_), '\0');
+  size_t got = 0;
+  while (got < out.size()) {
+    const ssize_t n = ::pread(fd_, out.data() + got, out.size() - got, static_cast<off_t>(got));
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw InputError(file, where, std::string("cannot read: ") + std::strerror(errno));
+    if (n == 0) break;  // shorter than at open: read what is there
+    got += static_cast<size_t>(n);
+  }
+  out.resize(got);
+  return out;
+}
+
+OpenedFile open_confined(const std::string& file, const std::string& where, const fs::path& path) {
+  // The path is named in the message unless it is the file the message is about.
+  const std::string named = path.string() == file ? "" : " " + quote(path.string(), 120);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK);
+  if (fd < 0) {
+    const int e = errno;
+    throw InputError(file, where, "cannot open" + named + ": " + std::strerror(e));
+  }
+  OpenedFile f(fd);
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode))
+    throw InputError(file, where, (named.empty() ? "not a regular file" : named.substr(1) + " is not a regular file"));
+  ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+  f.size_ = static_cast<int64_t>(st.st_size);
+  const InputPolicy& p = policy();
+  if (!p.confined) return f;
+  const auto real = opened_real_path(fd, fs::absolute(path), st);
+  if (!real)
+    throw InputError(file, where,
+                     "path " + quote(path.string(), 120) +
+                         " changed while it was opened; refused (the opened file "
+                         "cannot be placed inside the allowed roots)");
+  for (const fs::path& root : p.roots)
+    if (inside(*real, root)) return f;
+  throw InputError(file, where, "path " + quote(path.string(), 120) + " " + outside_roots(*real));
+}
+
+std::string read_confined_file(const std::string& path) {
+  const OpenedFile f = open_confined(path, "", path);
+  check_limit(path, "", "file_mb", f.size(), "a file of " + std::to_string(f.size()) + " bytes");
+  return f.read_all(path, "");
+}
+
 std::optional<std::string> confinement_error(const fs::path& path, const std::vector<fs::path>& extra_roots) {
   const InputPolicy& p = policy();
   if (!p.confined) return std::nullopt;
@@ -88,9 +181,7 @@ std::optional<std::string> confinement_error(const fs::path& path, const std::ve
     if (inside(real, root)) return std::nullopt;
   for (const fs::path& root : extra_roots)
     if (inside(real, root)) return std::nullopt;
-  return "resolves to " + quote(real.string(), 120) +
-         ", outside the allowed roots (the scene's folder, the folders of files named on the command line, "
-         "models/; --allow-path DIR adds one)";
+  return outside_roots(real);
 }
 
 void check_confined(const std::string& file, const std::string& where, const std::string& path) {

@@ -27,6 +27,7 @@ struct InputLimits {
   int64_t file_bytes = 2048LL << 20;        // file_mb: one file a glTF names (buffer or image)
   int64_t csv_line_bytes = 1LL << 20;       // csv_line_kb: one landmark CSV line (decode streams rows)
   int64_t csv_columns = 4096;               // csv_columns: fields of one landmark CSV line
+  int64_t frame_pixels = 64LL << 20;        // frame_mpixels: one EXR frame `denoise` reads
 };
 
 // One limit as the command line names it: "texture_mb" etc.; `scale` converts the user's unit.
@@ -63,6 +64,42 @@ std::optional<std::string> confinement_error(const std::filesystem::path& path);
 // scene's output folder.
 std::optional<std::string> confinement_error(const std::filesystem::path& path,
                                              const std::vector<std::filesystem::path>& extra_roots);
+
+// A file opened once for reading and checked as opened (issue 18): the checks of confinement_error() run
+// on a path name, so a symlink swapped between that check and the open would be followed. open_confined()
+// opens first and then checks the file it holds: its real path, read back from /proc/self/fd/N (or, where
+// there is no /proc, the canonical path whose device and inode must equal the opened file's), must lie
+// inside a root, and it must be a regular file (opened non-blocking, so a FIFO cannot hang the reader).
+// Every read of a file a scene or glTF names goes through it; the file is closed with the object.
+class OpenedFile {
+ public:
+  OpenedFile() = default;
+  explicit OpenedFile(int fd) : fd_(fd) {}
+  OpenedFile(OpenedFile&& o) noexcept : fd_(o.fd_), size_(o.size_) { o.fd_ = -1; }
+  OpenedFile& operator=(OpenedFile&& o) noexcept;
+  OpenedFile(const OpenedFile&) = delete;
+  OpenedFile& operator=(const OpenedFile&) = delete;
+  ~OpenedFile();
+
+  int fd() const { return fd_; }
+  int64_t size() const { return size_; }
+  // "/proc/self/fd/N": the opened file itself, for libraries that open files by name (OpenImageIO).
+  std::string proc_path() const;
+  // The whole file from its start; throws InputError(file, where, ...) on a read error.
+  std::string read_all(const std::string& file, const std::string& where) const;
+
+ private:
+  friend OpenedFile open_confined(const std::string&, const std::string&, const std::filesystem::path&);
+  int fd_ = -1;
+  int64_t size_ = 0;
+};
+
+// Opens `path` and checks the opened file as above; throws InputError(file, where, ...) naming the path
+// when it cannot be opened, is not a regular file or (confined) lies outside the roots.
+OpenedFile open_confined(const std::string& file, const std::string& where, const std::filesystem::path& path);
+
+// The whole of a file a loader reads (JSON documents): open_confined(), at most the file_mb limit.
+std::string read_confined_file(const std::string& path);
 
 // Throws InputError(file, where, "path P " + reason) if `path` may not be read.
 void check_confined(const std::string& file, const std::string& where, const std::string& path);

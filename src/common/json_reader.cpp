@@ -7,8 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <sstream>
 
 namespace gt::json {
@@ -215,18 +213,9 @@ nlohmann::json parse_text(const std::string& text, const std::string& source) {
 }
 
 nlohmann::json read_file(const std::string& path) {
-  // A regular file of bounded size (issue 18): a FIFO or device would block or never end, a huge file
-  // would be read whole.
-  std::error_code ec;
-  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
-    throw InputError(path, "", "not a regular file");
-  if (const auto size = std::filesystem::file_size(path, ec); !ec)
-    check_limit(path, "", "file_mb", static_cast<int64_t>(size), "a JSON file of " + std::to_string(size) + " bytes");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open file");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  return parse_text(buf.str(), path);
+  // Opened once and checked as opened (issue 18): a regular file (a FIFO or device would block or never
+  // end) inside the allowed roots, of bounded size.
+  return parse_text(read_confined_file(path), path);
 }
 
 }  // namespace gt::json

@@ -125,7 +125,8 @@ class Array {
 };
 
 // A JSON file people edit: InputError(path, "line L column C", parser message) on a syntax error, or
-// (path, "", "cannot open file").
+// (path, "", "cannot open: <reason>" / "not a regular file" / outside the roots / over file_mb): the file is
+// opened once and checked as opened (common/input_policy.h open_confined).
 nlohmann::json read_file(const std::string& path);
 // The same for text already in memory; `source` names it in messages.
 nlohmann::json parse_text(const std::string& text, const std::string& source);

@@ -3,6 +3,7 @@
 #include "decode/decoding_library.h"
 
 #include "common/input_error.h"
+#include "common/input_policy.h"
 #include "common/json_reader.h"
 #include "common/math.h"
 #include "common/printable.h"
@@ -10,9 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 namespace gt::decode {
 namespace {
@@ -242,11 +241,7 @@ DecodingLibrary parse_decoding_library(const std::string& text, const std::strin
 }
 
 DecodingLibrary load_decoding_library(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open decoding library");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parse_decoding_library(s.str(), path);
+  return parse_decoding_library(read_confined_file(path), path);
 }
 
 }  // namespace gt::decode

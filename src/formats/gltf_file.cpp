@@ -9,9 +9,9 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 
 namespace gt::formats {
@@ -86,35 +86,26 @@ bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::strin
     if (err) *err = "outside the allowed roots";
     return false;
   }
-  std::error_code ec;
-  if (!fs::is_regular_file(p, ec)) {
-    if (err) *err = "not a regular file";
+  // The file the glTF names, opened once and checked as opened (a symlink swapped after the check above
+  // is refused: common/input_policy.h open_confined).
+  try {
+    const OpenedFile f = open_confined(c.path, "", p);
+    if (f.size() > policy().limits.file_bytes) {
+      refuse(c, "",
+             "file " + quote(p, 120) + " has " + std::to_string(f.size()) + " bytes, which exceeds the " +
+                 limit_hint("file_mb"));
+      if (err) *err = "too large";
+      return false;
+    }
+    const std::string bytes = f.read_all(c.path, "");
+    out->assign(bytes.begin(), bytes.end());
+    return true;
+  } catch (const InputError& e) {
+    // Outside the roots after all, or not a readable regular file (fs_exists said it was): the error.
+    if (!c.error) c.error.emplace(e);
+    if (err) *err = "cannot read";
     return false;
   }
-  const auto size = fs::file_size(p, ec);
-  if (ec) {
-    if (err) *err = ec.message();
-    return false;
-  }
-  if (static_cast<int64_t>(size) > policy().limits.file_bytes) {
-    refuse(c, "",
-           "file " + quote(p, 120) + " has " + std::to_string(size) + " bytes, which exceeds the " +
-               limit_hint("file_mb"));
-    if (err) *err = "too large";
-    return false;
-  }
-  std::ifstream f(p, std::ios::binary);
-  if (!f) {
-    if (err) *err = "cannot open";
-    return false;
-  }
-  out->resize(size);
-  f.read(reinterpret_cast<char*>(out->data()), static_cast<std::streamsize>(size));
-  if (static_cast<uint64_t>(f.gcount()) != size) {
-    if (err) *err = "short read";
-    return false;
-  }
-  return true;
 }
 
 bool fs_write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
@@ -260,42 +251,33 @@ void check_triangles(const tinygltf::Model& m, const std::string& path, GltfBudg
 tinygltf::Model load_gltf_model(const std::string& path, GltfBudget* budget) {
   GltfBudget local;
   if (!budget) budget = &local;
-  std::error_code ec;
-  if (fs::exists(path, ec) && !fs::is_regular_file(path, ec)) throw InputError(path, "", "not a regular file");
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError(path, "", "cannot open glTF file");
-  unsigned char header[20] = {};
-  f.read(reinterpret_cast<char*>(header), 20);
-  const std::streamsize got = f.gcount();
-  const bool binary = got >= 4 && std::memcmp(header, "glTF", 4) == 0;
-  f.clear();
-  f.seekg(0, std::ios::end);
-  const auto file_size = static_cast<uint64_t>(f.tellg());
-  if (static_cast<int64_t>(file_size) > policy().limits.file_bytes)
+  // Read once, opened and checked as opened (common/input_policy.h open_confined), then parsed from
+  // memory: no second open of a name that could have changed.
+  const OpenedFile file = open_confined(path, "", path);
+  const auto file_size = static_cast<uint64_t>(file.size());
+  if (file.size() > policy().limits.file_bytes || file_size > 0xFFFFFFFFull)  // tinygltf lengths are 32-bit
     throw InputError(path, "",
                      "glTF file of " + std::to_string(file_size) + " bytes exceeds the " + limit_hint("file_mb"));
+  const std::string bytes = file.read_all(path, "");
+  const auto* header = reinterpret_cast<const unsigned char*>(bytes.data());
+  const size_t got = std::min<size_t>(bytes.size(), 20);
+  const bool binary = got >= 4 && std::memcmp(header, "glTF", 4) == 0;
   std::string json_text;
   if (binary) {
     // GLB header: magic, version, total length (little-endian u32; spec 4.4.2).
     if (got < 12) throw InputError(path, "", "truncated GLB: shorter than its 12-byte header");
     if (le32(header + 4) != 2)
       throw InputError(path, "", "GLB version " + std::to_string(le32(header + 4)) + ", expected 2");
-    if (le32(header + 8) > file_size)
+    if (le32(header + 8) > bytes.size())
       throw InputError(path, "",
                        "truncated GLB: header declares " + std::to_string(le32(header + 8)) + " bytes, file has " +
-                           std::to_string(file_size));
+                           std::to_string(bytes.size()));
     // The JSON chunk (first chunk, spec 4.4.3.1), for the URI check.
-    if (got == 20 && le32(header + 16) == 0x4E4F534Au && le32(header + 12) <= file_size - 20) {
-      json_text.resize(le32(header + 12));
-      f.seekg(20);
-      f.read(json_text.data(), static_cast<std::streamsize>(json_text.size()));
-    }
+    if (got == 20 && le32(header + 16) == 0x4E4F534Au && le32(header + 12) <= bytes.size() - 20)
+      json_text = bytes.substr(20, le32(header + 12));
   } else if (policy().confined) {
-    json_text.resize(file_size);
-    f.seekg(0);
-    f.read(json_text.data(), static_cast<std::streamsize>(file_size));
+    json_text = bytes;
   }
-  f.close();
   const bool glb_name = path.size() >= 4 && (path.compare(path.size() - 4, 4, ".glb") == 0 ||
                                              path.compare(path.size() - 4, 4, ".GLB") == 0);
   if (glb_name && !binary) throw InputError(path, "", "not a GLB file: wrong magic (expected 'glTF')");
@@ -309,8 +291,9 @@ tinygltf::Model load_gltf_model(const std::string& path, GltfBudget* budget) {
   loader.SetImageLoader(&load_image, &ctx);
   tinygltf::Model model;
   std::string err, warning;
-  const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warning, path)
-                         : loader.LoadASCIIFromFile(&model, &err, &warning, path);
+  const auto length = static_cast<unsigned int>(bytes.size());
+  const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warning, header, length, ctx.basedir)
+                         : loader.LoadASCIIFromString(&model, &err, &warning, bytes.data(), length, ctx.basedir);
   if (ctx.error) throw *ctx.error;
   if (!ok || !err.empty())
     throw InputError(path, "", "cannot load glTF: " + trimmed(err.empty() ? "unknown error" : err));

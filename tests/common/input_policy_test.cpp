@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace gt {
@@ -73,6 +74,59 @@ TEST(Confinement, AnAddedRootAdmitsAndUnconfinedAllowsAll) {
   set_policy(InputPolicy{});
   EXPECT_FALSE(confinement_error("/etc/shadow"));
   EXPECT_FALSE(canonical_root(s.dir / "root/sub/in.txt"));  // a file is not a root
+}
+
+// The symlink swapped after the check (TOCTOU): the name passes confinement_error() while it points inside,
+// then is re-pointed outside before the loader opens it. open_confined() checks the file it opened, so the
+// swapped link is refused and names the real target; a file opened before a swap stays the checked one.
+TEST(Confinement, ASymlinkSwappedAfterTheCheckIsRefusedAtTheOpen) {
+  const Sandbox s;
+  const fs::path link = s.dir / "root/swapped.txt";
+  fs::create_symlink(s.dir / "root/sub/in.txt", link);
+  ASSERT_FALSE(confinement_error(link));  // the check sees the inside target
+  {
+    const OpenedFile held = open_confined("scene.json", "/hand", link);
+    fs::remove(link);
+    fs::create_symlink(s.dir / "outside/secret.txt", link);
+    EXPECT_EQ(held.read_all("scene.json", "/hand"), "in");  // the file that was checked, not the new target
+  }
+  try {
+    (void)open_confined("scene.json", "/hand", link);
+    FAIL() << "the swapped symlink was opened";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind("scene.json: /hand: path ", 0), 0u) << m;
+    EXPECT_NE(m.find("outside/secret.txt"), std::string::npos) << m;
+    EXPECT_NE(m.find("outside the allowed roots"), std::string::npos) << m;
+  }
+  EXPECT_THROW((void)read_confined_file(link.string()), InputError);  // the JSON and library reader
+  EXPECT_EQ(read_confined_file((s.dir / "root/link-in.txt").string()), "in");
+}
+
+TEST(Confinement, OpenRefusesWhatIsNotARegularFileWithoutBlocking) {
+  const Sandbox s;
+  const fs::path fifo = s.dir / "root/fifo.json";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  try {
+    (void)read_confined_file(fifo.string());  // a blocking open would hang here: no writer
+    FAIL() << "a FIFO was read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), fifo.string() + ": not a regular file");
+  }
+  EXPECT_THROW((void)read_confined_file((s.dir / "root/sub").string()), InputError);  // a folder
+  try {
+    (void)open_confined("prop.gltf", "", s.dir / "root/missing.bin");
+    FAIL() << "a missing file was opened";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.bin\": No such file"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SafeText, ALibraryMessageLosesTheFileNameTheErrorAlreadyGives) {
+  EXPECT_EQ(without_name("Could not open \"/m/sky.exr\": bad magic", "/m/sky.exr"),
+            "Could not open the file: bad magic");
+  EXPECT_EQ(without_name("read /proc/self/fd/7 failed", "/proc/self/fd/7"), "read the file failed");
+  EXPECT_EQ(without_name("no name here", ""), "no name here");
 }
 
 TEST(Limits, CheckNamesTheLimitAndHowToRaiseIt) {
