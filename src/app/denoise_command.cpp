@@ -3,6 +3,7 @@
 // frame failed, 2 for bad input (nothing written), 130 when interrupted.
 #include "app/commands.h"
 #include "app/progress.h"
+#include "app/safety_options.h"
 #include "common/input_error.h"
 #include "pipeline/denoise_job.h"
 
@@ -43,6 +44,7 @@ struct DenoiseOptions {
   pipeline::DenoiseRequest request;
   std::string view, frames;
   bool no_png = false;
+  SafetyOptions safety;  // --limit only (frame_mpixels): denoise reads only the folder named on the command line
 };
 
 }  // namespace
@@ -65,8 +67,10 @@ void add_denoise_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--no-png", opt->no_png, "write the denoised EXR frames only");
   cmd->add_flag("--no-labels", r.no_labels, "do not burn the decoded label into PNG frames");
   cmd->add_flag("--reproducible", r.reproducible, "omit wall-clock metadata so reruns give byte-identical files");
+  add_safety_options(cmd, opt->safety, false);
   cmd->callback([opt, cmd, &exit_code]() {
     pipeline::DenoiseRequest& r = opt->request;
+    install_input_policy(opt->safety, {}, false);
     if (cmd->count("--view")) r.view = *parse_name(formats::kViewTransformNames, opt->view);
     r.png = !opt->no_png;
     if (!opt->frames.empty()) {

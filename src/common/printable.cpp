@@ -108,4 +108,13 @@ std::string printable_cut(std::string_view text, std::size_t max_bytes) {
   return s;
 }
 
+std::string without_name(std::string text, const std::string& name) {
+  if (name.empty()) return text;
+  for (const std::string& form : {"\"" + name + "\"", "'" + name + "'", name}) {
+    for (size_t at = text.find(form); at != std::string::npos; at = text.find(form, at))
+      text.replace(at, form.size(), "the file");
+  }
+  return text;
+}
+
 }  // namespace gt

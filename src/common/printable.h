@@ -22,4 +22,8 @@ std::string quote(std::string_view text, std::size_t max_chars = 60);
 // with an ellipsis: the last defence for message parts that were not quote()d (paths, names).
 std::string printable_cut(std::string_view text, std::size_t max_bytes);
 
+// A library's message about `name` (OpenImageIO's "Could not open \"/x/sky.exr\": ...") without the name,
+// for a message whose file part already names it: every occurrence, quoted or bare, becomes "the file".
+std::string without_name(std::string text, const std::string& name);
+
 }  // namespace gt

@@ -2,7 +2,10 @@
 #include "formats/frame_reader.h"
 
 #include "common/input_error.h"
+#include "common/input_policy.h"
+#include "common/printable.h"
 
+#include <OpenEXR/ImfInputFile.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -15,9 +18,26 @@ namespace {
 
 std::unique_ptr<OIIO::ImageInput> open_exr(const fs::path& path) {
   auto in = OIIO::ImageInput::open(path.string());
-  if (!in) throw InputError(path.string(), "", "cannot read EXR: " + OIIO::geterror());
+  // OpenImageIO's messages name the file; the error's file part already does.
+  if (!in) throw InputError(path.string(), "", "cannot read EXR: " + without_name(OIIO::geterror(), path.string()));
   if (std::string(in->format_name()) != "openexr") throw InputError(path.string(), "", "not an OpenEXR file");
+  // Checked before any buffer of the frame's size exists (issue 18): a header may declare any size.
+  const OIIO::ImageSpec& spec = in->spec();
+  check_limit(path.string(), "", "frame_mpixels", int64_t{spec.width} * spec.height,
+              "frame of " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " pixels");
   return in;
+}
+
+// Every scanline present (OpenEXR's offset table checked against the file): a frame cut short by a
+// crashed copy fails in the check pass of `denoise`, before any output exists, not halfway.
+void check_complete(const fs::path& path) {
+  bool complete = false;
+  try {
+    complete = Imf::InputFile(path.c_str()).isComplete();
+  } catch (const std::exception& e) {
+    throw InputError(path.string(), "", "cannot read EXR: " + without_name(e.what(), path.string()));
+  }
+  if (!complete) throw InputError(path.string(), "", "truncated EXR: not every scanline is in the file");
 }
 
 const char* const kBase[] = {"R",   "G",   "B",        "A",        "Z",        "N.X",
@@ -31,6 +51,7 @@ bool ExrHeader::has(const std::string& c) const {
 
 ExrHeader read_exr_header(const fs::path& path) {
   auto in = open_exr(path);
+  check_complete(path);
   const OIIO::ImageSpec& spec = in->spec();
   ExrHeader h;
   h.width = spec.width;
@@ -50,6 +71,7 @@ std::string missing_denoise_channel(const ExrHeader& h) {
 
 ReadFrame read_exr_frame(const fs::path& path, bool require_denoise_layers) {
   auto in = open_exr(path);
+  check_complete(path);
   const OIIO::ImageSpec spec = in->spec();
   ExrHeader header;
   header.width = spec.width;
@@ -76,7 +98,7 @@ ReadFrame read_exr_frame(const fs::path& path, bool require_denoise_layers) {
   const auto read_into = [&](const std::string& name, std::vector<float>& dst, int stride, int offset) {
     const int c = channel_index(name);
     if (!in->read_image(0, 0, c, c + 1, OIIO::TypeDesc::FLOAT, one.data()))
-      throw InputError(path.string(), "layer " + name, "cannot read: " + in->geterror());
+      throw InputError(path.string(), "layer " + name, "cannot read: " + without_name(in->geterror(), path.string()));
     for (size_t i = 0; i < n; ++i) dst[stride * i + offset] = one[i];
   };
   const char* rgba[] = {"R", "G", "B", "A"};
@@ -91,7 +113,7 @@ ReadFrame read_exr_frame(const fs::path& path, bool require_denoise_layers) {
   {
     const int c = channel_index("boneid.id");
     if (!in->read_image(0, 0, c, c + 1, OIIO::TypeDesc::UINT32, f.bone_id.data()))
-      throw InputError(path.string(), "layer boneid", "cannot read: " + in->geterror());
+      throw InputError(path.string(), "layer boneid", "cannot read: " + without_name(in->geterror(), path.string()));
   }
   if (header.has("variance.R"))
     for (int c = 0; c < 3; ++c) read_into(std::string("variance.") + rgb[c], f.variance, 3, c);

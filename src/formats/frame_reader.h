@@ -18,7 +18,9 @@ struct ExrHeader {
   bool has(const std::string& channel) const;
 };
 
-// Opens the file and reads its header only. Throws InputError(path, "", "cannot read EXR: ...").
+// Opens the file and reads its header only, and checks that every scanline is in the file (a truncated
+// file fails here). Throws InputError(path, "", "cannot read EXR: ..." / "truncated EXR: ..." / a frame
+// over the frame_mpixels limit).
 ExrHeader read_exr_header(const std::filesystem::path& path);
 
 // The first channel the denoiser needs that the header lacks ("" if none): R, G, B, A, Z, N.*,

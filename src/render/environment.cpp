@@ -5,6 +5,7 @@
 
 #include "common/input_error.h"
 #include "common/input_policy.h"
+#include "common/printable.h"
 
 #include <OpenImageIO/imageio.h>
 
@@ -26,8 +27,21 @@ Environment::Environment(const EnvironmentDesc& desc) {
     mean_luminance_ = luminance(color_) * strength_;
     return;
   }
-  auto in = OIIO::ImageInput::open(desc.map_path);
-  if (!in) throw InputError(desc.map_path, "", "cannot read environment map: " + OIIO::geterror());
+  // Opened once and checked as opened (issue 18: a symlink swapped after the scene's check is refused);
+  // OpenImageIO reads that very file through /proc/self/fd/N, its reader chosen by the map's extension.
+  // OpenImageIO's messages name the file they opened: the error's file part names it already.
+  const OpenedFile file = open_confined(desc.map_path, "", desc.map_path);
+  const std::string proc = file.proc_path();
+  const auto oiio_error = [&](std::string text) {
+    text = without_name(without_name(std::move(text), proc), desc.map_path);
+    while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+    return text.empty() ? std::string("unknown error") : text;
+  };
+  auto in = OIIO::ImageInput::create(desc.map_path);
+  if (!in) throw InputError(desc.map_path, "", "cannot read environment map: " + oiio_error(OIIO::geterror()));
+  OIIO::ImageSpec opened;
+  if (!in->open(proc, opened))
+    throw InputError(desc.map_path, "", "cannot read environment map: " + oiio_error(in->geterror()));
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.width < 2 || spec.height < 1 || spec.nchannels < 1)
     throw InputError(desc.map_path, "", "environment map has no pixels");
@@ -40,7 +54,7 @@ Environment::Environment(const EnvironmentDesc& desc) {
   t.channels = std::min(spec.nchannels, 3);
   t.texels.resize(static_cast<size_t>(t.width) * t.height * t.channels);
   if (!in->read_image(0, 0, 0, t.channels, OIIO::TypeDesc::FLOAT, t.texels.data()))
-    throw InputError(desc.map_path, "", "cannot decode environment map: " + in->geterror());
+    throw InputError(desc.map_path, "", "cannot decode environment map: " + oiio_error(in->geterror()));
   for (float& f : t.texels)
     if (!std::isfinite(f) || f < 0) f = 0.0f;  // negative or NaN texels would break sampling
   map_ = std::move(t);

@@ -4,6 +4,7 @@
 // each resource limit passes just under and fails just over, naming the limit, before allocating.
 #include "common/input_error.h"
 #include "common/input_policy.h"
+#include "formats/frame_reader.h"
 #include "formats/gltf_file.h"
 #include "pipeline/render_job.h"
 #include "pipeline/scene_file.h"
@@ -289,6 +290,65 @@ TEST_F(FarmSafety, SamplesPerFrameLimitBeforeAnyFilm) {
         << e.what();
   }
   EXPECT_FALSE(fs::exists(dir.file("frames/frame.0001.exr")));
+}
+
+// OpenImageIO's message names the file it could not read; the error's file part already does, so the
+// path appears once (it used to appear twice).
+TEST_F(FarmSafety, EnvironmentMapErrorNamesTheFileOnce) {
+  const fs::path map = root / "broken-sky.exr";
+  std::ofstream(map, std::ios::binary) << "v/1\x01 not an EXR at all";
+  render::EnvironmentDesc d;
+  d.type = render::EnvironmentDesc::Type::Map;
+  d.map_path = map.string();
+  try {
+    render::Environment e(d);
+    ADD_FAILURE() << "a broken map loaded";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind(map.string() + ": cannot read environment map: ", 0), 0u) << m;
+    EXPECT_EQ(m.find(map.string(), 1), std::string::npos) << "the path twice: " << m;
+    EXPECT_EQ(m.find("/proc/self/fd"), std::string::npos) << m;
+  }
+}
+
+// The EXR frames `denoise` reads: the header's size against frame_mpixels before any buffer exists
+// (just under passes, just over fails), and a frame cut short fails when its header is checked.
+TEST_F(FarmSafety, DenoiseFrameLimitAndTruncatedFrame) {
+  const auto sc = load_scene(scene("props/tri.gltf"));
+  RenderRequest r;
+  r.output_folder = dir.file("frames");
+  r.frames = "1";
+  r.reproducible = true;
+  r.format = formats::ImageFormat::kExr;
+  r.denoise_features = true;
+  RenderObserver quiet;
+  ASSERT_EQ(run_render_job(*sc, r, quiet).frames_failed, 0);
+  const fs::path frame = dir.file("frames/frame.0001.exr");
+  InputLimits l;
+  l.frame_pixels = 16 * 12;
+  confine({}, l);
+  EXPECT_TRUE(formats::missing_denoise_channel(formats::read_exr_header(frame)).empty());
+  EXPECT_EQ(formats::read_exr_frame(frame, true).film.width, 16);
+  l.frame_pixels -= 1;
+  confine({}, l);
+  try {
+    (void)formats::read_exr_frame(frame, true);
+    ADD_FAILURE() << "frame accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("frame of 16x12 pixels exceeds the limit frame_mpixels"), std::string::npos)
+        << e.what();
+  }
+  confine({});
+  const fs::path cut = dir.file("frames/cut.0001.exr");
+  const auto size = fs::file_size(frame);
+  fs::copy_file(frame, cut);
+  fs::resize_file(cut, size * 2 / 3);
+  try {
+    (void)formats::read_exr_header(cut);
+    ADD_FAILURE() << "truncated frame accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("truncated EXR"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
