@@ -3,7 +3,8 @@
 #   GT_FUZZ=ON (clang):   build-fuzz/tests/fuzz/fuzz_<target>, libFuzzer + ASan + UBSan (tools/fuzz-smoke.sh)
 #   tests (any compiler): fuzz_replay_<target> replays corpus/<target>/ and regressions/<target>/ as
 #                         ctest fuzz.replay.<target>, so every kept crash input stays fixed in CI.
-set(GT_FUZZ_TARGETS scene gesture_library decoding_library gltf landmark_csv keypoint_csv render_sections sequence)
+# The list stays on one line: tools/fuzz-smoke.sh and tools/fuzz-soak.sh read it with sed.
+set(GT_FUZZ_TARGETS scene gesture_library decoding_library gltf landmark_csv keypoint_csv render_sections sequence denoise_frame)
 
 if(GT_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -14,8 +15,8 @@ if(GT_FUZZ)
   file(GLOB _slice CONFIGURE_DEPENDS
        ${PROJECT_SOURCE_DIR}/src/common/*.cpp ${PROJECT_SOURCE_DIR}/src/hand/*.cpp ${PROJECT_SOURCE_DIR}/src/motion/*.cpp
        ${PROJECT_SOURCE_DIR}/src/decode/*.cpp ${PROJECT_SOURCE_DIR}/src/formats/gltf_*.cpp)
-  foreach(_f pipeline/scene_file pipeline/render_sections pipeline/decode_job pipeline/skin_pose formats/atomic_file render/scene_geometry render/skinning
-             render/material render/texture)
+  foreach(_f pipeline/scene_file pipeline/render_sections pipeline/decode_job pipeline/skin_pose formats/atomic_file
+             formats/frame_reader render/scene_geometry render/skinning render/material render/texture)
     if(EXISTS ${PROJECT_SOURCE_DIR}/src/${_f}.cpp)
       list(APPEND _slice ${PROJECT_SOURCE_DIR}/src/${_f}.cpp)
     endif()
@@ -25,7 +26,7 @@ if(GT_FUZZ)
   target_include_directories(gt_fuzz_slice PUBLIC ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(gt_fuzz_slice PRIVATE ${_fuzz_flags})
   target_link_libraries(gt_fuzz_slice PUBLIC TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json Imath::Imath
-                        OpenImageIO::OpenImageIO)
+                        OpenImageIO::OpenImageIO OpenEXR::OpenEXR)
   add_custom_target(fuzzers)
   foreach(_t IN LISTS GT_FUZZ_TARGETS)
     add_executable(fuzz_${_t} fuzz_${_t}.cpp)

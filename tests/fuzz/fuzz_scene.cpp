@@ -1,11 +1,13 @@
 // libFuzzer target: the scene file loader (pipeline::load_scene, README "Scene file", render sections
-// included), fed bytes as a scene JSON beside a models/ folder, confined
+// included; the hand's joint_map, hand_placement, skinning and hand_parts keys, issue 13), fed bytes as
+// a scene JSON beside a models/ folder, confined
 // to the allowed roots like the command (so a path out of them is refused, never read). Any outcome
 // but success or gt::InputError (one clear line, exit 2 in the command) is a finding: a crash, a
 // sanitizer report, a hang or another exception type (which the command would report as exit 1).
 #include "common/input_policy.h"
 #include "fuzz_input.h"
 #include "pipeline/scene_file.h"
+#include "pipeline/skin_pose.h"
 
 #include <algorithm>
 
@@ -26,10 +28,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     const auto scene = gt::pipeline::load_scene(path);
     // Evaluate the sequence where a render would: first, last and a fractional (motion blur) time.
+    // A skinned hand is posed there too, with the scene's skinning method.
     const int n = scene->sequence.frame_count();
+    const auto& geo = scene->hand_geometry;
+    const auto bindings = gt::pipeline::bind_skins(scene->hand_model, scene->hand_path, scene->hand, geo);
+    std::vector<Imath::V3f> positions, normals;
     for (int f : {1, std::max(1, n / 2), n}) {
       (void)scene->sequence.state(f);
-      (void)scene->hand.skeleton.solve(scene->sequence.pose(f + 0.25));
+      const gt::BonePose pose = scene->hand.skeleton.solve(scene->sequence.pose(f + 0.25));
+      for (size_t i = 0; i < geo.skinned.size(); ++i)
+        gt::pipeline::pose_skinned_instance(geo, bindings, i, pose, scene->skinning, positions, normals);
     }
   } catch (const gt::InputError&) {
   }
