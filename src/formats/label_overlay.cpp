@@ -66,7 +66,9 @@ void burn_label(OIIO::ImageBuf& image, const std::string& text, const LabelStyle
 
   // Translucent black backing: premultiplied "over" with colour 0 and alpha = opacity.
   const float o = std::clamp(style.backing_opacity, 0.0f, 1.0f);
-  if (o > 0.0f) {
+  // A frame too small for the band (a few pixels high) has an empty backing region: OIIO's iterator
+  // over an empty ROI asserts (abort) instead of being done, so it is not made.
+  if (o > 0.0f && x0 < x1 && l.band_top < l.band_bottom) {
     for (OIIO::ImageBuf::Iterator<float> it(image, OIIO::ROI(x0, x1, l.band_top, l.band_bottom)); !it.done(); ++it) {
       for (int c = 0; c < 3; ++c) it[c] = it[c] * (1.0f - o);
       if (nch == 4) it[3] = it[3] * (1.0f - o) + o;
@@ -74,6 +76,10 @@ void burn_label(OIIO::ImageBuf& image, const std::string& text, const LabelStyle
   }
   // White text (premultiplied white with alpha 1); render_text blends by glyph coverage, which is
   // the premultiplied "over" for every channel including alpha.
+  // OIIO 2.4's render_text also asserts when the text's box misses the image: a frame that small
+  // gets no label.
+  const int tx0 = cx - text_w / 2, ty0 = l.baseline + t.ybegin, ty1 = l.baseline + t.yend;
+  if (tx0 + text_w <= 0 || tx0 >= spec.width || ty1 <= 0 || ty0 >= spec.height || l.band_top >= l.band_bottom) return;
   const float white[4] = {1.0f, 1.0f, 1.0f, 1.0f};
   const bool ok = OIIO::ImageBufAlgo::render_text(
       image, cx, l.baseline, text, l.font_px, style.font, OIIO::cspan<float>(white, nch),

@@ -62,6 +62,17 @@ TEST(LabelOverlay, FontScalesWithImageHeight) {
   EXPECT_NEAR(ratio, 3.0, 0.4);
 }
 
+// A frame a few pixels high has no room for the band (found by the hostile-input suite: `render` and
+// `denoise` of a 6x4 scene aborted in OIIO's iterator over the empty backing region); the label is
+// clipped, nothing crashes.
+TEST(LabelOverlay, FramesTooSmallForTheBandDoNotCrash) {
+  for (const auto& [w, h] : {std::pair{6, 4}, std::pair{1, 1}, std::pair{400, 2}, std::pair{2, 300}, std::pair{20, 8},
+                             std::pair{64, 12}, std::pair{30, 16}, std::pair{8, 6}}) {
+    OIIO::ImageBuf img = grey_image(w, h, 4);
+    EXPECT_NO_THROW(burn_label(img, "two", LabelStyle{})) << w << "x" << h;
+  }
+}
+
 TEST(LabelOverlay, EmptyTextDrawsNothing) {
   OIIO::ImageBuf img = grey_image(64, 64, 3);
   const OIIO::ImageBuf before(img);
