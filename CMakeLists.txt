@@ -72,7 +72,7 @@ gt_module(decode   gt_common Imath::Imath nlohmann_json::nlohmann_json)
 gt_module(denoise  gt_common TBB::tbb)
 gt_module(render   gt_hand gt_common embree TBB::tbb OpenImageIO::OpenImageIO Imath::Imath)
 gt_module(formats  gt_render gt_hand gt_common TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
-                   OpenImageIO::OpenImageIO OpenEXR::OpenEXR)
+                   OpenImageIO::OpenImageIO OpenEXR::OpenEXR OpenEXR::OpenEXRCore)
 gt_module(pipeline gt_denoise gt_formats gt_render gt_motion gt_decode gt_hand gt_common TBB::tbb)
 
 # The command: main.cpp over gt_app (the subcommands' argument parsing, also linked by tests/app).

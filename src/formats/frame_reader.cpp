@@ -5,7 +5,7 @@
 #include "common/input_policy.h"
 #include "common/printable.h"
 
-#include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/openexr.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -28,16 +28,40 @@ std::unique_ptr<OIIO::ImageInput> open_exr(const fs::path& path) {
   return in;
 }
 
-// Every scanline present (OpenEXR's offset table checked against the file): a frame cut short by a
-// crashed copy fails in the check pass of `denoise`, before any output exists, not halfway.
+// Every chunk of pixels inside the file (OpenEXR's chunk offset table read with the OpenEXR core API,
+// each chunk's offset + size checked against the file's size): a frame cut short by a crashed copy fails
+// in the check pass of `denoise`, before any output exists, not halfway through the folder.
+// (Imf::InputFile::isComplete() was tried first: it only checks that the offsets are non-zero, and a file
+// cut after its offset table passes it.)
+void silent(exr_const_context_t, exr_result_t, const char*) {}
+
 void check_complete(const fs::path& path) {
-  bool complete = false;
-  try {
-    complete = Imf::InputFile(path.c_str()).isComplete();
-  } catch (const std::exception& e) {
-    throw InputError(path.string(), "", "cannot read EXR: " + without_name(e.what(), path.string()));
+  std::error_code ec;
+  const uint64_t size = fs::file_size(path, ec);
+  exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+  init.error_handler_fn = &silent;  // the default handler prints to stderr: errors are ours to report
+  exr_context_t ctx = nullptr;
+  const exr_result_t started = exr_start_read(&ctx, path.c_str(), &init);
+  struct Finish {
+    exr_context_t* c;
+    ~Finish() { exr_finish(c); }
+  } finish{&ctx};
+  if (ec || started != EXR_ERR_SUCCESS)
+    throw InputError(path.string(), "", std::string("cannot read EXR: ") + exr_get_default_error_message(started));
+  exr_storage_t storage = EXR_STORAGE_LAST_TYPE;
+  int lines = 0;
+  exr_attr_box2i_t dw{};
+  if (exr_get_storage(ctx, 0, &storage) != EXR_ERR_SUCCESS || storage != EXR_STORAGE_SCANLINE ||
+      exr_get_scanlines_per_chunk(ctx, 0, &lines) != EXR_ERR_SUCCESS || lines < 1 ||
+      exr_get_data_window(ctx, 0, &dw) != EXR_ERR_SUCCESS)
+    throw InputError(path.string(), "", "not a scanline EXR frame (gesturetrace writes scanline frames)");
+  for (int64_t y = dw.min.y; y <= dw.max.y; y += lines) {
+    exr_chunk_info_t c{};
+    if (exr_read_scanline_chunk_info(ctx, 0, static_cast<int>(y), &c) != EXR_ERR_SUCCESS || c.data_offset > size ||
+        c.packed_size > size - c.data_offset)
+      throw InputError(path.string(), "",
+                       "truncated EXR: the pixels of scanline " + std::to_string(y) + " are not in the file");
   }
-  if (!complete) throw InputError(path.string(), "", "truncated EXR: not every scanline is in the file");
 }
 
 const char* const kBase[] = {"R",   "G",   "B",        "A",        "Z",        "N.X",

@@ -26,7 +26,7 @@ if(GT_FUZZ)
   target_include_directories(gt_fuzz_slice PUBLIC ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(gt_fuzz_slice PRIVATE ${_fuzz_flags})
   target_link_libraries(gt_fuzz_slice PUBLIC TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json Imath::Imath
-                        OpenImageIO::OpenImageIO OpenEXR::OpenEXR)
+                        OpenImageIO::OpenImageIO OpenEXR::OpenEXR OpenEXR::OpenEXRCore)
   add_custom_target(fuzzers)
   foreach(_t IN LISTS GT_FUZZ_TARGETS)
     add_executable(fuzz_${_t} fuzz_${_t}.cpp)
