@@ -55,6 +55,25 @@ scene map_not_joint "{$ok_hand, $base_seq, \"joint_map\": {\"a\": \"elbow\"}}"
 scene parts_no_skin "{$ok_hand, $base_seq, \"hand_parts\": \"skin\"}"
 scene bad_skinning "{$ok_hand, $base_seq, \"skinning\": \"spline\"}"
 
+# Hostile skins (issue 18 point 5), made from the fuzz corpus's small skinned hand
+# (tests/fuzz/make_skin_seeds.py): a joint index past the skin's joints, NaN, negative and all-zero
+# weights, and a skin none of whose joints is a hand joint.
+python3 - "$src/tests/fuzz" "$W" <<'PY'
+import math, sys
+sys.path.insert(0, sys.argv[1])
+import make_skin_seeds as s
+w = sys.argv[2]
+ok = s.INFLUENCES
+s.write_gltf("skin-joint-range.gltf", *s.model(table=[[(7, 1.0)]] + ok[1:]), folder=w)
+s.write_gltf("skin-nan-weight.gltf", *s.model(table=ok[:2] + [[(1, math.nan), (2, 0.5)]] + ok[3:]), folder=w)
+s.write_gltf("skin-negative-weight.gltf", *s.model(table=ok[:3] + [[(1, -0.5), (2, 1.0)]] + ok[4:]), folder=w)
+s.write_gltf("skin-zero-weights.gltf", *s.model(table=ok[:4] + [[(2, 0.0)]] + ok[5:]), folder=w)
+s.write_gltf("skin-no-hand-joint.gltf", *s.model(table=[[(0, 1.0)]] * 6, joint_nodes=[25]), folder=w)
+PY
+for g in joint-range nan-weight negative-weight zero-weights no-hand-joint; do
+  scene "skin_$g" "{\"hand\": \"$W/skin-$g.gltf\", \"gestures\": \"$M/gestures.json\", \"hand_parts\": \"skin\", $base_seq}"
+done
+
 # Gesture libraries.
 printf '{"gestures": [' >"$W/gestures-malformed.json"
 python3 - "$M/gestures.json" "$W" <<'PY'
@@ -183,6 +202,17 @@ printf '{"hand": "%s/hand-one-triangle.gltf", "gestures": "%s/gestures.json", "s
 head -c 2000000 /dev/zero | tr '\0' '7' >"$W/long-line.csv"
 python3 -c "print(','.join(['0.5'] * 5000))" >"$W/wide.csv"
 
+# Denoise folders (issue 18 point 5): frames without the feature layers, a frame cut short, and frames
+# of two sizes; every case must fail in the check pass, before a denoised frame exists.
+scene dn "{$ok_hand, \"decoding\": \"$M/decoding.json\", $base_seq, \"render\": {\"resolution\": [8, 6], \"spp\": 1}}"
+dn_render() { "$bin" render "$W/dn.json" --format exr --frames "$1" -o "$2" "${@:3}" >/dev/null 2>&1; }
+dn_render 1-2 "$W/dn_plain"
+dn_render 1-3 "$W/dn_trunc" --denoise-features
+f3=$(ls "$W"/dn_trunc/*0003.exr)
+head -c "$(($(stat -c %s "$f3") * 2 / 3))" "$f3" >"$W/cut.exr" && mv "$W/cut.exr" "$f3"
+dn_render 1 "$W/dn_sizes" --denoise-features
+dn_render 2 "$W/dn_sizes" --denoise-features --resolution 10x6
+
 # A regular file where the output folder's parent should be.
 : >"$W/plainfile"
 
@@ -245,6 +275,14 @@ csv NaN                      | nan.csv: line 3                               | d
 csv too few columns          | few.csv: line 1                               | decode $W/few.csv -o $W/out.csv
 csv 1e999                    | huge.csv: line 2                              | decode $W/huge.csv -o $W/out.csv
 csv missing file             | $W/absent.csv                                 | decode $W/absent.csv -o $W/out.csv
+skin joint index past joints | skin-joint-range.gltf: /meshes/0/primitives (JOINTS_0): vertex 0 names joint 7 but skin 0 has 3 | render $W/skin_joint-range.json -o $W/out
+skin NaN weight              | skin-nan-weight.gltf: /accessors/3: element 2 is not finite (/meshes/0/primitives/0/attributes/WEIGHTS_0) | render $W/skin_nan-weight.json -o $W/out
+skin negative weight         | skin-negative-weight.gltf: /accessors/3: element 3 has a negative weight | render $W/skin_negative-weight.json -o $W/out
+skin all-zero weights        | skin-zero-weights.gltf: /meshes/0/primitives/0/attributes/WEIGHTS_0: vertex 4 has weights that sum to zero | render $W/skin_zero-weights.json -o $W/out
+skin with no hand joint      | skin-no-hand-joint.gltf: /skins/0: none of its 1 joints is a hand joint | render $W/skin_no-hand-joint.json -o $W/out
+denoise no feature layers    | dn_plain/frame.0001.exr: layer colorA: missing channel colorA.R | denoise $W/dn_plain -o $W/out
+denoise truncated EXR        | dn_trunc/frame.0003.exr: truncated EXR        | denoise $W/dn_trunc -o $W/out
+denoise frames of two sizes  | dn_sizes/frame.0002.exr: size: 10x6 differs from frame.0001.exr's 8x6 | denoise $W/dn_sizes -o $W/out
 cli spp 0                    | --spp                                         | render $W/good.json -o $W/out --spp 0
 cli spp -4                   | --spp                                         | render $W/good.json -o $W/out --spp -4
 cli seed -1                  | --seed                                        | render $W/good.json -o $W/out --seed -1
