@@ -77,6 +77,18 @@ soak_one() {
     [ -e "$f" ] || continue
     case $f in *slow-unit-*) rm -f "$f"; continue;; esac
     if [ -e "tests/fuzz/regressions/$t/$(basename "$f")" ]; then rm -f "$f"; continue; fi
+    # libFuzzer's -timeout is wall-clock: at nice 19 on a loaded machine a process can wait 10 s for
+    # a core. A timeout input that replays alone within 2 CPU seconds is such a wait, not a hang.
+    case $f in *timeout-*)
+      local cpu
+      /usr/bin/time -f %U -o "$art/replay.cpu" timeout 120 "$bin/fuzz_$t" -runs=1 "$f" >/dev/null 2>&1 || true
+      cpu=$(tail -1 "$art/replay.cpu" 2>/dev/null)
+      if awk -v c="${cpu:-99}" 'BEGIN { exit !(c < 2) }'; then
+        echo "fuzz-soak: $t: $(basename "$f") replays in ${cpu} s of CPU: a wait for a core under load, not kept"
+        rm -f "$f"
+        continue
+      fi;;
+    esac
     mv "$f" "tests/fuzz/regressions/$t/"
     found=$((found + 1))
   done

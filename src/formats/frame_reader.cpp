@@ -16,21 +16,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::unique_ptr<OIIO::ImageInput> open_exr(const fs::path& path) {
-  auto in = OIIO::ImageInput::open(path.string());
-  // OpenImageIO's messages name the file; the error's file part already does.
-  if (!in) throw InputError(path.string(), "", "cannot read EXR: " + without_name(OIIO::geterror(), path.string()));
-  if (std::string(in->format_name()) != "openexr") throw InputError(path.string(), "", "not an OpenEXR file");
-  // Checked before any buffer of the frame's size exists (issue 18): a header may declare any size.
-  const OIIO::ImageSpec& spec = in->spec();
-  check_limit(path.string(), "", "frame_mpixels", int64_t{spec.width} * spec.height,
-              "frame of " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " pixels");
-  return in;
-}
-
-// Every chunk of pixels inside the file (OpenEXR's chunk offset table read with the OpenEXR core API,
-// each chunk's offset + size checked against the file's size): a frame cut short by a crashed copy fails
-// in the check pass of `denoise`, before any output exists, not halfway through the folder.
+// The header and chunk table, read with the OpenEXR core API (hardened against hostile files) before
+// OpenImageIO sees the file: the data window against the frame_mpixels limit (issue 18; OpenImageIO's
+// reader allocates the line offset table of any declared height first: the denoise_frame fuzz target
+// found 1.6 GB and 7 CPU seconds for a 379-byte file), then every chunk of pixels inside the file (each
+// chunk's offset + size checked against the file's size), so a frame cut short by a crashed copy fails in
+// the check pass of `denoise`, before any output exists, not halfway through the folder.
 // (Imf::InputFile::isComplete() was tried first: it only checks that the offsets are non-zero, and a file
 // cut after its offset table passes it.)
 void silent(exr_const_context_t, exr_result_t, const char*) {}
@@ -55,6 +46,10 @@ void check_complete(const fs::path& path) {
       exr_get_scanlines_per_chunk(ctx, 0, &lines) != EXR_ERR_SUCCESS || lines < 1 ||
       exr_get_data_window(ctx, 0, &dw) != EXR_ERR_SUCCESS)
     throw InputError(path.string(), "", "not a scanline EXR frame (gesturetrace writes scanline frames)");
+  const int64_t w = int64_t{dw.max.x} - dw.min.x + 1, h = int64_t{dw.max.y} - dw.min.y + 1;
+  if (w < 1 || h < 1) throw InputError(path.string(), "", "EXR frame with an empty data window");
+  check_limit(path.string(), "", "frame_mpixels", w * h,
+              "frame of " + std::to_string(w) + "x" + std::to_string(h) + " pixels");
   for (int64_t y = dw.min.y; y <= dw.max.y; y += lines) {
     exr_chunk_info_t c{};
     if (exr_read_scanline_chunk_info(ctx, 0, static_cast<int>(y), &c) != EXR_ERR_SUCCESS || c.data_offset > size ||
@@ -62,6 +57,15 @@ void check_complete(const fs::path& path) {
       throw InputError(path.string(), "",
                        "truncated EXR: the pixels of scanline " + std::to_string(y) + " are not in the file");
   }
+}
+
+std::unique_ptr<OIIO::ImageInput> open_exr(const fs::path& path) {
+  check_complete(path);  // header, size limit and chunk table first
+  auto in = OIIO::ImageInput::open(path.string());
+  // OpenImageIO's messages name the file; the error's file part already does.
+  if (!in) throw InputError(path.string(), "", "cannot read EXR: " + without_name(OIIO::geterror(), path.string()));
+  if (std::string(in->format_name()) != "openexr") throw InputError(path.string(), "", "not an OpenEXR file");
+  return in;
 }
 
 const char* const kBase[] = {"R",   "G",   "B",        "A",        "Z",        "N.X",
@@ -75,7 +79,6 @@ bool ExrHeader::has(const std::string& c) const {
 
 ExrHeader read_exr_header(const fs::path& path) {
   auto in = open_exr(path);
-  check_complete(path);
   const OIIO::ImageSpec& spec = in->spec();
   ExrHeader h;
   h.width = spec.width;
@@ -95,7 +98,6 @@ std::string missing_denoise_channel(const ExrHeader& h) {
 
 ReadFrame read_exr_frame(const fs::path& path, bool require_denoise_layers) {
   auto in = open_exr(path);
-  check_complete(path);
   const OIIO::ImageSpec spec = in->spec();
   ExrHeader header;
   header.width = spec.width;
