@@ -2,7 +2,10 @@
 #include "formats/frame_reader.h"
 
 #include "common/input_error.h"
+#include "common/input_policy.h"
+#include "common/printable.h"
 
+#include <OpenEXR/openexr.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -13,9 +16,54 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The header and chunk table, read with the OpenEXR core API (hardened against hostile files) before
+// OpenImageIO sees the file: the data window against the frame_mpixels limit (issue 18; OpenImageIO's
+// reader allocates the line offset table of any declared height first: the denoise_frame fuzz target
+// found 1.6 GB and 7 CPU seconds for a 379-byte file), then every chunk of pixels inside the file (each
+// chunk's offset + size checked against the file's size), so a frame cut short by a crashed copy fails in
+// the check pass of `denoise`, before any output exists, not halfway through the folder.
+// (Imf::InputFile::isComplete() was tried first: it only checks that the offsets are non-zero, and a file
+// cut after its offset table passes it.)
+void silent(exr_const_context_t, exr_result_t, const char*) {}
+
+void check_complete(const fs::path& path) {
+  std::error_code ec;
+  const uint64_t size = fs::file_size(path, ec);
+  exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+  init.error_handler_fn = &silent;  // the default handler prints to stderr: errors are ours to report
+  exr_context_t ctx = nullptr;
+  const exr_result_t started = exr_start_read(&ctx, path.c_str(), &init);
+  struct Finish {
+    exr_context_t* c;
+    ~Finish() { exr_finish(c); }
+  } finish{&ctx};
+  if (ec || started != EXR_ERR_SUCCESS)
+    throw InputError(path.string(), "", std::string("cannot read EXR: ") + exr_get_default_error_message(started));
+  exr_storage_t storage = EXR_STORAGE_LAST_TYPE;
+  int lines = 0;
+  exr_attr_box2i_t dw{};
+  if (exr_get_storage(ctx, 0, &storage) != EXR_ERR_SUCCESS || storage != EXR_STORAGE_SCANLINE ||
+      exr_get_scanlines_per_chunk(ctx, 0, &lines) != EXR_ERR_SUCCESS || lines < 1 ||
+      exr_get_data_window(ctx, 0, &dw) != EXR_ERR_SUCCESS)
+    throw InputError(path.string(), "", "not a scanline EXR frame (gesturetrace writes scanline frames)");
+  const int64_t w = int64_t{dw.max.x} - dw.min.x + 1, h = int64_t{dw.max.y} - dw.min.y + 1;
+  if (w < 1 || h < 1) throw InputError(path.string(), "", "EXR frame with an empty data window");
+  check_limit(path.string(), "", "frame_mpixels", w * h,
+              "frame of " + std::to_string(w) + "x" + std::to_string(h) + " pixels");
+  for (int64_t y = dw.min.y; y <= dw.max.y; y += lines) {
+    exr_chunk_info_t c{};
+    if (exr_read_scanline_chunk_info(ctx, 0, static_cast<int>(y), &c) != EXR_ERR_SUCCESS || c.data_offset > size ||
+        c.packed_size > size - c.data_offset)
+      throw InputError(path.string(), "",
+                       "truncated EXR: the pixels of scanline " + std::to_string(y) + " are not in the file");
+  }
+}
+
 std::unique_ptr<OIIO::ImageInput> open_exr(const fs::path& path) {
+  check_complete(path);  // header, size limit and chunk table first
   auto in = OIIO::ImageInput::open(path.string());
-  if (!in) throw InputError(path.string(), "", "cannot read EXR: " + OIIO::geterror());
+  // OpenImageIO's messages name the file; the error's file part already does.
+  if (!in) throw InputError(path.string(), "", "cannot read EXR: " + without_name(OIIO::geterror(), path.string()));
   if (std::string(in->format_name()) != "openexr") throw InputError(path.string(), "", "not an OpenEXR file");
   return in;
 }
@@ -76,7 +124,7 @@ ReadFrame read_exr_frame(const fs::path& path, bool require_denoise_layers) {
   const auto read_into = [&](const std::string& name, std::vector<float>& dst, int stride, int offset) {
     const int c = channel_index(name);
     if (!in->read_image(0, 0, c, c + 1, OIIO::TypeDesc::FLOAT, one.data()))
-      throw InputError(path.string(), "layer " + name, "cannot read: " + in->geterror());
+      throw InputError(path.string(), "layer " + name, "cannot read: " + without_name(in->geterror(), path.string()));
     for (size_t i = 0; i < n; ++i) dst[stride * i + offset] = one[i];
   };
   const char* rgba[] = {"R", "G", "B", "A"};
@@ -91,7 +139,7 @@ ReadFrame read_exr_frame(const fs::path& path, bool require_denoise_layers) {
   {
     const int c = channel_index("boneid.id");
     if (!in->read_image(0, 0, c, c + 1, OIIO::TypeDesc::UINT32, f.bone_id.data()))
-      throw InputError(path.string(), "layer boneid", "cannot read: " + in->geterror());
+      throw InputError(path.string(), "layer boneid", "cannot read: " + without_name(in->geterror(), path.string()));
   }
   if (header.has("variance.R"))
     for (int c = 0; c < 3; ++c) read_into(std::string("variance.") + rgb[c], f.variance, 3, c);
