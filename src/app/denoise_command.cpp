@@ -2,6 +2,7 @@
 // rendered EXR folder (pipeline/denoise_job.h). Exit 0 when every frame is written (or kept), 1 if a
 // frame failed, 2 for bad input (nothing written), 130 when interrupted.
 #include "app/commands.h"
+#include "app/frame_output_options.h"
 #include "app/progress.h"
 #include "app/safety_options.h"
 #include "common/input_error.h"
@@ -59,14 +60,10 @@ void add_denoise_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--temporal", r.temporal, "also filter over N frames before and after each frame (0 = off)")
       ->check(CLI::Range(0, 8));
   cmd->add_option("--frames", opt->frames, "only write frames A-B (neighbours outside are still read)");
-  cmd->add_option("--threads", r.threads, "worker threads, 0 = all cores (output is identical for any count)")
-      ->check(CLI::Range(0, 1024));
-  cmd->add_option("--view", opt->view, "PNG view transform: srgb or filmic (default srgb)")
-      ->check(CLI::IsMember(names(formats::kViewTransformNames)));
   cmd->add_flag("--skip-existing", r.skip_existing, "keep frames whose denoised EXR and PNG exist (resume)");
   cmd->add_flag("--no-png", opt->no_png, "write the denoised EXR frames only");
-  cmd->add_flag("--no-labels", r.no_labels, "do not burn the decoded label into PNG frames");
-  cmd->add_flag("--reproducible", r.reproducible, "omit wall-clock metadata so reruns give byte-identical files");
+  add_frame_output_options(cmd, r.threads, opt->view, "PNG view transform: srgb or filmic (default srgb)", r.no_labels,
+                           r.reproducible);
   add_safety_options(cmd, opt->safety, false);
   cmd->callback([opt, cmd, &exit_code]() {
     pipeline::DenoiseRequest& r = opt->request;

@@ -2,6 +2,7 @@
 // "Film-quality rendering"; paper sections 3-5), the progress bar, and SIGINT/SIGTERM. Exit 0 only if
 // every frame succeeded, 1 if any failed, 2 for usage or scene errors, 130 when interrupted.
 #include "app/commands.h"
+#include "app/frame_output_options.h"
 #include "app/progress.h"
 #include "app/safety_options.h"
 #include "common/input_error.h"
@@ -120,12 +121,8 @@ void add_render_command(CLI::App& app, int& exit_code) {
                   "one = pick one light by power (overrides the scene's render.light_sampling)")
       ->check(CLI::IsMember(names(render::kLightSamplingNames)));
   cmd->add_option("--resolution", opt->resolution, "WxH (overrides the scene)");
-  cmd->add_option("--threads", r.threads, "worker threads, 0 = all cores (output is identical for any count)")
-      ->check(CLI::Range(0, 1024));
   cmd->add_option("--format", opt->format, "exr or png (overrides the scene)")
       ->check(CLI::IsMember(names(formats::kImageFormatNames)));
-  cmd->add_option("--view", opt->view, "PNG view transform: srgb or filmic")
-      ->check(CLI::IsMember(names(formats::kViewTransformNames)));
   cmd->add_option("--material-override", opt->material_override,
                   "white-clay (0.8, roughness 0.6) or lambert (0.8, no specular): one material on every mesh")
       ->check(CLI::IsMember(names(render::kMaterialOverrideNames)));
@@ -138,9 +135,8 @@ void add_render_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--annotations", r.annotations,
                 "write per-frame ground truth: keypoints, visibility, camera, boxes, gesture (annotations.coco.json, "
                 "keypoints.csv, parts.json; docs/training-data.md)");
-  cmd->add_flag("--no-labels", r.no_labels, "do not burn the decoded label into PNG frames");
-  cmd->add_flag("--reproducible", r.reproducible,
-                "omit wall-clock metadata (render time, date) so reruns give byte-identical files");
+  add_frame_output_options(cmd, r.threads, opt->view, "PNG view transform: srgb or filmic (overrides the scene)",
+                           r.no_labels, r.reproducible);
   cmd->add_flag("--list-frames", opt->list_frames, "print the sequence's frame range and exit");
   add_safety_options(cmd, opt->safety);
   cmd->callback([opt, cmd, &exit_code]() {
