@@ -9,6 +9,8 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <fstream>
 #include <memory>
 
 namespace gt::formats {
@@ -26,9 +28,55 @@ namespace {
 // cut after its offset table passes it.)
 void silent(exr_const_context_t, exr_result_t, const char*) {}
 
+// Every header attribute's declared size fits in the file. OpenEXR 3.1's core reader allocates an
+// attribute's declared size before reading it (the denoise_frame fuzz target found a 2 KB file whose
+// "Software" string declared 1.7 GB: 2 GB of RSS under ASan), so the attribute list (name, type, int32
+// size, value; an empty name ends a header; a multi-part file ends its headers with an empty one) is walked
+// here first, seeking over each value.
+void check_header_sizes(const fs::path& path, uint64_t size) {
+  std::ifstream in(path, std::ios::binary);
+  const auto fail = [&](const std::string& what) { throw InputError(path.string(), "", "not an EXR frame: " + what); };
+  unsigned char head[8];
+  if (!in.read(reinterpret_cast<char*>(head), 8) || head[0] != 0x76 || head[1] != 0x2f || head[2] != 0x31 ||
+      head[3] != 0x01)
+    fail("no OpenEXR magic number");
+  const bool multipart = (head[5] & 0x10) != 0;  // version flags, bit 12
+  const auto read_string = [&](std::string& out) {
+    out.clear();
+    char c = 0;
+    while (in.get(c) && c != 0) {
+      if (out.size() >= 255) fail("header name longer than 255 bytes");
+      out.push_back(c);
+    }
+    if (!in) fail("header cut short");
+  };
+  for (;;) {
+    std::string name, type;
+    int attributes = 0;
+    for (;;) {
+      read_string(name);
+      if (name.empty()) break;
+      read_string(type);
+      unsigned char b[4];
+      if (!in.read(reinterpret_cast<char*>(b), 4)) fail("header cut short");
+      const int32_t n =
+          static_cast<int32_t>(uint32_t{b[0]} | uint32_t{b[1]} << 8 | uint32_t{b[2]} << 16 | uint32_t{b[3]} << 24);
+      const uint64_t at = static_cast<uint64_t>(in.tellg());
+      if (n < 0 || static_cast<uint64_t>(n) > size - std::min(size, at))
+        fail("header attribute '" + printable(name) + "' declares " + std::to_string(n) + " bytes, more than the " +
+             std::to_string(size) + "-byte file holds");
+      in.seekg(n, std::ios::cur);
+      ++attributes;
+    }
+    if (!multipart || attributes == 0) return;
+  }
+}
+
 void check_complete(const fs::path& path) {
   std::error_code ec;
   const uint64_t size = fs::file_size(path, ec);
+  if (ec) throw InputError(path.string(), "", "cannot read EXR: " + ec.message());
+  check_header_sizes(path, size);
   exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
   init.error_handler_fn = &silent;  // the default handler prints to stderr: errors are ours to report
   exr_context_t ctx = nullptr;
