@@ -1,9 +1,10 @@
 // Minimal glTF 2.0 assembly for make_hand_model on top of Debian's compiled tinygltf: one buffer,
-// one bufferView per accessor (4-byte aligned), metallic-roughness materials, named nodes; written as
+// one bufferView per accessor (4-byte aligned, formats::add_buffer_view), metallic-roughness materials, named nodes; written as
 // GLB bytes (written with formats::write_text_atomically). No timestamps, so equal inputs give equal bytes.
 #pragma once
 
 #include "hand_model_bone_mesh.h"
+#include "formats/gltf_builder.h"
 
 #include <tiny_gltf.h>
 
@@ -30,6 +31,7 @@ class GltfAssembler {
   GltfAssembler() {
     model_.asset.version = "2.0";
     model_.asset.generator = "gesturetrace make_hand_model";
+    model_.buffers.emplace_back();  // buffer 0: formats::add_buffer_view appends to it
   }
   tinygltf::Model& model() { return model_; }
 
@@ -44,20 +46,8 @@ class GltfAssembler {
   }
 
   int add_mesh(const std::string& name, const MeshData& d, int material) {
-    tinygltf::Primitive p;
-    p.mode = TINYGLTF_MODE_TRIANGLES;
-    p.material = material;
+    tinygltf::Primitive p = positions_and_normals(d, material);
     const size_t n = d.positions.size();
-    std::vector<double> mn(3, 1e300), mx(3, -1e300);
-    for (const auto& v : d.positions)
-      for (int k = 0; k < 3; ++k) {
-        mn[k] = std::min(mn[k], double(v[k]));
-        mx[k] = std::max(mx[k], double(v[k]));
-      }
-    p.attributes["POSITION"] = add_accessor(d.positions.data(), n * 12, TINYGLTF_COMPONENT_TYPE_FLOAT,
-                                            TINYGLTF_TYPE_VEC3, n, TINYGLTF_TARGET_ARRAY_BUFFER, mn, mx);
-    p.attributes["NORMAL"] = add_accessor(d.normals.data(), n * 12, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3,
-                                          n, TINYGLTF_TARGET_ARRAY_BUFFER);
     p.attributes["TANGENT"] = add_accessor(d.tangents.data(), n * 16, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4,
                                            n, TINYGLTF_TARGET_ARRAY_BUFFER);
     p.attributes["TEXCOORD_0"] = add_accessor(d.uvs.data(), n * 8, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, n,
@@ -70,41 +60,21 @@ class GltfAssembler {
       p.indices = add_accessor(d.indices.data(), d.indices.size() * 4, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
                                TINYGLTF_TYPE_SCALAR, d.indices.size(), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
     }
-    tinygltf::Mesh m;
-    m.name = name;
-    m.primitives.push_back(p);
-    model_.meshes.push_back(m);
-    return static_cast<int>(model_.meshes.size()) - 1;
+    return add_primitive_mesh(name, p);
   }
 
   // A skinned triangle mesh: POSITION, NORMAL, JOINTS_0 (unsigned byte VEC4), WEIGHTS_0 (float VEC4).
   int add_skinned_mesh(const std::string& name, const MeshData& d, const std::vector<std::array<uint8_t, 4>>& joints,
                        const std::vector<std::array<float, 4>>& weights, int material) {
-    tinygltf::Primitive p;
-    p.mode = TINYGLTF_MODE_TRIANGLES;
-    p.material = material;
+    tinygltf::Primitive p = positions_and_normals(d, material);
     const size_t n = d.positions.size();
-    std::vector<double> mn(3, 1e300), mx(3, -1e300);
-    for (const auto& v : d.positions)
-      for (int k = 0; k < 3; ++k) {
-        mn[k] = std::min(mn[k], double(v[k]));
-        mx[k] = std::max(mx[k], double(v[k]));
-      }
-    p.attributes["POSITION"] = add_accessor(d.positions.data(), n * 12, TINYGLTF_COMPONENT_TYPE_FLOAT,
-                                            TINYGLTF_TYPE_VEC3, n, TINYGLTF_TARGET_ARRAY_BUFFER, mn, mx);
-    p.attributes["NORMAL"] = add_accessor(d.normals.data(), n * 12, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3,
-                                          n, TINYGLTF_TARGET_ARRAY_BUFFER);
     p.attributes["JOINTS_0"] = add_accessor(joints.data(), n * 4, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
                                             TINYGLTF_TYPE_VEC4, n, TINYGLTF_TARGET_ARRAY_BUFFER);
     p.attributes["WEIGHTS_0"] = add_accessor(weights.data(), n * 16, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4,
                                              n, TINYGLTF_TARGET_ARRAY_BUFFER);
     p.indices = add_accessor(d.indices.data(), d.indices.size() * 4, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
                              TINYGLTF_TYPE_SCALAR, d.indices.size(), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-    tinygltf::Mesh m;
-    m.name = name;
-    m.primitives.push_back(p);
-    model_.meshes.push_back(m);
-    return static_cast<int>(model_.meshes.size()) - 1;
+    return add_primitive_mesh(name, p);
   }
 
   // A skin over `joints` with inverse bind matrices (16 floats each, glTF column-major).
@@ -113,7 +83,7 @@ class GltfAssembler {
     s.name = name;
     s.joints = joints;
     s.inverseBindMatrices = add_accessor(inverse_bind.data(), inverse_bind.size() * 4, TINYGLTF_COMPONENT_TYPE_FLOAT,
-                                         TINYGLTF_TYPE_MAT4, joints.size(), -1);
+                                         TINYGLTF_TYPE_MAT4, joints.size(), 0);  // 0: no target
     model_.skins.push_back(s);
     return static_cast<int>(model_.skins.size()) - 1;
   }
@@ -133,9 +103,6 @@ class GltfAssembler {
 
   // Finish (buffer, default scene) and return the GLB bytes.
   std::string glb(const std::vector<int>& roots) {
-    tinygltf::Buffer b;
-    b.data = bin_;
-    model_.buffers = {b};
     tinygltf::Scene s;
     s.name = "Scene";
     s.nodes = roots;
@@ -151,17 +118,8 @@ class GltfAssembler {
  private:
   int add_accessor(const void* data, size_t bytes, int component, int type, size_t count, int target,
                    const std::vector<double>& mn = {}, const std::vector<double>& mx = {}) {
-    while (bin_.size() % 4) bin_.push_back(0);
-    tinygltf::BufferView v;
-    v.buffer = 0;
-    v.byteOffset = bin_.size();
-    v.byteLength = bytes;
-    if (target >= 0) v.target = target;
-    const auto* p = static_cast<const unsigned char*>(data);
-    bin_.insert(bin_.end(), p, p + bytes);
-    model_.bufferViews.push_back(v);
     tinygltf::Accessor a;
-    a.bufferView = static_cast<int>(model_.bufferViews.size()) - 1;
+    a.bufferView = formats::add_buffer_view(model_, data, bytes, target);
     a.byteOffset = 0;
     a.componentType = component;
     a.type = type;
@@ -172,8 +130,34 @@ class GltfAssembler {
     return static_cast<int>(model_.accessors.size()) - 1;
   }
 
+  // A triangle primitive with POSITION (with bounds) and NORMAL; the callers add the other attributes.
+  tinygltf::Primitive positions_and_normals(const MeshData& d, int material) {
+    tinygltf::Primitive p;
+    p.mode = TINYGLTF_MODE_TRIANGLES;
+    p.material = material;
+    const size_t n = d.positions.size();
+    std::vector<double> mn(3, 1e300), mx(3, -1e300);
+    for (const auto& v : d.positions)
+      for (int k = 0; k < 3; ++k) {
+        mn[k] = std::min(mn[k], double(v[k]));
+        mx[k] = std::max(mx[k], double(v[k]));
+      }
+    p.attributes["POSITION"] = add_accessor(d.positions.data(), n * 12, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                            TINYGLTF_TYPE_VEC3, n, TINYGLTF_TARGET_ARRAY_BUFFER, mn, mx);
+    p.attributes["NORMAL"] = add_accessor(d.normals.data(), n * 12, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3,
+                                          n, TINYGLTF_TARGET_ARRAY_BUFFER);
+    return p;
+  }
+
+  int add_primitive_mesh(const std::string& name, const tinygltf::Primitive& p) {
+    tinygltf::Mesh m;
+    m.name = name;
+    m.primitives.push_back(p);
+    model_.meshes.push_back(m);
+    return static_cast<int>(model_.meshes.size()) - 1;
+  }
+
   tinygltf::Model model_;
-  std::vector<unsigned char> bin_;
 };
 
 }  // namespace gt::handmodel

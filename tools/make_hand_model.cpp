@@ -177,10 +177,42 @@ const float kBoneColor[4] = {0.80f, 0.74f, 0.62f, 1.0f};
 const float kCarpalColor[4] = {0.82f, 0.72f, 0.62f, 1.0f};
 const float kBackdropColor[4] = {0.22f, 0.22f, 0.22f, 1.0f};
 
+struct BoneMaterials {
+  int bone, carpal;
+};
+BoneMaterials add_bone_materials(GltfAssembler& g) {
+  const int bone = g.add_material("bone", kBoneColor, 0.0, 0.55);
+  return {bone, g.add_material("carpal", kCarpalColor, 0.0, 0.6)};
+}
+
+// Each bone mesh as a "<joint>.bone" child of its joint's node; returns the triangle count.
+size_t attach_bone_meshes(GltfAssembler& g, const std::vector<BuiltBone>& bones,
+                          const std::array<int, kJointCount>& node, const BoneMaterials& mat) {
+  const double id[4] = {0, 0, 0, 1};
+  size_t triangles = 0;
+  for (const BuiltBone& b : bones) {
+    const std::string name = std::string(kJointNames[b.joint]) + ".bone";
+    const int mesh = g.add_mesh(name, b.mesh, b.carpal ? mat.carpal : mat.bone);
+    g.add_child(node[b.joint], g.add_node(name, V(0, 0, 0), id, mesh));
+    triangles += b.mesh.triangle_count();
+  }
+  return triangles;
+}
+
+// asset.extras of both hands: the parameters they were made with and the joint frame convention.
+tinygltf::Value::Object hand_extras(const HandLayout& L) {
+  tinygltf::Value::Object extras;
+  extras["hand_length_mm"] = tinygltf::Value(L.params().hand_length_mm);
+  extras["hand_breadth_mm"] = tinygltf::Value(L.params().hand_breadth_mm);
+  extras["handedness"] = tinygltf::Value(std::string(L.params().right ? "right" : "left"));
+  extras["joint_frames"] =
+      tinygltf::Value(std::string("WebXR: -Z along the bone to the child joint, +Y dorsal, X = Y x Z"));
+  return extras;
+}
+
 std::string hand_glb(const HandLayout& L, const std::vector<BuiltBone>& bones, size_t* triangles) {
   GltfAssembler g;
-  const int bone_mat = g.add_material("bone", kBoneColor, 0.0, 0.55);
-  const int carpal_mat = g.add_material("carpal", kCarpalColor, 0.0, 0.6);
+  const BoneMaterials mat = add_bone_materials(g);
   const auto& rest = L.rest();
   std::array<int, kJointCount> node{};
   for (int j = 0; j < kJointCount; ++j) {
@@ -197,21 +229,8 @@ std::string hand_glb(const HandLayout& L, const std::vector<BuiltBone>& bones, s
     node[j] = g.add_node(std::string(kJointNames[j]), t, q);
     if (j != kWrist) g.add_child(node[joint_parent(j)], node[j]);
   }
-  *triangles = 0;
-  const double id[4] = {0, 0, 0, 1};
-  for (const BuiltBone& b : bones) {
-    const std::string name = std::string(kJointNames[b.joint]) + ".bone";
-    const int mesh = g.add_mesh(name, b.mesh, b.carpal ? carpal_mat : bone_mat);
-    g.add_child(node[b.joint], g.add_node(name, V(0, 0, 0), id, mesh));
-    *triangles += b.mesh.triangle_count();
-  }
-  tinygltf::Value::Object extras;
-  extras["hand_length_mm"] = tinygltf::Value(L.params().hand_length_mm);
-  extras["hand_breadth_mm"] = tinygltf::Value(L.params().hand_breadth_mm);
-  extras["handedness"] = tinygltf::Value(std::string(L.params().right ? "right" : "left"));
-  extras["joint_frames"] =
-      tinygltf::Value(std::string("WebXR: -Z along the bone to the child joint, +Y dorsal, X = Y x Z"));
-  g.model().asset.extras = tinygltf::Value(extras);
+  *triangles = attach_bone_meshes(g, bones, node, mat);
+  g.model().asset.extras = tinygltf::Value(hand_extras(L));
   return g.glb({node[kWrist]});
 }
 
@@ -223,8 +242,7 @@ const float kSkinColor[4] = {0.80f, 0.56f, 0.46f, 1.0f};
 std::string skin_glb(const HandLayout& L, const std::vector<BuiltBone>& bones, const SkinMesh& skin,
                      size_t* triangles) {
   GltfAssembler g;
-  const int bone_mat = g.add_material("bone", kBoneColor, 0.0, 0.55);
-  const int carpal_mat = g.add_material("carpal", kCarpalColor, 0.0, 0.6);
+  const BoneMaterials mat = add_bone_materials(g);
   const int skin_mat = g.add_material("skin", kSkinColor, 0.0, 0.45);
   const auto& rest = L.rest();
   const double id[4] = {0, 0, 0, 1};
@@ -249,24 +267,14 @@ std::string skin_glb(const HandLayout& L, const std::vector<BuiltBone>& bones, c
     m[15] = 1;
     ibm.insert(ibm.end(), m, m + 16);
   }
-  *triangles = 0;
-  for (const BuiltBone& b : bones) {
-    const std::string name = std::string(kJointNames[b.joint]) + ".bone";
-    const int mesh = g.add_mesh(name, b.mesh, b.carpal ? carpal_mat : bone_mat);
-    g.add_child(node[b.joint], g.add_node(name, V(0, 0, 0), id, mesh));
-  }
+  attach_bone_meshes(g, bones, node, mat);
   std::vector<int> joints(node.begin(), node.end());
   const int sk = g.add_skin("hand", joints, ibm);
   const int mesh = g.add_skinned_mesh("hand-skin", skin.mesh, skin.joints, skin.weights, skin_mat);
   const int skin_node = g.add_node("hand-skin", V(0, 0, 0), id, mesh);
   g.model().nodes[skin_node].skin = sk;
   *triangles = skin.mesh.triangle_count();
-  tinygltf::Value::Object extras;
-  extras["hand_length_mm"] = tinygltf::Value(L.params().hand_length_mm);
-  extras["hand_breadth_mm"] = tinygltf::Value(L.params().hand_breadth_mm);
-  extras["handedness"] = tinygltf::Value(std::string(L.params().right ? "right" : "left"));
-  extras["joint_frames"] =
-      tinygltf::Value(std::string("WebXR: -Z along the bone to the child joint, +Y dorsal, X = Y x Z"));
+  tinygltf::Value::Object extras = hand_extras(L);
   extras["hierarchy"] = tinygltf::Value(std::string("joints flat under Armature (as the WebXR generic hand)"));
   g.model().asset.extras = tinygltf::Value(extras);
   return g.glb({armature, skin_node});
@@ -396,6 +404,16 @@ bool check_poses(const std::string& glb, const HandLayout& L) {
   return ok;
 }
 
+// The --preview-view cameras other than "front" (the scene camera): eye, target, vertical fov.
+PreviewCamera preview_camera(const std::string& view, bool right) {
+  PreviewCamera cam;
+  if (view == "close") cam = {{0, 0.09, 0.40}, {0, 0.085, 0}, 30};
+  if (view == "finger") cam = {{0.0, 0.16, 0.12}, {0, 0.16, 0}, 30};
+  if (view == "side") cam = {{0.40, 0.10, 0.05}, {0, 0.08, 0.02}, 24};
+  if (view == "thumb") cam = {{right ? -0.30 : 0.30, 0.14, 0.30}, {0, 0.08, 0.02}, 24};
+  return cam;
+}
+
 }  // namespace
 }  // namespace gt::handmodel
 
@@ -457,26 +475,7 @@ int main(int argc, char** argv) {
       std::vector<PreviewItem> items;
       PreviewCamera cam;
       if (preview_view == "front") items.push_back({&back, Frame{}, {0.35f, 0.35f, 0.35f}});
-      if (preview_view == "close") {
-        cam.eye = {0, 0.09, 0.40};
-        cam.target = {0, 0.085, 0};
-        cam.vfov_deg = 30;
-      }
-      if (preview_view == "finger") {
-        cam.eye = {0.0, 0.16, 0.12};
-        cam.target = {0, 0.16, 0};
-        cam.vfov_deg = 30;
-      }
-      if (preview_view == "side") {
-        cam.eye = {0.40, 0.10, 0.05};
-        cam.target = {0, 0.08, 0.02};
-        cam.vfov_deg = 24;
-      }
-      if (preview_view == "thumb") {
-        cam.eye = {params.right ? -0.30 : 0.30, 0.14, 0.30};
-        cam.target = {0, 0.08, 0.02};
-        cam.vfov_deg = 24;
-      }
+      if (preview_view != "front") cam = preview_camera(preview_view, params.right);
       for (const auto& b : bones)
         items.push_back(
             {&b.mesh, posed[b.joint], b.carpal ? Imath::V3f(0.82f, 0.70f, 0.6f) : Imath::V3f(0.8f, 0.74f, 0.62f)});
