@@ -4,15 +4,13 @@
 #include "common/input_error.h"
 #include "formats/atomic_file.h"
 #include "formats/folder_lock.h"
+#include "formats/row_files.h"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
-#include <stdexcept>
 
 namespace gt::formats {
 namespace fs = std::filesystem;
@@ -77,12 +75,7 @@ std::string number(double v) {
   return buf;
 }
 
-Json row_to_json(const AnnotationRow& r) {
-  Json j;
-  j["frame"] = r.frame;
-  j["file"] = r.file;
-  j["width"] = r.width;
-  j["height"] = r.height;
+Json camera_json(const AnnotationRow& r) {
   Json cam;
   cam["fx"] = px(r.fx);
   cam["fy"] = px(r.fy);
@@ -92,27 +85,63 @@ Json row_to_json(const AnnotationRow& r) {
   for (const auto& row : r.world_to_camera)
     rt.push_back(Json::array({unit(row[0]), unit(row[1]), unit(row[2]), metres(row[3])}));
   cam["world_to_camera"] = rt;
-  j["camera"] = cam;
-  Json uv = Json::array(), vis = Json::array(), pc = Json::array(), pw = Json::array();
-  for (const Keypoint& k : r.joints) {
-    uv.push_back(Json::array({px(k.u), px(k.v)}));
-    vis.push_back(visibility_name(k.visibility));
-    pc.push_back(vec3(k.camera));
-    pw.push_back(vec3(k.world));
+  return cam;
+}
+
+Json gesture_json(const AnnotationRow& r) {
+  return {{"from", r.from},
+          {"to", r.to},
+          {"progress", unit(r.progress)},
+          {"state", r.held ? "held" : "moving"},
+          {"decoded_label", r.decoded_label}};
+}
+
+// The per-point arrays of a row, for the 25 WebXR joints (the row file, COCO's "webxr") or the 21
+// landmarks in MediaPipe order (COCO's own fields): 2-D keypoints, visibility words, camera and world
+// points, and COCO's flat [x, y, v] list with its count of v > 0.
+struct PointArrays {
+  Json uv = Json::array(), visibility = Json::array(), camera = Json::array(), world = Json::array();
+  Json coco = Json::array();
+  int labelled = 0;
+};
+PointArrays point_arrays(const AnnotationRow& r, bool landmarks) {
+  PointArrays a;
+  const int n = landmarks ? kLandmarkCount : kJointCount;
+  for (int i = 0; i < n; ++i) {
+    const Keypoint& k = r.joints[landmarks ? landmark_joint(i) : i];
+    if (landmarks) {
+      const int v = coco_v(k.visibility);
+      a.coco.push_back(v ? px(k.u) : 0.0);
+      a.coco.push_back(v ? px(k.v) : 0.0);
+      a.coco.push_back(v);
+      a.labelled += v > 0;
+    } else {
+      a.uv.push_back(Json::array({px(k.u), px(k.v)}));
+    }
+    a.visibility.push_back(visibility_name(k.visibility));
+    a.camera.push_back(vec3(k.camera));
+    a.world.push_back(vec3(k.world));
   }
-  j["keypoints_2d"] = uv;
-  j["visibility"] = vis;
-  j["keypoints_3d_camera"] = pc;
-  j["keypoints_3d_world"] = pw;
+  return a;
+}
+
+Json row_to_json(const AnnotationRow& r) {
+  Json j;
+  j["frame"] = r.frame;
+  j["file"] = r.file;
+  j["width"] = r.width;
+  j["height"] = r.height;
+  j["camera"] = camera_json(r);
+  PointArrays p = point_arrays(r, false);
+  j["keypoints_2d"] = std::move(p.uv);
+  j["visibility"] = std::move(p.visibility);
+  j["keypoints_3d_camera"] = std::move(p.camera);
+  j["keypoints_3d_world"] = std::move(p.world);
   j["bbox_mask"] = box(r.mask_box);
   j["mask_pixels"] = r.mask_pixels;
   j["bbox_keypoints"] = box(r.keypoint_box);
   j["handedness"] = r.handedness;
-  j["gesture"] = {{"from", r.from},
-                  {"to", r.to},
-                  {"progress", unit(r.progress)},
-                  {"state", r.held ? "held" : "moving"},
-                  {"decoded_label", r.decoded_label}};
+  j["gesture"] = gesture_json(r);
   return j;
 }
 
@@ -221,34 +250,22 @@ std::string coco_json(const std::vector<AnnotationRow>& rows) {
     a["bbox"] = b ? box(b) : Json::array({0, 0, 0, 0});
     a["area"] = r.mask_pixels;
     a["iscrowd"] = 0;
-    Json kp = Json::array(), vis = Json::array(), cam = Json::array(), world = Json::array();
-    int labelled = 0;
-    for (int i = 0; i < kLandmarkCount; ++i) {
-      const Keypoint& k = r.joints[landmark_joint(i)];
-      const int v = coco_v(k.visibility);
-      kp.push_back(v ? px(k.u) : 0.0);
-      kp.push_back(v ? px(k.v) : 0.0);
-      kp.push_back(v);
-      labelled += v > 0;
-      vis.push_back(visibility_name(k.visibility));
-      cam.push_back(vec3(k.camera));
-      world.push_back(vec3(k.world));
-    }
-    a["keypoints"] = kp;
-    a["num_keypoints"] = labelled;
-    a["visibility"] = vis;
-    a["keypoints_3d_camera"] = cam;
-    a["keypoints_3d_world"] = world;
-    const Json row = row_to_json(r);
-    a["camera"] = row["camera"];
-    a["bbox_mask"] = row["bbox_mask"];
-    a["bbox_keypoints"] = row["bbox_keypoints"];
+    PointArrays lm = point_arrays(r, true);
+    a["keypoints"] = std::move(lm.coco);
+    a["num_keypoints"] = lm.labelled;
+    a["visibility"] = std::move(lm.visibility);
+    a["keypoints_3d_camera"] = std::move(lm.camera);
+    a["keypoints_3d_world"] = std::move(lm.world);
+    a["camera"] = camera_json(r);
+    a["bbox_mask"] = box(r.mask_box);
+    a["bbox_keypoints"] = box(r.keypoint_box);
     a["handedness"] = r.handedness;
-    a["gesture"] = row["gesture"];
-    a["webxr"] = {{"keypoints_2d", row["keypoints_2d"]},
-                  {"visibility", row["visibility"]},
-                  {"keypoints_3d_camera", row["keypoints_3d_camera"]},
-                  {"keypoints_3d_world", row["keypoints_3d_world"]}};
+    a["gesture"] = gesture_json(r);
+    PointArrays joints = point_arrays(r, false);
+    a["webxr"] = {{"keypoints_2d", std::move(joints.uv)},
+                  {"visibility", std::move(joints.visibility)},
+                  {"keypoints_3d_camera", std::move(joints.camera)},
+                  {"keypoints_3d_world", std::move(joints.world)}};
     annotations.push_back(std::move(a));
   }
   out["images"] = std::move(images);
@@ -313,32 +330,16 @@ std::string parts_json() {
 
 AnnotationSidecar::AnnotationSidecar(fs::path folder) : folder_(std::move(folder)) {}
 
-fs::path AnnotationSidecar::row_path(int frame) const {
-  char name[32];
-  std::snprintf(name, sizeof name, "%08d.json", frame);
-  return folder_ / ".annotations" / name;
-}
+fs::path AnnotationSidecar::row_path(int frame) const { return row_file_path(folder_ / ".annotations", frame); }
 
 void AnnotationSidecar::record(const AnnotationRow& row) const {
-  std::error_code ec;
-  fs::create_directories(folder_ / ".annotations", ec);
-  if (ec) throw std::runtime_error((folder_ / ".annotations").string() + ": cannot create: " + ec.message());
-  write_text_atomically(row_path(row.frame), annotation_row_json(row));
+  write_row_file(folder_ / ".annotations", row.frame, annotation_row_json(row));
 }
 
 std::vector<AnnotationRow> AnnotationSidecar::rows() const {
   std::vector<AnnotationRow> rows;
-  std::error_code ec;
-  const fs::path dir = folder_ / ".annotations";
-  if (!fs::is_directory(dir, ec)) return rows;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    const std::string name = entry.path().filename().string();
-    if (name.empty() || name[0] == '.' || entry.path().extension() != ".json") continue;  // temps, lock
-    std::ifstream in(entry.path(), std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    rows.push_back(parse_annotation_row(ss.str(), entry.path().string()));
-  }
+  for (const auto& [path, text] : read_row_files(folder_ / ".annotations"))
+    rows.push_back(parse_annotation_row(text, path.string()));
   std::sort(rows.begin(), rows.end(), [](const AnnotationRow& a, const AnnotationRow& b) { return a.frame < b.frame; });
   return rows;
 }

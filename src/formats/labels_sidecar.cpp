@@ -2,16 +2,13 @@
 #include "formats/labels_sidecar.h"
 
 #include <algorithm>
-#include <cstdio>
-#include <fstream>
-#include <sstream>
-#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
 #include "common/input_error.h"
 #include "formats/atomic_file.h"
 #include "formats/folder_lock.h"
+#include "formats/row_files.h"
 
 namespace gt::formats {
 namespace fs = std::filesystem;
@@ -62,11 +59,7 @@ std::string csv_field(const std::string& s) {
 
 LabelsSidecar::LabelsSidecar(fs::path folder) : folder_(std::move(folder)) {}
 
-fs::path LabelsSidecar::row_path(int frame) const {
-  char name[32];
-  std::snprintf(name, sizeof name, "%08d.json", frame);
-  return folder_ / ".labels" / name;
-}
+fs::path LabelsSidecar::row_path(int frame) const { return row_file_path(folder_ / ".labels", frame); }
 
 std::string labels_csv(const std::vector<LabelRow>& rows) {
   std::string s = "frame,file,gesture,decoded_label,snapshot,fingers_matched\n";
@@ -79,28 +72,16 @@ std::string labels_csv(const std::vector<LabelRow>& rows) {
 }
 
 void LabelsSidecar::record(const LabelRow& row, bool rebuild_merged) const {
-  std::error_code ec;
-  fs::create_directories(folder_ / ".labels", ec);
-  if (ec) throw std::runtime_error((folder_ / ".labels").string() + ": cannot create: " + ec.message());
-  write_text_atomically(row_path(row.frame), to_json(row).dump(1) + "\n");
+  write_row_file(folder_ / ".labels", row.frame, to_json(row).dump(1) + "\n");
   if (rebuild_merged) rebuild();
 }
 
 std::vector<LabelRow> LabelsSidecar::rows() const {
   std::vector<LabelRow> rows;
-  std::error_code ec;
-  const fs::path dir = folder_ / ".labels";
-  if (!fs::is_directory(dir, ec)) return rows;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    const std::string name = entry.path().filename().string();
-    if (name.empty() || name[0] == '.' || entry.path().extension() != ".json") continue;  // temps, lock
-    std::ifstream in(entry.path(), std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    nlohmann::json j = nlohmann::json::parse(ss.str(), nullptr, false);
-    if (j.is_discarded() || !j.is_object())
-      throw InputError(entry.path().string(), "", "label row is not a JSON object");
-    rows.push_back(from_json(j, entry.path()));
+  for (const auto& [path, text] : read_row_files(folder_ / ".labels")) {
+    nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) throw InputError(path.string(), "", "label row is not a JSON object");
+    rows.push_back(from_json(j, path));
   }
   std::sort(rows.begin(), rows.end(), [](const LabelRow& a, const LabelRow& b) { return a.frame < b.frame; });
   return rows;

@@ -7,6 +7,7 @@
 #include "formats/annotation_sidecar.h"
 
 #include "common/input_error.h"
+#include "support/temp_dir.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -16,19 +17,12 @@
 #include <fstream>
 #include <random>
 #include <sstream>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 using namespace gt::formats;
 
 namespace {
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::path(GT_BINARY_DIR) / "test-tmp" / ("annotations-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 std::string read_all(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});
@@ -67,7 +61,8 @@ AnnotationRow sample_row(int frame) {
 }
 
 TEST(AnnotationSidecar, OrderAndRunSplitDoNotChangeBytes) {
-  const fs::path a = fresh_dir("ordered"), b = fresh_dir("shuffled");
+  const gt::testing::TempDir ordered("annotations-ordered"), shuffled("annotations-shuffled");
+  const fs::path a = ordered.path(), b = shuffled.path();
   std::vector<int> frames;
   for (int f = 1; f <= 9; ++f) frames.push_back(f);
   AnnotationSidecar one(a);
@@ -129,7 +124,8 @@ TEST(AnnotationSidecar, CocoFields) {
 }
 
 TEST(AnnotationSidecar, BrokenRowIsNamed) {
-  const fs::path d = fresh_dir("broken");
+  const gt::testing::TempDir broken("annotations-broken");
+  const fs::path d = broken.path();
   AnnotationSidecar s(d);
   s.record(sample_row(1));
   std::ofstream(d / ".annotations" / "00000002.json") << "{\"frame\": 2}";
