@@ -20,6 +20,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 namespace gt::pipeline {
@@ -65,6 +66,10 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
   const int n = scene.sequence.frame_count();
   render::RenderParts parts = scene.render;
   parts.settings = effective_settings(scene, request);
+  // A crop renders crop.size x crop.size pixels of the frame the resolution describes (pipeline/scene_frames.h).
+  const int full_width = parts.settings.width, full_height = parts.settings.height;
+  const int crop = scene.output.crop.size;
+  if (crop > 0) parts.settings.width = parts.settings.height = crop;
   const render::RenderSettings& settings = parts.settings;
   // Resolution x spp, after the command line's overrides, before any film is allocated (issue 18).
   check_limit(scene.path, "/render", "samples_per_frame", int64_t{settings.width} * settings.height * settings.spp,
@@ -116,10 +121,31 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
   };
   const std::vector<FrameLabel> labels = decode_sequence(scene, todo.back());
   if (stop_early()) return outcome;
-  const render::SceneGeometry geometry = scene_geometry(scene);
+  render::SceneGeometry geometry = scene_geometry(scene);
+  // Randomised materials, lights or environment (docs/training-data.md): the renderer of each frame is
+  // built from the frame's draws (a BVH build, small next to the frame); the studio rig becomes explicit
+  // lights first so they can change. Per-sequence draws build it once.
+  const bool look = scene.randomize && look_varies(*scene.randomize);
+  if (look && scene.randomize->lights) make_studio_rig_explicit(geometry, parts);
   const SkinnedHand skinned(scene, geometry);
-  render::Renderer renderer(geometry, parts);
-  renderer.set_cancel_flag(cancel);
+  std::optional<render::Renderer> renderer_slot;
+  int look_frame = -1;
+  const auto build_renderer = [&](int f) {
+    const int draw = look ? randomize_frame(scene, f) : 0;
+    if (renderer_slot && draw == look_frame) return;
+    if (look) {
+      render::SceneGeometry g = geometry;
+      render::RenderParts p = parts;
+      randomized_look(*scene.randomize, draw, g, p);
+      renderer_slot.emplace(g, p);
+    } else {
+      renderer_slot.emplace(geometry, parts);
+    }
+    renderer_slot->set_cancel_flag(cancel);
+    look_frame = draw;
+  };
+  build_renderer(todo.front());
+  render::Renderer& renderer = *renderer_slot;  // emplace() reuses the storage: the reference stays valid
   if (stop_early()) return outcome;
 
   render::FrameBuffers fb;
@@ -151,7 +177,14 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
     try {
       for (const SkinnedHand::Deformed& d : skinned.pose(scene, settings, f))
         renderer.set_deformed_vertices(d.instance, d.positions, d.normals);
-      if (camera_varies(scene)) renderer.set_camera(scene_camera(scene, f));
+      build_renderer(f);
+      if (crop > 0) {
+        render::CameraDesc desc = scene_camera(scene, f);
+        desc.window = crop_window(scene, f, desc, full_width, full_height);
+        renderer.set_camera(desc);
+      } else if (camera_varies(scene)) {
+        renderer.set_camera(scene_camera(scene, f));
+      }
       renderer.set_instance_transforms(instance_transforms(scene, geometry, settings, f));
       if (settings.motion_vectors) {
         // Exact transforms at the previous, this and the next frame time (no shutter).

@@ -63,6 +63,24 @@ std::string confined_path(const json::Value& v) {
   return p;
 }
 
+// randomize.environment.folder: its .exr and .hdr files, sorted by name (the same list on every machine).
+void resolve_environment_maps(const std::string& scene_path, Randomize::EnvironmentMaps& env) {
+  const char* pointer = "/randomize/environment/folder";
+  const std::string dir = resolve_relative(scene_path, env.folder);
+  if (const auto why = confinement_error(dir)) throw InputError(scene_path, pointer, "path " + quote(env.folder, 120) + " " + *why);
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw InputError(scene_path, pointer, "not a folder: " + quote(env.folder, 120));
+  env.maps.clear();
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    std::string ext = e.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if ((ext == ".exr" || ext == ".hdr") && e.is_regular_file()) env.maps.push_back(e.path().string());
+  }
+  if (ec) throw InputError(scene_path, pointer, "cannot list " + quote(env.folder, 120) + ": " + ec.message());
+  if (env.maps.empty()) throw InputError(scene_path, pointer, "no .exr or .hdr map in " + quote(env.folder, 120));
+  std::sort(env.maps.begin(), env.maps.end());
+}
+
 OutputSettings parse_output(const json::Value& v) {
   OutputSettings o;
   json::Object j(v);
@@ -70,8 +88,14 @@ OutputSettings parse_output(const json::Value& v) {
   const auto view = j.find("view"), exposure = j.find("exposure"), compression = j.find("compression");
   const auto labels = j.find("labels"), noise = j.find("noise_aovs");
   const auto denoise = j.find("denoise"), denoise_features = j.find("denoise_features");
-  const auto annotations = j.find("annotations");
+  const auto annotations = j.find("annotations"), crop = j.find("crop");
   j.finish();
+  if (crop) {  // {"size": 256, "margin": 0.2}: square training crops around the hand (docs/training-data.md)
+    json::Object c(*crop);
+    o.crop.size = static_cast<int>(c.at("size", "the crop's output size in pixels").integer(8, 8192));
+    if (const auto m = c.find("margin")) o.crop.margin = m->number(json::Range::closed(0, 4));
+    c.finish();
+  }
   // Checked where it is used (pipeline/render_job.cpp): only a default, -o overrides it.
   if (folder) o.folder = resolve_relative(v.file(), path_string(*folder));
   if (name) {
@@ -159,6 +183,11 @@ std::unique_ptr<Scene> load_scene(const std::string& path) {
   root.finish();
   if (scene->randomize && scene->randomize->camera && !scene->render.camera.gltf_camera.empty())
     throw InputError(path, "/randomize/camera", "the randomised camera is the scene camera: remove camera.gltf_camera");
+  if (scene->output.crop.size > 0 && !scene->render.camera.gltf_camera.empty())
+    throw InputError(path, "/output/crop", "a crop moves the scene camera's film: remove camera.gltf_camera");
+  if (scene->randomize && scene->randomize->lights && !scene->render.lights.use_studio_rig)
+    throw InputError(path, "/randomize/lights", "randomised lights vary the studio rig: remove the scene's \"lights\"");
+  if (scene->randomize && scene->randomize->environment) resolve_environment_maps(path, *scene->randomize->environment);
 
   // 2. The files it names, each read once.
   formats::GltfBudget budget;  // textures and triangles of all the scene's models together

@@ -41,6 +41,13 @@ struct OutputSettings {
   bool denoise = false;           // denoise every frame from its own half buffers (docs/denoising.md)
   bool denoise_features = false;  // EXR: write the denoiser's half-buffer layers (implied by denoise)
   bool annotations = false;       // per-frame keypoints, camera, boxes, gesture (docs/training-data.md)
+  // "crop": {"size": N, "margin": m}: each frame is the square window around the hand's projected joints
+  // (side = the larger box side x (1 + 2 m)) of the render resolution's frame, rendered at N x N with K
+  // adjusted (pipeline/scene_frames.h crop_window). size 0 = off.
+  struct Crop {
+    int size = 0;
+    double margin = 0.2;
+  } crop;
 };
 
 // What of the hand file renders: its skinned meshes, its rigid (bone) meshes, or both (bones inside a

@@ -12,6 +12,9 @@
 
 namespace gt::pipeline {
 
+// The frame number the randomisation draws with: `frame`, or 0 for a per-sequence draw.
+int randomize_frame(const Scene& scene, int frame);
+
 // The joints of `frame` at dt frames from its time (motion steps over the shutter), world space, with
 // the randomised hand scale and wrist orientation applied.
 BonePose scene_bones(const Scene& scene, int frame, double dt = 0);
@@ -27,5 +30,10 @@ FrameGesture scene_gesture(const Scene& scene, int frame);
 // section when nothing is randomised).
 render::CameraDesc scene_camera(const Scene& scene, int frame);
 bool camera_varies(const Scene& scene);
+
+// The crop window of `frame` (scene output.crop): the box of the 25 joints projected through `camera` on a
+// width x height frame, made square about its centre with side = the larger side x (1 + 2 margin) (at least
+// 8 px); joints behind the camera are left out (none in front: the centred square of the shorter side).
+render::FilmWindow crop_window(const Scene& scene, int frame, const render::CameraDesc& camera, int width, int height);
 
 }  // namespace gt::pipeline

@@ -29,6 +29,20 @@ Camera::Camera(const CameraDesc& d, int width, int height) {
   const Imath::V3d fwd = d.look_at - d.position;
   const double dist = fwd.length();
   if (!(dist > 0)) throw std::invalid_argument("camera look_at equals position");
+  const FilmWindow& w = d.window;
+  if (w.full_width > 0) {
+    if (!(w.full_height > 0 && w.size > 0)) throw std::invalid_argument("camera film window is empty");
+    init(d.position, fwd / dist, d.up, d.fov_deg * kPi / 180.0, w.full_width, w.full_height, d.f_stop,
+         d.focus_m > 0 ? d.focus_m : dist);
+    window_ = w;
+    win_x0_ = static_cast<float>(w.x0);
+    win_y0_ = static_cast<float>(w.y0);
+    win_sx_ = static_cast<float>(w.size / width);
+    win_sy_ = static_cast<float>(w.size / height);
+    film_width_ = width;
+    film_height_ = height;
+    return;
+  }
   init(d.position, fwd / dist, d.up, d.fov_deg * kPi / 180.0, width, height, d.f_stop,
        d.focus_m > 0 ? d.focus_m : dist);
 }
@@ -73,10 +87,29 @@ Imath::M44d Camera::world_to_ndc() const {
   const double n = 0.01, f = 100.0;
   const Imath::M44d proj(1.0 / (aspect * t), 0, 0, 0, 0, 1.0 / t, 0, 0, 0, 0, -(f + n) / (f - n), -1, 0, 0,
                          -2.0 * f * n / (f - n), 0);
-  return world_to_camera_ * proj;
+  if (window_.full_width <= 0) return world_to_camera_ * proj;
+  // NDC of the crop, an affine map of the full frame's NDC (applied to clip coordinates, before the divide):
+  // u = (x + 1) W / 2, u' = (u - x0) s, x' = 2 u' / w_film - 1 (y likewise, pixel rows downward).
+  const double W = window_.full_width, H = window_.full_height;
+  const double sx = film_width_ / window_.size, sy = film_height_ / window_.size;
+  Imath::M44d crop;  // row vectors: x' = a x + b w
+  crop[0][0] = sx * W / film_width_;
+  crop[3][0] = sx * W / film_width_ - 2.0 * sx * window_.x0 / film_width_ - 1.0;
+  crop[1][1] = sy * H / film_height_;
+  crop[3][1] = 1.0 - sy * H / film_height_ + 2.0 * sy * window_.y0 / film_height_;
+  // The clip w of this projection is -z (column 3), so b multiplies column 3: move the offsets there.
+  Imath::M44d m = world_to_camera_ * proj;
+  Imath::M44d out = m;
+  for (int r = 0; r < 4; ++r) {
+    out[r][0] = crop[0][0] * m[r][0] + crop[3][0] * m[r][3];
+    out[r][1] = crop[1][1] * m[r][1] + crop[3][1] * m[r][3];
+  }
+  return out;
 }
 
 void Camera::generate_ray(float px, float py, const Imath::V2f& lens, Imath::V3f& origin, Imath::V3f& dir) const {
+  px = win_x0_ + px * win_sx_;
+  py = win_y0_ + py * win_sy_;
   const float sx = (2.0f * px * inv_width_ - 1.0f) * tan_half_y_ * aspect_;
   const float sy = (1.0f - 2.0f * py * inv_height_) * tan_half_y_;
   Imath::V3f d = forward_ + right_ * sx + up_ * sy;  // reaches the plane at distance 1 along forward

@@ -14,6 +14,15 @@ namespace gt::render {
 
 inline constexpr double kFilmBackHeightM = 0.024;  // 36 x 24 mm film back
 
+// A crop of a larger film (training crops around the hand, pipeline/render_job): the field of view and
+// principal point are those of a full_width x full_height frame, and the film rendered is its square window
+// [x0, x0 + size) x [y0, y0 + size) (pixels, may reach outside the frame) resampled to the render
+// resolution. full_width 0: no window (the film is the whole frame).
+struct FilmWindow {
+  int full_width = 0, full_height = 0;
+  double x0 = 0, y0 = 0, size = 0;
+};
+
 struct CameraDesc {
   Imath::V3d position{0, 0.12, 0.45};
   Imath::V3d look_at{0, 0.09, 0};
@@ -22,6 +31,7 @@ struct CameraDesc {
   double f_stop = 0.0;      // 0 = pinhole
   double focus_m = 0.0;     // focus distance; 0 = distance from position to look_at
   std::string gltf_camera;  // non-empty: use the glTF camera of that name (position/look_at/up/fov ignored)
+  FilmWindow window;        // a crop of a larger frame (scene camera only)
 };
 
 class Camera {
@@ -48,7 +58,10 @@ class Camera {
   // world to camera space (looking down -Z, +Y up), and world to NDC [-1, 1]^2 by an OpenGL-style
   // perspective with near 0.01 m, far 100 m. The same basis generate_ray uses, in double precision.
   const Imath::M44d& world_to_camera() const { return world_to_camera_; }
+  // (With a film window: NDC of the rendered crop.)
   Imath::M44d world_to_ndc() const;
+  // The crop window of CameraDesc::window (full_width 0: none) and the film's own size in pixels.
+  const FilmWindow& window() const { return window_; }
 
  private:
   void init(const Imath::V3d& pos, const Imath::V3d& fwd, const Imath::V3d& up, double fov_rad, int width, int height,
@@ -59,6 +72,9 @@ class Camera {
   float focal_length_ = 0.05f, aperture_radius_ = 0.0f, focus_distance_ = 1.0f;
   Imath::M44d world_to_camera_;
   double tan_half_fov_ = 0.3, aspect_ratio_ = 1.0;  // double-precision copies for world_to_ndc()
+  FilmWindow window_;
+  int film_width_ = 1, film_height_ = 1;
+  float win_x0_ = 0, win_y0_ = 0, win_sx_ = 1, win_sy_ = 1;  // full-frame pixel = win_x0_ + px * win_sx_
 };
 
 }  // namespace gt::render

@@ -3,12 +3,28 @@
 
 namespace gt::render {
 
-Intrinsics intrinsics(const Camera& camera, int width, int height) {
+namespace {
+Intrinsics intrinsics_of_frame(const Camera& camera, int width, int height) {
   Intrinsics k;
   k.fx = k.fy = 0.5 * height / camera.tan_half_fov();
   k.cx = 0.5 * width;
   k.cy = 0.5 * height;
   return k;
+}
+}  // namespace
+
+Intrinsics intrinsics(const Camera& camera, int width, int height) {
+  const FilmWindow& w = camera.window();
+  if (w.full_width > 0) {  // a crop: K of the full frame, moved and scaled to the window
+    Crop c;
+    c.x0 = w.x0;
+    c.y0 = w.y0;
+    c.size = w.size;
+    c.out_size = width;
+    (void)height;  // square window, square film
+    return cropped(intrinsics_of_frame(camera, w.full_width, w.full_height), c);
+  }
+  return intrinsics_of_frame(camera, width, height);
 }
 
 Imath::M44d world_to_cv_camera(const Camera& camera) {

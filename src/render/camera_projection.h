@@ -16,7 +16,8 @@ struct Intrinsics {
   double fx = 1, fy = 1, cx = 0, cy = 0;  // pixels
 };
 
-// Square pixels: fx = fy = height / (2 tan(fov_y / 2)); principal point at the image centre.
+// Square pixels: fx = fy = height / (2 tan(fov_y / 2)); principal point at the image centre. With a film
+// window (a crop, CameraDesc::window) K of the full frame is cropped() to it (width = the crop's out size).
 Intrinsics intrinsics(const Camera& camera, int width, int height);
 
 // World to computer-vision camera space as a row-vector Imath matrix (p_cam = p_world * M): the camera's

@@ -10,6 +10,7 @@
 #include "formats/annotation_sidecar.h"
 #include "pipeline/frame_pose.h"
 #include "pipeline/scene_file.h"
+#include "pipeline/scene_frames.h"
 #include "render/renderer.h"
 #include "support/temp_dir.h"
 
@@ -260,6 +261,54 @@ TEST(Annotations, CropMovesKWithThePixels) {
   const double u = k.fx * x.x / x.z + k.cx, v = k.fy * x.y / x.z + k.cy;
   EXPECT_NEAR(c.fx * x.x / x.z + c.cx, (u - 100) * 2, 1e-9);
   EXPECT_NEAR(c.fy * x.y / x.z + c.cy, (v - 50) * 2, 1e-9);
+}
+
+// output.crop as the render job does it: a 40 x 40 film showing the square window around the hand of a
+// 160 x 120 frame. The renderer's rays through the crop's 2-D keypoints reach the joints' bones, K and
+// [R | t] reproject within 0.01 px, every joint lies inside the crop (the margin), and K is the full
+// frame's K cropped.
+TEST(Annotations, CropWindowProjectsOntoTheJointsBones) {
+  const TempDir dir("annotations-test");
+  const std::string path = write_scene(dir, R"({"position": [0.12, 0.2, 0.35], "look_at": [0, 0.09, 0], "fov_deg": 50})",
+                                       "[160, 120]");
+  Posed posed(path);
+  Scene& scene = *posed.scene;
+  scene.output.crop.size = 40;
+  scene.output.crop.margin = 0.15;
+  render::RenderParts parts = scene.render;
+  parts.settings.width = parts.settings.height = 40;
+  posed.renderer = std::make_unique<render::Renderer>(posed.geometry, parts);
+  int visible = 0;
+  g_on_bone = 0;
+  for (int f : {1, 5, 9, 14}) {
+    render::CameraDesc desc = scene.render.camera;
+    desc.window = crop_window(scene, f, desc, 160, 120);
+    ASSERT_GT(desc.window.size, 10);
+    ASSERT_LT(desc.window.size, 120);  // a real crop, smaller than the frame
+    posed.renderer->set_camera(desc);
+    visible += check_projection(posed, f);
+    const formats::AnnotationRow row = posed.annotate(f);
+    EXPECT_EQ(row.width, 40);
+    for (int j = 0; j < kJointCount; ++j) {
+      EXPECT_NE(row.joints[j].visibility, KeypointVisibility::kOutside) << "frame " << f << " joint " << j;
+      EXPECT_GE(row.joints[j].u, 40 * 0.15 / 1.3 - 1e-6);  // the margin on each side of the joints' box
+      EXPECT_LE(row.joints[j].u, 40 - 40 * 0.15 / 1.3 + 1e-6);
+    }
+    const render::Camera full(scene.render.camera, 160, 120);
+    const render::Intrinsics k =
+        render::cropped(render::intrinsics(full, 160, 120), {desc.window.x0, desc.window.y0, desc.window.size, 40});
+    EXPECT_NEAR(row.fx, k.fx, 1e-9);
+    EXPECT_NEAR(row.cx, k.cx, 1e-9);
+    EXPECT_NEAR(row.cy, k.cy, 1e-9);
+    // The EXR's world-to-NDC of the crop agrees with K: NDC x = 2 u / width - 1, y = 1 - 2 v / height.
+    const Imath::M44d ndc = posed.renderer->camera().world_to_ndc();
+    const Imath::V3d& w = row.joints[9].world;
+    const Imath::V4d c = Imath::V4d(w.x, w.y, w.z, 1) * ndc;
+    EXPECT_NEAR((c.x / c.w + 1) * 20, row.joints[9].u, 1e-6);
+    EXPECT_NEAR((1 - c.y / c.w) * 20, row.joints[9].v, 1e-6);
+  }
+  EXPECT_GT(visible, 40);
+  EXPECT_GT(g_on_bone, visible / 2) << visible;
 }
 
 }  // namespace

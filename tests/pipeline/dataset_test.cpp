@@ -7,12 +7,14 @@
 
 #include "common/input_error.h"
 #include "common/math.h"
+#include "pipeline/frame_pose.h"
 #include "pipeline/scene_frames.h"
 #include "support/temp_dir.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <fstream>
 #include <set>
 
@@ -169,6 +171,184 @@ TEST(Dataset, SceneFramesAreTheDrawnGestures) {
                                        << R"(gestures.json", "sequence": {"gestures": ["one"]},
     "dataset": {"frames": 4}})";
   EXPECT_NE(error_of([&] { load_scene(dir.file("both.json")); }).find("/sequence"), std::string::npos);
+}
+
+// A data-set scene of the bone hand with `randomize` (and optional extra top-level keys), written to dir.
+std::string write_dataset_scene(const testing::TempDir& dir, const std::string& randomize_section,
+                                const std::string& extra = "") {
+  std::ofstream(dir.file("scene.json")) << R"({"hand": ")" << kModels << R"(hand-bones.glb", "gestures": ")" << kModels
+                                        << R"(gestures.json", "decoding": ")" << kModels << R"(decoding.json",
+    "dataset": {"frames": 30, "seed": 3, "moving_fraction": 0.3}, )"
+                                        << extra << R"("randomize": )" << randomize_section << R"(,
+    "render": {"resolution": [16, 16], "spp": 1}})";
+  return dir.file("scene.json");
+}
+
+TEST(Dataset, ProportionsScaleSegmentsAndTheBonesThatSpanThem) {
+  const testing::TempDir dir("dataset-test");
+  const auto scene = load_scene(write_dataset_scene(
+      dir, R"({"seed": 9, "proportions": {"palm": [0.9, 1.1], "fingers": [0.85, 1.15], "segments": [0.95, 1.05]},
+               "hand_scale": [0.9, 1.1], "wrist_deg": [-20, 20]})"));
+  const auto& rest = scene->hand.skeleton.rest();
+  double lo = 10, hi = 0;
+  for (int f = 1; f <= 30; ++f) {
+    const auto factors = segment_factors(*scene->randomize, f);
+    const BonePose b = scene_bones(*scene, f);
+    // The drawn hand scale: the wrist -> middle metacarpal base offset is never proportioned.
+    const int mid = finger_first_joint(2);
+    const double k = (b.position[mid] - b.position[kWrist]).length() / rest[mid].translation.length();
+    for (int j = 1; j < kJointCount; ++j) {
+      const int p = joint_parent(j);
+      const double want = rest[j].translation.length() * factors[j] * k;
+      EXPECT_NEAR((b.position[j] - b.position[p]).length(), want, 1e-12) << "frame " << f << " joint " << j;
+      // The parent's bone mesh, posed by its (scaled) joint frame, reaches exactly the moved child joint:
+      // the child's rest offset in the parent frame lands on the child's posed position.
+      if (p != kWrist) {
+        const Imath::V3d tip = rest[j].translation * b.world[p];
+        EXPECT_NEAR((tip - b.position[j]).length(), 0, 1e-12) << "frame " << f << " joint " << j;
+      }
+      if (j == finger_first_joint(j < 5 ? 0 : (j - 5) / 5 + 1)) {
+        EXPECT_EQ(factors[j], 1.0);  // a ray's base on the palm does not move
+      } else {
+        lo = std::min(lo, factors[j]);
+        hi = std::max(hi, factors[j]);
+        EXPECT_GE(factors[j], 0.85 * 0.95 - 1e-12);
+        EXPECT_LE(factors[j], 1.15 * 1.05 + 1e-12);
+      }
+    }
+  }
+  EXPECT_LT(lo, 0.9);  // the draws cover their ranges
+  EXPECT_GT(hi, 1.1);
+  EXPECT_NE(segment_factors(*scene->randomize, 4), segment_factors(*scene->randomize, 5));
+  EXPECT_EQ(segment_factors(*scene->randomize, 4), segment_factors(*scene->randomize, 4));
+}
+
+TEST(Dataset, BlackBodyColours) {
+  const Imath::V3f d65 = blackbody_rgb(6504);  // near the sRGB white point
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(d65[c], 1.0, 0.06) << c;
+  const Imath::V3f warm = blackbody_rgb(2700), cool = blackbody_rgb(12000);
+  EXPECT_GT(warm.x, 1.5f * warm.z);
+  EXPECT_GT(cool.z, 1.2f * cool.x);
+  for (const Imath::V3f& c : {warm, cool, d65, blackbody_rgb(1667), blackbody_rgb(25000)})
+    EXPECT_NEAR(0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z, 1.0, 1e-5);
+}
+
+TEST(Dataset, LookDrawsStayInTheirRangesAndAreReproducible) {
+  const testing::TempDir dir("dataset-test");
+  std::filesystem::create_directories(dir.file("env"));
+  std::filesystem::copy_file(kModels + "sky-sun.exr", dir.file("env/b.exr"));
+  std::filesystem::copy_file(kModels + "sky-sun.exr", dir.file("env/a.exr"));
+  std::ofstream(dir.file("env/notes.txt")) << "not a map";
+  const auto scene = load_scene(write_dataset_scene(
+      dir, R"({"seed": 4, "materials": {"albedo": [[0.9, 0.7, 0.6], [0.3, 0.2, 0.1]], "roughness": [0.3, 0.6]},
+               "backdrop": {"albedo": [[0.1, 0.2, 0.3], [0.5, 0.6, 0.9]]},
+               "lights": {"key_azimuth_deg": [-60, -20], "key_elevation_deg": [10, 50], "temperature_k": [2500, 7500],
+                          "intensity": [0.5, 1.5]},
+               "environment": {"folder": "env", "rotation_deg": [0, 360], "strength": [0.2, 0.4]}})",
+      R"("props": [{"gltf": ")" + kModels + R"(backdrop.glb"}], )"));
+  ASSERT_TRUE(look_varies(*scene->randomize));
+  ASSERT_EQ(scene->randomize->environment->maps.size(), 2u);  // .exr only, sorted
+  EXPECT_EQ(std::filesystem::path(scene->randomize->environment->maps[0]).filename(), "a.exr");
+  render::SceneGeometry base = scene_geometry(*scene);
+  render::RenderParts base_parts = scene->render;
+  make_studio_rig_explicit(base, base_parts);
+  ASSERT_FALSE(base_parts.lights.use_studio_rig);
+  ASSERT_EQ(base_parts.lights.areas.size(), 3u);
+  std::set<std::string> maps;
+  double az_lo = 1e9, az_hi = -1e9;
+  for (int f = 1; f <= 40; ++f) {
+    render::SceneGeometry g = base;
+    render::RenderParts p = base_parts;
+    randomized_look(*scene->randomize, f, g, p);
+    int hand = 0, backdrop = 0;
+    for (const render::MeshInstance& inst : g.instances) {
+      const render::Material& m = g.materials[g.meshes[inst.mesh].material];
+      const Imath::V3f c(m.base_color_factor.x, m.base_color_factor.y, m.base_color_factor.z);
+      if (inst.joint >= 0) {
+        ++hand;
+        // On the tone line from the first colour to the second.
+        const float t = (c.x - 0.9f) / (0.3f - 0.9f);
+        EXPECT_GE(t, -1e-6f);
+        EXPECT_LE(t, 1 + 1e-6f);
+        EXPECT_NEAR(c.y, 0.7f + t * (0.2f - 0.7f), 1e-5);
+        EXPECT_NEAR(c.z, 0.6f + t * (0.1f - 0.6f), 1e-5);
+        EXPECT_GE(m.roughness_factor, 0.3f);
+        EXPECT_LE(m.roughness_factor, 0.6f);
+      } else if (!m.is_emissive()) {
+        ++backdrop;
+        EXPECT_GE(c.x, 0.1f - 1e-6f);
+        EXPECT_LE(c.x, 0.5f + 1e-6f);
+        EXPECT_GE(c.z, 0.3f - 1e-6f);
+        EXPECT_LE(c.z, 0.9f + 1e-6f);
+      }
+    }
+    EXPECT_GT(hand, 10);
+    EXPECT_GT(backdrop, 0);
+    const render::AreaLightDesc& key = p.lights.areas[0];
+    ASSERT_EQ(key.name, "studio-key");
+    const Imath::V3f rel = key.position - key.look_at;
+    const Imath::V3f rel0 = base_parts.lights.areas[0].position - key.look_at;
+    EXPECT_NEAR(rel.length(), rel0.length(), 1e-5);  // the key keeps its distance
+    const double az = std::atan2(rel.x, rel.z) / kDegToRad, el = std::asin(rel.y / rel.length()) / kDegToRad;
+    EXPECT_GE(az, -60 - 1e-3);
+    EXPECT_LE(az, -20 + 1e-3);
+    EXPECT_GE(el, 10 - 1e-3);
+    EXPECT_LE(el, 50 + 1e-3);
+    az_lo = std::min(az_lo, az);
+    az_hi = std::max(az_hi, az);
+    EXPECT_NEAR(0.2126 * key.color.x + 0.7152 * key.color.y + 0.0722 * key.color.z, 1.0, 1e-5);
+    const float k = key.intensity / base_parts.lights.areas[0].intensity;
+    EXPECT_GE(k, 0.5f - 1e-6f);
+    EXPECT_LE(k, 1.5f + 1e-6f);
+    EXPECT_NEAR(p.lights.areas[1].intensity / base_parts.lights.areas[1].intensity, k, 1e-5);  // the whole rig
+    EXPECT_EQ(p.environment.type, render::EnvironmentDesc::Type::Map);
+    maps.insert(p.environment.map_path);
+    EXPECT_GE(p.environment.strength, 0.2f);
+    EXPECT_LE(p.environment.strength, 0.4f);
+    // The same frame draws the same look.
+    render::SceneGeometry g2 = base;
+    render::RenderParts p2 = base_parts;
+    randomized_look(*scene->randomize, f, g2, p2);
+    EXPECT_EQ(p2.lights.areas[0].position, key.position);
+    EXPECT_EQ(p2.environment.rotation_deg, p.environment.rotation_deg);
+    EXPECT_EQ(g2.materials[g2.meshes[g2.instances[0].mesh].material].base_color_factor,
+              g.materials[g.meshes[g.instances[0].mesh].material].base_color_factor);
+  }
+  EXPECT_EQ(maps.size(), 2u);  // both maps are drawn
+  EXPECT_LT(az_lo, -50);
+  EXPECT_GT(az_hi, -30);
+}
+
+TEST(Dataset, BadLookAndProportionSections) {
+  const auto err = [](const std::string& text) { return error_of([&] { randomize(text); }); };
+  EXPECT_NE(err(R"({"proportions": {"palm": [1.3, 1.4]}})").find("/proportions/palm/0"), std::string::npos);
+  EXPECT_NE(err(R"({"proportions": {"fingers": [1.1, 0.9]}})").find("reversed"), std::string::npos);
+  EXPECT_NE(err(R"({"proportions": {"thumb": [0.9, 1.1]}})").find("thumb"), std::string::npos);
+  EXPECT_NE(err(R"({"materials": {"albedo": [[0.9, 0.7, 1.6], [0.3, 0.2, 0.1]]}})").find("/materials/albedo/0"),
+            std::string::npos);
+  EXPECT_NE(err(R"({"materials": {"albedo": [[0.9, 0.7, 0.6]]}})").find("/materials/albedo"), std::string::npos);
+  EXPECT_NE(err(R"({"materials": {"roughness": [0.8, 0.2]}})").find("reversed"), std::string::npos);
+  EXPECT_NE(err(R"({"backdrop": {"colour": [[0, 0, 0], [1, 1, 1]]}})").find("colour"), std::string::npos);
+  EXPECT_NE(err(R"({"lights": {"temperature_k": [9000, 3000]}})").find("/lights/temperature_k"), std::string::npos);
+  EXPECT_NE(err(R"({"lights": {"intensity": [-1, 2]}})").find("/lights/intensity/0"), std::string::npos);
+  EXPECT_NE(err(R"({"lights": {"key_size": [1, 2]}})").find("key_size"), std::string::npos);
+  EXPECT_NE(err(R"({"environment": {"rotation_deg": [0, 90]}})").find("folder"), std::string::npos);
+
+  const testing::TempDir dir("dataset-test");
+  std::filesystem::create_directories(dir.file("empty"));
+  std::ofstream(dir.file("empty/readme.txt")) << "no maps here";
+  const std::string empty =
+      error_of([&] { load_scene(write_dataset_scene(dir, R"({"environment": {"folder": "empty"}})")); });
+  EXPECT_NE(empty.find("/randomize/environment/folder"), std::string::npos) << empty;
+  EXPECT_NE(empty.find("no .exr or .hdr"), std::string::npos) << empty;
+  EXPECT_NE(error_of([&] { load_scene(write_dataset_scene(dir, R"({"environment": {"folder": "missing"}})")); })
+                .find("/randomize/environment/folder"),
+            std::string::npos);
+  const std::string lights = error_of([&] {
+    load_scene(write_dataset_scene(dir, R"({"lights": {"intensity": [0.5, 1]}})",
+                                   R"("lights": [{"type": "point", "position": [0, 1, 1], "intensity": 2}], )"));
+  });
+  EXPECT_NE(lights.find("/randomize/lights"), std::string::npos) << lights;
 }
 
 }  // namespace
