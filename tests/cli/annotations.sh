@@ -5,7 +5,8 @@
 # - the COCO JSON passes a schema check of every field (Debian has no python3-pycocotools: apt-cache
 #   search finds none) and each bbox contains its visible keypoints;
 # - round trip: `gesturetrace decode --static` of keypoints.csv reads the rendered gesture on held frames
-#   of every render-library gesture from three cameras (rate printed; at least 80 % required);
+#   of every render-library gesture from three cameras, and from 130 random cameras with random hand scale,
+#   wrist and proportions (rates printed; at least 80 % required);
 # - bad input (output.annotations not a boolean): exit 2, one line naming the scene and field, nothing written.
 #   tests/cli/annotations.sh GESTURETRACE SOURCE_DIR BUILD_DIR
 set -uo pipefail
@@ -114,6 +115,37 @@ done
 [ "$total" -gt 0 ] || fail "no held frames"
 echo "round trip: $right of $total held frames ($((100 * right / total)) %)"
 [ $((100 * right)) -ge $((80 * total)) ] || fail "round trip rate below 80 %"
+
+# Round trip under random cameras (the dataset preset's camera, hand scale, wrist and proportion ranges):
+# held frames of every library gesture. A 2-D decoding measure: the rate is printed, 80 % required (the
+# decoding library has no one-relaxed / one-pointing, which decode as "one", about 13 % of the frames).
+cat >"$work/random.json" <<EOT
+{"hand": "$M/hand-bones.glb", "gestures": "$M/gestures.json", "decoding": "$M/decoding.json",
+ "dataset": {"frames": 130, "seed": 21, "gestures": [$gestures], "moving_fraction": 0},
+ "randomize": {"seed": 21, "camera": {"target": [0, 0.09, 0], "distance_m": [0.32, 0.55], "azimuth_deg": [-75, 75],
+                                      "elevation_deg": [0, 60], "roll_deg": [-30, 30], "fov_deg": [30, 40]},
+               "hand_scale": [0.9, 1.1], "wrist_deg": [-15, 15],
+               "proportions": {"palm": [0.94, 1.06], "fingers": [0.92, 1.08], "segments": [0.96, 1.04]}},
+ "render": {"resolution": [48, 48], "spp": 1, "max_depth": 1, "seed": 3, "shutter": 0},
+ "output": {"name": "hand.####", "format": "png", "annotations": true, "labels": false}}
+EOT
+"$bin" render "$work/random.json" -o "$work/random" --threads 2 --reproducible 2>/dev/null || fail "render random cameras"
+"$bin" decode "$work/random/keypoints.csv" --static --aspect 1/1 -o "$work/random.decoded.csv" 2>"$work/decode.log" ||
+  fail "decode random: $(tail -1 "$work/decode.log")"
+python3 - "$work/random.decoded.csv" "$M/gestures.json" <<'EOP' || fail "random-camera round trip"
+import csv, json, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if r["held"] == "yes"]
+names = [g["name"] for g in json.load(open(sys.argv[2]))["gestures"]]
+per = {n: [0, 0] for n in names}
+for r in rows:
+    per[r["gesture"]][0] += 1
+    per[r["gesture"]][1] += r["label"] == r["gesture"]
+right = sum(v[1] for v in per.values())
+print("round trip, random cameras: %d of %d held frames (%.1f %%); %s" % (right, len(rows), 100.0 * right / len(rows),
+      ", ".join("%s %d/%d" % (n, v[1], v[0]) for n, v in per.items())))
+assert all(v[0] > 0 for v in per.values()), "a gesture was never drawn"
+assert 100 * right >= 80 * len(rows)
+EOP
 
 # Bad input: one line, exit 2, nothing written.
 sed 's/"annotations": true/"annotations": "yes"/' "$work/front.json" >"$work/bad.json"

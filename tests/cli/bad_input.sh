@@ -224,6 +224,30 @@ dn_render 2 "$W/dn_sizes" --denoise-features --resolution 10x6
 # A regular file where the output folder's parent should be.
 : >"$W/plainfile"
 
+# Data-set randomisation (issue 15): reversed ranges, values outside their domain, negative counts, an
+# empty environment folder, unknown keys, randomised lights with the scene's own lights, a bad crop.
+ds_base="$ok_hand, \"dataset\": {\"frames\": 3}"
+ds() { scene "$1" "{$ds_base, \"randomize\": $2}"; }
+ds ds_reversed_palm '{"proportions": {"palm": [1.05, 0.95]}}'
+ds ds_proportion_domain '{"proportions": {"segments": [0.5, 1.0]}}'
+ds ds_unknown_proportion '{"proportions": {"thumb": [0.9, 1.1]}}'
+ds ds_albedo_domain '{"materials": {"albedo": [[0.9, 0.8, 1.7], [0.3, 0.2, 0.1]]}}'
+ds ds_reversed_roughness '{"materials": {"roughness": [0.9, 0.1]}}'
+ds ds_unknown_material '{"materials": {"metallic": [0, 1]}}'
+ds ds_backdrop_shape '{"backdrop": {"albedo": [0.2, 0.8]}}'
+ds ds_reversed_temperature '{"lights": {"temperature_k": [8000, 3000]}}'
+ds ds_negative_intensity '{"lights": {"intensity": [-2, 1]}}'
+ds ds_unknown_light '{"lights": {"fill_ratio": [1, 2]}}'
+mkdir -p "$W/no-maps" && echo "not a map" >"$W/no-maps/readme.txt"
+ds ds_empty_env "{\"environment\": {\"folder\": \"$W/no-maps\"}}"
+ds ds_env_no_folder '{"environment": {"rotation_deg": [0, 90]}}'
+ds ds_reversed_env_rotation "{\"environment\": {\"folder\": \"$M\", \"rotation_deg\": [90, 0]}}"
+scene ds_lights_with_scene_lights "{$ds_base, \"randomize\": {\"lights\": {\"intensity\": [0.5, 1]}}, \"lights\": [{\"type\": \"point\", \"position\": [0, 1, 1], \"intensity\": 2}]}"
+scene ds_negative_frames "{$ok_hand, \"dataset\": {\"frames\": -4}}"
+scene crop_negative "{$ok_hand, $base_seq, \"output\": {\"crop\": {\"size\": -256}}}"
+scene crop_unknown "{$ok_hand, $base_seq, \"output\": {\"crop\": {\"size\": 256, \"pad\": 0.2}}}"
+scene crop_margin "{$ok_hand, $base_seq, \"output\": {\"crop\": {\"size\": 256, \"margin\": -0.1}}}"
+
 # --- the table --------------------------------------------------------------------------------
 # name | fragment the single stderr line must contain | command
 cases_table=$(cat <<EOT
@@ -352,6 +376,24 @@ text invalid UTF-8 in scene  | hostile_utf8.json: line 1                     | r
 text hostile path            | hand-one-triangle.gltf\x1b]0;pwned\x07       | render $W/hostile_path.json -o $W/out
 text long hostile gesture    | /sequence/gestures/1                          | render $W/hostile_long.json -o $W/out
 text hostile csv field       | hostile.csv: line 2: column x0: expected a number, got "\x1b[2J\xff" | decode $W/hostile.csv -o $W/out.csv
+dataset reversed palm        | ds_reversed_palm.json: /randomize/proportions/palm: reversed range | render $W/ds_reversed_palm.json -o $W/out
+dataset proportion domain    | ds_proportion_domain.json: /randomize/proportions/segments/0 | render $W/ds_proportion_domain.json -o $W/out
+dataset unknown proportion   | ds_unknown_proportion.json: /randomize/proportions/thumb | render $W/ds_unknown_proportion.json -o $W/out
+dataset albedo above 1       | ds_albedo_domain.json: /randomize/materials/albedo/0/2 | render $W/ds_albedo_domain.json -o $W/out
+dataset reversed roughness   | ds_reversed_roughness.json: /randomize/materials/roughness: reversed range | render $W/ds_reversed_roughness.json -o $W/out
+dataset unknown material key | ds_unknown_material.json: /randomize/materials/metallic | render $W/ds_unknown_material.json -o $W/out
+dataset backdrop not colours | ds_backdrop_shape.json: /randomize/backdrop/albedo | render $W/ds_backdrop_shape.json -o $W/out
+dataset reversed temperature | ds_reversed_temperature.json: /randomize/lights/temperature_k: reversed range | render $W/ds_reversed_temperature.json -o $W/out
+dataset negative intensity   | ds_negative_intensity.json: /randomize/lights/intensity/0 | render $W/ds_negative_intensity.json -o $W/out
+dataset unknown light key    | ds_unknown_light.json: /randomize/lights/fill_ratio | render $W/ds_unknown_light.json -o $W/out
+dataset empty env folder     | ds_empty_env.json: /randomize/environment/folder: no .exr or .hdr map | render $W/ds_empty_env.json -o $W/out
+dataset env without folder   | ds_env_no_folder.json: /randomize/environment | render $W/ds_env_no_folder.json -o $W/out
+dataset reversed env rotation | ds_reversed_env_rotation.json: /randomize/environment/rotation_deg: reversed range | render $W/ds_reversed_env_rotation.json -o $W/out
+dataset lights and own lights | ds_lights_with_scene_lights.json: /randomize/lights | render $W/ds_lights_with_scene_lights.json -o $W/out
+dataset negative frames      | ds_negative_frames.json: /dataset/frames      | render $W/ds_negative_frames.json -o $W/out
+crop negative size           | crop_negative.json: /output/crop/size         | render $W/crop_negative.json -o $W/out
+crop unknown key             | crop_unknown.json: /output/crop/pad           | render $W/crop_unknown.json -o $W/out
+crop negative margin         | crop_margin.json: /output/crop/margin         | render $W/crop_margin.json -o $W/out
 EOT
 )
 

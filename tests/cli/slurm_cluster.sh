@@ -2,7 +2,7 @@
 # cli.slurm_cluster: starts a private one-node Slurm cluster (munged, slurmctld, slurmd) inside its own
 # network/mount/pid namespace and checks tools/slurm-render.sh (issue 7): chunked array renders are
 # bit-identical to a single-machine render, a failing chunk makes --wait exit non-zero, and resubmitting
-# renders only the missing frames. Args: $1 gesturetrace binary, $2 source dir, $3 build dir.
+# renders only the missing frames; the dataset preset's annotations merge to the same bytes (issue 15). Args: $1 gesturetrace binary, $2 source dir, $3 build dir.
 # Exit 77 (skip) if it cannot run here: not root, no namespaces, Slurm/munge not installable.
 # GT_FARM_SCENE overrides the scene (default: scenes/benchmark.json, else the first scenes/*.json with
 # at least 20 frames); frames 1-24 at most.
@@ -150,5 +150,18 @@ after=$(cd "$T/out2" && while read -r f _; do stat -c '%n %i %Y' "$f"; done <<< 
 [ "$before" = "$after" ] || fail "resubmit rewrote frames that already existed"
 log "resubmit rendered only the missing frames; all $n identical to the reference"
 "$script" "$scene" -o "$T/out2" --frames "1-$n" --gesturetrace "$bin" --check >/dev/null || fail "--check reports missing frames"
+
+# ---- 4: the dataset preset with annotations (issue 15) as one job array: frames, labels and the merged
+# annotation files (each task merges its rows at its end, under the folder lock) equal one machine's ----
+ds=$src/scenes/dataset.json ds_args=(--resolution 32x32 --spp 1 --reproducible)
+"$bin" render "$ds" -o "$T/ds-ref" --frames 1-12 --threads 2 "${ds_args[@]}" > "$T/log/ds-ref.out" 2>&1 \
+  || fail "dataset reference render failed: $(tail -n 3 "$T/log/ds-ref.out")"
+"$script" "$ds" -o "$T/ds" --frames 1-12 --chunk 4 --cpus-per-task 1 --wait --gesturetrace "$bin" "${ds_args[@]}" \
+  > "$T/log/ds.out" 2>&1 || fail "dataset farm render failed: $(cat "$T/log/ds.out")"
+for f in annotations.coco.json keypoints.csv parts.json labels.csv $(cd "$T/ds-ref" && ls hand.*.png); do
+  cmp -s "$T/ds-ref/$f" "$T/ds/$f" || fail "dataset farm render: $f differs from the single-machine render"
+done
+[ "$(ls "$T/ds/.annotations" | grep -c '\.json$')" = 12 ] || fail "dataset farm render: not 12 annotation rows"
+log "dataset preset: 12 frames in 3 array tasks, frames and merged annotations byte-identical"
 log "PASS"
 exit 0
