@@ -175,9 +175,9 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
     if (cancelled()) break;
     const auto t0 = Clock::now();
     try {
+      build_renderer(f);  // first: the frame's skin vertices, camera and transforms go to this renderer
       for (const SkinnedHand::Deformed& d : skinned.pose(scene, settings, f))
         renderer.set_deformed_vertices(d.instance, d.positions, d.normals);
-      build_renderer(f);
       if (crop > 0) {
         render::CameraDesc desc = scene_camera(scene, f);
         desc.window = crop_window(scene, f, desc, full_width, full_height);

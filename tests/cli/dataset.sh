@@ -34,6 +34,25 @@ states = {a["gesture"]["state"] for a in d["annotations"]}
 assert states == {"held", "moving"}, states
 EOP
 
+# Keypoints sit on the rendered skin: every visible keypoint of the skin preset within 1.5 px of the
+# bone-id mask's box (its skin posed on each frame's own renderer; the thin bones of the bone preset are
+# missed by pixel centres at these sizes, so it is not checked here).
+sed -e "s#\.\./models/#$src/models/#g" "$src/scenes/dataset-skin.json" >"$work/skin.json"
+"$bin" render "$work/skin.json" -o "$work/skin" --resolution 48x48 --spp 1 --reproducible --frames 1-6 --threads 2 \
+  2>"$work/skin.log" || fail "skin render: $(tail -1 "$work/skin.log")"
+for d in skin; do
+  python3 - "$work/$d/annotations.coco.json" <<'EOP' || fail "$d: a visible keypoint off the hand's mask"
+import json, sys
+for a in json.load(open(sys.argv[1]))["annotations"]:
+    x, y, w, h = a["bbox_mask"]
+    kp = a["keypoints"]
+    for i in range(21):
+        if kp[3 * i + 2] == 2:
+            u, v = kp[3 * i], kp[3 * i + 1]
+            assert x - 1.5 <= u <= x + w + 1.5 and y - 1.5 <= v <= y + h + 1.5, (a["image_id"], i, u, v, a["bbox_mask"])
+EOP
+done
+
 # Training crops (output.crop): 48 x 48 windows around the hand of the 256 x 256 frame, the same bytes in
 # one run and in two chunks; every joint inside its crop (the margin), K moved with the window.
 sed -e 's/"annotations": true/"annotations": true, "crop": {"size": 48, "margin": 0.25}/' \

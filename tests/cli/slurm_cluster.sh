@@ -156,12 +156,18 @@ log "resubmit rendered only the missing frames; all $n identical to the referenc
 ds=$src/scenes/dataset.json ds_args=(--resolution 32x32 --spp 1 --reproducible)
 "$bin" render "$ds" -o "$T/ds-ref" --frames 1-12 --threads 2 "${ds_args[@]}" > "$T/log/ds-ref.out" 2>&1 \
   || fail "dataset reference render failed: $(tail -n 3 "$T/log/ds-ref.out")"
-"$script" "$ds" -o "$T/ds" --frames 1-12 --chunk 4 --cpus-per-task 1 --wait --gesturetrace "$bin" "${ds_args[@]}" \
+# 10,000 frames in chunks of 10 are one array of chunk indices 0-999 (frame numbers pass MaxArraySize).
+dry=$("$script" "$ds" -o "$T/ds-dry" --chunk 10 --gesturetrace "$bin" --dry-run) || fail "dataset --dry-run failed"
+grep -q -- "--array=0-999 " <<< "$dry" || fail "10,000 frames are not one array 0-999: $(head -1 <<< "$dry")"
+grep -q 'first=$(( 1 + SLURM_ARRAY_TASK_ID \* 10 ))' <<< "$dry" || fail "chunk-index task script: $dry"
+# The same chunk-index ids at small size, on the cluster (3 tasks of 4 frames).
+"$script" "$ds" -o "$T/ds" --frames 1-12 --chunk 4 --array-ids chunk-index --cpus-per-task 1 --wait --gesturetrace "$bin" "${ds_args[@]}" \
   > "$T/log/ds.out" 2>&1 || fail "dataset farm render failed: $(cat "$T/log/ds.out")"
 for f in annotations.coco.json keypoints.csv parts.json labels.csv $(cd "$T/ds-ref" && ls hand.*.png); do
   cmp -s "$T/ds-ref/$f" "$T/ds/$f" || fail "dataset farm render: $f differs from the single-machine render"
 done
 [ "$(ls "$T/ds/.annotations" | grep -c '\.json$')" = 12 ] || fail "dataset farm render: not 12 annotation rows"
-log "dataset preset: 12 frames in 3 array tasks, frames and merged annotations byte-identical"
+[ "$(ls "$T/ds/logs/"*_[0-2].log | wc -l)" = 3 ] || fail "dataset farm render: expected task logs _0 _1 _2: $(ls "$T/ds/logs")"
+log "dataset preset: 12 frames in 3 array tasks (ids 0-2), frames and merged annotations byte-identical"
 log "PASS"
 exit 0
