@@ -151,7 +151,8 @@ Randomize parse_randomize(const json::Value& section) {
   if (const auto l = o.find("lights")) {
     json::Object lo(*l);
     Randomize::Lights li;
-    if (const auto v = lo.find("key_azimuth_deg")) li.key_azimuth_deg = range(*v, json::Range::closed(-360, 360), "deg");
+    if (const auto v = lo.find("key_azimuth_deg"))
+      li.key_azimuth_deg = range(*v, json::Range::closed(-360, 360), "deg");
     if (const auto v = lo.find("key_elevation_deg"))
       li.key_elevation_deg = range(*v, json::Range::closed(-89, 89), "deg");
     if (const auto v = lo.find("temperature_k")) li.temperature_k = range(*v, json::Range::closed(1667, 25000), "K");

@@ -81,8 +81,8 @@ struct Randomize {
   // from the .exr/.hdr files of the folder (sorted by name; resolved against the scene file by load_scene),
   // turned about +Y.
   struct EnvironmentMaps {
-    std::string folder;               // as written in the scene
-    std::vector<std::string> maps;    // resolved paths, sorted (load_scene fills it; empty is an error)
+    std::string folder;             // as written in the scene
+    std::vector<std::string> maps;  // resolved paths, sorted (load_scene fills it; empty is an error)
     UniformRange rotation_deg{0, 0}, strength{1, 1};
   };
   std::optional<EnvironmentMaps> environment;

@@ -67,13 +67,15 @@ std::string confined_path(const json::Value& v) {
 void resolve_environment_maps(const std::string& scene_path, Randomize::EnvironmentMaps& env) {
   const char* pointer = "/randomize/environment/folder";
   const std::string dir = resolve_relative(scene_path, env.folder);
-  if (const auto why = confinement_error(dir)) throw InputError(scene_path, pointer, "path " + quote(env.folder, 120) + " " + *why);
+  if (const auto why = confinement_error(dir))
+    throw InputError(scene_path, pointer, "path " + quote(env.folder, 120) + " " + *why);
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw InputError(scene_path, pointer, "not a folder: " + quote(env.folder, 120));
   env.maps.clear();
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     std::string ext = e.path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     if ((ext == ".exr" || ext == ".hdr") && e.is_regular_file()) env.maps.push_back(e.path().string());
   }
   if (ec) throw InputError(scene_path, pointer, "cannot list " + quote(env.folder, 120) + ": " + ec.message());

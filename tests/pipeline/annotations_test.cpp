@@ -269,8 +269,8 @@ TEST(Annotations, CropMovesKWithThePixels) {
 // frame's K cropped.
 TEST(Annotations, CropWindowProjectsOntoTheJointsBones) {
   const TempDir dir("annotations-test");
-  const std::string path = write_scene(dir, R"({"position": [0.12, 0.2, 0.35], "look_at": [0, 0.09, 0], "fov_deg": 50})",
-                                       "[160, 120]");
+  const std::string path =
+      write_scene(dir, R"({"position": [0.12, 0.2, 0.35], "look_at": [0, 0.09, 0], "fov_deg": 50})", "[160, 120]");
   Posed posed(path);
   Scene& scene = *posed.scene;
   scene.output.crop.size = 40;

@@ -341,8 +341,9 @@ TEST(Dataset, BadLookAndProportionSections) {
       error_of([&] { load_scene(write_dataset_scene(dir, R"({"environment": {"folder": "empty"}})")); });
   EXPECT_NE(empty.find("/randomize/environment/folder"), std::string::npos) << empty;
   EXPECT_NE(empty.find("no .exr or .hdr"), std::string::npos) << empty;
-  EXPECT_NE(error_of([&] { load_scene(write_dataset_scene(dir, R"({"environment": {"folder": "missing"}})")); })
-                .find("/randomize/environment/folder"),
+  EXPECT_NE(error_of([&] {
+              load_scene(write_dataset_scene(dir, R"({"environment": {"folder": "missing"}})"));
+            }).find("/randomize/environment/folder"),
             std::string::npos);
   const std::string lights = error_of([&] {
     load_scene(write_dataset_scene(dir, R"({"lights": {"intensity": [0.5, 1]}})",
