@@ -14,7 +14,10 @@
 # Presets (lighting kinds, the same animation): benchmark (a point and an area light), environment (a bright
 # constant sky alone), hdri (models/sky-sun.exr alone: sky gradient and a small bright sun, from
 # tools/make_sky), studio (the shipped scenes' default studio rig) = scenes/benchmark.json or
-# scenes/bench-NAME.json.
+# scenes/bench-NAME.json; skin (models/hand-skin.glb as random-walk subsurface skin under the benchmark's lights,
+# scenes/bench-skin.json). A scene with a "skin" material makes the "Lambertian" renders keep the skin's
+# random walk (gesturetrace --material-override lambert-sss, Cycles --lambert --keep-sss): their level ratio is
+# then the subsurface scattering's agreement with Cycles'.
 set -euo pipefail
 
 here="$(cd "$(dirname "$0")/.." && pwd)"
@@ -102,18 +105,28 @@ cy_render() {  # name spp frames [extra args]
 }
 
 echo "cycles-benchmark: rendering into $out (spp $spp, reference $ref_spp, $resolution, $threads threads)" >&2
+# Lambertian versions: every surface Diffuse 0.8; a skin scene keeps its subsurface material.
+gt_lambert=(--material-override lambert)
+cy_lambert=(--lambert --albedo 0.8)
+lambert_label="Lambertian"
+if "$py" -c "import json,sys; sys.exit(0 if 'skin' in json.load(open(sys.argv[1])) else 1)" "$scene"; then
+  gt_lambert=(--material-override lambert-sss)
+  cy_lambert=(--lambert --albedo 0.8 --keep-sss)
+  lambert_label="Lambertian + SSS skin"
+fi
+echo "$lambert_label" >"$out/lambert-label.txt"
 gt_render gt-startup 1 1
 cy_render cycles-startup 1 1
 gt_render gt "$spp" "$frames"
 cy_render cycles "$spp" "$frames"
 # Untimed renders (references, Lambertian versions): one gesturetrace and one Blender job side by side.
 ( gt_render gt-ref "$ref_spp" "$ref_frames" --seed "$ref_seed"
-  gt_render gt-lambert "$spp" "$ref_frames" --material-override lambert
-  gt_render gt-lambert-ref "$ref_spp" "$ref_frames" --material-override lambert --seed "$ref_seed" ) &
+  gt_render gt-lambert "$spp" "$ref_frames" "${gt_lambert[@]}"
+  gt_render gt-lambert-ref "$ref_spp" "$ref_frames" "${gt_lambert[@]}" --seed "$ref_seed" ) &
 gt_job=$!
 cy_render cycles-ref "$ref_spp" "$ref_frames" --seed "$ref_seed"
-cy_render cycles-lambert "$spp" "$ref_frames" --lambert --albedo 0.8
-cy_render cycles-lambert-ref "$ref_spp" "$ref_frames" --lambert --albedo 0.8 --seed "$ref_seed"
+cy_render cycles-lambert "$spp" "$ref_frames" "${cy_lambert[@]}"
+cy_render cycles-lambert-ref "$ref_spp" "$ref_frames" "${cy_lambert[@]}" --seed "$ref_seed"
 wait "$gt_job"
 
 # Image agreement per key frame. gesturetrace names frames by the scene's output.name pattern.
@@ -125,7 +138,8 @@ for f in "${keys[@]}"; do
   for pair in "gt-noise gt gt-ref gt" "cycles-noise cycles cycles-ref cy" \
               "gt-lambert-noise gt-lambert gt-lambert-ref gt" "cycles-lambert-noise cycles-lambert cycles-lambert-ref cy" \
               "lambert-gt-vs-cycles gt-lambert-ref cycles-lambert-ref mix" \
-              "lambert-gt-vs-cycles-lowspp gt-lambert cycles-lambert mix"; do
+              "lambert-gt-vs-cycles-lowspp gt-lambert cycles-lambert mix" \
+              "authored-gt-vs-cycles gt-ref cycles-ref mix"; do
     read -r label a b kind <<<"$pair"
     case "$kind" in
       gt) fa=$(gt_frame "$a" "$f"); fb=$(gt_frame "$b" "$f") ;;
@@ -135,6 +149,25 @@ for f in "${keys[@]}"; do
     echo "{\"label\": \"$label\", \"frame\": $f, \"m\": $("$agree" "$fa" "$fb")}" >>"$out/agreement.jsonl"
   done
 done
+
+# A skin scene: the level of the skin pixels alone (gesturetrace's albedo AOV: skin is coloured, every other
+# surface of the lambert-sss renders grey), Rec.709 luminance, the two reference renders.
+if [[ "$lambert_label" != Lambertian ]]; then
+  : >"$out/skin-level.jsonl"
+  lum_in_mask() {  # image mask -> mean luminance over the mask's weight
+    local num den
+    num=$(oiiotool "$1" --ch R,G,B "$2" --ch 0,0,0 --mul --chsum:weight=0.2126,0.7152,0.0722 --printstats 2>/dev/null | awk '/Stats Avg/{print $3}')
+    den=$(oiiotool "$2" --printstats 2>/dev/null | awk '/Stats Avg/{print $3}')
+    awk "BEGIN{print $num / $den}"
+  }
+  for f in "${keys[@]}"; do
+    ga=$(gt_frame gt-lambert-ref "$f"); cb=$(cy_frame cycles-lambert-ref "$f")
+    oiiotool "$ga" --ch albedo.R,albedo.B --chsum:weight=1,-1 --mulc 10 --subc 1 --clamp:min=0:max=1 -o "$out/skin-mask.$f.exr"
+    lg=$(lum_in_mask "$ga" "$out/skin-mask.$f.exr"); lc=$(lum_in_mask "$cb" "$out/skin-mask.$f.exr")
+    share=$(oiiotool "$out/skin-mask.$f.exr" --printstats 2>/dev/null | awk '/Stats Avg/{print $3}')
+    echo "{\"frame\": $f, \"gt\": $lg, \"cycles\": $lc, \"ratio\": $(awk "BEGIN{print $lg / $lc}"), \"skin_share\": $share}" >>"$out/skin-level.jsonl"
+  done
+fi
 
 # --- Equal quality ------------------------------------------------------------------------------
 # "rel_rmse mean_rel_diff" of render A against reference B, each the mean over the key frames (one
@@ -221,6 +254,8 @@ chosen = [r for r in eqrows if r["label"] == "chosen"]
 if chosen:
     res_["gt_eq_frame_s"] = gt_times("gt-eq"); res_["cycles_eq_frame_s"] = cy_times("cycles-eq")
     res_["gt_eq_cpu_s"] = cpu("gt-eq"); res_["cycles_eq_cpu_s"] = cpu("cycles-eq")
+lab = open(f"{out}/lambert-label.txt").read().strip() if os.path.exists(f"{out}/lambert-label.txt") else "Lambertian"
+res_["lambert_label"] = lab
 json.dump(res_, open(f"{out}/results.json", "w"), indent=1)
 print(f"| {res}, {spp} spp, {threads} threads, {len(gt)} frames | gesturetrace | Blender Cycles 3.4 |")
 print("|---|---|---|")
@@ -234,12 +269,20 @@ print(f"| ratio Cycles / gesturetrace (mean wall s/frame) | {st.mean(cy)/st.mean
 print(f"| ratio Cycles / gesturetrace (CPU s/frame without startup) | {(cpu('cycles')-cpu('cycles-startup'))/len(cy)/((cpu('gt')-cpu('gt-startup'))/len(gt)):.2f} | |")
 print(f"| rel. RMSE vs own {ref_spp}-spp reference (materials as authored) | {mean('gt-noise','rel_rmse'):.4f} | {mean('cycles-noise','rel_rmse'):.4f} |")
 print(f"| mean rel. diff vs own reference (as authored) | {mean('gt-noise','mean_rel_diff'):.4f} | {mean('cycles-noise','mean_rel_diff'):.4f} |")
-print(f"| Lambertian: rel. RMSE vs own reference | {mean('gt-lambert-noise','rel_rmse'):.4f} | {mean('cycles-lambert-noise','rel_rmse'):.4f} |")
-print(f"| Lambertian: mean rel. diff vs own reference | {mean('gt-lambert-noise','mean_rel_diff'):.4f} | {mean('cycles-lambert-noise','mean_rel_diff'):.4f} |")
-print(f"| Lambertian, gesturetrace vs Cycles at {ref_spp} spp: mean rel. diff | {mean('lambert-gt-vs-cycles','mean_rel_diff'):.4f} | |")
-print(f"| Lambertian, gesturetrace vs Cycles at {ref_spp} spp: rel. RMSE | {mean('lambert-gt-vs-cycles','rel_rmse'):.4f} | |")
-print(f"| Lambertian, mean level ratio gesturetrace / Cycles | {mean('lambert-gt-vs-cycles','mean_ratio'):.4f} | |")
-print(f"| Lambertian, gesturetrace vs Cycles at {spp} spp: mean rel. diff | {mean('lambert-gt-vs-cycles-lowspp','mean_rel_diff'):.4f} | |")
+print(f"| {lab}: rel. RMSE vs own reference | {mean('gt-lambert-noise','rel_rmse'):.4f} | {mean('cycles-lambert-noise','rel_rmse'):.4f} |")
+print(f"| {lab}: mean rel. diff vs own reference | {mean('gt-lambert-noise','mean_rel_diff'):.4f} | {mean('cycles-lambert-noise','mean_rel_diff'):.4f} |")
+print(f"| {lab}, gesturetrace vs Cycles at {ref_spp} spp: mean rel. diff | {mean('lambert-gt-vs-cycles','mean_rel_diff'):.4f} | |")
+print(f"| {lab}, gesturetrace vs Cycles at {ref_spp} spp: rel. RMSE | {mean('lambert-gt-vs-cycles','rel_rmse'):.4f} | |")
+print(f"| {lab}, mean level ratio gesturetrace / Cycles | {mean('lambert-gt-vs-cycles','mean_ratio'):.4f} | |")
+print(f"| {lab}, gesturetrace vs Cycles at {spp} spp: mean rel. diff | {mean('lambert-gt-vs-cycles-lowspp','mean_rel_diff'):.4f} | |")
+if os.path.exists(f"{out}/skin-level.jsonl"):
+    sl = [json.loads(l) for l in open(f"{out}/skin-level.jsonl")]
+    res_["skin_level"] = sl
+    json.dump(res_, open(f"{out}/results.json", "w"), indent=1)
+    per_frame = ", ".join("%.4f" % r["ratio"] for r in sl)
+    share = 100 * st.mean(r["skin_share"] for r in sl)
+    print(f"| skin pixels only ({share:.0f}% of the image), {ref_spp} spp: level ratio gesturetrace / Cycles | {st.mean(r['ratio'] for r in sl):.4f} ({per_frame}) | |")
+print(f"| as authored, mean level ratio gesturetrace / Cycles ({ref_spp} spp) | {mean('authored-gt-vs-cycles','mean_ratio'):.4f} | |")
 if eqrows:
     cyr = next(r for r in eqrows if r["label"] == "cycles")
     fixed = next(r for r in eqrows if r["label"] == "gt-fixed")

@@ -89,11 +89,57 @@ def import_check(args):
     return 0 if worst <= args.tolerance else 1
 
 
-def lambert_materials(albedo, clay=False):
+def subsurface_params(mat):
+    """extras.subsurface of a glTF material ({"radius_mm": [r, g, b], "ior": 1.4}, as gesturetrace export
+    writes the scene's skin), which Blender's importer keeps as a custom property; None when absent."""
+    p = mat.get("subsurface")
+    if p is None:
+        return None
+    p = p.to_dict() if hasattr(p, "to_dict") else dict(p)
+    return {"radius_mm": [float(v) for v in p["radius_mm"]], "ior": float(p.get("ior", 1.4))}
+
+
+def subsurface_materials():
+    """Materials with extras.subsurface -> Cycles' Principled random-walk subsurface scattering, matched to
+    gesturetrace's (render/subsurface.*): Subsurface 1 (the bssrdf replaces the diffuse base), Subsurface
+    Colour = the base colour (both invert it to the walk's single-scattering albedo with the same
+    Chiang-Kutz-Burley fit), anisotropy 0, and the radius such that Cycles' free-flight mean free path
+    equals ours. Cycles 3.4 scales the radius before the walk: RANDOM_WALK_FIXED_RADIUS by 1 / (4 pi),
+    RANDOM_WALK by an albedo- and IOR-dependent factor; the fixed-radius method with 4 pi x the mean free path
+    is therefore exactly sigma_t = 1 / radius per channel. Specular = F0 / 0.08 of the coat's IOR."""
+    count = 0
+    for mat in bpy.data.materials:
+        sss = subsurface_params(mat)
+        if sss is None or not mat.use_nodes:
+            continue
+        nodes = [n for n in mat.node_tree.nodes if n.type == "BSDF_PRINCIPLED"]
+        if not nodes:
+            raise SystemExit(f"cycles_render: material {mat.name} has subsurface extras but no Principled BSDF")
+        n = nodes[0]
+        base = n.inputs["Base Color"].default_value
+        n.subsurface_method = "RANDOM_WALK_FIXED_RADIUS"
+        n.inputs["Subsurface"].default_value = 1.0
+        n.inputs["Subsurface Color"].default_value = (base[0], base[1], base[2], 1.0)
+        n.inputs["Subsurface Radius"].default_value = tuple(4.0 * math.pi * r * 1e-3 for r in sss["radius_mm"])
+        n.inputs["Subsurface Anisotropy"].default_value = 0.0
+        if "Subsurface IOR" in n.inputs:
+            n.inputs["Subsurface IOR"].default_value = sss["ior"]
+        f0 = ((sss["ior"] - 1.0) / (sss["ior"] + 1.0)) ** 2
+        n.inputs["Specular"].default_value = f0 / 0.08
+        mat["gesturetrace_subsurface"] = True
+        count += 1
+    if count:
+        print(f"cycles_render: {count} random-walk subsurface material(s)", file=sys.stderr)
+
+
+def lambert_materials(albedo, clay=False, keep_subsurface=False):
     """Every non-emissive material -> one Diffuse BSDF of the given albedo (or, with clay, a Principled BSDF
-    like gesturetrace's white-clay: dielectric, roughness 0.6); emitters -> pure Emission."""
+    like gesturetrace's white-clay: dielectric, roughness 0.6); emitters -> pure Emission. keep_subsurface
+    leaves the subsurface (skin) materials as subsurface_materials() made them (gesturetrace's lambert-sss)."""
     for mat in bpy.data.materials:
         if not mat.use_nodes:
+            continue
+        if keep_subsurface and mat.get("gesturetrace_subsurface"):
             continue
         nt = mat.node_tree
         strength, color = 0.0, (0, 0, 0, 1)
@@ -205,8 +251,9 @@ def render(args):
         a = o.get("gesturetrace_area_light")
         if a is not None and not a.get("visible_to_camera", False):
             o.visible_camera = False
+    subsurface_materials()
     if args.lambert or args.clay:
-        lambert_materials(args.albedo, clay=args.clay)
+        lambert_materials(args.albedo, clay=args.clay, keep_subsurface=args.keep_sss)
     one_sided_emitters()
     setup_world(extras.get("environment", {}))
     w, h = (int(v) for v in args.resolution.lower().split("x"))
@@ -341,6 +388,8 @@ def main():
     ap.add_argument("--lambert", action="store_true", help="Diffuse BSDF of --albedo on every non-emissive surface")
     ap.add_argument("--clay", action="store_true", help="Principled BSDF like gesturetrace's white-clay on every surface")
     ap.add_argument("--albedo", type=float, default=0.8)
+    ap.add_argument("--keep-sss", action="store_true",
+                    help="with --lambert: subsurface (skin) materials keep their random walk (gesturetrace lambert-sss)")
     args = ap.parse_args(argv)
     if args.import_check:
         if not args.csv:

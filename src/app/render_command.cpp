@@ -124,7 +124,8 @@ void add_render_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--format", opt->format, "exr or png (overrides the scene)")
       ->check(CLI::IsMember(names(formats::kImageFormatNames)));
   cmd->add_option("--material-override", opt->material_override,
-                  "white-clay (0.8, roughness 0.6) or lambert (0.8, no specular): one material on every mesh")
+                  "white-clay (0.8, roughness 0.6) or lambert (0.8, no specular): one material on every mesh; "
+                  "lambert-sss: lambert except subsurface (skin) materials")
       ->check(CLI::IsMember(names(render::kMaterialOverrideNames)));
   cmd->add_flag("--skip-existing", r.skip_existing, "keep frames already complete in the folder (resume)");
   cmd->add_flag("--noise-aovs", r.noise_aovs, "EXR: also write variance.R/G/B and samples.count per pixel");

@@ -16,6 +16,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <optional>
 
 namespace gt::pipeline {
 namespace {
@@ -101,6 +103,56 @@ nlohmann::json environment_json(const render::EnvironmentDesc& e, bool given) {
     j["map"] = e.map_path;
   }
   return j;
+}
+
+// The hand as the renderer draws it: with "hand_parts" skin only the skinned meshes (bones only: only the
+// rigid ones), and the scene's "skin" override written into a copy of each skinned mesh and its materials
+// (base colour, roughness, extras.subsurface as formats/gltf_material.cpp reads it), so another renderer of
+// the file (tools/cycles_render.py) sees the same surfaces.
+void export_hand_parts(tinygltf::Model& m, int first, int count, HandParts parts, const std::optional<SkinMaterial>& skin) {
+  std::map<int, int> mesh_copy, material_copy;
+  for (int i = first; i < first + count; ++i) {
+    tinygltf::Node& n = m.nodes[i];
+    if (n.mesh < 0) continue;
+    const bool skinned = n.skin >= 0;
+    if ((parts == HandParts::Skin && !skinned) || (parts == HandParts::Bones && skinned)) {
+      n.mesh = -1;
+      continue;
+    }
+    if (!skinned || !skin) continue;
+    auto mc = mesh_copy.find(n.mesh);
+    if (mc == mesh_copy.end()) {
+      tinygltf::Mesh mesh = m.meshes[n.mesh];
+      for (tinygltf::Primitive& prim : mesh.primitives) {
+        auto it = material_copy.find(prim.material);
+        if (it == material_copy.end()) {
+          tinygltf::Material mat;
+          if (prim.material >= 0) {
+            mat = m.materials[prim.material];
+          } else {
+            mat.pbrMetallicRoughness.metallicFactor = 0.0;
+          }
+          mat.name = (mat.name.empty() ? std::string("skin") : mat.name) + " (scene skin)";
+          if (skin->albedo)
+            mat.pbrMetallicRoughness.baseColorFactor = {skin->albedo->x, skin->albedo->y, skin->albedo->z, 1.0};
+          if (skin->roughness) mat.pbrMetallicRoughness.roughnessFactor = *skin->roughness;
+          nlohmann::json extras = {{"subsurface",
+                                    {{"radius_mm",
+                                      {1e3 * double(skin->radius_m.x), 1e3 * double(skin->radius_m.y),
+                                       1e3 * double(skin->radius_m.z)}},
+                                     {"ior", skin->ior}}}};
+          mat.extras = formats::to_gltf_value(extras);
+          m.materials.push_back(mat);
+          it = material_copy.emplace(prim.material, static_cast<int>(m.materials.size()) - 1).first;
+        }
+        prim.material = it->second;
+      }
+      mesh.name += " (scene skin)";
+      m.meshes.push_back(mesh);
+      mc = mesh_copy.emplace(n.mesh, static_cast<int>(m.meshes.size()) - 1).first;
+    }
+    n.mesh = mc->second;
+  }
 }
 
 }  // namespace
@@ -190,6 +242,8 @@ tinygltf::Model build_animation_gltf(const Scene& scene, const AnimationExportOp
   const formats::AppendedModel h = formats::append_model(m, scene.hand_model, scene.hand_path);
   roots.insert(roots.end(), h.roots.begin(), h.roots.end());
   for (int j = 0; j < kJointCount; ++j) formats::matrix_to_trs(m.nodes[h.node_offset + hand.node[j]]);
+  export_hand_parts(m, h.node_offset, static_cast<int>(scene.hand_model.nodes.size()), scene.hand_parts,
+                    scene.skin_material);
 
   // Props, each under a node holding its placement (the same 16 numbers: row-vector Imath = glTF column-major).
   for (size_t i = 0; i < scene.props.size(); ++i) {

@@ -137,7 +137,7 @@ std::unique_ptr<Scene> load_scene(const std::string& path) {
   }
   if (const auto k = root.find("skinning")) scene->skinning = k->choice(render::kSkinningMethodNames);
   if (const auto k = root.find("hand_parts")) scene->hand_parts = k->choice(kHandPartsNames);
-  std::optional<SkinMaterial> skin_material;
+  std::optional<SkinMaterial>& skin_material = scene->skin_material;
   if (const auto k = root.find("skin")) skin_material = parse_skin_material(*k);
   if (const auto pv = root.find("props")) {
     if (!pv->is_array()) pv->fail("expected an array of {\"gltf\": path, ...}");

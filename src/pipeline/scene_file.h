@@ -12,6 +12,7 @@
 #include "motion/gesture_library.h"
 #include "motion/sequence.h"
 #include "pipeline/dataset.h"
+#include "pipeline/skin_material.h"
 #include "render/render_settings.h"
 #include "render/scene_geometry.h"
 #include "render/skinning.h"
@@ -64,6 +65,7 @@ struct Scene {
   std::vector<formats::JointMapEntry> joint_map;                     // scene "joint_map": node name -> WebXR joint
   render::SkinningMethod skinning = render::SkinningMethod::Linear;  // scene "skinning"
   HandParts hand_parts = HandParts::Both;  // scene "hand_parts": which of the hand file's meshes render
+  std::optional<SkinMaterial> skin_material;  // scene "skin" (applied to hand_geometry; kept for export)
   motion::GestureLibrary library;
   motion::Sequence sequence;           // refers to `library`: Scene is not copyable or movable
   std::optional<DatasetSpec> dataset;  // "dataset" instead of "sequence": N independent frames (sequence holds N)

@@ -17,10 +17,14 @@ inline constexpr NameTable<PixelFilter, 2> kPixelFilterNames{
     {{"blackman-harris", PixelFilter::BlackmanHarris}, {"gaussian", PixelFilter::Gaussian}}};
 
 // One material on every non-emissive mesh: white-clay (0.8 grey, roughness 0.6) or lambert (0.8 grey,
-// no specular layer), for look development and the Lambertian comparison with Cycles.
-enum class MaterialOverride { kNone, kWhiteClay, kLambert };
-inline constexpr NameTable<MaterialOverride, 2> kMaterialOverrideNames{
-    {{"white-clay", MaterialOverride::kWhiteClay}, {"lambert", MaterialOverride::kLambert}}};
+// no specular layer), for look development and the Lambertian comparison with Cycles; lambert-sss keeps
+// subsurface (skin) materials as they are and makes every other surface lambert (the skin preset's
+// comparison of the SSS level alone).
+enum class MaterialOverride { kNone, kWhiteClay, kLambert, kLambertKeepSubsurface };
+inline constexpr NameTable<MaterialOverride, 3> kMaterialOverrideNames{
+    {{"white-clay", MaterialOverride::kWhiteClay},
+     {"lambert", MaterialOverride::kLambert},
+     {"lambert-sss", MaterialOverride::kLambertKeepSubsurface}}};
 
 // render.light_sampling / --light-sampling: true = "all" (every light group at every vertex).
 inline constexpr NameTable<bool, 2> kLightSamplingNames{{{"all", true}, {"one", false}}};

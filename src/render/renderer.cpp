@@ -103,10 +103,11 @@ Renderer::Renderer(const SceneGeometry& geometry, const RenderParts& parts)
   if (s.material_override != MaterialOverride::kNone) {
     // Every surface but the emitters, the studio cyclorama included (as Cycles' override in
     // tools/cycles_render.py); emitters keep their material so glTF emissive props still light the scene.
-    const Material clay =
-        s.material_override == MaterialOverride::kLambert ? Material::lambert() : Material::white_clay();
+    const Material clay = s.material_override == MaterialOverride::kWhiteClay ? Material::white_clay()
+                                                                               : Material::lambert();
+    const bool keep_subsurface = s.material_override == MaterialOverride::kLambertKeepSubsurface;
     for (Material& mat : m.geometry.materials)
-      if (!mat.is_emissive()) mat = clay;
+      if (!mat.is_emissive() && !(keep_subsurface && mat.subsurface.enabled)) mat = clay;
     bool uses_default = false;
     for (const Mesh& mesh : m.geometry.meshes) uses_default |= mesh.material < 0;
     if (uses_default) {

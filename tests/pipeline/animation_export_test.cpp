@@ -170,6 +170,42 @@ TEST(GltfAnimationExport, SkinHandFlatUnderArmatureMatchesSkeletonAtEveryKey) {
   EXPECT_EQ(e.model.skins.at(0).joints.size(), static_cast<size_t>(kJointCount));
 }
 
+// The skin benchmark preset (scenes/bench-skin.json, "hand_parts": "skin" and a "skin" material): the export
+// carries the hand as the renderer draws it, for Cycles (tools/cycles_render.py): the bone meshes dropped, the
+// skinned mesh on a copy of its material with the scene's albedo, roughness and extras.subsurface.
+TEST(GltfAnimationExport, SkinSceneExportsTheSkinAloneWithItsSubsurfaceMaterial) {
+  const auto scene = load_scene(std::string(GT_SOURCE_DIR) + "/scenes/bench-skin.json");
+  const tinygltf::Model m = build_animation_gltf(*scene, AnimationExportOptions{});
+  int skinned = 0, rigid_hand_meshes = 0;
+  for (const tinygltf::Node& n : m.nodes) {
+    if (n.mesh < 0) continue;
+    if (n.skin >= 0) {
+      ++skinned;
+      for (const tinygltf::Primitive& prim : m.meshes.at(n.mesh).primitives) {
+        const tinygltf::Material& mat = m.materials.at(prim.material);
+        ASSERT_TRUE(mat.extras.Has("subsurface")) << mat.name;
+        const tinygltf::Value& sss = mat.extras.Get("subsurface");
+        EXPECT_NEAR(sss.Get("radius_mm").Get(0).GetNumberAsDouble(), 3.67, 1e-5);
+        EXPECT_NEAR(sss.Get("radius_mm").Get(1).GetNumberAsDouble(), 1.37, 1e-5);
+        EXPECT_NEAR(sss.Get("radius_mm").Get(2).GetNumberAsDouble(), 0.68, 1e-5);
+        EXPECT_NEAR(sss.Get("ior").GetNumberAsDouble(), 1.4, 1e-6);
+        EXPECT_NEAR(mat.pbrMetallicRoughness.baseColorFactor.at(1), 0.56, 1e-6);
+        EXPECT_NEAR(mat.pbrMetallicRoughness.roughnessFactor, 0.45, 1e-6);
+      }
+    } else {
+      for (const tinygltf::Primitive& prim : m.meshes.at(n.mesh).primitives)
+        if (prim.material >= 0 && (m.materials[prim.material].name == "bone" || m.materials[prim.material].name == "carpal"))
+          ++rigid_hand_meshes;
+    }
+  }
+  EXPECT_EQ(skinned, 1);
+  EXPECT_EQ(rigid_hand_meshes, 0);
+  // The scene's own copy of the hand file keeps its bone meshes.
+  int bones_in_file = 0;
+  for (const tinygltf::Node& n : scene->hand_model.nodes) bones_in_file += n.mesh >= 0 && n.skin < 0;
+  EXPECT_GT(bones_in_file, 10);
+}
+
 TEST(GltfAnimationExport, HelperNodesScaleAndMatrixJointsStillMatch) {
   if (!fs::exists(kHand)) GTEST_SKIP() << kHand << " does not exist yet (tools/make_hand_model writes it)";
   TempDir dir("export-test");

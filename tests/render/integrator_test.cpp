@@ -225,5 +225,36 @@ TEST(Integrator, MaterialOverrideCoversTheStudioCyclorama) {
   }
 }
 
+// lambert-sss (the skin preset of tools/cycles-benchmark.sh): every surface lambert except subsurface
+// materials, which keep their colour and random walk, so the level comparison with Cycles is the skin's.
+TEST(Integrator, LambertSssOverrideKeepsSubsurfaceMaterials) {
+  SceneGeometry g;
+  Material skin = diffuse(0.5f);
+  skin.base_color_factor = Imath::V4f(0.9f, 0.3f, 0.2f, 1.0f);
+  skin.subsurface.enabled = true;
+  add_object(g, make_box(0.04f), skin, translate(0, 0.09, 0));
+  RenderParts p = basic_parts(32, 18, 1);
+  p.lights.use_studio_rig = true;
+  const float grey = Material::lambert().base_color_factor.x;
+  for (const MaterialOverride o : {MaterialOverride::kLambert, MaterialOverride::kLambertKeepSubsurface}) {
+    p.settings.material_override = o;
+    Renderer r(g, p);
+    FrameBuffers fb;
+    r.render(0, fb);
+    const float* box = &fb.albedo[3 * (9 * 32 + 16)];
+    const float* backdrop = &fb.albedo[3 * (1 * 32 + 1)];
+    EXPECT_NEAR(backdrop[0], grey, 1e-3f) << static_cast<int>(o);
+    EXPECT_NEAR(backdrop[1], grey, 1e-3f) << static_cast<int>(o);
+    if (o == MaterialOverride::kLambert) {
+      EXPECT_NEAR(box[0], grey, 1e-3f);
+      EXPECT_NEAR(box[1], grey, 1e-3f);
+    } else {
+      EXPECT_NEAR(box[0], 0.9f, 1e-3f);
+      EXPECT_NEAR(box[1], 0.3f, 1e-3f);
+      EXPECT_NEAR(box[2], 0.2f, 1e-3f);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace gt::render
