@@ -6,6 +6,7 @@
 #include "render/bsdf.h"
 #include "common/math.h"
 
+#include "render/albedo_tables.h"
 #include "render/microfacet.h"
 
 #include <algorithm>
@@ -18,93 +19,7 @@ namespace {
 
 using Imath::V3f;
 
-// Albedo tables over (mu = cos theta_o, r = sqrt(alpha)): Ea for Fresnel = 1, Eb for Fresnel = (1 - wo.m)^5,
-// so Schlick's E(F0) = F0 Ea + (1 - F0) Eb.
-// The mu axis is uniform in sqrt(mu): albedos change fastest at grazing angles, where the Fresnel term
-// rises and masking sets in, and linear interpolation there would otherwise break energy balance by ~0.5%.
-constexpr int kMuRes = 48;
-constexpr int kRRes = 32;
-constexpr int kTableSamples = 1024;
-
-struct AlbedoTables {
-  std::array<float, kMuRes * kRRes> ea{}, eb{};
-  std::array<float, kRRes> ea_avg{}, eb_avg{};
-};
-
-float radical_inverse2(uint32_t i) {
-  i = (i << 16u) | (i >> 16u);
-  i = ((i & 0x55555555u) << 1u) | ((i & 0xAAAAAAAAu) >> 1u);
-  i = ((i & 0x33333333u) << 2u) | ((i & 0xCCCCCCCCu) >> 2u);
-  i = ((i & 0x0F0F0F0Fu) << 4u) | ((i & 0xF0F0F0F0u) >> 4u);
-  i = ((i & 0x00FF00FFu) << 8u) | ((i & 0xFF00FF00u) >> 8u);
-  return static_cast<float>(i) * 2.3283064365386963e-10f;
-}
-
-float node_alpha(int ri) {
-  const float r = static_cast<float>(ri) / (kRRes - 1);
-  return std::max(ggx::kMinAlpha, r * r);
-}
-
-float lookup_column(const float* e, float mu);
-
-// 2 * integral of e(mu) mu over [0, 1] for the interpolated column, by fine midpoint quadrature, so the
-// compensation lobes integrate to what the lookups promise (error ~1e-6).
-float cosine_average(const float* e) {
-  constexpr int kSteps = 4096;
-  double sum = 0.0;
-  for (int i = 0; i < kSteps; ++i) {
-    const float mu = (i + 0.5f) / kSteps;
-    sum += lookup_column(e, mu) * mu;
-  }
-  return static_cast<float>(2.0 * sum / kSteps);
-}
-
-AlbedoTables build_tables() {
-  AlbedoTables t;
-  for (int ri = 0; ri < kRRes; ++ri) {
-    const float alpha = node_alpha(ri);
-    std::array<float, kMuRes> col_a{}, col_b{};
-    for (int mi = 0; mi < kMuRes; ++mi) {
-      const float x = static_cast<float>(mi) / (kMuRes - 1);
-      const float mu = std::max(1.0e-3f, x * x);
-      const V3f wo(std::sqrt(1.0f - mu * mu), 0.0f, mu);
-      const float g1o = ggx::G1(wo, alpha);
-      double sa = 0.0, sb = 0.0;
-      for (int k = 0; k < kTableSamples; ++k) {
-        const float u1 = (k + 0.5f) / kTableSamples, u2 = radical_inverse2(static_cast<uint32_t>(k));
-        const V3f m = ggx::sample_visible_normal(wo, alpha, u1, u2);
-        const float om = wo.dot(m);
-        const V3f wi = 2.0f * om * m - wo;
-        if (wi.z <= 0.0f || om <= 0.0f) continue;
-        // VNDF estimator of the albedo: f cos / pdf = F G2 / G1(wo).
-        const float w = ggx::G2(wo, wi, alpha) / g1o;
-        const float q = 1.0f - om, q2 = q * q;
-        const float s = q2 * q2 * q;
-        sa += w;
-        sb += w * s;
-      }
-      col_a[mi] = static_cast<float>(sa / kTableSamples);
-      col_b[mi] = static_cast<float>(sb / kTableSamples);
-      t.ea[mi * kRRes + ri] = col_a[mi];
-      t.eb[mi * kRRes + ri] = col_b[mi];
-    }
-    t.ea_avg[ri] = cosine_average(col_a.data());
-    t.eb_avg[ri] = cosine_average(col_b.data());
-  }
-  return t;
-}
-
-const AlbedoTables& tables() {
-  static const AlbedoTables t = build_tables();
-  return t;
-}
-
-float lookup_column(const float* e, float mu) {
-  const float x = std::sqrt(std::clamp(mu, 0.0f, 1.0f)) * (kMuRes - 1);
-  const int x0 = std::min(static_cast<int>(x), kMuRes - 2);
-  const float fx = x - x0;
-  return (1 - fx) * e[x0] + fx * e[x0 + 1];
-}
+const AlbedoTables& tables() { return albedo_tables(); }
 
 float lookup2(const std::array<float, kMuRes * kRRes>& a, float mu, float r) {
   const float x = std::sqrt(std::clamp(mu, 0.0f, 1.0f)) * (kMuRes - 1);

@@ -26,12 +26,26 @@ Distribution1D::Distribution1D(const std::vector<float>& weights) : func_(weight
   for (size_t i = 0; i <= n; ++i) cdf_[i] = static_cast<float>(c[i] / acc);
   cdf_[n] = 1.0f;
   total_ = static_cast<float>(acc / static_cast<double>(n));
+  const int g = static_cast<int>(std::min<size_t>(n, kMaxGuide));
+  guide_.resize(static_cast<size_t>(g) + 1);
+  for (int k = 0; k <= g; ++k) {
+    const float t = static_cast<float>(k) / static_cast<float>(g);
+    guide_[k] = static_cast<int>(std::upper_bound(cdf_.begin(), cdf_.end(), t) - cdf_.begin()) - 1;
+  }
 }
 
 Distribution1D::Discrete Distribution1D::sample_discrete(float u) const {
   const int n = size();
-  // Largest i with cdf[i] <= u.
-  int i = static_cast<int>(std::upper_bound(cdf_.begin(), cdf_.end(), u) - cdf_.begin()) - 1;
+  // Largest i with cdf[i] <= u: between the guide entries of u's cell (checked; else all bins).
+  int i;
+  const int g = static_cast<int>(guide_.size()) - 1;
+  const int k = g > 0 ? std::clamp(static_cast<int>(u * static_cast<float>(g)), 0, g - 1) : 0;
+  const int lo = g > 0 ? std::max(guide_[k], 0) : 0, hi = g > 0 ? std::min(guide_[k + 1] + 2, n + 1) : 0;
+  if (g > 0 && cdf_[lo] <= u && (hi > n || cdf_[hi - 1] > u)) {
+    i = static_cast<int>(std::upper_bound(cdf_.begin() + lo, cdf_.begin() + hi, u) - cdf_.begin()) - 1;
+  } else {
+    i = static_cast<int>(std::upper_bound(cdf_.begin(), cdf_.end(), u) - cdf_.begin()) - 1;
+  }
   i = std::clamp(i, 0, n - 1);
   while (i > 0 && func_[i] == 0) --i;  // never return a zero-weight bin (u at a boundary)
   while (i < n - 1 && func_[i] == 0) ++i;

@@ -37,6 +37,10 @@ class Distribution1D {
  private:
   std::vector<float> func_;
   std::vector<float> cdf_;  // size + 1
+  // Guide table (Chen & Wu's cutpoint method): guide_[k] = the bin of u = k / G, so the search for u in
+  // [k / G, (k + 1) / G) runs over guide_[k] .. guide_[k + 1] only (same result as a search of all bins).
+  std::vector<int> guide_;  // G + 1 entries, G = size (at most kMaxGuide)
+  static constexpr int kMaxGuide = 1 << 16;
   float total_ = 0.0f;
 };
 

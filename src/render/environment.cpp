@@ -120,6 +120,21 @@ Imath::V3f Environment::eval(const Imath::V3f& dir) const {
   return texel(x, y) * strength_;
 }
 
+Imath::V3f Environment::eval(const Imath::V3f& dir, float& pdf_out) const {
+  pdf_out = 0.0f;
+  if (black_) return {0, 0, 0};
+  if (is_constant()) {
+    pdf_out = 1.0f / (4 * kPiF);
+    return color_ * strength_;
+  }
+  const Imath::V2f uv = dir_to_uv(dir);
+  const int x = std::min(static_cast<int>(uv.x * map_.width), map_.width - 1);
+  const int y = std::min(static_cast<int>(uv.y * map_.height), map_.height - 1);
+  const float sin_theta = std::sin(uv.y * kPiF);
+  if (sin_theta > 0) pdf_out = dist_.pdf(uv) / (2 * kPiF * kPiF * sin_theta);
+  return texel(x, y) * strength_;
+}
+
 EnvironmentSample Environment::sample(const Imath::V2f& u) const {
   EnvironmentSample s;
   if (black_) return s;
@@ -136,7 +151,11 @@ EnvironmentSample Environment::sample(const Imath::V2f& u) const {
   if (!(m.pdf > 0) || !(sin_theta > 0)) return s;
   s.dir = uv_to_dir(uv);
   s.pdf = m.pdf / (2 * kPiF * kPiF * sin_theta);
-  s.radiance = eval(s.dir);
+  // The sampled texel's radiance: the one whose density m.pdf is (eval(s.dir) would map the direction back
+  // through two atan2, to the same texel except within rounding of its edges).
+  const int x = std::min(static_cast<int>(uv.x * map_.width), map_.width - 1);
+  const int y = std::min(static_cast<int>(uv.y * map_.height), map_.height - 1);
+  s.radiance = texel(x, y) * strength_;
   return s;
 }
 

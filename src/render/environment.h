@@ -43,6 +43,8 @@ class Environment {
   // Importance-samples a direction toward the environment.
   EnvironmentSample sample(const Imath::V2f& u) const;
   float pdf(const Imath::V3f& dir) const;
+  // eval(dir) and pdf(dir) together, from one direction-to-texel mapping (a BSDF ray that escapes).
+  Imath::V3f eval(const Imath::V3f& dir, float& pdf_out) const;
   // Mean radiance luminance over the sphere (for light selection by power).
   float mean_luminance() const { return mean_luminance_; }
 

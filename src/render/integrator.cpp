@@ -114,9 +114,10 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
         if (depth == 0) {
           if (!settings_.transparent) L += environment_.eval(dir);
         } else {
-          const Imath::V3f Le = environment_.eval(dir);
+          float env_pdf;
+          const Imath::V3f Le = environment_.eval(dir, env_pdf);
           if (Le.x > 0 || Le.y > 0 || Le.z > 0) {
-            const float w = mis_for_bsdf_hit(prev_bsdf_pdf, lights_.pdf_environment(dir, split));
+            const float w = mis_for_bsdf_hit(prev_bsdf_pdf, lights_.environment_pdf_scale(split) * env_pdf);
             L += clamped(beta * Le * w, settings_.clamp);
           }
         }
@@ -167,7 +168,8 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
     sampler.set_dimension(dim0 + 3 * static_cast<uint32_t>(depth));
     const Imath::V2f u_light = sampler.next_2d();
     const Imath::V2f u_bsdf = sampler.next_2d();
-    const Imath::V2f u_rr = sampler.next_2d();
+    // The third pair (Russian roulette) only where roulette can run: the same value, drawn later.
+    const uint32_t rr_dimension = dim0 + 3 * static_cast<uint32_t>(depth) + 2;
 
     // Next-event estimation: one light picked by power, or one sample of every light group (split).
     auto add_light_sample = [&](const LightSample& ls) {
@@ -225,7 +227,8 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
     ++depth;
     if (depth >= settings_.rr_start_depth) {
       const float q = std::min(1.0f, max_component(beta));
-      if (u_rr.x >= q) break;
+      sampler.set_dimension(rr_dimension);
+      if (sampler.next_1d() >= q) break;
       beta /= q;
     }
     org = offset_origin(sp.p, sp.ng, bs.wi);

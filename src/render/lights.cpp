@@ -133,6 +133,11 @@ float LightSet::pdf_emitter(int inst, unsigned prim, const Imath::V3f& from, con
   return std::get<TriangleLight>(lights_[base + static_cast<int>(prim)]).pdf(scene_, from, sp, time, pmf);
 }
 
+float LightSet::environment_pdf_scale(bool split) const {
+  if (env_index_ < 0) return 0.0f;
+  return split ? 1.0f : select_.pmf(env_index_);
+}
+
 float LightSet::pdf_environment(const Imath::V3f& dir, bool split) const {
   if (env_index_ < 0) return 0.0f;
   const auto& env = std::get<EnvironmentLight>(lights_[env_index_]);

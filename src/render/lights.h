@@ -54,6 +54,9 @@ class LightSet {
   // Solid-angle pdf with which sample() (split: sample_group()) would have chosen direction dir toward
   // the environment (0 for a constant environment: BSDF sampling alone finds it).
   float pdf_environment(const Imath::V3f& dir, bool split = false) const;
+  // pdf_environment(dir, split) = environment_pdf_scale(split) * Environment::pdf(dir) (0 when the
+  // environment is not a sampled light).
+  float environment_pdf_scale(bool split = false) const;
 
  private:
   // Light k, chosen with probability pmf, sampled at u from point p.
