@@ -1,11 +1,13 @@
-// The NFOR-family denoiser (denoise/denoiser.h). Layout of the work, per tile of kTile x kTile output
-// pixels: (1) for every neighbour offset (and neighbouring frame) the NL-means patch distance of the
-// two half buffers, computed once per pixel pair and box-filtered over the patch, gives four weights per
-// pixel and neighbour (half 0 / 1 guided by the other half, bandwidth small / large); (2) per pixel, four
-// weighted affine regressions of the half colour on the features (one 8x8 normal system each), whose
-// intercept is the filtered value and whose leverage gives a SURE estimate of its error; (3) after all
-// tiles, the two bandwidths are blended per pixel by their box-averaged SURE. Every value is computed by
-// one task in a fixed order, so threads never change the result.
+// The NFOR-family denoiser (denoise/denoiser.h). Collaborative output (Bitterli et al. 2016): windows
+// are centred on a grid of every stride-th pixel; per window, (1) the NL-means patch distances of the
+// two half buffers give four weights per neighbour (half 0 / 1 guided by the other half, bandwidth
+// small / large); (2) four weighted affine regressions of the half colour on the features (one normal
+// system each, Cholesky in double); (3) each fit is evaluated at every pixel of its window and added,
+// with the window's weight for that pixel, to the pixel's sums, together with its leverage (for SURE).
+// Tiles run in four phases (a 2 x 2 colouring) so that concurrently running tiles never add to the same
+// pixel; pixels that the grid covers too little get a fit of their own; then the two bandwidths are
+// blended per pixel by their box-averaged SURE. Every sum is formed in a fixed order, so threads never
+// change the result.
 #include "denoise/denoiser.h"
 
 #include <tbb/blocked_range.h>
@@ -53,45 +55,96 @@ void check_frame(const FeatureFrame& f, int w, int h, size_t index) {
   if (!f.id.empty() && f.id.size() != n) bad("id buffer has the wrong size");
 }
 
-Prepared prepare(const FeatureFrame& f) {
+// Box average of `channels` values per pixel over (2r+1)^2 pixels of the same id, rows in parallel.
+std::vector<float> same_id_box(const std::vector<float>& raw, int channels, int w, int h, int r, const uint32_t* id) {
+  std::vector<float> out(raw.size());
+  tbb::parallel_for(tbb::blocked_range<int>(0, h, 8), [&](const tbb::blocked_range<int>& rows) {
+    for (int y = rows.begin(); y != rows.end(); ++y)
+      for (int x = 0; x < w; ++x) {
+        const size_t i = static_cast<size_t>(y) * w + x;
+        double s[3] = {0, 0, 0};
+        int count = 0;
+        for (int yy = std::max(0, y - r); yy <= std::min(h - 1, y + r); ++yy)
+          for (int xx = std::max(0, x - r); xx <= std::min(w - 1, x + r); ++xx) {
+            const size_t j = static_cast<size_t>(yy) * w + xx;
+            if (id && id[j] != id[i]) continue;
+            for (int c = 0; c < channels; ++c) s[c] += raw[channels * j + c];
+            ++count;
+          }
+        for (int c = 0; c < channels; ++c) out[channels * i + c] = static_cast<float>(s[c] / count);
+      }
+  });
+  return out;
+}
+
+Prepared prepare(const FeatureFrame& f, int prefilter_radius) {
   Prepared p;
   p.width = f.width;
   p.height = f.height;
-  const size_t n = static_cast<size_t>(f.width) * f.height;
+  const int w = f.width, h = f.height;
+  const size_t n = static_cast<size_t>(w) * h;
   p.color[0] = f.color[0].data();
   p.color[1] = f.color[1].data();
   p.id = f.id.empty() ? nullptr : f.id.data();
   p.features.resize(kFeatures * n);
-  std::vector<float> raw(3 * n);
+  std::vector<float> raw(3 * n), raw_features(2 * n);
   for (size_t i = 0; i < n; ++i) {
     float* ft = &p.features[kFeatures * i];
+    float fv[2] = {0, 0};
     for (int c = 0; c < 3; ++c) {
       ft[c] = 0.5f * (f.albedo[0][3 * i + c] + f.albedo[1][3 * i + c]);
       ft[3 + c] = 0.5f * (f.normal[0][3 * i + c] + f.normal[1][3 * i + c]);
       const float d = f.color[0][3 * i + c] - f.color[1][3 * i + c];
       raw[3 * i + c] = 0.5f * d * d;  // E[(A - B)^2] = 2 var(half mean)
+      const float da = f.albedo[0][3 * i + c] - f.albedo[1][3 * i + c];
+      const float dn = f.normal[0][3 * i + c] - f.normal[1][3 * i + c];
+      fv[0] += 0.25f * da * da;  // variance of the mean of the two halves
+      fv[1] += 0.25f * dn * dn;
     }
+    raw_features[2 * i] = fv[0];
+    raw_features[2 * i + 1] = fv[1];
     const float depth = f.depth[i];
     ft[6] = std::isfinite(depth) && depth > 1e-3f ? 1.0f / depth : 0.0f;
   }
   // One difference per pixel is a 1-degree-of-freedom estimate: average it over a small box of pixels
   // of the same id (in a fixed order).
-  p.variance.assign(3 * n, 0.0f);
-  const int w = f.width, h = f.height, r = kVarianceRadius;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const size_t i = static_cast<size_t>(y) * w + x;
-      double s[3] = {0, 0, 0};
-      int count = 0;
-      for (int yy = std::max(0, y - r); yy <= std::min(h - 1, y + r); ++yy)
-        for (int xx = std::max(0, x - r); xx <= std::min(w - 1, x + r); ++xx) {
-          const size_t j = static_cast<size_t>(yy) * w + xx;
-          if (p.id && p.id[j] != p.id[i]) continue;
-          for (int c = 0; c < 3; ++c) s[c] += raw[3 * j + c];
-          ++count;
+  p.variance = same_id_box(raw, 3, w, h, kVarianceRadius, p.id);
+  if (prefilter_radius <= 0) return p;
+  // Feature prefilter (NFOR): albedo and normal are sample means too, noisy where a pixel sees several
+  // surfaces (motion blur, edges, depth of field), and their noise is the colour's (the same samples),
+  // which the regression would reproduce. Each group (albedo, normal) is replaced by its NL-means
+  // (pixel distance, k = 1) over a window of the same id, with its own half-buffer variance; where the
+  // variance is 0 (one surface, noise-free) nothing else gets weight and the feature is unchanged.
+  const std::vector<float> fvar = same_id_box(raw_features, 2, w, h, kVarianceRadius, p.id);
+  const std::vector<float> source = p.features;
+  const int r = prefilter_radius;
+  tbb::parallel_for(tbb::blocked_range<int>(0, h, 8), [&](const tbb::blocked_range<int>& rows) {
+    for (int y = rows.begin(); y != rows.end(); ++y)
+      for (int x = 0; x < w; ++x) {
+        const size_t i = static_cast<size_t>(y) * w + x;
+        for (int g = 0; g < 2; ++g) {
+          const float vp = fvar[2 * i + g];
+          if (!(vp > 0)) continue;
+          const float* fp = &source[kFeatures * i + 3 * g];
+          double s[3] = {0, 0, 0}, ws = 0;
+          for (int yy = std::max(0, y - r); yy <= std::min(h - 1, y + r); ++yy)
+            for (int xx = std::max(0, x - r); xx <= std::min(w - 1, x + r); ++xx) {
+              const size_t j = static_cast<size_t>(yy) * w + xx;
+              if (p.id && p.id[j] != p.id[i]) continue;
+              const float vq = fvar[2 * j + g];
+              const float* fq = &source[kFeatures * j + 3 * g];
+              float d2 = 0;
+              for (int c = 0; c < 3; ++c) d2 += (fp[c] - fq[c]) * (fp[c] - fq[c]);
+              const float d = std::max(0.0f, (d2 - (vp + std::min(vp, vq))) / (kEpsilon + vp + vq));
+              if (d > 30.0f) continue;
+              const double wq = std::exp(-d);
+              for (int c = 0; c < 3; ++c) s[c] += wq * fq[c];
+              ws += wq;
+            }
+          for (int c = 0; c < 3; ++c) p.features[kFeatures * i + 3 * g + c] = static_cast<float>(s[c] / ws);
         }
-      for (int c = 0; c < 3; ++c) p.variance[3 * i + c] = static_cast<float>(s[c] / count);
-    }
+      }
+  });
   return p;
 }
 
@@ -140,168 +193,241 @@ bool solve_intercept(const double (&m)[kX][kX], const double (&rhs)[kX][3], floa
 struct TileOutput {
   // Per pixel of the image: 4 combos (half 0 small, half 0 large, half 1 small, half 1 large) x 3.
   std::vector<float> filtered;
-  std::vector<float> leverage;  // 4 per pixel
+  std::vector<float> leverage;  // 4 per pixel: d filtered / d own half value
 };
 
-void filter_tile(const std::vector<Prepared>& frames, int centre, const Options& opt, int x0, int y0, int x1, int y1,
-                 TileOutput& out) {
+// Per pixel of the image and combo (half 0 small, half 0 large, half 1 small, half 1 large): the sums
+// of the collaborative output, sum_p w_pq, sum_p w_pq yhat_p(q) (3), sum_p w_pq H_p(q, q).
+constexpr int kAcc = 5;
+
+struct Accumulator {
+  std::vector<float> sums;  // kAcc x 4 per pixel
+  float* at(size_t pixel, int combo) { return &sums[(pixel * 4 + static_cast<size_t>(combo)) * kAcc]; }
+};
+
+// NL-means weights of centre pixel (px, py) to every neighbour of its window (and neighbouring frame):
+// w[nb * 4 + combo], 0 outside the image or across an id change.
+void centre_weights(const std::vector<Prepared>& frames, int centre, const Options& opt, int px, int py, float* w) {
   const Prepared& C = frames[centre];
   const int W = C.width, H = C.height;
-  const int r = opt.radius, pr = opt.patch_radius;
-  const int side = 2 * r + 1, offsets = side * side;
-  const int nf = static_cast<int>(frames.size());
-  const int neighbours = nf * offsets;
-  const int tw = x1 - x0, th = y1 - y0, ew = tw + 2 * pr, eh = th + 2 * pr;
+  const int r = opt.radius, pr = opt.patch_radius, side = 2 * r + 1, offsets = side * side;
   const float k2s = opt.k_small * opt.k_small, k2l = opt.k_large * opt.k_large;
   const float patch_norm = 1.0f / (3.0f * static_cast<float>((2 * pr + 1) * (2 * pr + 1)));
   const auto clampi = [](int v, int lo, int hi) { return v < lo ? lo : (v > hi ? hi : v); };
+  const size_t pc = static_cast<size_t>(py) * W + px;
+  for (size_t f = 0; f < frames.size(); ++f) {
+    const Prepared& F = frames[f];
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx) {
+        float* wo = w + (f * offsets + static_cast<size_t>((dy + r) * side + (dx + r))) * 4;
+        const int qx = px + dx, qy = py + dy;
+        wo[0] = wo[1] = wo[2] = wo[3] = 0.0f;
+        if (qx < 0 || qy < 0 || qx >= W || qy >= H) continue;
+        const size_t qc = static_cast<size_t>(qy) * W + qx;
+        if (C.id && F.id && C.id[pc] != F.id[qc]) continue;
+        float t[2] = {0, 0};
+        for (int sy = -pr; sy <= pr; ++sy)
+          for (int sx = -pr; sx <= pr; ++sx) {
+            const size_t pi = static_cast<size_t>(clampi(py + sy, 0, H - 1)) * W + clampi(px + sx, 0, W - 1);
+            const size_t qi = static_cast<size_t>(clampi(qy + sy, 0, H - 1)) * W + clampi(qx + sx, 0, W - 1);
+            // A patch pixel pair across an id change (the other bone, the backdrop) says nothing about
+            // whether the centres are alike: it counts as similar, so edge pixels are filtered too.
+            if (C.id && F.id && C.id[pi] != F.id[qi]) continue;
+            for (int c = 0; c < 3; ++c) {
+              const float va = C.variance[3 * pi + c], vb = F.variance[3 * qi + c];
+              const float penalty = kAlpha * (va + std::min(va, vb));
+              const float inv = 1.0f / (kEpsilon + va + vb);  // the bandwidths k^2 are applied below
+              for (int h = 0; h < 2; ++h) {
+                // Weights for filtering half h come from the other half.
+                const float d = C.color[1 - h][3 * pi + c] - F.color[1 - h][3 * qi + c];
+                t[h] += (d * d - penalty) * inv;
+              }
+            }
+          }
+        const float tk[4] = {t[0] / k2s, t[0] / k2l, t[1] / k2s, t[1] / k2l};
+        for (int k = 0; k < 4; ++k) {
+          const float d = std::max(0.0f, tk[k] * patch_norm);
+          wo[k] = d > 30.0f ? 0.0f : std::exp(-d);
+        }
+      }
+  }
+}
 
-  std::vector<float> weights(static_cast<size_t>(tw) * th * neighbours * 4, 0.0f);  // [pixel][neighbour][combo]
-  std::vector<float> term(static_cast<size_t>(ew) * eh * 4), vsum(static_cast<size_t>(ew) * th * 4);
+// Solves (M + ridge) B = R by Cholesky (M symmetric dims x dims, R dims x 3) for all of B; keeps L for
+// the leverages x^T (M + ridge)^-1 x. false if M is not positive definite.
+struct Fit {
+  int dims = 0;
+  double l[kX][kX] = {};
+  double beta[kX][3] = {};
+  bool solve(const double (&m)[kX][kX], const double (&rhs)[kX][3], int n) {
+    dims = n;
+    const double ridge = kRidge * std::max(m[0][0], 1e-30);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j <= i; ++j) {
+        double s = m[i][j] + (i == j && i > 0 ? ridge : 0.0);
+        for (int k = 0; k < j; ++k) s -= l[i][k] * l[j][k];
+        if (i == j) {
+          if (!(s > 0)) return false;
+          l[i][i] = std::sqrt(s);
+        } else {
+          l[i][j] = s / l[j][j];
+        }
+      }
+    for (int c = 0; c < 3; ++c) {
+      double z[kX];
+      for (int i = 0; i < n; ++i) {
+        double s = rhs[i][c];
+        for (int k = 0; k < i; ++k) s -= l[i][k] * z[k];
+        z[i] = s / l[i][i];
+      }
+      for (int i = n - 1; i >= 0; --i) {
+        double s = z[i];
+        for (int k = i + 1; k < n; ++k) s -= l[k][i] * beta[k][c];
+        beta[i][c] = s / l[i][i];
+      }
+    }
+    return true;
+  }
+  // out = (M + ridge)^-1 b
+  void apply_inverse(const double* b, double* out) const {
+    double z[kX];
+    for (int i = 0; i < dims; ++i) {
+      double s = b[i];
+      for (int k = 0; k < i; ++k) s -= l[i][k] * z[k];
+      z[i] = s / l[i][i];
+    }
+    for (int i = dims - 1; i >= 0; --i) {
+      double s = z[i];
+      for (int k = i + 1; k < dims; ++k) s -= l[k][i] * out[k];
+      out[i] = s / l[i][i];
+    }
+  }
+};
+
+// One window: the four weighted affine fits of centre pixel (px, py) on its window's neighbours, whose
+// predictions are added to every pixel q of the centre frame in the window (collaborative output,
+// Bitterli et al. 2016 section 4): weight w_pq, value w_pq yhat_p(q), leverage w_pq H_p(q, q).
+// self_only: add to the centre pixel alone (a pixel that no window of the grid covers enough).
+void fit_window(const std::vector<Prepared>& frames, int centre, const Options& opt, int px, int py, bool self_only,
+                std::vector<float>& wbuf, Accumulator& acc) {
+  const Prepared& C = frames[centre];
+  const int W = C.width;
+  const int r = opt.radius, side = 2 * r + 1, offsets = side * side;
+  const int nf = static_cast<int>(frames.size());
+  centre_weights(frames, centre, opt, px, py, wbuf.data());
+  const float* wp = wbuf.data();
+  const size_t pi = static_cast<size_t>(py) * W + px;
+  const float* fp = &C.features[kFeatures * pi];
+  float range[kFeatures] = {};
+  for (int f = 0; f < nf; ++f)
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx) {
+        const float* w = wp + (f * offsets + (dy + r) * side + (dx + r)) * 4;
+        if (w[0] == 0 && w[1] == 0 && w[2] == 0 && w[3] == 0) continue;
+        const size_t qi = static_cast<size_t>(py + dy) * W + (px + dx);
+        const float* fq = &frames[f].features[kFeatures * qi];
+        for (int j = 0; j < kFeatures; ++j) range[j] = std::max(range[j], std::abs(fq[j] - fp[j]));
+      }
+  // Only the features that vary in the window enter the fit (x[0] = 1, then the active ones).
+  int active[kFeatures], dims = 1;
+  float scale[kFeatures];
+  for (int j = 0; j < kFeatures; ++j)
+    if (range[j] > 1e-4f) {
+      active[dims - 1] = j;
+      scale[dims - 1] = 1.0f / range[j];
+      ++dims;
+    }
+  const auto regressors = [&](const float* fq, double* x) {
+    x[0] = 1.0;
+    for (int d = 1; d < dims; ++d) x[d] = (fq[active[d - 1]] - fp[active[d - 1]]) * scale[d - 1];
+  };
+  constexpr int kTri = kX * (kX + 1) / 2;
+  double tri[kTri][4] = {};  // upper triangle of the four normal matrices, combos innermost
+  double rhs[4][kX][3] = {};
   for (int f = 0; f < nf; ++f) {
     const Prepared& F = frames[f];
     for (int dy = -r; dy <= r; ++dy)
       for (int dx = -r; dx <= r; ++dx) {
-        const int nb = f * offsets + (dy + r) * side + (dx + r);
-        // (1) per-pixel-pair terms over the tile extended by the patch radius
-        for (int ey = 0; ey < eh; ++ey) {
-          const int uy = y0 - pr + ey;
-          const int py = clampi(uy, 0, H - 1), qy = clampi(uy + dy, 0, H - 1);
-          for (int ex = 0; ex < ew; ++ex) {
-            const int ux = x0 - pr + ex;
-            const int px = clampi(ux, 0, W - 1), qx = clampi(ux + dx, 0, W - 1);
-            const size_t pi = static_cast<size_t>(py) * W + px, qi = static_cast<size_t>(qy) * W + qx;
-            float t[4] = {0, 0, 0, 0};
-            // A patch pixel pair across an id change (the other bone, the backdrop) says nothing about
-            // whether the centres are alike: it counts as similar, so edge pixels are filtered too.
-            const bool comparable = !C.id || !F.id || C.id[pi] == F.id[qi];
-            for (int c = 0; comparable && c < 3; ++c) {
-              const float va = C.variance[3 * pi + c], vb = F.variance[3 * qi + c];
-              const float penalty = kAlpha * (va + std::min(va, vb));
-              const float inv_s = 1.0f / (kEpsilon + k2s * (va + vb));
-              const float inv_l = 1.0f / (kEpsilon + k2l * (va + vb));
-              for (int h = 0; h < 2; ++h) {
-                // Weights for filtering half h come from the other half.
-                const float d = C.color[1 - h][3 * pi + c] - F.color[1 - h][3 * qi + c];
-                const float num = d * d - penalty;
-                t[2 * h] += num * inv_s;
-                t[2 * h + 1] += num * inv_l;
-              }
-            }
-            float* o = &term[(static_cast<size_t>(ey) * ew + ex) * 4];
-            for (int k = 0; k < 4; ++k) o[k] = t[k];
+        const float* w = wp + (f * offsets + (dy + r) * side + (dx + r)) * 4;
+        if (w[0] == 0 && w[1] == 0 && w[2] == 0 && w[3] == 0) continue;
+        const size_t qi = static_cast<size_t>(py + dy) * W + (px + dx);
+        double x[kX];
+        regressors(&F.features[kFeatures * qi], x);
+        const double wd[4] = {w[0], w[1], w[2], w[3]};
+        int t = 0;
+        for (int i = 0; i < dims; ++i)
+          for (int j = i; j < dims; ++j, ++t) {
+            const double xx = x[i] * x[j];
+            for (int k = 0; k < 4; ++k) tri[t][k] += wd[k] * xx;
           }
-        }
-        // (2) box over the patch: vertical, then horizontal
-        for (int ty = 0; ty < th; ++ty)
-          for (int ex = 0; ex < ew; ++ex) {
-            float s[4] = {0, 0, 0, 0};
-            for (int k = -pr; k <= pr; ++k) {
-              const float* t = &term[(static_cast<size_t>(ty + pr + k) * ew + ex) * 4];
-              for (int c = 0; c < 4; ++c) s[c] += t[c];
-            }
-            float* o = &vsum[(static_cast<size_t>(ty) * ew + ex) * 4];
-            for (int c = 0; c < 4; ++c) o[c] = s[c];
-          }
-        for (int ty = 0; ty < th; ++ty) {
-          const int py = y0 + ty, qy = py + dy;
-          for (int tx = 0; tx < tw; ++tx) {
-            const int px = x0 + tx, qx = px + dx;
-            float* wo = &weights[((static_cast<size_t>(ty) * tw + tx) * neighbours + nb) * 4];
-            if (qx < 0 || qy < 0 || qx >= W || qy >= H) continue;  // stays 0
-            const size_t pi = static_cast<size_t>(py) * W + px, qi = static_cast<size_t>(qy) * W + qx;
-            if (C.id && F.id && C.id[pi] != F.id[qi]) continue;
-            float s[4] = {0, 0, 0, 0};
-            for (int k = -pr; k <= pr; ++k) {
-              const float* t = &vsum[(static_cast<size_t>(ty) * ew + tx + pr + k) * 4];
-              for (int c = 0; c < 4; ++c) s[c] += t[c];
-            }
-            for (int c = 0; c < 4; ++c) {
-              const float d = std::max(0.0f, s[c] * patch_norm);
-              wo[c] = d > 30.0f ? 0.0f : std::exp(-d);
-            }
+        const float* y0 = &F.color[0][3 * qi];
+        const float* y1 = &F.color[1][3 * qi];
+        for (int k = 0; k < 4; ++k) {
+          const float* y = k < 2 ? y0 : y1;
+          for (int i = 0; i < dims; ++i) {
+            const double wx = wd[k] * x[i];
+            for (int c = 0; c < 3; ++c) rhs[k][i][c] += wx * y[c];
           }
         }
       }
   }
-
-  // (3) per pixel: feature ranges, four normal systems, intercepts and leverages
-  for (int ty = 0; ty < th; ++ty)
-    for (int tx = 0; tx < tw; ++tx) {
-      const int px = x0 + tx, py = y0 + ty;
-      const size_t pi = static_cast<size_t>(py) * W + px;
-      const float* fp = &C.features[kFeatures * pi];
-      const float* wp = &weights[(static_cast<size_t>(ty) * tw + tx) * neighbours * 4];
-      float range[kFeatures] = {};
-      for (int f = 0; f < nf; ++f)
-        for (int dy = -r; dy <= r; ++dy)
-          for (int dx = -r; dx <= r; ++dx) {
-            const int nb = f * offsets + (dy + r) * side + (dx + r);
-            const float* w = wp + nb * 4;
-            if (w[0] == 0 && w[1] == 0 && w[2] == 0 && w[3] == 0) continue;
-            const size_t qi = static_cast<size_t>(py + dy) * W + (px + dx);
-            const float* fq = &frames[f].features[kFeatures * qi];
-            for (int j = 0; j < kFeatures; ++j) range[j] = std::max(range[j], std::abs(fq[j] - fp[j]));
-          }
-      // Only the features that vary in the window enter the fit (x[0] = 1, then the active ones).
-      int active[kFeatures], dims = 1;
-      float scale[kFeatures];
-      for (int j = 0; j < kFeatures; ++j)
-        if (range[j] > 1e-4f) {
-          active[dims - 1] = j;
-          scale[dims - 1] = 1.0f / range[j];
-          ++dims;
-        }
-      constexpr int kTri = kX * (kX + 1) / 2;
-      double tri[kTri][4] = {};  // upper triangle of the four normal matrices, combos innermost
-      double rhs[4][kX][3] = {};
-      for (int f = 0; f < nf; ++f) {
-        const Prepared& F = frames[f];
-        for (int dy = -r; dy <= r; ++dy)
-          for (int dx = -r; dx <= r; ++dx) {
-            const int nb = f * offsets + (dy + r) * side + (dx + r);
-            const float* w = wp + nb * 4;
-            if (w[0] == 0 && w[1] == 0 && w[2] == 0 && w[3] == 0) continue;
-            const size_t qi = static_cast<size_t>(py + dy) * W + (px + dx);
-            const float* fq = &F.features[kFeatures * qi];
-            double x[kX];
-            x[0] = 1.0;
-            for (int d = 1; d < dims; ++d) x[d] = (fq[active[d - 1]] - fp[active[d - 1]]) * scale[d - 1];
-            const double wd[4] = {w[0], w[1], w[2], w[3]};
-            int t = 0;
-            for (int i = 0; i < dims; ++i)
-              for (int j = i; j < dims; ++j, ++t) {
-                const double xx = x[i] * x[j];
-                for (int k = 0; k < 4; ++k) tri[t][k] += wd[k] * xx;
-              }
-            const float* y0 = &F.color[0][3 * qi];
-            const float* y1 = &F.color[1][3 * qi];
-            for (int k = 0; k < 4; ++k) {
-              const float* y = k < 2 ? y0 : y1;
-              for (int i = 0; i < dims; ++i) {
-                const double wx = wd[k] * x[i];
-                for (int c = 0; c < 3; ++c) rhs[k][i][c] += wx * y[c];
-              }
-            }
-          }
-      }
-      double m[4][kX][kX] = {};
+  Fit fit[4];
+  bool ok[4];
+  for (int k = 0; k < 4; ++k) {
+    double m[kX][kX] = {};
+    int t = 0;
+    for (int i = 0; i < dims; ++i)
+      for (int j = i; j < dims; ++j, ++t) m[i][j] = m[j][i] = tri[t][k];
+    ok[k] = fit[k].solve(m, rhs[k], dims);
+  }
+  // The fits in float, padded to kX (zeros beyond dims), for the evaluation at every covered pixel:
+  // value beta^T x and leverage w x^T (M + ridge)^-1 x.
+  alignas(16) float beta[4][3][kX] = {}, inv[4][kX][kX] = {};
+  for (int k = 0; k < 4; ++k) {
+    if (!ok[k]) continue;
+    for (int i = 0; i < dims; ++i)
+      for (int c = 0; c < 3; ++c) beta[k][c][i] = static_cast<float>(fit[k].beta[i][c]);
+    for (int j = 0; j < dims; ++j) {
+      double e[kX] = {}, col[kX];
+      e[j] = 1.0;
+      fit[k].apply_inverse(e, col);
+      for (int i = 0; i < dims; ++i) inv[k][i][j] = static_cast<float>(col[i]);
+    }
+  }
+  const int rr = self_only ? 0 : r;
+  for (int dy = -rr; dy <= rr; ++dy)
+    for (int dx = -rr; dx <= rr; ++dx) {
+      const float* w = wp + (centre * offsets + (dy + r) * side + (dx + r)) * 4;
+      if (w[0] == 0 && w[1] == 0 && w[2] == 0 && w[3] == 0) continue;
+      const size_t qi = static_cast<size_t>(py + dy) * W + (px + dx);
+      const float* fq = &C.features[kFeatures * qi];
+      alignas(16) float x[kX] = {1.0f};
+      for (int d = 1; d < dims; ++d) x[d] = (fq[active[d - 1]] - fp[active[d - 1]]) * scale[d - 1];
       for (int k = 0; k < 4; ++k) {
-        int t = 0;
-        for (int i = 0; i < dims; ++i)
-          for (int j = i; j < dims; ++j, ++t) m[k][i][j] = m[k][j][i] = tri[t][k];
-      }
-      const float self[2] = {1.0f, 1.0f};  // the centre pixel's own weight (distance <= 0)
-      for (int k = 0; k < 4; ++k) {
-        float value[3];
-        double inv00 = 0;
-        if (solve_intercept(m[k], rhs[k], value, inv00)) {
-          for (int c = 0; c < 3; ++c) out.filtered[(pi * 4 + k) * 3 + c] = value[c];
-          out.leverage[pi * 4 + k] = static_cast<float>(std::clamp(self[k / 2] * inv00, 0.0, 1.0));
-        } else {  // cannot happen with the ridge and w_pp = 1; keep the noisy value
-          for (int c = 0; c < 3; ++c) out.filtered[(pi * 4 + k) * 3 + c] = C.color[k / 2][3 * pi + c];
-          out.leverage[pi * 4 + k] = 1.0f;
+        if (w[k] == 0) continue;
+        float* a = acc.at(qi, k);
+        if (!ok[k]) {  // cannot happen with the ridge and w_pp = 1; the noisy value, leverage 1
+          if (dx != 0 || dy != 0) continue;
+          a[0] += 1.0f;
+          for (int c = 0; c < 3; ++c) a[1 + c] += C.color[k / 2][3 * qi + c];
+          a[4] += 1.0f;
+          continue;
         }
+        float y[3], quad = 0;
+        for (int c = 0; c < 3; ++c) {
+          float v = 0;
+          for (int i = 0; i < kX; ++i) v += beta[k][c][i] * x[i];
+          y[c] = v;
+        }
+        for (int i = 0; i < kX; ++i) {
+          float v = 0;
+          for (int j = 0; j < kX; ++j) v += inv[k][i][j] * x[j];
+          quad += v * x[i];
+        }
+        const float lev = std::clamp(w[k] * quad, 0.0f, 1.0f);
+        a[0] += w[k];
+        for (int c = 0; c < 3; ++c) a[1 + c] += w[k] * y[c];
+        a[4] += w[k] * lev;
       }
     }
 }
@@ -333,35 +459,73 @@ void affine_fit(int dims, std::span<const float> features, std::span<const float
 Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& opt) {
   if (frames.empty() || centre < 0 || centre >= static_cast<int>(frames.size()))
     throw std::invalid_argument("denoise: no centre frame");
-  if (opt.radius < 0 || opt.patch_radius < 0 || opt.error_radius < 0 || !(opt.k_small > 0) || !(opt.k_large > 0))
-    throw std::invalid_argument("denoise: radii must be >= 0 and bandwidths > 0");
+  if (opt.radius < 0 || opt.patch_radius < 0 || opt.feature_prefilter_radius < 0 || opt.error_radius < 0 || opt.stride < 1 || !(opt.k_small > 0) ||
+      !(opt.k_large > 0))
+    throw std::invalid_argument("denoise: radii must be >= 0, stride >= 1 and bandwidths > 0");
   const int W = frames[centre].width, H = frames[centre].height;
   if (W <= 0 || H <= 0) throw std::invalid_argument("denoise: empty frame");
   for (size_t i = 0; i < frames.size(); ++i) check_frame(frames[i], W, H, i);
   const size_t n = static_cast<size_t>(W) * H;
 
   std::vector<Prepared> prepared(frames.size());
-  TileOutput tiles;
-  tiles.filtered.assign(n * 4 * 3, 0.0f);
-  tiles.leverage.assign(n * 4, 0.0f);
-  const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
+  const int stride = opt.stride;
+  const int tile = std::max(kTile, 2 * opt.radius);  // same-phase tiles' windows never overlap
+  const int tiles_x = (W + tile - 1) / tile, tiles_y = (H + tile - 1) / tile;
+  const size_t weights_per_window = frames.size() * static_cast<size_t>((2 * opt.radius + 1) * (2 * opt.radius + 1)) * 4;
+  Accumulator acc;
+  acc.sums.assign(n * 4 * kAcc, 0.0f);
   Result result;
   result.color.assign(3 * n, 0.0f);
   result.noisy_variance.assign(3 * n, 0.0f);
 
   auto run = [&] {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, frames.size(), 1), [&](const tbb::blocked_range<size_t>& b) {
-      for (size_t i = b.begin(); i != b.end(); ++i) prepared[i] = prepare(frames[i]);
+      for (size_t i = b.begin(); i != b.end(); ++i) prepared[i] = prepare(frames[i], opt.feature_prefilter_radius);
     });
-    tbb::parallel_for(
-        tbb::blocked_range<int>(0, tiles_x * tiles_y, 1),
-        [&](const tbb::blocked_range<int>& b) {
-          for (int t = b.begin(); t != b.end(); ++t) {
-            const int x0 = (t % tiles_x) * kTile, y0 = (t / tiles_x) * kTile;
-            filter_tile(prepared, centre, opt, x0, y0, std::min(W, x0 + kTile), std::min(H, y0 + kTile), tiles);
-          }
-        },
-        tbb::simple_partitioner());
+    // Windows centred on a grid of every stride-th pixel add their fits to all pixels they cover. The
+    // tiles are run in four phases (a 2 x 2 colouring), so the windows of tiles that run at the same
+    // time never touch the same pixel, and every pixel receives its sums in a fixed order.
+    for (int phase = 0; phase < 4; ++phase) {
+      const int px0 = phase % 2, py0 = phase / 2;
+      const int ntx = (tiles_x - px0 + 1) / 2, nty = (tiles_y - py0 + 1) / 2;
+      if (ntx <= 0 || nty <= 0) continue;
+      tbb::parallel_for(
+          tbb::blocked_range<int>(0, ntx * nty, 1),
+          [&](const tbb::blocked_range<int>& b) {
+            std::vector<float> wbuf(weights_per_window);
+            for (int t = b.begin(); t != b.end(); ++t) {
+              const int x0 = (px0 + 2 * (t % ntx)) * tile, y0 = (py0 + 2 * (t / ntx)) * tile;
+              const int x1 = std::min(W, x0 + tile), y1 = std::min(H, y0 + tile);
+              for (int y = (y0 + stride - 1) / stride * stride; y < y1; y += stride)
+                for (int x = (x0 + stride - 1) / stride * stride; x < x1; x += stride)
+                  fit_window(prepared, centre, opt, x, y, false, wbuf, acc);
+            }
+          },
+          tbb::simple_partitioner());
+    }
+    // A pixel that the grid's windows cover with less total weight than a window gives its own centre
+    // (a thin bone between grid points, a pixel unlike its neighbours) gets a fit of its own.
+    tbb::parallel_for(tbb::blocked_range<int>(0, H, 1), [&](const tbb::blocked_range<int>& b) {
+      std::vector<float> wbuf(weights_per_window);
+      for (int y = b.begin(); y != b.end(); ++y)
+        for (int x = 0; x < W; ++x) {
+          const size_t i = static_cast<size_t>(y) * W + x;
+          bool thin = false;
+          for (int k = 0; k < 4; ++k) thin = thin || acc.at(i, k)[0] < 1.0f;
+          if (thin) fit_window(prepared, centre, opt, x, y, true, wbuf, acc);
+        }
+    });
+    TileOutput tiles;
+    tiles.filtered.resize(n * 4 * 3);
+    tiles.leverage.resize(n * 4);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& b) {
+      for (size_t i = b.begin(); i != b.end(); ++i)
+        for (int k = 0; k < 4; ++k) {
+          const float* a = acc.at(i, k);
+          for (int c = 0; c < 3; ++c) tiles.filtered[(i * 4 + k) * 3 + c] = a[1 + c] / a[0];
+          tiles.leverage[i * 4 + k] = std::clamp(a[4] / a[0], 0.0f, 1.0f);
+        }
+    });
 
     // SURE per half and bandwidth (the filter of half h is linear in half h: its weights come from the
     // other half), E|F - mu|^2 = |F - y_h|^2 - var_h + 2 var_h dF/dy_h, then the two halves' mean.

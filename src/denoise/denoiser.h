@@ -34,8 +34,15 @@ struct Options {
   int patch_radius = 1;  // NL-means patch (2 patch_radius + 1)^2
   float k_small = 0.5f;  // NL-means bandwidths (Rousselle et al. 2012 notation), blended per pixel
   float k_large = 1.0f;
+  // Collaborative output: windows are fitted around every stride-th pixel (x and y) and each fit is
+  // evaluated at every pixel of its window; a pixel's value is the weighted mean over the windows
+  // covering it. stride 1 fits a window around every pixel.
+  int stride = 3;
   int error_radius = 3;  // box over which the per-pixel error estimates are averaged
-  int threads = 0;       // 0 = all cores; the result does not depend on it
+  // NL-means prefilter of the albedo and normal features with their half-buffer variance over
+  // (2 r + 1)^2 pixels of the same id (0 = off: on counting frame 2 it changed the error by < 0.1%).
+  int feature_prefilter_radius = 0;
+  int threads = 0;  // 0 = all cores; the result does not depend on it
 };
 
 // What came out, per pixel.

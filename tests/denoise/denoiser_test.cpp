@@ -152,10 +152,11 @@ double deviation(const Buffers& b, const std::vector<float>& img, float truth, i
 }
 
 TEST(Denoise, IidNoiseOnAConstantIsReducedByTheWindowFactor) {
-  // Constant features: the regression is a weighted mean over the (2r+1)^2 = 121-pixel window. Uniform
-  // weights would reduce the standard deviation of the mean by sqrt(121) = 11; NL-means weights on pure
-  // noise are not uniform (a pixel's own weight is 1, others exp(-d) with d >= 0), so less, but no
-  // linear filter over the window can do better than 11.
+  // Constant features: each window's regression is a weighted mean over its (2r+1)^2 = 121 pixels, and
+  // the collaborative output averages the windows covering a pixel, so a pixel's value is a linear
+  // combination (weights summing to 1) of the (4r+1)^2 = 441 pixels within 2r. Uniform weights over
+  // them would reduce the standard deviation by sqrt(441) = 21; NL-means weights on pure noise are not
+  // uniform, so less, but no such filter can do better than 21.
   Buffers b(96, 96);
   const float sigma = 0.1f;
   b.fill([](int, int, int) { return 0.5f; }, sigma, 11);
@@ -164,9 +165,9 @@ TEST(Denoise, IidNoiseOnAConstantIsReducedByTheWindowFactor) {
   const double before = deviation(b, noisy, 0.5f, 8), after = deviation(b, run(b), 0.5f, 8);
   EXPECT_NEAR(before, sigma / std::sqrt(2.0), 0.005);  // the mean of two halves
   const double factor = before / after;
-  std::printf("noise reduction factor %.2f (window bound 11)\n", factor);
-  EXPECT_GT(factor, 5.0);
-  EXPECT_LT(factor, 11.0 * 1.1);
+  std::printf("noise reduction factor %.2f (collaborative footprint bound 21)\n", factor);
+  EXPECT_GT(factor, 8.0);
+  EXPECT_LT(factor, 21.0 * 1.1);
 }
 
 TEST(Denoise, NoColourCrossesABoneIdEdge) {
@@ -218,7 +219,10 @@ TEST(Denoise, AFireflyStaysInsideTheFilterFootprint) {
   const std::vector<float> clean = run(b);
   for (int c = 0; c < 3; ++c) b.color[0][3 * b.at(32, 32) + c] = 200.0f;  // one sample's worth, in half 0
   const std::vector<float> fire = run(b);
-  // Footprint: window radius 5 + patch 1 + variance box 2 + error box 3 = 11 px.
+  // Footprint: the firefly's own value enters the fits of the windows that contain it (centres within
+  // r = 5), which are evaluated within r of their centre: 10 px. Its variance (box 2) moves the
+  // NL-means weights of patches (radius 1) within 3 px, hence the fits of windows centred within 8 px,
+  // evaluated within 13 px; the SURE blend box (3) makes 16 px.
   int outside_changed = 0;
   double inside_max = 0;
   for (int y = 0; y < b.h; ++y)
@@ -226,14 +230,14 @@ TEST(Denoise, AFireflyStaysInsideTheFilterFootprint) {
       const int d = std::max(std::abs(x - 32), std::abs(y - 32));
       for (int c = 0; c < 3; ++c) {
         const size_t i = 3 * b.at(x, y) + c;
-        if (d > 11)
+        if (d > 16)
           outside_changed += fire[i] != clean[i];
-        else if (d > 5)
+        else if (d > 10)
           inside_max = std::max(inside_max, std::abs(static_cast<double>(fire[i]) - clean[i]));
       }
     }
   EXPECT_EQ(outside_changed, 0);
-  // Beyond the regression window the firefly's energy does not arrive (only the blend weights move).
+  // Beyond the windows that contain it the firefly's energy does not arrive (only weights move).
   EXPECT_LT(inside_max, 0.05);
 }
 
