@@ -19,7 +19,7 @@ usage: slurm-render.sh SCENE -o DIR [options] [--] [extra render args...]
   --wait                wait for the array (sbatch --wait); exit 1 if a chunk failed or a frame is missing
   --check               submit nothing: report missing frames of --frames in DIR (exit 1 if any)
   --dry-run             print the sbatch command and the task script, submit nothing
-  --denoise             render EXR with the denoiser's layers (--format exr --denoise-features), then
+  --denoise             render EXR with the denoiser's layers (--format exr --denoise-features --no-denoise), then
                         submit a second job array, depending on the render array (afterok), that runs
                         `gesturetrace denoise DIR -o DIR/denoised --frames A-B --skip-existing` per chunk
   --temporal N          with --denoise: filter over N frames before and after (default 0)
@@ -74,7 +74,7 @@ out=$(abspath "$out")
 [[ $chunk =~ ^[1-9][0-9]*$ ]] || die "--chunk must be a positive integer, got '$chunk'"
 [[ $cpus =~ ^[1-9][0-9]*$ ]] || die "--cpus-per-task must be a positive integer, got '$cpus'"
 [[ $temporal =~ ^[0-8]$ ]] || die "--temporal must be 0..8, got '$temporal'"
-[ $denoise = 1 ] && extra+=(--format exr --denoise-features)
+[ $denoise = 1 ] && extra+=(--format exr --denoise-features --no-denoise)
 
 if [ -z "$bin" ]; then
   here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)

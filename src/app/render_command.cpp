@@ -132,6 +132,10 @@ void add_render_command(CLI::App& app, int& exit_code) {
                 "denoise every frame from its own half buffers (EXR keeps the raw beauty as layer noisy)");
   cmd->add_flag("--denoise-features", r.denoise_features,
                 "EXR: write the denoiser's half-buffer layers (colorA/B, albedoA/B, NA/NB) for `gesturetrace denoise`");
+  cmd->add_flag("--no-denoise", r.no_denoise,
+                "raw frames: ignore the scene's output.denoise and output.denoise_features (--denoise-features "
+                "still writes the layers)")
+      ->excludes("--denoise");
   cmd->add_flag("--annotations", r.annotations,
                 "write per-frame ground truth: keypoints, visibility, camera, boxes, gesture (annotations.coco.json, "
                 "keypoints.csv, parts.json; docs/training-data.md)");

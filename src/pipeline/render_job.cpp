@@ -35,7 +35,8 @@ render::RenderSettings effective_settings(const Scene& scene, const RenderReques
   if (r.height) s.height = *r.height;
   s.threads = r.threads;
   if (r.material_override) s.material_override = *r.material_override;
-  s.denoise_features = r.denoise || r.denoise_features || scene.output.denoise || scene.output.denoise_features;
+  s.denoise_features = r.denoise || r.denoise_features ||
+                       (!r.no_denoise && (scene.output.denoise || scene.output.denoise_features));
   s.motion_vectors = s.denoise_features;  // for `denoise --temporal`
   return s;
 }
@@ -70,7 +71,7 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
   check_limit(scene.path, "/render", "samples_per_frame", int64_t{settings.width} * settings.height * settings.spp,
               std::to_string(settings.width) + "x" + std::to_string(settings.height) + " pixels at " +
                   std::to_string(settings.spp) + " spp");
-  const bool denoise = request.denoise || scene.output.denoise;
+  const bool denoise = request.denoise || (!request.no_denoise && scene.output.denoise);
   const std::vector<int> frames =
       parse_frame_spec(request.frames.empty() ? "1-" + std::to_string(n) : request.frames, 1, n);
 

@@ -35,6 +35,7 @@ struct RenderRequest {
   bool noise_aovs = false;
   bool denoise = false;           // --denoise (or the scene's output.denoise)
   bool denoise_features = false;  // --denoise-features: EXR half-buffer layers without denoising
+  bool no_denoise = false;        // --no-denoise: ignore the scene's output.denoise / denoise_features
   bool annotations = false;       // --annotations (or the scene's output.annotations): docs/training-data.md
 };
 
