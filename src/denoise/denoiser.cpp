@@ -31,6 +31,7 @@ constexpr float kAlpha = 1.0f;  // NL-means variance cancellation (Rousselle et 
 constexpr float kEpsilon = 1e-10f;
 constexpr double kRidge = 1e-7;  // relative to the total weight; on the feature terms only
 constexpr int kVarianceRadius = 2;
+constexpr float kOwnFitBelow = 1.0f;  // coverage below which a pixel gets a fit of its own
 
 struct Prepared {
   int width = 0, height = 0;
@@ -77,7 +78,7 @@ std::vector<float> same_id_box(const std::vector<float>& raw, int channels, int 
   return out;
 }
 
-Prepared prepare(const FeatureFrame& f, int prefilter_radius) {
+Prepared prepare(const FeatureFrame& f) {
   Prepared p;
   p.width = f.width;
   p.height = f.height;
@@ -87,64 +88,21 @@ Prepared prepare(const FeatureFrame& f, int prefilter_radius) {
   p.color[1] = f.color[1].data();
   p.id = f.id.empty() ? nullptr : f.id.data();
   p.features.resize(kFeatures * n);
-  std::vector<float> raw(3 * n), raw_features(2 * n);
+  std::vector<float> raw(3 * n);
   for (size_t i = 0; i < n; ++i) {
     float* ft = &p.features[kFeatures * i];
-    float fv[2] = {0, 0};
     for (int c = 0; c < 3; ++c) {
       ft[c] = 0.5f * (f.albedo[0][3 * i + c] + f.albedo[1][3 * i + c]);
       ft[3 + c] = 0.5f * (f.normal[0][3 * i + c] + f.normal[1][3 * i + c]);
       const float d = f.color[0][3 * i + c] - f.color[1][3 * i + c];
       raw[3 * i + c] = 0.5f * d * d;  // E[(A - B)^2] = 2 var(half mean)
-      const float da = f.albedo[0][3 * i + c] - f.albedo[1][3 * i + c];
-      const float dn = f.normal[0][3 * i + c] - f.normal[1][3 * i + c];
-      fv[0] += 0.25f * da * da;  // variance of the mean of the two halves
-      fv[1] += 0.25f * dn * dn;
     }
-    raw_features[2 * i] = fv[0];
-    raw_features[2 * i + 1] = fv[1];
     const float depth = f.depth[i];
     ft[6] = std::isfinite(depth) && depth > 1e-3f ? 1.0f / depth : 0.0f;
   }
   // One difference per pixel is a 1-degree-of-freedom estimate: average it over a small box of pixels
   // of the same id (in a fixed order).
   p.variance = same_id_box(raw, 3, w, h, kVarianceRadius, p.id);
-  if (prefilter_radius <= 0) return p;
-  // Feature prefilter (NFOR): albedo and normal are sample means too, noisy where a pixel sees several
-  // surfaces (motion blur, edges, depth of field), and their noise is the colour's (the same samples),
-  // which the regression would reproduce. Each group (albedo, normal) is replaced by its NL-means
-  // (pixel distance, k = 1) over a window of the same id, with its own half-buffer variance; where the
-  // variance is 0 (one surface, noise-free) nothing else gets weight and the feature is unchanged.
-  const std::vector<float> fvar = same_id_box(raw_features, 2, w, h, kVarianceRadius, p.id);
-  const std::vector<float> source = p.features;
-  const int r = prefilter_radius;
-  tbb::parallel_for(tbb::blocked_range<int>(0, h, 8), [&](const tbb::blocked_range<int>& rows) {
-    for (int y = rows.begin(); y != rows.end(); ++y)
-      for (int x = 0; x < w; ++x) {
-        const size_t i = static_cast<size_t>(y) * w + x;
-        for (int g = 0; g < 2; ++g) {
-          const float vp = fvar[2 * i + g];
-          if (!(vp > 0)) continue;
-          const float* fp = &source[kFeatures * i + 3 * g];
-          double s[3] = {0, 0, 0}, ws = 0;
-          for (int yy = std::max(0, y - r); yy <= std::min(h - 1, y + r); ++yy)
-            for (int xx = std::max(0, x - r); xx <= std::min(w - 1, x + r); ++xx) {
-              const size_t j = static_cast<size_t>(yy) * w + xx;
-              if (p.id && p.id[j] != p.id[i]) continue;
-              const float vq = fvar[2 * j + g];
-              const float* fq = &source[kFeatures * j + 3 * g];
-              float d2 = 0;
-              for (int c = 0; c < 3; ++c) d2 += (fp[c] - fq[c]) * (fp[c] - fq[c]);
-              const float d = std::max(0.0f, (d2 - (vp + std::min(vp, vq))) / (kEpsilon + vp + vq));
-              if (d > 30.0f) continue;
-              const double wq = std::exp(-d);
-              for (int c = 0; c < 3; ++c) s[c] += wq * fq[c];
-              ws += wq;
-            }
-          for (int c = 0; c < 3; ++c) p.features[kFeatures * i + 3 * g + c] = static_cast<float>(s[c] / ws);
-        }
-      }
-  });
   return p;
 }
 
@@ -459,7 +417,7 @@ void affine_fit(int dims, std::span<const float> features, std::span<const float
 Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& opt) {
   if (frames.empty() || centre < 0 || centre >= static_cast<int>(frames.size()))
     throw std::invalid_argument("denoise: no centre frame");
-  if (opt.radius < 0 || opt.patch_radius < 0 || opt.feature_prefilter_radius < 0 || opt.error_radius < 0 || opt.stride < 1 || !(opt.k_small > 0) ||
+  if (opt.radius < 0 || opt.patch_radius < 0 || opt.error_radius < 0 || opt.stride < 1 || !(opt.k_small > 0) ||
       !(opt.k_large > 0))
     throw std::invalid_argument("denoise: radii must be >= 0, stride >= 1 and bandwidths > 0");
   const int W = frames[centre].width, H = frames[centre].height;
@@ -480,7 +438,7 @@ Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& 
 
   auto run = [&] {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, frames.size(), 1), [&](const tbb::blocked_range<size_t>& b) {
-      for (size_t i = b.begin(); i != b.end(); ++i) prepared[i] = prepare(frames[i], opt.feature_prefilter_radius);
+      for (size_t i = b.begin(); i != b.end(); ++i) prepared[i] = prepare(frames[i]);
     });
     // Windows centred on a grid of every stride-th pixel add their fits to all pixels they cover. The
     // tiles are run in four phases (a 2 x 2 colouring), so the windows of tiles that run at the same
@@ -511,7 +469,7 @@ Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& 
         for (int x = 0; x < W; ++x) {
           const size_t i = static_cast<size_t>(y) * W + x;
           bool thin = false;
-          for (int k = 0; k < 4; ++k) thin = thin || acc.at(i, k)[0] < 1.0f;
+          for (int k = 0; k < 4; ++k) thin = thin || acc.at(i, k)[0] < kOwnFitBelow;
           if (thin) fit_window(prepared, centre, opt, x, y, true, wbuf, acc);
         }
     });

@@ -39,9 +39,6 @@ struct Options {
   // covering it. stride 1 fits a window around every pixel.
   int stride = 3;
   int error_radius = 3;  // box over which the per-pixel error estimates are averaged
-  // NL-means prefilter of the albedo and normal features with their half-buffer variance over
-  // (2 r + 1)^2 pixels of the same id (0 = off: on counting frame 2 it changed the error by < 0.1%).
-  int feature_prefilter_radius = 0;
   int threads = 0;  // 0 = all cores; the result does not depend on it
 };
 

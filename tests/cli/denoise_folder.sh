@@ -15,11 +15,16 @@ fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 scene=$src/scenes/counting.json
 small=(--resolution 64x36 --spp 4 --reproducible --format exr)
 
-"$bin" render "$scene" -o "$W/feat" --frames 1-3 "${small[@]}" --denoise-features >/dev/null 2>&1 || fail "render --denoise-features"
-"$bin" render "$scene" -o "$W/plain" --frames 1 "${small[@]}" >/dev/null 2>&1 || fail "plain render"
-"$bin" render "$scene" -o "$W/den" --frames 1 "${small[@]}" --denoise >/dev/null 2>&1 || fail "render --denoise"
+# The shipped scene denoises by default (output.denoise); --no-denoise gives the raw frames.
+grep -q '"denoise": true' "$scene" || fail "scenes/counting.json does not denoise by default"
+"$bin" render "$scene" -o "$W/feat" --frames 1-3 "${small[@]}" --no-denoise --denoise-features >/dev/null 2>&1 ||
+  fail "render --no-denoise --denoise-features"
+"$bin" render "$scene" -o "$W/plain" --frames 1 "${small[@]}" --no-denoise >/dev/null 2>&1 || fail "plain render"
+"$bin" render "$scene" -o "$W/den" --frames 1 "${small[@]}" >/dev/null 2>&1 || fail "render (scene's output.denoise)"
+"$bin" render "$scene" -o "$W/both" --frames 1 "${small[@]}" --denoise --no-denoise >/dev/null 2>&1 &&
+  fail "--denoise with --no-denoise accepted"
 
-# The feature layers exist only when asked for; the default file has none (and is what it was).
+# The feature layers exist only when asked for; a raw file has none (and is what it was).
 oiiotool --info -v "$W/feat/counting.0001.exr" | grep -q "colorA.R" || fail "no colorA layer with --denoise-features"
 oiiotool --info -v "$W/plain/counting.0001.exr" | grep -qE "colorA|noisy" && fail "default EXR has denoiser layers"
 # render --denoise: noisy layer = the beauty of the same render without denoising (a --denoise-features
@@ -54,7 +59,8 @@ expect_bad() {
 }
 expect_bad no_layers "plain/counting.0001.exr" "layer colorA" -- "$W/plain"
 mkdir -p "$W/mixed" && cp "$W/feat/"*.exr "$W/mixed/"
-"$bin" render "$scene" -o "$W/other" --frames 2 --resolution 32x18 --spp 2 --reproducible --format exr --denoise-features >/dev/null 2>&1
+"$bin" render "$scene" -o "$W/other" --frames 2 --resolution 32x18 --spp 2 --reproducible --format exr --no-denoise \
+  --denoise-features >/dev/null 2>&1
 cp "$W/other/counting.0002.exr" "$W/mixed/"
 expect_bad mixed_sizes "mixed/counting.0002.exr" "size" "32x18" -- "$W/mixed"
 mkdir -p "$W/gap" && cp "$W/feat/"*.exr "$W/gap/" && rm "$W/gap/counting.0002.exr"
