@@ -44,8 +44,6 @@ int main(int argc, char** argv) {
   app.add_option("--patch-radius", opt.patch_radius, "NL-means patch radius")->check(CLI::Range(0, 4));
   app.add_option("--k-small", opt.k_small, "small NL-means bandwidth");
   app.add_option("--k-large", opt.k_large, "large NL-means bandwidth");
-  app.add_option("--prefilter-radius", opt.feature_prefilter_radius, "feature prefilter radius (0 = off)")
-      ->check(CLI::Range(0, 16));
   app.add_option("--error-radius", opt.error_radius, "SURE box radius")->check(CLI::Range(0, 16));
   CLI11_PARSE(app, argc, argv);
   if (centre < 0) centre = static_cast<int>(inputs.size()) / 2;
