@@ -106,48 +106,6 @@ Prepared prepare(const FeatureFrame& f) {
   return p;
 }
 
-// Solves (M + ridge) beta = R by Cholesky (M symmetric kX x kX, R kX x 3); returns the intercept row
-// and [M^-1]_00 (for the leverage). false if M is not positive definite.
-bool solve_intercept(const double (&m)[kX][kX], const double (&rhs)[kX][3], float out[3], double& inv00) {
-  double a[kX][kX];
-  const double ridge = kRidge * std::max(static_cast<double>(m[0][0]), 1e-30);
-  for (int i = 0; i < kX; ++i)
-    for (int j = 0; j < kX; ++j) a[i][j] = m[i][j] + (i == j && i > 0 ? ridge : 0.0);
-  double l[kX][kX] = {};
-  for (int i = 0; i < kX; ++i) {
-    for (int j = 0; j <= i; ++j) {
-      double s = a[i][j];
-      for (int k = 0; k < j; ++k) s -= l[i][k] * l[j][k];
-      if (i == j) {
-        if (!(s > 0)) return false;
-        l[i][i] = std::sqrt(s);
-      } else {
-        l[i][j] = s / l[j][j];
-      }
-    }
-  }
-  // beta = L^-T L^-1 R; we need row 0 of beta and e0^T A^-1 e0.
-  for (int c = 0; c <= 3; ++c) {
-    double z[kX];
-    for (int i = 0; i < kX; ++i) {
-      double s = c < 3 ? rhs[i][c] : (i == 0 ? 1.0 : 0.0);
-      for (int k = 0; k < i; ++k) s -= l[i][k] * z[k];
-      z[i] = s / l[i][i];
-    }
-    double b[kX];
-    for (int i = kX - 1; i >= 0; --i) {
-      double s = z[i];
-      for (int k = i + 1; k < kX; ++k) s -= l[k][i] * b[k];
-      b[i] = s / l[i][i];
-    }
-    if (c < 3)
-      out[c] = static_cast<float>(b[0]);
-    else
-      inv00 = b[0];
-  }
-  return true;
-}
-
 struct TileOutput {
   // Per pixel of the image: 4 combos (half 0 small, half 0 large, half 1 small, half 1 large) x 3.
   std::vector<float> filtered;
@@ -410,8 +368,9 @@ void affine_fit(int dims, std::span<const float> features, std::span<const float
       for (int c = 0; c < 3; ++c) rhs[i][c] += wx * values[q * 3 + c];
     }
   }
-  double inv00 = 0;
-  if (!solve_intercept(m, rhs, out, inv00)) throw std::invalid_argument("affine_fit: no positive weight");
+  Fit fit;
+  if (!fit.solve(m, rhs, kX)) throw std::invalid_argument("affine_fit: no positive weight");
+  for (int c = 0; c < 3; ++c) out[c] = static_cast<float>(fit.beta[0][c]);
 }
 
 Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& opt) {
