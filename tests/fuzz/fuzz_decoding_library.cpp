@@ -6,7 +6,7 @@
 #include "fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const std::string path = gt::fuzz::write_input(data, size, "decoding.json");
+  const std::string& path = gt::fuzz::write_input(data, size, "decoding.json");
   try {
     const gt::decode::DecodingLibrary lib = gt::decode::load_decoding_library(path);
     gt::decode::Landmarks hand;  // a flat open hand, fingers along +y (units: palm-sized)

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const std::string path = gt::fuzz::write_input(data, size, "gestures.json");
+  const std::string& path = gt::fuzz::write_input(data, size, "gestures.json");
   try {
     const gt::motion::GestureLibrary lib = gt::motion::load_gesture_library(path);
     nlohmann::json names = nlohmann::json::array();

@@ -18,13 +18,19 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const bool installed = [] {
     gt::InputPolicy p;
     p.confined = true;
+    // As a worker run with --limit image_mpixels=1 --limit texture_mb=64: at the default 64 Mpixels a
+    // 100-byte PNG can make stb_image allocate its inflate buffer for the declared size (up to 256 MB,
+    // poisoned by ASan) before it finds no pixel data. A texture over the limit takes the same refusal
+    // path as one over the default.
+    p.limits.image_pixels = 1 << 20;
+    p.limits.texture_bytes = 64 << 20;
     p.roots = {*gt::canonical_root(gt::fuzz::scratch_folder())};
     gt::set_policy(p);
     return true;
   }();
   (void)installed;
   const bool glb = size >= 4 && std::memcmp(data, "glTF", 4) == 0;
-  const std::string path = gt::fuzz::write_input(data, size, glb ? "model.glb" : "model.gltf");
+  const std::string& path = gt::fuzz::write_input(data, size, glb ? "model.glb" : "model.gltf");
   try {
     const tinygltf::Model model = gt::formats::load_gltf_model(path);
     // As a hand (scene_file.cpp): skeleton first, then geometry with the skin joints known.

@@ -9,13 +9,14 @@
 
 #include "common/input_error.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
+#include <map>
 #include <string>
 
 namespace gt::fuzz {
@@ -47,12 +48,22 @@ inline const std::filesystem::path& scratch_folder() {
   return *dir;
 }
 
-// Writes data to scratch_folder()/relative and returns the path.
-inline std::string write_input(const uint8_t* data, size_t size, const std::string& relative) {
-  const std::filesystem::path p = scratch_folder() / relative;
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
-  return p.string();
+// Writes data to scratch_folder()/relative and returns the path. Plain open/write/close on a path
+// built once per name: an std::ofstream allocates (and ASan fills) a stream buffer and a FILE per input,
+// which was 8-30% of the file-reading targets' time (docs/farm-safety.md, "Speed").
+inline const std::string& write_input(const uint8_t* data, size_t size, const std::string& relative) {
+  static std::map<std::string, std::string>* paths = new std::map<std::string, std::string>;  // leaked: see above
+  auto it = paths->find(relative);
+  if (it == paths->end()) it = paths->emplace(relative, (scratch_folder() / relative).string()).first;
+  const int fd = ::open(it->second.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) std::abort();  // the scratch folder is ours: failing to write it is a harness bug
+  for (size_t done = 0; done < size;) {
+    const ssize_t n = ::write(fd, data + done, size - done);
+    if (n <= 0) std::abort();
+    done += static_cast<size_t>(n);
+  }
+  ::close(fd);
+  return it->second;
 }
 
 }  // namespace gt::fuzz

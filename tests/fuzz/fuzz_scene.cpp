@@ -17,6 +17,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const bool installed = [] {
     gt::InputPolicy p;
     p.confined = true;
+    // As a worker run with --limit image_mpixels=1 --limit texture_mb=64: at the default 64 Mpixels a
+    // 100-byte PNG can make stb_image allocate its inflate buffer for the declared size (up to 256 MB,
+    // poisoned by ASan) before it finds no pixel data. A texture over the limit takes the same refusal
+    // path as one over the default.
+    p.limits.image_pixels = 1 << 20;
+    p.limits.texture_bytes = 64 << 20;
     for (const auto& d : {gt::fuzz::scratch_folder(), std::filesystem::path(GT_SOURCE_DIR) / "models",
                           std::filesystem::path(GT_SOURCE_DIR) / "tests/fuzz/corpus/gltf"})
       if (const auto r = gt::canonical_root(d)) p.roots.push_back(*r);
@@ -24,7 +30,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return true;
   }();
   (void)installed;
-  const std::string path = gt::fuzz::write_input(data, size, "scenes/input.json");
+  const std::string& path = gt::fuzz::write_input(data, size, "scenes/input.json");
   try {
     const auto scene = gt::pipeline::load_scene(path);
     // Evaluate the sequence where a render would: first, last and a fractional (motion blur) time.
