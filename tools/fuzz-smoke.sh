@@ -20,7 +20,10 @@ if ! ls /usr/lib/llvm-14/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a >/dev
   exit 0
 fi
 
-cmake --preset fuzz >/dev/null
+launcher=()
+command -v ccache >/dev/null 2>&1 &&
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+cmake --preset fuzz ${launcher[@]+"${launcher[@]}"} >/dev/null
 cmake --build --preset fuzz -j"$(nproc)"
 
 bin=build-fuzz/tests/fuzz
