@@ -5,7 +5,7 @@
 // depth, normals, albedo, bone ids, variance, the half buffers, motion vectors, noisy) and the gt:*
 // metadata. OpenEXR decompresses in the calling thread (OIIO exr_threads -1): its thread pool's task
 // hand-offs were a third of this target's time, for frames of a few pixels, and made coverage depend on
-// thread timing. Frames are limited as with --limit frame_mpixels=0.25 (a quarter of a megapixel, 512 x 512):
+// thread timing. Frames are limited to 65,536 pixels (256 x 256; --limit frame_mpixels takes whole megapixels):
 // a header declaring up to the default 64 Mpixels (legal, its chunk table can point into a 2 KB file) made
 // every layer read allocate and ASan poison up to 256 MB, most of this target's time; larger frames take
 // the same refusal path as frames above the default. Anything but success or gt::InputError is a finding.
@@ -18,7 +18,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const bool installed = [] {
     gt::InputPolicy p;
-    p.limits.frame_pixels = 1 << 18;
+    p.limits.frame_pixels = 1 << 16;
     gt::set_policy(p);
     return OIIO::attribute("exr_threads", -1);
   }();
