@@ -4,14 +4,13 @@
 # (kept between runs under build-fuzz/soak/; a finding restarts the target, the soak goes on).
 #   tools/fuzz-soak.sh SECONDS [TARGET...]      every target (default: all) SECONDS of wall time
 #   tools/fuzz-soak.sh --goal N [TARGET...]     every target until its total reaches N executions
-#                                               (issue 18: --goal 10000000), fastest targets first; a
-#                                               target without a measured rate first runs
-#                                               FUZZ_CALIBRATE seconds (default 300) to measure it
+#                                               (issue 18: --goal 10000000), fastest targets first
+#                                               (targets with no measured rate last, in the order given)
 #   tools/fuzz-soak.sh --report [N]             totals per target from tests/fuzz/soak-totals.tsv and
 #                                               the CPU hours each still needs to reach N (default 10 M)
 #   FUZZ_JOBS=J        J fuzzer processes at a time (default 1: the machine is shared; an idle 2-core
 #                      night: 2). With fewer targets left than J, a target runs J/targets processes on
-#                      one work corpus (libFuzzer reloads the others' finds every 10 s).
+#                      one work corpus (libFuzzer reloads the finds of the others every second).
 #   FUZZ_STOP_AT=HH:MM no run goes past this time of day (the soak ends there; what ran is recorded)
 #   FUZZ_NO_MERGE=1    skip the corpus minimisation     FUZZ_NICE=N   niceness (default 19)
 # Every target's executions, CPU seconds (user + sys of the fuzzer process: on a shared machine that is
@@ -25,7 +24,7 @@
 # CI keeps the short tools/fuzz-smoke.sh run; this is for nights and idle machines.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-usage() { sed -n '2,26p' "$0"; exit 2; }
+usage() { sed -n '2,25p' "$0"; exit 2; }
 [ $# -ge 1 ] || usage
 totals=tests/fuzz/soak-totals.tsv
 all=$(sed -n 's/^set(GT_FUZZ_TARGETS \(.*\))$/\1/p' tests/fuzz/CMakeLists.txt)
@@ -187,8 +186,9 @@ soak_one() {
     "$(total_of "$t") in total; findings: $found"
 }
 
-# Order and plan. --goal: fastest targets (most executions per CPU second) first, so the most targets
-# reach the goal in a given night; targets already there are left out.
+# Order and plan. --goal: fastest targets (most executions per CPU second over their earlier rows) first,
+# so the most targets reach the goal in a given night; targets already there are left out; targets with
+# no measured rate come last (their -runs still stop them at the goal).
 make_plan() {
   plan=()
   local t left r
@@ -222,18 +222,6 @@ status=0
 make_plan
 [ ${#plan[@]} -gt 0 ] || exit 0
 if [ "$mode" = goal ]; then
-  # A target without a measured rate runs FUZZ_CALIBRATE seconds first (recorded like any soak).
-  calibrate=()
-  for p in "${plan[@]}"; do read -r r t _ <<<"$p"; [ "$r" != 0 ] || calibrate+=("$t"); done
-  if [ ${#calibrate[@]} -gt 0 ]; then
-    echo "fuzz-soak: no measured rate for ${calibrate[*]}: ${FUZZ_CALIBRATE:-300} s each first"
-    saved=("${targets[@]}") targets=("${calibrate[@]}") mode=time seconds=${FUZZ_CALIBRATE:-300}
-    make_plan
-    run_plan
-    targets=("${saved[@]}") mode=goal
-    make_plan
-    [ ${#plan[@]} -gt 0 ] || exit $status
-  fi
   cpu_h=0
   for p in "${plan[@]}"; do
     read -r r t left <<<"$p"
@@ -248,6 +236,7 @@ run_plan
 
 if [ -z "${FUZZ_NO_MERGE:-}" ]; then
   for t in "${targets[@]}"; do
+    grep -q "^fuzz-soak: $t: [0-9]" "$soak.summary" || continue  # did not run (goal reached, or stopped)
     # Minimise: add to the shipped corpus only the inputs that add coverage to it (libFuzzer -merge=1).
     before=$(ls "tests/fuzz/corpus/$t" | wc -l)
     nice -n "${FUZZ_NICE:-19}" "$bin/fuzz_$t" -merge=1 -timeout=10 -rss_limit_mb=2048 "tests/fuzz/corpus/$t" \
