@@ -236,11 +236,17 @@ run_plan
 
 if [ -z "${FUZZ_NO_MERGE:-}" ]; then
   for t in "${targets[@]}"; do
-    grep -q "^fuzz-soak: $t: [0-9]" "$soak.summary" || continue  # did not run (goal reached, or stopped)
+    grep -q "^fuzz-soak: $t: [1-9]" "$soak.summary" || continue  # did not run (goal reached, or stopped)
     # Minimise: add to the shipped corpus only the inputs that add coverage to it (libFuzzer -merge=1).
     before=$(ls "tests/fuzz/corpus/$t" | wc -l)
     nice -n "${FUZZ_NICE:-19}" "$bin/fuzz_$t" -merge=1 -timeout=10 -rss_limit_mb=2048 "tests/fuzz/corpus/$t" \
       "$soak/$t/corpus" >"$soak/$t.merge.log" 2>&1 || echo "fuzz-soak: $t: merge failed, see $soak/$t.merge.log"
+    # The work corpus holds the regression inputs too: they stay in regressions/ only.
+    for r in "tests/fuzz/regressions/$t"/*; do
+      [ -f "$r" ] || continue
+      h=$(sha1sum "$r" | cut -d' ' -f1)
+      [ -f "tests/fuzz/corpus/$t/$h" ] && cmp -s "$r" "tests/fuzz/corpus/$t/$h" && rm -f "tests/fuzz/corpus/$t/$h"
+    done
     echo "fuzz-soak: $t: corpus $before -> $(ls "tests/fuzz/corpus/$t" | wc -l) files"
   done
 fi
