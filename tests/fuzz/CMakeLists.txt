@@ -17,7 +17,7 @@ if(GT_FUZZ)
        ${PROJECT_SOURCE_DIR}/src/decode/*.cpp ${PROJECT_SOURCE_DIR}/src/formats/gltf_*.cpp)
   foreach(_f pipeline/scene_file pipeline/dataset pipeline/render_sections pipeline/decode_job pipeline/skin_pose
              pipeline/skin_material formats/atomic_file formats/frame_reader render/scene_geometry render/skinning
-             render/material render/texture)
+             render/material render/texture render/studio_rig)
     if(EXISTS ${PROJECT_SOURCE_DIR}/src/${_f}.cpp)
       list(APPEND _slice ${PROJECT_SOURCE_DIR}/src/${_f}.cpp)
     endif()
