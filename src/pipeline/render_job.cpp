@@ -25,6 +25,10 @@
 
 namespace gt::pipeline {
 
+bool denoise_requested(const Scene& scene, const RenderRequest& r) {
+  return r.denoise || (!r.no_denoise && scene.output.denoise);
+}
+
 render::RenderSettings effective_settings(const Scene& scene, const RenderRequest& r) {
   render::RenderSettings s = scene.render.settings;
   if (r.spp) s.spp = *r.spp;
@@ -36,8 +40,9 @@ render::RenderSettings effective_settings(const Scene& scene, const RenderReques
   if (r.height) s.height = *r.height;
   s.threads = r.threads;
   if (r.material_override) s.material_override = *r.material_override;
-  s.denoise_features = r.denoise || r.denoise_features ||
-                       (!r.no_denoise && (scene.output.denoise || scene.output.denoise_features));
+  // The denoiser's features, for this frame's denoise or a later `gesturetrace denoise` pass.
+  s.denoise_features = denoise_requested(scene, r) || r.denoise_features ||
+                       (!r.no_denoise && scene.output.denoise_features);
   s.motion_vectors = s.denoise_features;  // for `denoise --temporal`
   return s;
 }
@@ -76,7 +81,7 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
   check_limit(scene.path, "/render", "samples_per_frame", int64_t{settings.width} * settings.height * settings.spp,
               std::to_string(settings.width) + "x" + std::to_string(settings.height) + " pixels at " +
                   std::to_string(settings.spp) + " spp");
-  const bool denoise = request.denoise || (!request.no_denoise && scene.output.denoise);
+  const bool denoise = denoise_requested(scene, request);
   const std::vector<int> frames =
       parse_frame_spec(request.frames.empty() ? "1-" + std::to_string(n) : request.frames, 1, n);
 
@@ -146,7 +151,6 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
     look_frame = draw;
   };
   build_renderer(todo.front());
-  render::Renderer& renderer = *renderer_slot;  // emplace() reuses the storage: the reference stays valid
   if (stop_early()) return outcome;
 
   render::FrameBuffers fb;
@@ -177,6 +181,7 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
     const auto t0 = Clock::now();
     try {
       build_renderer(f);  // first: the frame's skin vertices, camera and transforms go to this renderer
+      render::Renderer& renderer = *renderer_slot;  // this frame's: build_renderer may have replaced it
       for (const SkinnedHand::Deformed& d : skinned.pose(scene, settings, f))
         renderer.set_deformed_vertices(d.instance, d.positions, d.normals);
       if (crop > 0) {

@@ -57,6 +57,9 @@ struct RenderOutcome {
   double annotation_seconds = 0;  // of which computing, writing and merging annotations
 };
 
+// Whether frames are denoised: `--denoise`, or the scene's output.denoise unless `--no-denoise`.
+bool denoise_requested(const Scene& scene, const RenderRequest& request);
+
 // The scene's settings with the request applied (what the renderer and the EXR metadata get).
 render::RenderSettings effective_settings(const Scene& scene, const RenderRequest& request);
 
