@@ -6,22 +6,25 @@
 # The list stays on one line: tools/fuzz-smoke.sh and tools/fuzz-soak.sh read it with sed.
 set(GT_FUZZ_TARGETS scene gesture_library decoding_library gltf landmark_csv keypoint_csv render_sections sequence denoise_frame)
 
+# The fuzz slice: only the sources the loaders use, compiled with coverage instrumentation for the
+# libFuzzer build: the renderer proper (Embree, integrator) is not input parsing and would only slow it.
+# The normal build checks the list (fuzz.slice_covers_replays below), so a loader that starts calling
+# another file fails there, not only in CI's last stage.
+file(GLOB _slice CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/src/common/*.cpp ${PROJECT_SOURCE_DIR}/src/hand/*.cpp ${PROJECT_SOURCE_DIR}/src/motion/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/decode/*.cpp ${PROJECT_SOURCE_DIR}/src/formats/gltf_*.cpp)
+foreach(_f pipeline/scene_file pipeline/dataset pipeline/render_sections pipeline/decode_job pipeline/skin_pose
+           pipeline/skin_material formats/atomic_file formats/frame_reader render/scene_geometry render/skinning
+           render/material render/texture render/studio_rig)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/src/${_f}.cpp)
+    list(APPEND _slice ${PROJECT_SOURCE_DIR}/src/${_f}.cpp)
+  endif()
+endforeach()
+
 if(GT_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "GT_FUZZ needs clang (libFuzzer): configure with --preset fuzz or CXX=clang++-14")
   endif()
-  # Only the sources the loaders use, compiled with coverage instrumentation: the renderer proper
-  # (Embree, integrator) is not input parsing and would only slow the build.
-  file(GLOB _slice CONFIGURE_DEPENDS
-       ${PROJECT_SOURCE_DIR}/src/common/*.cpp ${PROJECT_SOURCE_DIR}/src/hand/*.cpp ${PROJECT_SOURCE_DIR}/src/motion/*.cpp
-       ${PROJECT_SOURCE_DIR}/src/decode/*.cpp ${PROJECT_SOURCE_DIR}/src/formats/gltf_*.cpp)
-  foreach(_f pipeline/scene_file pipeline/dataset pipeline/render_sections pipeline/decode_job pipeline/skin_pose
-             pipeline/skin_material formats/atomic_file formats/frame_reader render/scene_geometry render/skinning
-             render/material render/texture render/studio_rig)
-    if(EXISTS ${PROJECT_SOURCE_DIR}/src/${_f}.cpp)
-      list(APPEND _slice ${PROJECT_SOURCE_DIR}/src/${_f}.cpp)
-    endif()
-  endforeach()
   set(_fuzz_flags -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_library(gt_fuzz_slice STATIC ${_slice})
   target_include_directories(gt_fuzz_slice PUBLIC ${PROJECT_SOURCE_DIR}/src)
@@ -43,9 +46,16 @@ else()
     add_executable(fuzz_replay_${_t} fuzz_${_t}.cpp replay_main.cpp)
     target_compile_options(fuzz_replay_${_t} PRIVATE ${GT_WARNINGS})
     target_link_libraries(fuzz_replay_${_t} PRIVATE gt_pipeline)
+    # The link map names every archive member the replay pulls in: the slice must hold each one.
+    target_link_options(fuzz_replay_${_t} PRIVATE "LINKER:-Map=${CMAKE_CURRENT_BINARY_DIR}/fuzz_replay_${_t}.map")
+    list(APPEND _maps ${CMAKE_CURRENT_BINARY_DIR}/fuzz_replay_${_t}.map)
     target_compile_definitions(fuzz_replay_${_t} PRIVATE GT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_test(NAME fuzz.replay.${_t}
              COMMAND fuzz_replay_${_t} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${_t} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${_t})
     set_tests_properties(fuzz.replay.${_t} PROPERTIES LABELS fuzz TIMEOUT 300)
   endforeach()
+  add_test(NAME fuzz.slice_covers_replays
+           COMMAND ${CMAKE_COMMAND} "-DSLICE=${_slice}" "-DMAPS=${_maps}" -DSRC=${PROJECT_SOURCE_DIR}/src
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_slice.cmake)
+  set_tests_properties(fuzz.slice_covers_replays PROPERTIES LABELS fuzz)
 endif()
