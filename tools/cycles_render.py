@@ -68,21 +68,36 @@ def import_check(args):
     frames = parse_frames(args.frames, last) if args.frames else list(range(1, last + 1))
     joints = args.joints.split(",") if args.joints else sorted({j for _, j in want})
     objects = {o.name: o for o in scene.objects}
-    missing = [j for j in joints if j not in objects]
+    # A rigid hand's joints import as objects; a skinned hand's (glTF skin) as bones of an armature, whose
+    # head is the joint node's origin, posed by the animation.
+    bones = {}
+    for o in scene.objects:
+        if o.type == "ARMATURE":
+            for b in o.pose.bones:
+                bones.setdefault(b.name, (o, b))
+    missing = [j for j in joints if j not in objects and j not in bones]
     if missing:
         raise SystemExit(f"import-check: joints missing after import: {missing}")
+
+    def joint_world(j):
+        if j in objects:
+            return objects[j].matrix_world.translation
+        arm, bone = bones[j]
+        return arm.matrix_world @ bone.head
+
     worst, worst_at, count = 0.0, None, 0
+    kinds = {"objects": sum(j in objects for j in joints), "bones": sum(j not in objects for j in joints)}
     for fr in frames:
         scene.frame_set(fr)
         for j in joints:
-            p = objects[j].matrix_world.translation
+            p = joint_world(j)
             x, y, z = want[(fr, j)]
             # glTF +Y up -> Blender +Z up: (x, y, z) -> (x, -z, y)
             err = math.dist((p.x, p.y, p.z), (x, -z, y))
             count += 1
             if err > worst:
                 worst, worst_at = err, (fr, j)
-    result = {"frames": len(frames), "joints": len(joints), "positions": count, "max_error_m": worst,
+    result = {"frames": len(frames), "joints": len(joints), "joints_as": kinds, "positions": count, "max_error_m": worst,
               "worst": worst_at, "tolerance_m": args.tolerance,
               "blender_frame_range": [scene.frame_start, scene.frame_end]}
     print("IMPORT-CHECK " + json.dumps(result))

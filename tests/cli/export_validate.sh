@@ -59,6 +59,29 @@ if command -v blender >/dev/null && [[ -f "$tmp/benchmark.glb" ]]; then
   grep IMPORT-CHECK "$tmp/blender.txt"
 fi
 
+# The skinned hand (issue 13): the export keeps the glTF skin and its joints; the validator accepts it and
+# Blender's importer, which makes the joints bones of an armature, poses them where `gesturetrace motion`
+# puts them, every frame.
+if [[ -f "$src/models/hand-skin.glb" && -f "$src/scenes/skin-counting.json" ]]; then
+  "$gt" export "$src/scenes/skin-counting.json" -o "$tmp/skin.glb"
+  set +e
+  "$src/tools/validate-gltf.sh" --strict "$tmp/skin.glb"
+  rc=$?
+  set -e
+  [[ $rc -eq 0 ]] || { echo "validator reported errors or warnings for skin-counting (rc $rc)"; exit 1; }
+  node -e 'const b=require("fs").readFileSync(process.argv[1]); const n=b.readUInt32LE(12);
+    const d=JSON.parse(b.subarray(20,20+n)); const s=(d.skins||[])[0];
+    if(!s||s.joints.length<25){console.log("skin export: no skin with the 25 joints");process.exit(1)}' "$tmp/skin.glb"
+  if command -v blender >/dev/null; then
+    "$gt" motion "$src/scenes/skin-counting.json" --csv "$tmp/skin-motion.csv"
+    blender -b --factory-startup -noaudio -P "$src/tools/cycles_render.py" -- --import-check "$tmp/skin.glb" \
+      --csv "$tmp/skin-motion.csv" --tolerance 1e-3 >"$tmp/blender-skin.txt" 2>&1 ||
+      { cat "$tmp/blender-skin.txt"; exit 1; }
+    grep IMPORT-CHECK "$tmp/blender-skin.txt"
+    grep -q '"bones": 25' "$tmp/blender-skin.txt" || { echo "skin export: Blender did not import the joints as bones"; exit 1; }
+  fi
+fi
+
 # A scene error is an input error (exit 2) naming the field, and leaves no output file.
 printf '{"hand": "%s/models/hand-bones.glb", "gestures": "%s/models/gestures.json", "sequence": {"gestures": ["no-such-gesture"]}}' \
   "$src" "$src" >"$tmp/bad.json"
