@@ -52,7 +52,83 @@ inline uint32_t walk_dimension(int depth) {
   return (1u << 20) + static_cast<uint32_t>(depth) * kBlock;
 }
 
+// Split walks (WalkLimits::kCameraWalks): the extra walks' pairs from kSplitWalkDimension, one block of
+// WalkLimits::kMaxSteps steps each (above every depth's walk block for max_depth < 341), and their exits'
+// pairs (light, BSDF, split light groups: kSplitExitPairs per extra walk) from kSplitExitDimension.
+constexpr uint32_t kSplitWalkDimension = 1u << 21;
+constexpr uint32_t kSplitExitDimension = 1u << 18;
+constexpr uint32_t kSplitExitPairs = 2 + LightSet::kMaxSplitGroups;
+
+float mis_bsdf_hit(SamplingStrategy strategy, float bsdf_pdf, float light_pdf) {
+  switch (strategy) {
+    case SamplingStrategy::LightsOnly:
+      return light_pdf > 0 ? 0.0f : 1.0f;
+    case SamplingStrategy::BsdfOnly:
+      return 1.0f;
+    default:
+      return power_heuristic(bsdf_pdf, light_pdf);
+  }
+}
+
 }  // namespace
+
+void PathIntegrator::exit_direct(int inst, const SurfacePoint& xp, const Imath::V3f& w, uint32_t dim, int split_groups,
+                                 float time, PixelSampler& sampler, Imath::V3f& L, uint32_t& rays) const {
+  const SceneGeometry& g = scene_.geometry();
+  SurfaceSample xs = evaluate_material(material_of(g, inst), g.textures, xp.uv, xp.n, xp.tangent, xp.ng, xp.ng);
+  xs.layer = SurfaceSample::Layer::SubsurfaceExit;
+  const Bsdf xb(xs, xp.ng);
+  const bool split = split_groups > 0;
+  sampler.set_dimension(dim);
+  const Imath::V2f u_light = sampler.next_2d();
+  const Imath::V2f u_bsdf = sampler.next_2d();
+  auto add = [&](const LightSample& ls) {
+    if (!ls.delta && settings_.strategy == SamplingStrategy::BsdfOnly) return;
+    float bsdf_pdf;
+    const Imath::V3f f = xb.eval(ls.wi, bsdf_pdf);
+    if (!(f.x > 0 || f.y > 0 || f.z > 0)) return;
+    const float tfar = std::isinf(ls.distance) ? kInf : ls.distance * (1.0f - 1e-4f);
+    ++rays;
+    if (scene_.occluded(Ray{offset_origin(xp.p, xp.ng, ls.wi), ls.wi, 0.0f, tfar, time})) return;
+    const float mw =
+        (ls.delta || settings_.strategy == SamplingStrategy::LightsOnly) ? 1.0f : power_heuristic(ls.pdf, bsdf_pdf);
+    L += w * f * ls.radiance * (mw / ls.pdf);
+  };
+  if (split) {
+    for (int gi = 0; gi < split_groups; ++gi) {
+      Imath::V2f u = u_light;
+      if (gi > 0) {
+        sampler.set_dimension(dim + 1 + static_cast<uint32_t>(gi));
+        u = sampler.next_2d();
+      }
+      if (const std::optional<LightSample> ls = lights_.sample_group(gi, xp.p, u, time)) add(*ls);
+    }
+  } else if (const std::optional<LightSample> ls = lights_.sample(xp.p, u_light, time)) {
+    add(*ls);
+  }
+  // The emission a BSDF sample finds (the path does not continue from here), clamped as at depth 1.
+  BsdfSample bs;
+  if (!xb.sample(u_bsdf, bs) || !(bs.pdf > 0)) return;
+  const Imath::V3f wb = w * bs.weight;
+  if (!(max_component(wb) > 0)) return;
+  const std::optional<Hit> hit = scene_.intersect(Ray{offset_origin(xp.p, xp.ng, bs.wi), bs.wi, 0.0f, kInf, time}, false);
+  ++rays;
+  if (!hit) {
+    float env_pdf;
+    const Imath::V3f Le = environment_.eval(bs.wi, env_pdf);
+    if (Le.x > 0 || Le.y > 0 || Le.z > 0)
+      L += clamped(wb * Le * mis_bsdf_hit(settings_.strategy, bs.pdf, lights_.environment_pdf_scale(split) * env_pdf),
+                   settings_.clamp);
+    return;
+  }
+  if (!lights_.is_emitter(hit->instance)) return;
+  const SurfacePoint hp = scene_.surface_point(hit->instance, hit->prim, hit->u, hit->v, time);
+  const Imath::V3f Le = lights_.emitted(hit->instance, hp, -bs.wi);
+  if (Le.x > 0 || Le.y > 0 || Le.z > 0)
+    L += clamped(wb * Le * mis_bsdf_hit(settings_.strategy, bs.pdf,
+                                        lights_.pdf_emitter(hit->instance, hit->prim, xp.p, hp, time, split)),
+                 settings_.clamp);
+}
 
 PathIntegrator::PathIntegrator(const TracingScene& scene, const LightSet& lights, const Environment& environment,
                                const std::vector<InstanceFlags>& flags, const RenderSettings& settings)
@@ -65,14 +141,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
 
   // Weight of emission found by BSDF sampling (the light-sampling side uses the complement).
   auto mis_for_bsdf_hit = [&](float bsdf_pdf, float light_pdf) {
-    switch (settings_.strategy) {
-      case SamplingStrategy::LightsOnly:
-        return light_pdf > 0 ? 0.0f : 1.0f;
-      case SamplingStrategy::BsdfOnly:
-        return 1.0f;
-      default:
-        return power_heuristic(bsdf_pdf, light_pdf);
-    }
+    return mis_bsdf_hit(settings_.strategy, bsdf_pdf, light_pdf);
   };
   Imath::V3f L(0, 0, 0), beta(1, 1, 1);
   Imath::V3f org = origin, dir = dir0;
@@ -88,6 +157,9 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
   // A subsurface walk's exit: the next vertex, reached through the object instead of by a ray.
   std::optional<SurfacePoint> walk_exit;
   int walk_inst = -1;
+  // Split walks (kWalkSplit): the first exit's direct light (its NEE and the emission its BSDF sample
+  // finds at the next vertex) counts 1 / n, the other exits' direct light the rest.
+  float exit_direct_scale = 1.0f, emission_scale = 1.0f;
 
   for (int depth = 0;;) {
     int inst;
@@ -118,7 +190,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
           const Imath::V3f Le = environment_.eval(dir, env_pdf);
           if (Le.x > 0 || Le.y > 0 || Le.z > 0) {
             const float w = mis_for_bsdf_hit(prev_bsdf_pdf, lights_.environment_pdf_scale(split) * env_pdf);
-            L += clamped(beta * Le * w, settings_.clamp);
+            L += clamped(beta * Le * (w * emission_scale), settings_.clamp);
           }
         }
         break;
@@ -142,10 +214,11 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
             L += Le;
           } else {
             const float w = mis_for_bsdf_hit(prev_bsdf_pdf, lights_.pdf_emitter(inst, prim, prev_p, sp, time, split));
-            L += clamped(beta * Le * w, settings_.clamp);
+            L += clamped(beta * Le * (w * emission_scale), settings_.clamp);
           }
         }
       }
+      emission_scale = 1.0f;
       s = evaluate_material(material_of(g, inst), g.textures, sp.uv, sp.n, sp.tangent, sp.ng, wo);
       if (depth == 0) {
         result.hit = true;
@@ -184,7 +257,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
       if (blocked) return;
       const float w =
           (ls.delta || settings_.strategy == SamplingStrategy::LightsOnly) ? 1.0f : power_heuristic(ls.pdf, bsdf_pdf);
-      const Imath::V3f c = beta * f * ls.radiance * (w / ls.pdf);
+      const Imath::V3f c = beta * f * ls.radiance * (w * exit_direct_scale / ls.pdf);
       L += depth == 0 ? c : clamped(c, settings_.clamp);
     };
     if (split) {
@@ -204,6 +277,8 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
     }
 
     // BSDF sampling for the next vertex.
+    emission_scale = exit_direct_scale;
+    exit_direct_scale = 1.0f;
     BsdfSample bs;
     if (!bsdf.sample(u_bsdf, bs) || !(bs.pdf > 0)) break;
     beta *= bs.weight;
@@ -213,9 +288,26 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
       // vertex of the same path depth (the walk is part of this bounce, as in Cycles), with sampler pairs
       // of its own, where the coat's transmission lobe continues the path.
       const MediumCoefficients medium = medium_coefficients(s.base_color, mat.subsurface.radius);
+      // A camera-visible entry (depth 0) splits: kCameraWalks walks from the same entry point and direction.
+      // The path continues from the first exit; every exit's direct light (NEE and the emission its BSDF
+      // sample finds, MIS-weighted) counts 1 / n. The walks' colour noise dominates the skin's error:
+      // on the skin benchmark 3 walks cut the rel. RMSE at 6 spp from 0.398 to 0.284 for 1.25x the CPU.
+      const int n_walks = depth == 0 ? WalkLimits::kCameraWalks : 1;
+      for (int j = 1; j < n_walks; ++j) {
+        const uint32_t wd =
+            kSplitWalkDimension + static_cast<uint32_t>(j - 1) * WalkLimits::kPairsPerStep * WalkLimits::kMaxSteps;
+        const std::optional<WalkExit> x =
+            random_walk(scene_, inst, prim, sp.p, bs.wi, time, medium, sampler, wd, result.rays);
+        if (!x) continue;
+        const Imath::V3f wx = beta * x->weight * (1.0f / static_cast<float>(n_walks));
+        if (!(max_component(wx) > 0) || !std::isfinite(wx.x + wx.y + wx.z)) continue;
+        exit_direct(inst, x->point, wx, kSplitExitDimension + static_cast<uint32_t>(j - 1) * kSplitExitPairs, split_groups,
+                    time, sampler, L, result.rays);
+      }
       const std::optional<WalkExit> exit =
           random_walk(scene_, inst, prim, sp.p, bs.wi, time, medium, sampler, walk_dimension(depth), result.rays);
       if (!exit) break;
+      exit_direct_scale = 1.0f / static_cast<float>(n_walks);
       beta *= exit->weight;
       if (!(max_component(beta) > 0) || !std::isfinite(beta.x + beta.y + beta.z)) break;
       walk_exit = exit->point;

@@ -41,6 +41,10 @@ class PathIntegrator {
                    const Imath::V3f& forward) const;
 
  private:
+  // Direct light (NEE and BSDF-sampled emission, MIS-weighted) at an extra walk's exit, weight w.
+  void exit_direct(int inst, const SurfacePoint& exit, const Imath::V3f& w, uint32_t dim, int split_groups, float time,
+                   PixelSampler& sampler, Imath::V3f& L, uint32_t& rays) const;
+
   const TracingScene& scene_;
   const LightSet& lights_;
   const Environment& environment_;

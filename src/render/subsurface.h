@@ -3,8 +3,8 @@
 // The artist sets the surface albedo A and the mean free path d per channel; the walk's single-scattering
 // albedo comes from the paper's fit, alpha = 1 - s^2 with s = 4.09712 + 4.20863 A - sqrt(9.59217 +
 // 41.6808 A + 17.7126 A^2), and sigma_t = 1 / d. A walk enters cosine-weighted, scatters isotropically
-// with free flights sampled per channel (one-sample spectral MIS over the channels, weighted by the
-// throughput), sees only the object it entered (other objects' surfaces are passed through, so a walk
+// with free flights sampled per channel (one-sample spectral MIS over the channels, each chosen in
+// proportion to its throughput times its single-scattering albedo, as Cycles), sees only the object it entered (other objects' surfaces are passed through, so a walk
 // never exits into another object), and leaves at its first surface hit (index-matched boundary; the
 // coat's transmission is the exit vertex's Bsdf, render/bsdf.h SubsurfaceExit).
 #pragma once
@@ -40,6 +40,9 @@ struct WalkLimits {
   static constexpr int kMaxSteps = 1024;        // a walk still inside after this many events is absorbed
   static constexpr int kRouletteFrom = 16;      // Russian roulette on the throughput from this event on
   static constexpr uint32_t kPairsPerStep = 3;  // sampler pairs per event: (channel, distance), direction, roulette
+  // Walks per camera-visible entry (render/integrator.cpp): the path continues from the first exit, the
+  // others add their exits' direct light (each exit's 1 / kCameraWalks).
+  static constexpr int kCameraWalks = 3;
 };
 
 // One walk from entry point p (on triangle prim of instance inst) in direction dir (pointing into the
