@@ -157,7 +157,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
   // A subsurface walk's exit: the next vertex, reached through the object instead of by a ray.
   std::optional<SurfacePoint> walk_exit;
   int walk_inst = -1;
-  // Split walks (kWalkSplit): the first exit's direct light (its NEE and the emission its BSDF sample
+  // Split walks (WalkLimits::kCameraWalks): the first exit's direct light (its NEE and the emission its BSDF sample
   // finds at the next vertex) counts 1 / n, the other exits' direct light the rest.
   float exit_direct_scale = 1.0f, emission_scale = 1.0f;
 
