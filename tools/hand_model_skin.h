@@ -12,6 +12,8 @@
 
 #include "hand/joints.h"
 
+#include <Imath/ImathBox.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -136,6 +138,25 @@ class SkinField {
 
   const std::vector<skin_detail::Bone>& bones() const { return bones_; }
 
+  // A box holding the whole surface: every capsule's end spheres, and `margin` around them. The surface
+  // nets must not meet the box's faces, or the mesh is cut open there (a fixed box clipped the thumb's
+  // tip and the wrist stub: 148 open edges, through which subsurface walks escaped).
+  Imath::Box3d bounds(double margin) const {
+    Imath::Box3d box;
+    auto add = [&](const skin_detail::Capsule& c) {
+      const double r = std::max(c.ra, c.rb) + margin;
+      for (const Imath::V3d& e : {c.a, c.b}) {
+        box.extendBy(e - Imath::V3d(r, r, r));
+        box.extendBy(e + Imath::V3d(r, r, r));
+      }
+    };
+    add(wrist_);
+    for (const auto& c : palm_) add(c);
+    for (const auto& chain : fingers_)
+      for (const auto& c : chain) add(c);
+    return box;
+  }
+
  private:
   std::vector<std::vector<skin_detail::Capsule>> fingers_;
   std::vector<skin_detail::Capsule> palm_;
@@ -254,10 +275,9 @@ inline bool near_in_tree(int a, int b) {
 
 inline SkinMesh make_skin(const HandLayout& L, const SkinSpec& spec = SkinSpec{}) {
   const SkinField field(L);
-  const Imath::V3d lo(-0.085, -0.075, -0.045), hi(0.085, 0.215, 0.060);
+  const Imath::Box3d box = field.bounds(3 * spec.cell_m);
   SkinMesh out;
-  out.mesh = surface_nets(field, Imath::V3d(lo.x * L.sxz(), lo.y * L.sy(), lo.z * L.sxz()),
-                          Imath::V3d(hi.x * L.sxz(), hi.y * L.sy(), hi.z * L.sxz()), spec.cell_m);
+  out.mesh = surface_nets(field, box.min, box.max, spec.cell_m);
   const auto& bones = field.bones();
   for (const Imath::V3f& pf : out.mesh.positions) {
     const Imath::V3d p(pf.x, pf.y, pf.z);

@@ -48,19 +48,31 @@ TEST(SkinHand, ClosedSmoothManifoldWithNormalisedWeights) {
   const size_t tris = m.indices.size() / 3;
   std::printf("skin hand: %zu vertices, %zu triangles\n", m.positions.size(), tris);
   EXPECT_GE(tris, 20000u);
-  std::map<std::pair<uint32_t, uint32_t>, int> edges;
+  std::map<std::pair<uint32_t, uint32_t>, int> edges;     // undirected edge -> triangles using it
+  std::map<std::pair<uint32_t, uint32_t>, int> directed;  // as wound
   std::vector<Imath::V3f> acc(m.positions.size(), Imath::V3f(0));
+  double volume = 0;
   for (size_t t = 0; t < m.indices.size(); t += 3) {
     const uint32_t a = m.indices[t], b = m.indices[t + 1], c = m.indices[t + 2];
-    for (auto [x, y] : {std::pair{a, b}, {b, c}, {c, a}}) ++edges[{std::min(x, y), std::max(x, y)}];
+    for (auto [x, y] : {std::pair{a, b}, {b, c}, {c, a}}) {
+      ++edges[{std::min(x, y), std::max(x, y)}];
+      ++directed[{x, y}];
+    }
     const Imath::V3f fn = (m.positions[b] - m.positions[a]).cross(m.positions[c] - m.positions[a]);
     acc[a] += fn, acc[b] += fn, acc[c] += fn;
+    volume += m.positions[a].dot(m.positions[b].cross(m.positions[c])) / 6.0;
   }
-  size_t open = 0;
+  size_t open = 0, same_way = 0;
   for (const auto& [e, n] : edges) open += n != 2;
-  std::printf("edges: %zu, not shared by exactly two triangles: %zu\n", edges.size(), open);
-  // Naive surface nets leave a few non-manifold edges at ambiguous cells; the surface is otherwise closed.
-  EXPECT_LT(open, edges.size() / 200) << "at most 0.5% of edges open or shared by more than two triangles";
+  for (const auto& [e, n] : directed) same_way += n != 1;
+  std::printf("edges: %zu, not shared by exactly two triangles: %zu, wound the same way twice: %zu; volume %.1f cm3\n",
+              edges.size(), open, same_way, volume * 1e6);
+  // Closed: a subsurface walk must not leave through a hole. The generator's grid once clipped the thumb's
+  // tip and the wrist stub (148 open edges): walks escaped there and the thumb tip rendered dark.
+  EXPECT_EQ(open, 0u) << "every edge shared by exactly two triangles";
+  EXPECT_EQ(same_way, 0u) << "the two triangles of an edge wound oppositely (orientable, consistent)";
+  EXPECT_GT(volume, 150e-6) << "outward winding encloses the hand (a right hand is 300-450 cm3)";
+  EXPECT_LT(volume, 600e-6);
   size_t flipped = 0;
   for (size_t v = 0; v < m.positions.size(); ++v) flipped += acc[v].dot(m.normals[v]) < 0;
   EXPECT_EQ(flipped, 0u) << "vertex normals agree with the winding";
