@@ -68,7 +68,21 @@ void BM_Skinning(benchmark::State& state) {
   state.counters["triangles"] = static_cast<double>(s.triangles);
 }
 
-// state.range(0): 1 = the scene's shutter (2 motion steps where the hand moves), 0 = no shutter (1 step).
+// Mesh triangles with a vertex that moves over the shutter (what TracingScene rebuilds with motion blur).
+size_t moving_triangles(const Setup& s, const pipeline::SkinnedHand::Deformed& d) {
+  const auto& idx = s.geometry.meshes[s.geometry.instances[d.instance].mesh].indices;
+  std::vector<char> moves(d.positions[0].size(), 0);
+  for (size_t st = 1; st < d.positions.size(); ++st)
+    for (size_t k = 0; k < moves.size(); ++k) moves[k] |= !(d.positions[st][k] == d.positions[0][k]);
+  size_t n = 0;
+  for (size_t t = 0; t < idx.size() / 3; ++t) n += moves[idx[3 * t]] | moves[idx[3 * t + 1]] | moves[idx[3 * t + 2]];
+  return n;
+}
+
+// state.range(0): 1 = the scene's shutter (2 motion steps where the hand moves), 0 = no shutter (1 step);
+// state.range(1): the first of 8 consecutive frames cycled (the same gesture transition: what moves stays
+// the same, as from one frame to the next of a sequence; the first frame of a transition regroups, see
+// BM_FrameUpdate for the whole sequence).
 void BM_EmbreeUpdate(benchmark::State& state) {
   Setup& s = setup();
   render::RenderSettings settings = s.renderer->settings();
@@ -76,7 +90,7 @@ void BM_EmbreeUpdate(benchmark::State& state) {
   std::vector<std::vector<pipeline::SkinnedHand::Deformed>> posed;
   std::vector<std::vector<std::vector<Imath::M44d>>> xf;
   for (int k = 0; k < 8; ++k) {
-    const int f = frame_at(s, 5 + k);
+    const int f = static_cast<int>(state.range(1)) + k;
     posed.push_back(s.skinned->pose(*s.scene, settings, f));
     xf.push_back(pipeline::instance_transforms(*s.scene, s.geometry, settings, f));
   }
@@ -91,6 +105,7 @@ void BM_EmbreeUpdate(benchmark::State& state) {
   }
   state.counters["cpu_ms"] = 1e3 * cpu / static_cast<double>(state.iterations());
   state.counters["steps"] = static_cast<double>(posed[0].empty() ? 0 : posed[0][0].positions.size());
+  state.counters["moving_tris"] = static_cast<double>(posed[0].empty() ? 0 : moving_triangles(s, posed[0][0]));
 }
 
 void BM_FrameUpdate(benchmark::State& state) {
@@ -108,7 +123,17 @@ void BM_FrameUpdate(benchmark::State& state) {
 }
 
 BENCHMARK(BM_Skinning)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_EmbreeUpdate)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+// The counting sequence's five transitions (frames 5-17 fist -> one, 21-33, 37-49, 53-65, 69-81 moving).
+BENCHMARK(BM_EmbreeUpdate)
+    ->ArgNames({"shutter", "frame"})
+    ->Args({1, 6})
+    ->Args({1, 22})
+    ->Args({1, 38})
+    ->Args({1, 54})
+    ->Args({1, 70})
+    ->Args({0, 6})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_FrameUpdate)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

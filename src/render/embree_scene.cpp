@@ -263,7 +263,8 @@ std::optional<Hit> TracingScene::intersect(const Ray& ray, bool coherent) const 
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(top_.get(), &ctx, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-  return Hit{hit_instance(rh.hit), rh.hit.primID, rh.hit.u, rh.hit.v, rh.ray.tfar};
+  const int inst = hit_instance(rh.hit);
+  return Hit{inst, mesh_prim(inst, rh.hit.geomID, rh.hit.primID), rh.hit.u, rh.hit.v, rh.ray.tfar};
 }
 
 namespace {
@@ -273,7 +274,8 @@ namespace {
 struct ConfinedContext {
   RTCIntersectContext ctx;  // first: Embree passes &ctx back to the filter
   unsigned instance;
-  unsigned skip_prim;
+  unsigned skip_prim;  // as Embree reports it (a deforming instance's: within its part skip_geom)
+  unsigned skip_geom;  // RTC_INVALID_GEOMETRY_ID: any
 };
 
 void confine_to_instance(const RTCFilterFunctionNArguments* args) {
@@ -282,7 +284,10 @@ void confine_to_instance(const RTCFilterFunctionNArguments* args) {
     if (args->valid[i] != -1) continue;
     const unsigned iid = RTCHitN_instID(args->hit, args->N, i, 0);
     const unsigned id = iid != RTC_INVALID_GEOMETRY_ID ? iid : RTCHitN_geomID(args->hit, args->N, i);
-    if (id != c->instance || RTCHitN_primID(args->hit, args->N, i) == c->skip_prim) args->valid[i] = 0;
+    if (id != c->instance ||
+        (RTCHitN_primID(args->hit, args->N, i) == c->skip_prim &&
+         (c->skip_geom == RTC_INVALID_GEOMETRY_ID || RTCHitN_geomID(args->hit, args->N, i) == c->skip_geom)))
+      args->valid[i] = 0;
   }
 }
 }  // namespace
@@ -294,13 +299,19 @@ std::optional<Hit> TracingScene::intersect_instance(const Ray& ray, int inst, in
   c.ctx.filter = confine_to_instance;
   c.instance = static_cast<unsigned>(inst);
   c.skip_prim = skip_prim < 0 ? RTC_INVALID_GEOMETRY_ID : static_cast<unsigned>(skip_prim);
+  c.skip_geom = RTC_INVALID_GEOMETRY_ID;
+  if (skip_prim >= 0 && deformed_set(inst)) {  // the skin's parts: Embree's IDs of mesh triangle skip_prim
+    const Deformed& d = deformed_[inst];
+    c.skip_geom = static_cast<unsigned>(d.part_of[static_cast<size_t>(skip_prim)]);
+    c.skip_prim = d.local_of[static_cast<size_t>(skip_prim)];
+  }
   RTCRayHit rh;
   init_ray(rh.ray, ray);
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(top_.get(), &c.ctx, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-  return Hit{hit_instance(rh.hit), rh.hit.primID, rh.hit.u, rh.hit.v, rh.ray.tfar};
+  return Hit{inst, mesh_prim(inst, rh.hit.geomID, rh.hit.primID), rh.hit.u, rh.hit.v, rh.ray.tfar};
 }
 
 bool TracingScene::occluded(const Ray& ray) const {
@@ -339,53 +350,89 @@ void TracingScene::set_deformed_vertices(int inst, const std::vector<std::vector
     if (positions[s].size() != mesh.positions.size() || normals[s].size() != mesh.positions.size())
       throw std::invalid_argument("set_deformed_vertices: vertex count differs from mesh '" + mesh.name + "'");
   Deformed& d = deformed_[inst];
-  const bool fresh = !d.geometry.get() || d.p.size() != positions.size();
+  const size_t steps = positions.size(), tris = mesh.indices.size() / 3, verts = mesh.positions.size();
   d.p = positions;
   d.n = normals;
-  if (fresh) {
-    // A new geometry when the step count changes (Embree fixes buffers per time step at creation).
-    EmbreeGeometry tri(rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_TRIANGLE));
-    rtcSetGeometryTimeStepCount(tri.get(), static_cast<unsigned>(positions.size()));
-    for (size_t s = 0; s < positions.size(); ++s)
-      rtcSetNewGeometryBuffer(tri.get(), RTC_BUFFER_TYPE_VERTEX, static_cast<unsigned>(s), RTC_FORMAT_FLOAT3,
-                              3 * sizeof(float), mesh.positions.size());
-    auto* ix = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(tri.get(), RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                              3 * sizeof(uint32_t), mesh.indices.size() / 3));
-    std::copy(mesh.indices.begin(), mesh.indices.end(), ix);
-    rtcDetachGeometry(top_.get(), static_cast<unsigned>(inst));
-    d.geometry = std::move(tri);
-    // Its own scene, instanced into the top scene, so a frame rebuilds only the skin's BVH, or refits it
-    // when the skin holds still over the shutter (one step; Embree refits REFIT-quality geometry in a
-    // DYNAMIC, LOW-quality scene). Measured by tools/bench_skin_update (docs/skinned-hands.md): the
-    // 57k-triangle skin hand's update 2.0 ms CPU refitted, 4.2 rebuilt LOW, 18.7 rebuilt in the
-    // top scene; a motion-blurred skin (2 steps) is rebuilt, ~30 ms, whatever the quality.
-    const bool refit = positions.size() == 1;
-    d.scene = EmbreeScene(rtcNewScene(device_.get()));
+  RTCDevice dev = device_.get();
+  if (!d.scene.get()) {
+    // The skin's own scene, instanced into the top scene, so a frame rebuilds or refits only the skin.
+    // DYNAMIC + LOW: Embree builds each one-step geometry on its own (two-level) and refits a
+    // REFIT-quality one whose triangles stayed the same. Motion-blurred geometry is always rebuilt
+    // (Embree 3.13's motion-blur BVH has no refit, whatever the scene or geometry quality).
+    d.scene = EmbreeScene(rtcNewScene(dev));
     rtcSetSceneFlags(d.scene.get(), RTC_SCENE_FLAG_DYNAMIC | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
     rtcSetSceneBuildQuality(d.scene.get(), RTC_BUILD_QUALITY_LOW);
-    rtcSetGeometryBuildQuality(d.geometry.get(), refit ? RTC_BUILD_QUALITY_REFIT : RTC_BUILD_QUALITY_LOW);
-    rtcAttachGeometryByID(d.scene.get(), d.geometry.get(), 0);
-    d.instance = EmbreeGeometry(rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_INSTANCE));
+    d.instance = EmbreeGeometry(rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_INSTANCE));
     rtcSetGeometryInstancedScene(d.instance.get(), d.scene.get());
     rtcSetGeometryTimeStepCount(d.instance.get(), 1);
     RTCQuaternionDecomposition q = decompose_transform(Imath::M44d());
     rtcSetGeometryTransformQuaternion(d.instance.get(), 0, &q);
     rtcCommitGeometry(d.instance.get());
+    rtcDetachGeometry(top_.get(), static_cast<unsigned>(inst));
     rtcAttachGeometryByID(top_.get(), d.instance.get(), static_cast<unsigned>(inst));
     attached_flat_[inst] = 0;
+    d.part_of.assign(tris, 2);  // no part yet: the first call creates both
   }
-  RTCGeometry g = d.geometry.get();
-  for (size_t s = 0; s < positions.size(); ++s) {
-    auto* v = static_cast<float*>(rtcGetGeometryBufferData(g, RTC_BUFFER_TYPE_VERTEX, static_cast<unsigned>(s)));
-    for (size_t k = 0; k < positions[s].size(); ++k) {
-      v[3 * k + 0] = positions[s][k].x;
-      v[3 * k + 1] = positions[s][k].y;
-      v[3 * k + 2] = positions[s][k].z;
+  // Which triangles move over the shutter: a vertex moves when any step differs from the first. A
+  // vertex that holds still is where it is at every step either way (Embree interpolates a + t (b - a)),
+  // so splitting the skin changes no hit point.
+  std::vector<char> moves(verts, 0);
+  for (size_t s = 1; s < steps; ++s)
+    for (size_t k = 0; k < verts; ++k) moves[k] |= !(positions[s][k] == positions[0][k]);
+  std::vector<char> part_of(tris);
+  for (size_t t = 0; t < tris; ++t)
+    part_of[t] = moves[mesh.indices[3 * t]] | moves[mesh.indices[3 * t + 1]] | moves[mesh.indices[3 * t + 2]];
+  const bool regroup = part_of != d.part_of;
+  if (regroup) {
+    d.part_of = std::move(part_of);
+    d.part_tris[0].clear();
+    d.part_tris[1].clear();
+    d.local_of.resize(tris);
+    for (size_t t = 0; t < tris; ++t) {
+      auto& list = d.part_tris[static_cast<size_t>(d.part_of[t])];
+      d.local_of[t] = static_cast<uint32_t>(list.size());
+      list.push_back(static_cast<uint32_t>(t));
     }
-    rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, static_cast<unsigned>(s));
   }
-  rtcCommitGeometry(g);
+  const auto fill = [&](RTCGeometry g, unsigned slot, const std::vector<Imath::V3f>& src) {
+    auto* v = static_cast<float*>(rtcGetGeometryBufferData(g, RTC_BUFFER_TYPE_VERTEX, slot));
+    for (size_t k = 0; k < verts; ++k) {
+      v[3 * k + 0] = src[k].x;
+      v[3 * k + 1] = src[k].y;
+      v[3 * k + 2] = src[k].z;
+    }
+    rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, slot);
+  };
+  for (unsigned part = 0; part < 2; ++part) {
+    const std::vector<uint32_t>& list = d.part_tris[part];
+    const size_t part_steps = part == 0 ? 1 : steps;
+    // A new geometry when the part's triangles or step count change (Embree fixes buffers per time step
+    // at creation, and a REFIT geometry keeps its BVH's topology).
+    if (regroup || (part == 1 && d.moving_steps != part_steps)) {
+      if (d.part[part].get()) rtcDetachGeometry(d.scene.get(), part);
+      d.part[part].reset();
+      if (list.empty()) continue;
+      EmbreeGeometry tri(rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE));
+      rtcSetGeometryTimeStepCount(tri.get(), static_cast<unsigned>(part_steps));
+      for (size_t s = 0; s < part_steps; ++s)
+        rtcSetNewGeometryBuffer(tri.get(), RTC_BUFFER_TYPE_VERTEX, static_cast<unsigned>(s), RTC_FORMAT_FLOAT3,
+                                3 * sizeof(float), verts);
+      auto* ix = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(tri.get(), RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                3 * sizeof(uint32_t), list.size()));
+      for (size_t j = 0; j < list.size(); ++j)
+        for (int c = 0; c < 3; ++c) ix[3 * j + c] = mesh.indices[3 * static_cast<size_t>(list[j]) + c];
+      rtcSetGeometryBuildQuality(tri.get(), part == 0 ? RTC_BUILD_QUALITY_REFIT : RTC_BUILD_QUALITY_LOW);
+      rtcAttachGeometryByID(d.scene.get(), tri.get(), part);
+      d.part[part] = std::move(tri);
+      if (part == 1) d.moving_steps = part_steps;
+    }
+    RTCGeometry g = d.part[part].get();
+    if (!g) continue;
+    for (size_t s = 0; s < part_steps; ++s) fill(g, static_cast<unsigned>(s), positions[s]);
+    rtcCommitGeometry(g);
+  }
   rtcCommitScene(d.scene.get());
+  device_.check("committing deformed vertices");
   steps_[inst] = static_cast<int>(positions.size());
   static_xf_[inst] = Affine3f{};
   static_cof_[inst] = Affine3f{};

@@ -5,8 +5,9 @@
 // (medium quality, ~20 ms for the 54k-triangle hand). Bone bounds overlap at every joint, so a two-level
 // BVH visits several instances per ray; one level traces the benchmark's incoherent rays ~2x faster.
 // A deforming (skinned) instance has a scene of its own, instanced into the top scene with the identity:
-// its world vertices per motion step are Embree vertex time steps, refitted when it holds still, rebuilt
-// (LOW) when it moves (set_deformed_vertices). Every scene allows a context filter (intersect_instance).
+// its world vertices per motion step are Embree vertex time steps; its triangles that hold still over the
+// shutter are one part, refitted, the moving ones another, rebuilt per frame (set_deformed_vertices).
+// Every scene allows a context filter (intersect_instance).
 // Either way geometry ID i (flat) or instance ID i is instance i: hit_instance() reads it.
 // surface_point() rebuilds world data from the object-space mesh at the ray time for both kinds.
 #pragma once
@@ -87,8 +88,9 @@ class TracingScene {
   void set_instance_transforms(const std::vector<std::vector<Imath::M44d>>& per_instance_steps);
 
   // A deforming instance's world positions and unit normals per motion step (steps evenly spaced over
-  // the shutter, 1..129; Embree vertex time steps): the triangles are rebuilt into the top scene, which
-  // the next set_instance_transforms commits (it leaves instances with deformed vertices alone).
+  // the shutter, 1..129; Embree vertex time steps): the skin's own scene is refitted (triangles whose
+  // vertices hold still over the shutter) and rebuilt (the moving ones) and committed; the next
+  // set_instance_transforms commits the top scene (it leaves instances with deformed vertices alone).
   // Throws std::invalid_argument on a size mismatch or a non-deforming instance.
   void set_deformed_vertices(int inst, const std::vector<std::vector<Imath::V3f>>& positions,
                              const std::vector<std::vector<Imath::V3f>>& normals);
@@ -147,12 +149,25 @@ class TracingScene {
   };
   std::vector<ShadingMesh> shading_;
   // Deforming instances: world positions and normals per step (empty until set_deformed_vertices).
+  // Embree sees the skin in two parts of its own scene: part 0, the triangles whose vertices hold still
+  // over the shutter (all of them when the skin has one step), one time step, refitted while the part's
+  // triangle set stays the same; part 1, the triangles that move, with every vertex time step, rebuilt
+  // per frame (Embree 3 has no refit for motion blur). Embree's (geomID, primID) -> mesh triangle:
+  // part_tris[geomID][primID]; mesh triangle -> part_of / local_of.
   struct Deformed {
     std::vector<std::vector<Imath::V3f>> p, n;
-    EmbreeGeometry geometry;
+    EmbreeGeometry part[2];
+    std::vector<uint32_t> part_tris[2];
+    std::vector<uint32_t> local_of;  // per mesh triangle: its primID within its part
+    std::vector<char> part_of;       // per mesh triangle: 0 still, 1 moving
+    size_t moving_steps = 0;         // time steps of part[1]
     EmbreeScene scene;  // the skin's own BVH (instanced into the top scene by `instance`)
     EmbreeGeometry instance;
   };
+  // The mesh triangle of an Embree hit on instance inst (geomID / primID as Embree reports them).
+  unsigned mesh_prim(int inst, unsigned geom, unsigned prim) const {
+    return deformed_set(inst) ? deformed_[inst].part_tris[geom][prim] : prim;
+  }
   std::vector<Deformed> deformed_;
   bool deformed_set(int inst) const { return !deformed_[inst].p.empty(); }
   SurfacePoint deformed_point(int inst, unsigned prim, float b1, float b2, float time) const;

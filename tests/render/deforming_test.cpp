@@ -98,5 +98,76 @@ TEST(Deforming, BoneIdIsTheNearestVertexsDominantJoint) {
   EXPECT_EQ(scene.hit_joint(hi->instance, hi->prim, hi->u, hi->v), 7);  // near vertices 2 / 3
 }
 
+// Two squares in one skin, their triangles interleaved (A0 B0 A1 B1): what holds still over the shutter is
+// Embree's refitted part, what moves its motion-blurred part. Hits report mesh triangles either way, at
+// the same distance and barycentrics as a skin that holds still entirely, and the subsurface walk's
+// "never this triangle" names mesh triangles too.
+SceneGeometry two_squares() {
+  SceneGeometry g;
+  Mesh m;
+  m.name = "skin";
+  m.positions = {V3f(-3, -1, 0), V3f(-1, -1, 0), V3f(-1, 1, 0), V3f(-3, 1, 0),
+                 V3f(1, -1, 0),  V3f(3, -1, 0),  V3f(3, 1, 0),  V3f(1, 1, 0)};
+  m.normals.assign(8, V3f(0, 0, 1));
+  m.indices = {0, 1, 2, 4, 5, 6, 0, 2, 3, 4, 6, 7};
+  g.meshes.push_back(m);
+  MeshInstance inst;
+  inst.mesh = 0;
+  inst.deforms = true;
+  inst.vertex_joint = {1, 1, 1, 1, 2, 2, 2, 2};
+  g.instances.push_back(inst);
+  return g;
+}
+
+TEST(Deforming, StillTrianglesOfAMovingSkinAreHitAsWithoutMotionBlur) {
+  EmbreeDevice device;
+  const SceneGeometry g = two_squares();
+  const auto& p = g.meshes[0].positions;
+  const std::vector<V3f> n(8, V3f(0, 0, 1));
+  std::vector<V3f> b_moved = p;  // square B (vertices 4..7) moves +2 in x, square A holds still
+  for (int k = 4; k < 8; ++k) b_moved[k].x += 2.0f;
+  std::vector<V3f> a_moved = p;  // the other way round
+  for (int k = 0; k < 4; ++k) a_moved[k].x -= 2.0f;
+  TracingScene still(device, g), split(device, g);
+  still.set_deformed_vertices(0, {p}, {n});
+  still.set_instance_transforms({{Imath::M44d()}});
+  for (int round = 0; round < 3; ++round) {  // B moves; then A moves (the parts regroup); then B again
+    const bool b_moves = round != 1;
+    split.set_deformed_vertices(0, {p, b_moves ? b_moved : a_moved}, {n, n});
+    split.set_instance_transforms({{Imath::M44d()}});
+    const float sx = b_moves ? 1.0f : -1.0f;  // the moving square's side
+    for (float x = 0.05f; x < 2.0f; x += 0.1f)
+      for (float y : {-0.7f, 0.3f, 0.8f})
+        for (float t : {0.0f, 0.4f, 1.0f}) {
+          // The still square: exactly as in the skin that holds still.
+          const Ray r = down(-sx * (1 + x), y, t);
+          const auto a = still.intersect(r), b = split.intersect(r);
+          ASSERT_TRUE(a && b) << round << " " << x << " " << y;
+          EXPECT_EQ(a->prim, b->prim);
+          EXPECT_EQ(a->t, b->t);
+          EXPECT_EQ(a->u, b->u);
+          EXPECT_EQ(a->v, b->v);
+          // The moving square at time t: a mesh triangle that contains the point.
+          const Ray m = down(sx * (1 + x + 2.0f * t), y, t);
+          const auto h = split.intersect(m);
+          ASSERT_TRUE(h) << round << " " << x << " " << y << " " << t;
+          EXPECT_EQ(h->prim % 2, b_moves ? 1u : 0u) << "A0 / A1 are mesh triangles 0 / 2, B0 / B1 1 / 3";
+          EXPECT_EQ(h->prim >= 2, y > (b_moves ? x - 1 : 1 - x));  // the second triangle: above the diagonal
+          const SurfacePoint sp = split.surface_point(h->instance, h->prim, h->u, h->v, t);
+          EXPECT_NEAR(sp.p.x, m.org.x, 1e-5f);
+          EXPECT_NEAR(sp.p.y, y, 1e-5f);
+          EXPECT_EQ(split.hit_joint(h->instance, h->prim, h->u, h->v), b_moves ? 2 : 1);
+          // Skipping the hit's own mesh triangle leaves nothing; skipping another one keeps the hit.
+          EXPECT_FALSE(split.intersect_instance(m, 0, static_cast<int>(h->prim)));
+          const auto k = split.intersect_instance(m, 0, static_cast<int>(h->prim ^ 1u));
+          ASSERT_TRUE(k);
+          EXPECT_EQ(k->prim, h->prim);
+          EXPECT_FALSE(split.intersect_instance(r, 0, static_cast<int>(b->prim)));
+          EXPECT_TRUE(split.occluded(m));
+        }
+    EXPECT_FALSE(split.intersect(down(sx * 3.5f, 0, 0.0f))) << "the moving square is not there yet";
+  }
+}
+
 }  // namespace
 }  // namespace gt::render
