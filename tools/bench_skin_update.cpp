@@ -79,7 +79,9 @@ size_t moving_triangles(const Setup& s, const pipeline::SkinnedHand::Deformed& d
   return n;
 }
 
-// state.range(0): 1 = the scene's shutter (2 motion steps where the hand moves), 0 = no shutter (1 step);
+// state.range(0): 1 = the scene's shutter (2 motion steps where the hand moves), 0 = no shutter (1 step),
+// 2 = the scene's shutter with every vertex moving (the second step shifted 1 mm in x: a hand that moves
+// as a whole, the worst case);
 // state.range(1): the first of 8 consecutive frames cycled (the same gesture transition: what moves stays
 // the same, as from one frame to the next of a sequence; the first frame of a transition regroups, see
 // BM_FrameUpdate for the whole sequence).
@@ -93,6 +95,12 @@ void BM_EmbreeUpdate(benchmark::State& state) {
     const int f = static_cast<int>(state.range(1)) + k;
     posed.push_back(s.skinned->pose(*s.scene, settings, f));
     xf.push_back(pipeline::instance_transforms(*s.scene, s.geometry, settings, f));
+    if (state.range(0) == 2)
+      for (auto& d : posed.back()) {
+        d.positions.resize(2, d.positions[0]);
+        d.normals.resize(2, d.normals[0]);
+        for (auto& p : d.positions[1]) p.x += 0.001f;
+      }
   }
   int64_t i = 0;
   double cpu = 0;
@@ -123,7 +131,7 @@ void BM_FrameUpdate(benchmark::State& state) {
 }
 
 BENCHMARK(BM_Skinning)->Unit(benchmark::kMillisecond)->UseRealTime();
-// The counting sequence's five transitions (frames 5-17 fist -> one, 21-33, 37-49, 53-65, 69-81 moving).
+// The counting sequence's five transitions (frames 5-17 fist -> one, 21-33, 37-49, 53-65, 69-81 move).
 BENCHMARK(BM_EmbreeUpdate)
     ->ArgNames({"shutter", "frame"})
     ->Args({1, 6})
@@ -131,6 +139,7 @@ BENCHMARK(BM_EmbreeUpdate)
     ->Args({1, 38})
     ->Args({1, 54})
     ->Args({1, 70})
+    ->Args({2, 6})
     ->Args({0, 6})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -263,8 +263,9 @@ std::optional<Hit> TracingScene::intersect(const Ray& ray, bool coherent) const 
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(top_.get(), &ctx, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-  const int inst = hit_instance(rh.hit);
-  return Hit{inst, mesh_prim(inst, rh.hit.geomID, rh.hit.primID), rh.hit.u, rh.hit.v, rh.ray.tfar};
+  Hit h{hit_instance(rh.hit), rh.hit.primID, rh.hit.u, rh.hit.v, rh.ray.tfar};
+  to_mesh_hit(h.instance, rh.hit.geomID, h);
+  return h;
 }
 
 namespace {
@@ -276,6 +277,8 @@ struct ConfinedContext {
   unsigned instance;
   unsigned skip_prim;  // as Embree reports it (a deforming instance's: within its part skip_geom)
   unsigned skip_geom;  // RTC_INVALID_GEOMETRY_ID: any
+  int skip_half;       // a skin quad's half (TracingScene::quad_half), -1: not a quad
+  bool skip_lone;      // that quad is a lone triangle (only half 0)
 };
 
 void confine_to_instance(const RTCFilterFunctionNArguments* args) {
@@ -284,10 +287,17 @@ void confine_to_instance(const RTCFilterFunctionNArguments* args) {
     if (args->valid[i] != -1) continue;
     const unsigned iid = RTCHitN_instID(args->hit, args->N, i, 0);
     const unsigned id = iid != RTC_INVALID_GEOMETRY_ID ? iid : RTCHitN_geomID(args->hit, args->N, i);
-    if (id != c->instance ||
-        (RTCHitN_primID(args->hit, args->N, i) == c->skip_prim &&
-         (c->skip_geom == RTC_INVALID_GEOMETRY_ID || RTCHitN_geomID(args->hit, args->N, i) == c->skip_geom)))
+    if (id != c->instance) {
       args->valid[i] = 0;
+      continue;
+    }
+    if (RTCHitN_primID(args->hit, args->N, i) != c->skip_prim) continue;
+    if (c->skip_geom != RTC_INVALID_GEOMETRY_ID && RTCHitN_geomID(args->hit, args->N, i) != c->skip_geom) continue;
+    if (c->skip_half >= 0) {  // the half TracingScene::quad_half names
+      const bool second = !c->skip_lone && RTCHitN_u(args->hit, args->N, i) + RTCHitN_v(args->hit, args->N, i) > 1.0f;
+      if (static_cast<int>(second) != c->skip_half) continue;
+    }
+    args->valid[i] = 0;
   }
 }
 }  // namespace
@@ -300,10 +310,18 @@ std::optional<Hit> TracingScene::intersect_instance(const Ray& ray, int inst, in
   c.instance = static_cast<unsigned>(inst);
   c.skip_prim = skip_prim < 0 ? RTC_INVALID_GEOMETRY_ID : static_cast<unsigned>(skip_prim);
   c.skip_geom = RTC_INVALID_GEOMETRY_ID;
+  c.skip_half = -1;
+  c.skip_lone = false;
   if (skip_prim >= 0 && deformed_set(inst)) {  // the skin's parts: Embree's IDs of mesh triangle skip_prim
     const Deformed& d = deformed_[inst];
-    c.skip_geom = static_cast<unsigned>(d.part_of[static_cast<size_t>(skip_prim)]);
-    c.skip_prim = d.local_of[static_cast<size_t>(skip_prim)];
+    const size_t t = static_cast<size_t>(skip_prim);
+    c.skip_geom = static_cast<unsigned>(d.part_of[t]);
+    c.skip_prim = d.local_of[t];
+    if (d.part_of[t] == 1) {
+      c.skip_prim = d.local_of[t] / 2;
+      c.skip_half = static_cast<int>(d.local_of[t] % 2);
+      c.skip_lone = d.quads[c.skip_prim].tri[1] == kNoTriangle;
+    }
   }
   RTCRayHit rh;
   init_ray(rh.ray, ray);
@@ -311,7 +329,9 @@ std::optional<Hit> TracingScene::intersect_instance(const Ray& ray, int inst, in
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(top_.get(), &c.ctx, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-  return Hit{inst, mesh_prim(inst, rh.hit.geomID, rh.hit.primID), rh.hit.u, rh.hit.v, rh.ray.tfar};
+  Hit h{inst, rh.hit.primID, rh.hit.u, rh.hit.v, rh.ray.tfar};
+  to_mesh_hit(inst, rh.hit.geomID, h);
+  return h;
 }
 
 bool TracingScene::occluded(const Ray& ray) const {
@@ -375,7 +395,7 @@ void TracingScene::set_deformed_vertices(int inst, const std::vector<std::vector
   }
   // Which triangles move over the shutter: a vertex moves when any step differs from the first. A
   // vertex that holds still is where it is at every step either way (Embree interpolates a + t (b - a)),
-  // so splitting the skin changes no hit point.
+  // so the still part is hit exactly as the whole skin was.
   std::vector<char> moves(verts, 0);
   for (size_t s = 1; s < steps; ++s)
     for (size_t k = 0; k < verts; ++k) moves[k] |= !(positions[s][k] == positions[0][k]);
@@ -383,17 +403,7 @@ void TracingScene::set_deformed_vertices(int inst, const std::vector<std::vector
   for (size_t t = 0; t < tris; ++t)
     part_of[t] = moves[mesh.indices[3 * t]] | moves[mesh.indices[3 * t + 1]] | moves[mesh.indices[3 * t + 2]];
   const bool regroup = part_of != d.part_of;
-  if (regroup) {
-    d.part_of = std::move(part_of);
-    d.part_tris[0].clear();
-    d.part_tris[1].clear();
-    d.local_of.resize(tris);
-    for (size_t t = 0; t < tris; ++t) {
-      auto& list = d.part_tris[static_cast<size_t>(d.part_of[t])];
-      d.local_of[t] = static_cast<uint32_t>(list.size());
-      list.push_back(static_cast<uint32_t>(t));
-    }
-  }
+  if (regroup) set_skin_parts(d, mesh, std::move(part_of));
   const auto fill = [&](RTCGeometry g, unsigned slot, const std::vector<Imath::V3f>& src) {
     auto* v = static_cast<float*>(rtcGetGeometryBufferData(g, RTC_BUFFER_TYPE_VERTEX, slot));
     for (size_t k = 0; k < verts; ++k) {
@@ -404,27 +414,35 @@ void TracingScene::set_deformed_vertices(int inst, const std::vector<std::vector
     rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, slot);
   };
   for (unsigned part = 0; part < 2; ++part) {
-    const std::vector<uint32_t>& list = d.part_tris[part];
+    const size_t prims = part == 0 ? d.still_tris.size() : d.quads.size();
     const size_t part_steps = part == 0 ? 1 : steps;
     // A new geometry when the part's triangles or step count change (Embree fixes buffers per time step
     // at creation, and a REFIT geometry keeps its BVH's topology).
     if (regroup || (part == 1 && d.moving_steps != part_steps)) {
       if (d.part[part].get()) rtcDetachGeometry(d.scene.get(), part);
       d.part[part].reset();
-      if (list.empty()) continue;
-      EmbreeGeometry tri(rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE));
-      rtcSetGeometryTimeStepCount(tri.get(), static_cast<unsigned>(part_steps));
+      if (part == 1) d.moving_steps = 0;
+      if (prims == 0) continue;
+      EmbreeGeometry g(rtcNewGeometry(dev, part == 0 ? RTC_GEOMETRY_TYPE_TRIANGLE : RTC_GEOMETRY_TYPE_QUAD));
+      rtcSetGeometryTimeStepCount(g.get(), static_cast<unsigned>(part_steps));
       for (size_t s = 0; s < part_steps; ++s)
-        rtcSetNewGeometryBuffer(tri.get(), RTC_BUFFER_TYPE_VERTEX, static_cast<unsigned>(s), RTC_FORMAT_FLOAT3,
+        rtcSetNewGeometryBuffer(g.get(), RTC_BUFFER_TYPE_VERTEX, static_cast<unsigned>(s), RTC_FORMAT_FLOAT3,
                                 3 * sizeof(float), verts);
-      auto* ix = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(tri.get(), RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                                3 * sizeof(uint32_t), list.size()));
-      for (size_t j = 0; j < list.size(); ++j)
-        for (int c = 0; c < 3; ++c) ix[3 * j + c] = mesh.indices[3 * static_cast<size_t>(list[j]) + c];
-      rtcSetGeometryBuildQuality(tri.get(), part == 0 ? RTC_BUILD_QUALITY_REFIT : RTC_BUILD_QUALITY_LOW);
-      rtcAttachGeometryByID(d.scene.get(), tri.get(), part);
-      d.part[part] = std::move(tri);
-      if (part == 1) d.moving_steps = part_steps;
+      if (part == 0) {
+        auto* ix = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(g.get(), RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                  3 * sizeof(uint32_t), prims));
+        for (size_t j = 0; j < prims; ++j)
+          for (int c = 0; c < 3; ++c) ix[3 * j + c] = mesh.indices[3 * static_cast<size_t>(d.still_tris[j]) + c];
+        rtcSetGeometryBuildQuality(g.get(), RTC_BUILD_QUALITY_REFIT);
+      } else {
+        auto* ix = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(g.get(), RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4,
+                                                                  4 * sizeof(uint32_t), prims));
+        for (size_t j = 0; j < prims; ++j) std::copy(d.quads[j].v, d.quads[j].v + 4, ix + 4 * j);
+        rtcSetGeometryBuildQuality(g.get(), RTC_BUILD_QUALITY_LOW);
+        d.moving_steps = part_steps;
+      }
+      rtcAttachGeometryByID(d.scene.get(), g.get(), part);
+      d.part[part] = std::move(g);
     }
     RTCGeometry g = d.part[part].get();
     if (!g) continue;
@@ -436,6 +454,88 @@ void TracingScene::set_deformed_vertices(int inst, const std::vector<std::vector
   steps_[inst] = static_cast<int>(positions.size());
   static_xf_[inst] = Affine3f{};
   static_cof_[inst] = Affine3f{};
+}
+
+void TracingScene::set_skin_parts(Deformed& d, const Mesh& mesh, std::vector<char> part_of) {
+  const size_t tris = part_of.size();
+  d.part_of = std::move(part_of);
+  d.still_tris.clear();
+  d.quads.clear();
+  d.local_of.assign(tris, 0);
+  const uint32_t* ix = mesh.indices.data();
+  // The quad (opposite of a, shared edge, opposite of b) when triangles a and b share an edge (in
+  // opposite directions, as consistently wound neighbours do); a's vertex order is kept where it can be
+  // (its first vertex opposite the shared edge: then the quad's first triangle is a as it was).
+  const auto pair = [&](uint32_t a, uint32_t b, SkinQuad& q) {
+    const uint32_t* A = ix + 3 * static_cast<size_t>(a);
+    const uint32_t* B = ix + 3 * static_cast<size_t>(b);
+    for (int e0 = 0; e0 < 3; ++e0) {
+      const int e = (e0 + 1) % 3;  // try the edge opposite A[0] first
+      const uint32_t p = A[e], r = A[(e + 1) % 3], opp_a = A[(e + 2) % 3];
+      for (int f = 0; f < 3; ++f)
+        if (B[f] == r && B[(f + 1) % 3] == p) {
+          const uint32_t opp_b = B[(f + 2) % 3];
+          if (opp_b == opp_a || opp_b == p || opp_b == r || p == r) return false;  // degenerate
+          // (v0 v1 v3) = (opp_a, p, r) is a rotated; (v2 v3 v1) = (opp_b, r, p) is b rotated.
+          q = SkinQuad{{opp_a, p, opp_b, r}, {a, b}};
+          return true;
+        }
+    }
+    return false;
+  };
+  uint32_t pending = kNoTriangle;  // a moving triangle waiting for its neighbour in mesh order
+  const auto lone = [&](uint32_t t) {
+    const uint32_t* T = ix + 3 * static_cast<size_t>(t);
+    d.local_of[t] = static_cast<uint32_t>(2 * d.quads.size());
+    d.quads.push_back(SkinQuad{{T[0], T[1], T[2], T[2]}, {t, kNoTriangle}});
+  };
+  for (size_t i = 0; i < tris; ++i) {
+    const auto t = static_cast<uint32_t>(i);
+    if (d.part_of[i] == 0) {
+      d.local_of[i] = static_cast<uint32_t>(d.still_tris.size());
+      d.still_tris.push_back(t);
+      continue;
+    }
+    if (pending == kNoTriangle) {
+      pending = t;
+      continue;
+    }
+    SkinQuad q;
+    if (pair(pending, t, q)) {
+      d.local_of[pending] = static_cast<uint32_t>(2 * d.quads.size());
+      d.local_of[t] = static_cast<uint32_t>(2 * d.quads.size() + 1);
+      d.quads.push_back(q);
+      pending = kNoTriangle;
+    } else {
+      lone(pending);
+      pending = t;
+    }
+  }
+  if (pending != kNoTriangle) lone(pending);
+}
+
+void TracingScene::to_mesh_hit(int inst, unsigned geom, Hit& h) const {
+  if (!deformed_set(inst)) return;
+  const Deformed& d = deformed_[inst];
+  if (geom == 0) {
+    h.prim = d.still_tris[h.prim];
+    return;
+  }
+  // Embree's quad (u, v) -> weights of the quad's vertices -> barycentrics of the mesh triangle.
+  const SkinQuad& q = d.quads[h.prim];
+  const int half = quad_half(q, h.u, h.v);
+  const float w[4] = {half ? 0.0f : 1.0f - h.u - h.v, half ? 1.0f - h.v : h.u, half ? h.u + h.v - 1.0f : 0.0f,
+                      half ? 1.0f - h.u : h.v};
+  h.prim = q.tri[half];
+  const uint32_t* T = &geometry_.meshes[geometry_.instances[inst].mesh].indices[3 * static_cast<size_t>(h.prim)];
+  const auto weight = [&](uint32_t vertex) {
+    float sum = 0;  // a lone triangle's v2 is also v3
+    for (int k = 0; k < 4; ++k)
+      if (q.v[k] == vertex) sum += w[k];
+    return sum;
+  };
+  h.u = weight(T[1]);
+  h.v = weight(T[2]);
 }
 
 int TracingScene::hit_joint(int inst, unsigned prim, float b1, float b2) const {

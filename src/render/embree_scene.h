@@ -152,22 +152,33 @@ class TracingScene {
   // Embree sees the skin in two parts of its own scene: part 0, the triangles whose vertices hold still
   // over the shutter (all of them when the skin has one step), one time step, refitted while the part's
   // triangle set stays the same; part 1, the triangles that move, with every vertex time step, rebuilt
-  // per frame (Embree 3 has no refit for motion blur). Embree's (geomID, primID) -> mesh triangle:
-  // part_tris[geomID][primID]; mesh triangle -> part_of / local_of.
+  // per frame (Embree 3 has no refit for motion blur), paired into quads (half the primitives, half
+  // the motion-blur build; a lone triangle is a quad with v3 = v2). Hits are mapped back to mesh
+  // triangles and their barycentrics (to_mesh_hit).
+  struct SkinQuad {
+    uint32_t v[4];    // Embree's quad: triangles (v0 v1 v3) and (v2 v3 v1)
+    uint32_t tri[2];  // their mesh triangles; tri[1] = kNoTriangle for a lone triangle (v3 = v2)
+  };
+  static constexpr uint32_t kNoTriangle = 0xFFFFFFFFu;
   struct Deformed {
     std::vector<std::vector<Imath::V3f>> p, n;
     EmbreeGeometry part[2];
-    std::vector<uint32_t> part_tris[2];
-    std::vector<uint32_t> local_of;  // per mesh triangle: its primID within its part
-    std::vector<char> part_of;       // per mesh triangle: 0 still, 1 moving
-    size_t moving_steps = 0;         // time steps of part[1]
+    std::vector<uint32_t> still_tris;  // part 0: Embree primID -> mesh triangle
+    std::vector<SkinQuad> quads;       // part 1: Embree primID -> quad
+    std::vector<uint32_t> local_of;    // per mesh triangle: part 0 primID, or part 1 2 * quad + half
+    std::vector<char> part_of;         // per mesh triangle: 0 still, 1 moving
+    size_t moving_steps = 0;           // time steps of part[1]
     EmbreeScene scene;  // the skin's own BVH (instanced into the top scene by `instance`)
     EmbreeGeometry instance;
   };
-  // The mesh triangle of an Embree hit on instance inst (geomID / primID as Embree reports them).
-  unsigned mesh_prim(int inst, unsigned geom, unsigned prim) const {
-    return deformed_set(inst) ? deformed_[inst].part_tris[geom][prim] : prim;
-  }
+  // Which half of a part-1 quad Embree's (u, v) lies in: Embree's quad parametrisation, p = v0 + u (v1 -
+  // v0) + v (v3 - v0) on the first triangle (u + v <= 1), v2 + (1 - u) (v3 - v2) + (1 - v) (v1 - v2)
+  // on the second.
+  static int quad_half(const SkinQuad& q, float u, float v) { return q.tri[1] != kNoTriangle && u + v > 1.0f; }
+  // An Embree hit on instance inst (geomID, primID, u, v as Embree reports them) as mesh triangle and
+  // its barycentrics.
+  void to_mesh_hit(int inst, unsigned geom, Hit& h) const;
+  void set_skin_parts(Deformed& d, const Mesh& mesh, std::vector<char> part_of);
   std::vector<Deformed> deformed_;
   bool deformed_set(int inst) const { return !deformed_[inst].p.empty(); }
   SurfacePoint deformed_point(int inst, unsigned prim, float b1, float b2, float time) const;

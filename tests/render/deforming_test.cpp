@@ -169,5 +169,39 @@ TEST(Deforming, StillTrianglesOfAMovingSkinAreHitAsWithoutMotionBlur) {
   }
 }
 
+// One vertex of square B moves: its triangle B0 alone moves (a lone triangle among Embree's quads), B1 and
+// square A hold still. Each is hit where it is at the ray's time, as its mesh triangle.
+TEST(Deforming, ALoneMovingTriangleIsHitAsItsMeshTriangle) {
+  EmbreeDevice device;
+  const SceneGeometry g = two_squares();
+  const auto& p = g.meshes[0].positions;
+  const std::vector<V3f> n(8, V3f(0, 0, 1));
+  std::vector<V3f> moved = p;
+  moved[5].y -= 1.0f;  // B0 = (4 5 6) stretches down to (3, -2)
+  TracingScene still(device, g), split(device, g);
+  still.set_deformed_vertices(0, {p}, {n});
+  still.set_instance_transforms({{Imath::M44d()}});
+  split.set_deformed_vertices(0, {p, moved}, {n, n});
+  split.set_instance_transforms({{Imath::M44d()}});
+  for (float t : {0.0f, 0.5f, 1.0f}) {
+    const auto below = split.intersect(down(2.9f, -0.95f - 0.9f * t, t));  // inside B0 at time t
+    ASSERT_TRUE(below) << t;
+    EXPECT_EQ(below->prim, 1u);
+    const SurfacePoint sp = split.surface_point(below->instance, below->prim, below->u, below->v, t);
+    EXPECT_NEAR(sp.p.x, 2.9f, 1e-5f);
+    EXPECT_NEAR(sp.p.y, -0.95f - 0.9f * t, 1e-5f);
+    EXPECT_FALSE(split.intersect_instance(down(2.9f, -0.95f - 0.9f * t, t), 0, 1));
+    for (float x : {-2.5f, -1.5f, 1.2f, 1.7f}) {  // square A and B1 (above B's diagonal)
+      const auto a = still.intersect(down(x, 0.9f, t)), b = split.intersect(down(x, 0.9f, t));
+      ASSERT_TRUE(a && b);
+      EXPECT_EQ(a->prim, b->prim);
+      EXPECT_EQ(a->t, b->t);
+      EXPECT_EQ(a->u, b->u);
+      EXPECT_EQ(a->v, b->v);
+    }
+  }
+  EXPECT_FALSE(split.intersect(down(2.9f, -1.5f, 0.0f))) << "B0 has not stretched there yet";
+}
+
 }  // namespace
 }  // namespace gt::render
