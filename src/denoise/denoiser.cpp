@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -27,6 +28,25 @@ namespace {
 constexpr int kFeatures = 7;       // albedo RGB, normal XYZ, inverse depth
 constexpr int kX = kFeatures + 1;  // with the intercept
 constexpr int kTile = 32;
+constexpr int kMaxRadius = 16;  // window radius (the lanes of a row of neighbours)
+constexpr int kMaxSide = 2 * kMaxRadius + 1;
+constexpr int kMaxVec = (kMaxSide + 3) / 4;
+constexpr int kLaneSlack = 4;  // extra padded columns: a row's last 4-lane vector may read past the window
+
+// Four lanes (GCC / Clang vector extensions: plain IEEE operations lane by lane, as the scalar code).
+typedef float v4f __attribute__((vector_size(16)));
+typedef uint32_t v4u __attribute__((vector_size(16)));
+typedef double v4d __attribute__((vector_size(32)));
+inline v4f load4(const float* p) {
+  v4f v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline v4u load4(const uint32_t* p) {
+  v4u v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
 constexpr float kAlpha = 1.0f;  // NL-means variance cancellation (Rousselle et al. 2012)
 constexpr float kEpsilon = 1e-10f;
 constexpr double kRidge = 1e-7;  // relative to the total weight; on the feature terms only
@@ -39,6 +59,15 @@ struct Prepared {
   std::vector<float> variance;  // 3 per pixel: variance of one half buffer's mean (box-averaged, same id)
   std::vector<float> features;  // kFeatures per pixel
   const uint32_t* id = nullptr;
+  // For the NL-means distances: planar copies (colour half 0 RGB, half 1 RGB, variance RGB) and the id,
+  // padded by `pad` pixels on every side with the nearest edge pixel's value, so a patch that reaches
+  // past the border reads the clamped pixel without a test, and a row of neighbours is contiguous.
+  int pad = 0, padded_width = 0;
+  size_t plane_size = 0;
+  std::vector<float> planes;      // 9 planes of plane_size
+  std::vector<uint32_t> padded_id;  // empty without ids
+  const float* colour_plane(int half, int c) const { return planes.data() + static_cast<size_t>(3 * half + c) * plane_size; }
+  const float* variance_plane(int c) const { return planes.data() + static_cast<size_t>(6 + c) * plane_size; }
 };
 
 void check_frame(const FeatureFrame& f, int w, int h, size_t index) {
@@ -78,7 +107,7 @@ std::vector<float> same_id_box(const std::vector<float>& raw, int channels, int 
   return out;
 }
 
-Prepared prepare(const FeatureFrame& f) {
+Prepared prepare(const FeatureFrame& f, int pad) {
   Prepared p;
   p.width = f.width;
   p.height = f.height;
@@ -103,6 +132,27 @@ Prepared prepare(const FeatureFrame& f) {
   // One difference per pixel is a 1-degree-of-freedom estimate: average it over a small box of pixels
   // of the same id (in a fixed order).
   p.variance = same_id_box(raw, 3, w, h, kVarianceRadius, p.id);
+  p.pad = pad;
+  p.padded_width = w + 2 * pad + kLaneSlack;
+  const int ph = h + 2 * pad;
+  p.plane_size = static_cast<size_t>(p.padded_width) * ph;
+  p.planes.resize(9 * p.plane_size);
+  if (p.id) p.padded_id.resize(p.plane_size);
+  tbb::parallel_for(tbb::blocked_range<int>(0, ph, 16), [&](const tbb::blocked_range<int>& rows) {
+    for (int y = rows.begin(); y != rows.end(); ++y) {
+      const int sy = std::clamp(y - pad, 0, h - 1);
+      for (int x = 0; x < p.padded_width; ++x) {
+        const size_t i = static_cast<size_t>(sy) * w + static_cast<size_t>(std::clamp(x - pad, 0, w - 1));
+        const size_t o = static_cast<size_t>(y) * p.padded_width + x;
+        for (int c = 0; c < 3; ++c) {
+          p.planes[static_cast<size_t>(c) * p.plane_size + o] = p.color[0][3 * i + c];
+          p.planes[static_cast<size_t>(3 + c) * p.plane_size + o] = p.color[1][3 * i + c];
+          p.planes[static_cast<size_t>(6 + c) * p.plane_size + o] = p.variance[3 * i + c];
+        }
+        if (p.id) p.padded_id[o] = p.id[i];
+      }
+    }
+  });
   return p;
 }
 
@@ -122,50 +172,77 @@ struct Accumulator {
 };
 
 // NL-means weights of centre pixel (px, py) to every neighbour of its window (and neighbouring frame):
-// w[nb * 4 + combo], 0 outside the image or across an id change.
+// w[nb * 4 + combo], 0 outside the image or across an id change. Per row of neighbours, the patch
+// distances of all 2r + 1 neighbours are formed together (lanes; the padded planar copies make each
+// lane's input contiguous), each lane summing its terms in the order (patch y, patch x, channel).
 void centre_weights(const std::vector<Prepared>& frames, int centre, const Options& opt, int px, int py, float* w) {
   const Prepared& C = frames[centre];
   const int W = C.width, H = C.height;
   const int r = opt.radius, pr = opt.patch_radius, side = 2 * r + 1, offsets = side * side;
   const float k2s = opt.k_small * opt.k_small, k2l = opt.k_large * opt.k_large;
   const float patch_norm = 1.0f / (3.0f * static_cast<float>((2 * pr + 1) * (2 * pr + 1)));
-  const auto clampi = [](int v, int lo, int hi) { return v < lo ? lo : (v > hi ? hi : v); };
   const size_t pc = static_cast<size_t>(py) * W + px;
+  const int P = C.pad;
+  const size_t PW = static_cast<size_t>(C.padded_width);
   for (size_t f = 0; f < frames.size(); ++f) {
     const Prepared& F = frames[f];
-    for (int dy = -r; dy <= r; ++dy)
+    const bool use_id = C.id && F.id;
+    const int nv = (side + 3) / 4;
+    for (int dy = -r; dy <= r; ++dy) {
+      v4f t0[kMaxVec], t1[kMaxVec];
+      for (int v = 0; v < nv; ++v) t0[v] = t1[v] = v4f{0, 0, 0, 0};
+      for (int sy = -pr; sy <= pr; ++sy)
+        for (int sx = -pr; sx <= pr; ++sx) {
+          const size_t pidx = static_cast<size_t>(py + sy + P) * PW + static_cast<size_t>(px + sx + P);
+          const size_t qb = static_cast<size_t>(py + dy + sy + P) * PW + static_cast<size_t>(px - r + sx + P);
+          const uint32_t ip = use_id ? C.padded_id[pidx] : 0;
+          const uint32_t* iq = use_id ? F.padded_id.data() + qb : nullptr;
+          for (int c = 0; c < 3; ++c) {
+            const float va = C.variance_plane(c)[pidx];
+            // Weights for filtering half h come from the other half.
+            const float a0 = C.colour_plane(1, c)[pidx], a1 = C.colour_plane(0, c)[pidx];
+            const float* vb = F.variance_plane(c) + qb;
+            const float* b0 = F.colour_plane(1, c) + qb;
+            const float* b1 = F.colour_plane(0, c) + qb;
+            const v4f vva = v4f{va, va, va, va}, va0 = v4f{a0, a0, a0, a0}, va1 = v4f{a1, a1, a1, a1};
+            for (int v = 0; v < nv; ++v) {
+              const v4f vvb = load4(vb + 4 * v);
+              const v4f lo = vvb < vva ? vvb : vva;  // std::min(va, vb)
+              const v4f penalty = kAlpha * (vva + lo);
+              const v4f inv = 1.0f / (kEpsilon + vva + vvb);  // the bandwidths k^2 are applied below
+              const v4f d0 = va0 - load4(b0 + 4 * v), d1 = va1 - load4(b1 + 4 * v);
+              v4f e0 = (d0 * d0 - penalty) * inv, e1 = (d1 * d1 - penalty) * inv;
+              if (use_id) {
+                // A patch pixel pair across an id change (the other bone, the backdrop) says nothing
+                // about whether the centres are alike: it counts as similar (adds nothing), so edge
+                // pixels are filtered too.
+                const auto same = load4(iq + 4 * v) == ip;
+                e0 = same ? e0 : v4f{0, 0, 0, 0};
+                e1 = same ? e1 : v4f{0, 0, 0, 0};
+              }
+              t0[v] += e0;
+              t1[v] += e1;
+            }
+          }
+        }
+      float tl0[4 * kMaxVec], tl1[4 * kMaxVec];
+      std::memcpy(tl0, t0, sizeof(v4f) * nv);
+      std::memcpy(tl1, t1, sizeof(v4f) * nv);
       for (int dx = -r; dx <= r; ++dx) {
         float* wo = w + (f * offsets + static_cast<size_t>((dy + r) * side + (dx + r))) * 4;
         const int qx = px + dx, qy = py + dy;
         wo[0] = wo[1] = wo[2] = wo[3] = 0.0f;
         if (qx < 0 || qy < 0 || qx >= W || qy >= H) continue;
         const size_t qc = static_cast<size_t>(qy) * W + qx;
-        if (C.id && F.id && C.id[pc] != F.id[qc]) continue;
-        float t[2] = {0, 0};
-        for (int sy = -pr; sy <= pr; ++sy)
-          for (int sx = -pr; sx <= pr; ++sx) {
-            const size_t pi = static_cast<size_t>(clampi(py + sy, 0, H - 1)) * W + clampi(px + sx, 0, W - 1);
-            const size_t qi = static_cast<size_t>(clampi(qy + sy, 0, H - 1)) * W + clampi(qx + sx, 0, W - 1);
-            // A patch pixel pair across an id change (the other bone, the backdrop) says nothing about
-            // whether the centres are alike: it counts as similar, so edge pixels are filtered too.
-            if (C.id && F.id && C.id[pi] != F.id[qi]) continue;
-            for (int c = 0; c < 3; ++c) {
-              const float va = C.variance[3 * pi + c], vb = F.variance[3 * qi + c];
-              const float penalty = kAlpha * (va + std::min(va, vb));
-              const float inv = 1.0f / (kEpsilon + va + vb);  // the bandwidths k^2 are applied below
-              for (int h = 0; h < 2; ++h) {
-                // Weights for filtering half h come from the other half.
-                const float d = C.color[1 - h][3 * pi + c] - F.color[1 - h][3 * qi + c];
-                t[h] += (d * d - penalty) * inv;
-              }
-            }
-          }
+        if (use_id && C.id[pc] != F.id[qc]) continue;
+        const float t[2] = {tl0[dx + r], tl1[dx + r]};
         const float tk[4] = {t[0] / k2s, t[0] / k2l, t[1] / k2s, t[1] / k2l};
         for (int k = 0; k < 4; ++k) {
           const float d = std::max(0.0f, tk[k] * patch_norm);
           wo[k] = d > 30.0f ? 0.0f : std::exp(-d);
         }
       }
+    }
   }
 }
 
@@ -258,8 +335,10 @@ void fit_window(const std::vector<Prepared>& frames, int centre, const Options& 
     for (int d = 1; d < dims; ++d) x[d] = (fq[active[d - 1]] - fp[active[d - 1]]) * scale[d - 1];
   };
   constexpr int kTri = kX * (kX + 1) / 2;
-  double tri[kTri][4] = {};  // upper triangle of the four normal matrices, combos innermost
-  double rhs[4][kX][3] = {};
+  // Upper triangle of the four normal matrices and the right-hand sides, combos innermost (so the four
+  // combos' sums, each formed in the neighbours' order, run side by side).
+  double tri[kTri][4] = {};
+  double rhs[kX][3][4] = {};
   for (int f = 0; f < nf; ++f) {
     const Prepared& F = frames[f];
     for (int dy = -r; dy <= r; ++dy)
@@ -278,36 +357,39 @@ void fit_window(const std::vector<Prepared>& frames, int centre, const Options& 
           }
         const float* y0 = &F.color[0][3 * qi];
         const float* y1 = &F.color[1][3 * qi];
-        for (int k = 0; k < 4; ++k) {
-          const float* y = k < 2 ? y0 : y1;
-          for (int i = 0; i < dims; ++i) {
-            const double wx = wd[k] * x[i];
-            for (int c = 0; c < 3; ++c) rhs[k][i][c] += wx * y[c];
-          }
+        double yv[3][4];
+        for (int c = 0; c < 3; ++c) yv[c][0] = yv[c][1] = y0[c], yv[c][2] = yv[c][3] = y1[c];
+        for (int i = 0; i < dims; ++i) {
+          double wx[4];
+          for (int k = 0; k < 4; ++k) wx[k] = wd[k] * x[i];
+          for (int c = 0; c < 3; ++c)
+            for (int k = 0; k < 4; ++k) rhs[i][c][k] += wx[k] * yv[c][k];
         }
       }
   }
   Fit fit[4];
   bool ok[4];
   for (int k = 0; k < 4; ++k) {
-    double m[kX][kX] = {};
+    double m[kX][kX] = {}, rk[kX][3] = {};
     int t = 0;
     for (int i = 0; i < dims; ++i)
       for (int j = i; j < dims; ++j, ++t) m[i][j] = m[j][i] = tri[t][k];
-    ok[k] = fit[k].solve(m, rhs[k], dims);
+    for (int i = 0; i < dims; ++i)
+      for (int c = 0; c < 3; ++c) rk[i][c] = rhs[i][c][k];
+    ok[k] = fit[k].solve(m, rk, dims);
   }
-  // The fits in float, padded to kX (zeros beyond dims), for the evaluation at every covered pixel:
-  // value beta^T x and leverage w x^T (M + ridge)^-1 x.
-  alignas(16) float beta[4][3][kX] = {}, inv[4][kX][kX] = {};
+  // The fits in float, combos innermost (zeros beyond dims), for the evaluation at every covered pixel:
+  // value beta^T x and leverage w x^T (M + ridge)^-1 x; terms beyond dims would add exact zeros.
+  alignas(16) float beta[3][kX][4] = {}, inv[kX][kX][4] = {};
   for (int k = 0; k < 4; ++k) {
     if (!ok[k]) continue;
     for (int i = 0; i < dims; ++i)
-      for (int c = 0; c < 3; ++c) beta[k][c][i] = static_cast<float>(fit[k].beta[i][c]);
+      for (int c = 0; c < 3; ++c) beta[c][i][k] = static_cast<float>(fit[k].beta[i][c]);
     for (int j = 0; j < dims; ++j) {
       double e[kX] = {}, col[kX];
       e[j] = 1.0;
       fit[k].apply_inverse(e, col);
-      for (int i = 0; i < dims; ++i) inv[k][i][j] = static_cast<float>(col[i]);
+      for (int i = 0; i < dims; ++i) inv[i][j][k] = static_cast<float>(col[i]);
     }
   }
   const int rr = self_only ? 0 : r;
@@ -317,8 +399,19 @@ void fit_window(const std::vector<Prepared>& frames, int centre, const Options& 
       if (w[0] == 0 && w[1] == 0 && w[2] == 0 && w[3] == 0) continue;
       const size_t qi = static_cast<size_t>(py + dy) * W + (px + dx);
       const float* fq = &C.features[kFeatures * qi];
-      alignas(16) float x[kX] = {1.0f};
+      float x[kX];
+      x[0] = 1.0f;
       for (int d = 1; d < dims; ++d) x[d] = (fq[active[d - 1]] - fp[active[d - 1]]) * scale[d - 1];
+      alignas(16) float y[3][4] = {}, quad[4] = {};
+      for (int c = 0; c < 3; ++c)
+        for (int i = 0; i < dims; ++i)
+          for (int k = 0; k < 4; ++k) y[c][k] += beta[c][i][k] * x[i];
+      for (int i = 0; i < dims; ++i) {
+        float v[4] = {};
+        for (int j = 0; j < dims; ++j)
+          for (int k = 0; k < 4; ++k) v[k] += inv[i][j][k] * x[j];
+        for (int k = 0; k < 4; ++k) quad[k] += v[k] * x[i];
+      }
       for (int k = 0; k < 4; ++k) {
         if (w[k] == 0) continue;
         float* a = acc.at(qi, k);
@@ -329,20 +422,9 @@ void fit_window(const std::vector<Prepared>& frames, int centre, const Options& 
           a[4] += 1.0f;
           continue;
         }
-        float y[3], quad = 0;
-        for (int c = 0; c < 3; ++c) {
-          float v = 0;
-          for (int i = 0; i < kX; ++i) v += beta[k][c][i] * x[i];
-          y[c] = v;
-        }
-        for (int i = 0; i < kX; ++i) {
-          float v = 0;
-          for (int j = 0; j < kX; ++j) v += inv[k][i][j] * x[j];
-          quad += v * x[i];
-        }
-        const float lev = std::clamp(w[k] * quad, 0.0f, 1.0f);
+        const float lev = std::clamp(w[k] * quad[k], 0.0f, 1.0f);
         a[0] += w[k];
-        for (int c = 0; c < 3; ++c) a[1 + c] += w[k] * y[c];
+        for (int c = 0; c < 3; ++c) a[1 + c] += w[k] * y[c][k];
         a[4] += w[k] * lev;
       }
     }
@@ -376,9 +458,9 @@ void affine_fit(int dims, std::span<const float> features, std::span<const float
 Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& opt) {
   if (frames.empty() || centre < 0 || centre >= static_cast<int>(frames.size()))
     throw std::invalid_argument("denoise: no centre frame");
-  if (opt.radius < 0 || opt.patch_radius < 0 || opt.error_radius < 0 || opt.stride < 1 || !(opt.k_small > 0) ||
-      !(opt.k_large > 0))
-    throw std::invalid_argument("denoise: radii must be >= 0, stride >= 1 and bandwidths > 0");
+  if (opt.radius < 0 || opt.radius > kMaxRadius || opt.patch_radius < 0 || opt.error_radius < 0 || opt.stride < 1 ||
+      !(opt.k_small > 0) || !(opt.k_large > 0))
+    throw std::invalid_argument("denoise: radius must be 0 .. 16, the other radii >= 0, stride >= 1 and bandwidths > 0");
   const int W = frames[centre].width, H = frames[centre].height;
   if (W <= 0 || H <= 0) throw std::invalid_argument("denoise: empty frame");
   for (size_t i = 0; i < frames.size(); ++i) check_frame(frames[i], W, H, i);
@@ -397,7 +479,7 @@ Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& 
 
   auto run = [&] {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, frames.size(), 1), [&](const tbb::blocked_range<size_t>& b) {
-      for (size_t i = b.begin(); i != b.end(); ++i) prepared[i] = prepare(frames[i]);
+      for (size_t i = b.begin(); i != b.end(); ++i) prepared[i] = prepare(frames[i], opt.radius + opt.patch_radius);
     });
     // Windows centred on a grid of every stride-th pixel add their fits to all pixels they cover. The
     // tiles are run in four phases (a 2 x 2 colouring), so the windows of tiles that run at the same
