@@ -297,6 +297,70 @@ struct Fit {
   }
 };
 
+// The four fits of a window at once, one lane per combo, with the operations of Fit::solve and
+// Fit::apply_inverse in the same order (so each lane equals the scalar solve): Cholesky of the normal
+// matrix (upper triangle `tri`) plus ridge, the coefficients for `rhs`, and the inverse's columns.
+// ok[k] false where combo k's matrix is not positive definite (its outputs are then zero).
+void solve_fits(const v4d* tri, const v4d (*rhs)[3], int n, bool ok[4], v4f (*beta)[kX], v4f (*inv)[kX]) {
+  int index[kX][kX];
+  for (int i = 0, t = 0; i < n; ++i)
+    for (int j = i; j < n; ++j, ++t) index[i][j] = index[j][i] = t;
+  v4d ridge;
+  for (int k = 0; k < 4; ++k) ridge[k] = kRidge * std::max(tri[0][k], 1e-30);
+  v4d l[kX][kX];
+  bool good[4] = {true, true, true, true};
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j <= i; ++j) {
+      v4d s = tri[index[i][j]] + (i == j && i > 0 ? ridge : v4d{0, 0, 0, 0});
+      for (int k = 0; k < j; ++k) s -= l[i][k] * l[j][k];
+      if (i == j) {
+        for (int k = 0; k < 4; ++k) {
+          if (!(s[k] > 0)) good[k] = false;
+          l[i][i][k] = good[k] ? std::sqrt(s[k]) : 1.0;
+        }
+      } else {
+        l[i][j] = s / l[j][j];
+      }
+    }
+  v4d b[kX][3];
+  for (int c = 0; c < 3; ++c) {
+    v4d z[kX];
+    for (int i = 0; i < n; ++i) {
+      v4d s = rhs[i][c];
+      for (int k = 0; k < i; ++k) s -= l[i][k] * z[k];
+      z[i] = s / l[i][i];
+    }
+    for (int i = n - 1; i >= 0; --i) {
+      v4d s = z[i];
+      for (int k = i + 1; k < n; ++k) s -= l[k][i] * b[k][c];
+      b[i][c] = s / l[i][i];
+    }
+  }
+  const v4d lane_ok = {good[0] ? 1.0 : 0.0, good[1] ? 1.0 : 0.0, good[2] ? 1.0 : 0.0, good[3] ? 1.0 : 0.0};
+  const auto keep = [&](v4d v) {
+    for (int k = 0; k < 4; ++k) v[k] = lane_ok[k] != 0 ? v[k] : 0.0;
+    return __builtin_convertvector(v, v4f);
+  };
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) beta[c][i] = keep(b[i][c]);
+  for (int j = 0; j < n; ++j) {
+    // column j of the inverse: apply_inverse(e_j)
+    v4d z[kX], col[kX];
+    for (int i = 0; i < n; ++i) {
+      v4d s = i == j ? v4d{1, 1, 1, 1} : v4d{0, 0, 0, 0};
+      for (int k = 0; k < i; ++k) s -= l[i][k] * z[k];
+      z[i] = s / l[i][i];
+    }
+    for (int i = n - 1; i >= 0; --i) {
+      v4d s = z[i];
+      for (int k = i + 1; k < n; ++k) s -= l[k][i] * col[k];
+      col[i] = s / l[i][i];
+    }
+    for (int i = 0; i < n; ++i) inv[i][j] = keep(col[i]);
+  }
+  for (int k = 0; k < 4; ++k) ok[k] = good[k];
+}
+
 // One window: the four weighted affine fits of centre pixel (px, py) on its window's neighbours, whose
 // predictions are added to every pixel q of the centre frame in the window (collaborative output,
 // Bitterli et al. 2016 section 4): weight w_pq, value w_pq yhat_p(q), leverage w_pq H_p(q, q).
@@ -335,10 +399,13 @@ void fit_window(const std::vector<Prepared>& frames, int centre, const Options& 
     for (int d = 1; d < dims; ++d) x[d] = (fq[active[d - 1]] - fp[active[d - 1]]) * scale[d - 1];
   };
   constexpr int kTri = kX * (kX + 1) / 2;
-  // Upper triangle of the four normal matrices and the right-hand sides, combos innermost (so the four
-  // combos' sums, each formed in the neighbours' order, run side by side).
-  double tri[kTri][4] = {};
-  double rhs[kX][3][4] = {};
+  // Upper triangle of the four normal matrices and the right-hand sides, one lane per combo (each
+  // combo's sums formed in the neighbours' order, as four scalar sums would be).
+  const int ntri = dims * (dims + 1) / 2;
+  v4d tri[kTri], rhs[kX][3];
+  for (int t = 0; t < ntri; ++t) tri[t] = v4d{0, 0, 0, 0};
+  for (int i = 0; i < dims; ++i)
+    for (int c = 0; c < 3; ++c) rhs[i][c] = v4d{0, 0, 0, 0};
   for (int f = 0; f < nf; ++f) {
     const Prepared& F = frames[f];
     for (int dy = -r; dy <= r; ++dy)
@@ -348,50 +415,23 @@ void fit_window(const std::vector<Prepared>& frames, int centre, const Options& 
         const size_t qi = static_cast<size_t>(py + dy) * W + (px + dx);
         double x[kX];
         regressors(&F.features[kFeatures * qi], x);
-        const double wd[4] = {w[0], w[1], w[2], w[3]};
+        const v4d wd = {w[0], w[1], w[2], w[3]};
         int t = 0;
         for (int i = 0; i < dims; ++i)
-          for (int j = i; j < dims; ++j, ++t) {
-            const double xx = x[i] * x[j];
-            for (int k = 0; k < 4; ++k) tri[t][k] += wd[k] * xx;
-          }
+          for (int j = i; j < dims; ++j, ++t) tri[t] += wd * (x[i] * x[j]);
         const float* y0 = &F.color[0][3 * qi];
         const float* y1 = &F.color[1][3 * qi];
-        double yv[3][4];
-        for (int c = 0; c < 3; ++c) yv[c][0] = yv[c][1] = y0[c], yv[c][2] = yv[c][3] = y1[c];
+        v4d yv[3];
+        for (int c = 0; c < 3; ++c) yv[c] = v4d{y0[c], y0[c], y1[c], y1[c]};
         for (int i = 0; i < dims; ++i) {
-          double wx[4];
-          for (int k = 0; k < 4; ++k) wx[k] = wd[k] * x[i];
-          for (int c = 0; c < 3; ++c)
-            for (int k = 0; k < 4; ++k) rhs[i][c][k] += wx[k] * yv[c][k];
+          const v4d wx = wd * x[i];
+          for (int c = 0; c < 3; ++c) rhs[i][c] += wx * yv[c];
         }
       }
   }
-  Fit fit[4];
   bool ok[4];
-  for (int k = 0; k < 4; ++k) {
-    double m[kX][kX] = {}, rk[kX][3] = {};
-    int t = 0;
-    for (int i = 0; i < dims; ++i)
-      for (int j = i; j < dims; ++j, ++t) m[i][j] = m[j][i] = tri[t][k];
-    for (int i = 0; i < dims; ++i)
-      for (int c = 0; c < 3; ++c) rk[i][c] = rhs[i][c][k];
-    ok[k] = fit[k].solve(m, rk, dims);
-  }
-  // The fits in float, combos innermost (zeros beyond dims), for the evaluation at every covered pixel:
-  // value beta^T x and leverage w x^T (M + ridge)^-1 x; terms beyond dims would add exact zeros.
-  alignas(16) float beta[3][kX][4] = {}, inv[kX][kX][4] = {};
-  for (int k = 0; k < 4; ++k) {
-    if (!ok[k]) continue;
-    for (int i = 0; i < dims; ++i)
-      for (int c = 0; c < 3; ++c) beta[c][i][k] = static_cast<float>(fit[k].beta[i][c]);
-    for (int j = 0; j < dims; ++j) {
-      double e[kX] = {}, col[kX];
-      e[j] = 1.0;
-      fit[k].apply_inverse(e, col);
-      for (int i = 0; i < dims; ++i) inv[i][j][k] = static_cast<float>(col[i]);
-    }
-  }
+  alignas(16) v4f beta[3][kX], inv[kX][kX];
+  solve_fits(tri, rhs, dims, ok, beta, inv);
   const int rr = self_only ? 0 : r;
   for (int dy = -rr; dy <= rr; ++dy)
     for (int dx = -rr; dx <= rr; ++dx) {
@@ -402,15 +442,15 @@ void fit_window(const std::vector<Prepared>& frames, int centre, const Options& 
       float x[kX];
       x[0] = 1.0f;
       for (int d = 1; d < dims; ++d) x[d] = (fq[active[d - 1]] - fp[active[d - 1]]) * scale[d - 1];
-      alignas(16) float y[3][4] = {}, quad[4] = {};
+      // Value beta^T x and leverage x^T (M + ridge)^-1 x per combo (lane); the terms beyond dims, which
+      // the padded scalar form had, would add exact zeros.
+      v4f y[3] = {}, quad = {};
       for (int c = 0; c < 3; ++c)
-        for (int i = 0; i < dims; ++i)
-          for (int k = 0; k < 4; ++k) y[c][k] += beta[c][i][k] * x[i];
+        for (int i = 0; i < dims; ++i) y[c] += beta[c][i] * x[i];
       for (int i = 0; i < dims; ++i) {
-        float v[4] = {};
-        for (int j = 0; j < dims; ++j)
-          for (int k = 0; k < 4; ++k) v[k] += inv[i][j][k] * x[j];
-        for (int k = 0; k < 4; ++k) quad[k] += v[k] * x[i];
+        v4f v = {};
+        for (int j = 0; j < dims; ++j) v += inv[i][j] * x[j];
+        quad += v * x[i];
       }
       for (int k = 0; k < 4; ++k) {
         if (w[k] == 0) continue;
