@@ -175,7 +175,8 @@ struct Accumulator {
 // w[nb * 4 + combo], 0 outside the image or across an id change. Per row of neighbours, the patch
 // distances of all 2r + 1 neighbours are formed together (lanes; the padded planar copies make each
 // lane's input contiguous), each lane summing its terms in the order (patch y, patch x, channel).
-void centre_weights(const std::vector<Prepared>& frames, int centre, const Options& opt, int px, int py, float* w) {
+[[gnu::always_inline]] inline void centre_weights(const std::vector<Prepared>& frames, int centre, const Options& opt, int px,
+                                                  int py, float* w) {
   const Prepared& C = frames[centre];
   const int W = C.width, H = C.height;
   const int r = opt.radius, pr = opt.patch_radius, side = 2 * r + 1, offsets = side * side;
@@ -301,7 +302,7 @@ struct Fit {
 // Fit::apply_inverse in the same order (so each lane equals the scalar solve): Cholesky of the normal
 // matrix (upper triangle `tri`) plus ridge, the coefficients for `rhs`, and the inverse's columns.
 // ok[k] false where combo k's matrix is not positive definite (its outputs are then zero).
-void solve_fits(const v4d* tri, const v4d (*rhs)[3], int n, bool ok[4], v4f (*beta)[kX], v4f (*inv)[kX]) {
+[[gnu::always_inline]] inline void solve_fits(const v4d* tri, const v4d (*rhs)[3], int n, bool ok[4], v4f (*beta)[kX], v4f (*inv)[kX]) {
   int index[kX][kX];
   for (int i = 0, t = 0; i < n; ++i)
     for (int j = i; j < n; ++j, ++t) index[i][j] = index[j][i] = t;
@@ -365,6 +366,10 @@ void solve_fits(const v4d* tri, const v4d (*rhs)[3], int n, bool ok[4], v4f (*be
 // predictions are added to every pixel q of the centre frame in the window (collaborative output,
 // Bitterli et al. 2016 section 4): weight w_pq, value w_pq yhat_p(q), leverage w_pq H_p(q, q).
 // self_only: add to the centre pixel alone (a pixel that no window of the grid covers enough).
+// Compiled twice (GCC function multi-versioning, chosen at load time by the CPU): for AVX2 (8 floats, 4
+// doubles per instruction) and for baseline x86-64. Neither uses fused multiply-add, so both give the
+// same bits.
+[[gnu::target_clones("avx2", "default")]]
 void fit_window(const std::vector<Prepared>& frames, int centre, const Options& opt, int px, int py, bool self_only,
                 std::vector<float>& wbuf, Accumulator& acc) {
   const Prepared& C = frames[centre];
