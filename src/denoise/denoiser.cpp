@@ -18,8 +18,14 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <cstdlib>
+#include <memory>
 #include <stdexcept>
 #include <string>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 namespace gt::denoise {
 
@@ -53,19 +59,50 @@ constexpr double kRidge = 1e-7;  // relative to the total weight; on the feature
 constexpr int kVarianceRadius = 2;
 constexpr float kOwnFitBelow = 1.0f;  // coverage below which a pixel gets a fit of its own
 
+// A large scratch array, not initialised (every element is written before it is read, or it is zeroed
+// explicitly in parallel), 2 MiB aligned with transparent huge pages asked for: a 1080p frame's
+// buffers are some 400 MB, and 4 KiB page faults on them cost about a tenth of the denoiser's time.
+template <class T>
+class Scratch {
+ public:
+  Scratch() = default;
+  explicit Scratch(size_t n) : n_(n) {
+    constexpr size_t kHuge = size_t{2} << 20;
+    const size_t bytes = std::max<size_t>(1, (n * sizeof(T) + kHuge - 1) / kHuge * kHuge);
+    p_.reset(static_cast<T*>(std::aligned_alloc(kHuge, bytes)));
+    if (!p_) throw std::bad_alloc();
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    madvise(p_.get(), bytes, MADV_HUGEPAGE);  // a hint; without it the pages are ordinary ones
+#endif
+  }
+  T* data() { return p_.get(); }
+  const T* data() const { return p_.get(); }
+  T& operator[](size_t i) { return p_[i]; }
+  const T& operator[](size_t i) const { return p_[i]; }
+  size_t size() const { return n_; }
+  bool empty() const { return n_ == 0; }
+
+ private:
+  struct Free {
+    void operator()(T* p) const { std::free(p); }
+  };
+  std::unique_ptr<T[], Free> p_;
+  size_t n_ = 0;
+};
+
 struct Prepared {
   int width = 0, height = 0;
   const float* color[2] = {nullptr, nullptr};
-  std::vector<float> variance;  // 3 per pixel: variance of one half buffer's mean (box-averaged, same id)
-  std::vector<float> features;  // kFeatures per pixel
+  Scratch<float> variance;  // 3 per pixel: variance of one half buffer's mean (box-averaged, same id)
+  Scratch<float> features;  // kFeatures per pixel
   const uint32_t* id = nullptr;
   // For the NL-means distances: planar copies (colour half 0 RGB, half 1 RGB, variance RGB) and the id,
   // padded by `pad` pixels on every side with the nearest edge pixel's value, so a patch that reaches
   // past the border reads the clamped pixel without a test, and a row of neighbours is contiguous.
   int pad = 0, padded_width = 0;
   size_t plane_size = 0;
-  std::vector<float> planes;      // 9 planes of plane_size
-  std::vector<uint32_t> padded_id;  // empty without ids
+  Scratch<float> planes;         // 9 planes of plane_size
+  Scratch<uint32_t> padded_id;  // empty without ids
   const float* colour_plane(int half, int c) const { return planes.data() + static_cast<size_t>(3 * half + c) * plane_size; }
   const float* variance_plane(int c) const { return planes.data() + static_cast<size_t>(6 + c) * plane_size; }
 };
@@ -86,8 +123,8 @@ void check_frame(const FeatureFrame& f, int w, int h, size_t index) {
 }
 
 // Box average of `channels` values per pixel over (2r+1)^2 pixels of the same id, rows in parallel.
-std::vector<float> same_id_box(const std::vector<float>& raw, int channels, int w, int h, int r, const uint32_t* id) {
-  std::vector<float> out(raw.size());
+Scratch<float> same_id_box(const Scratch<float>& raw, int channels, int w, int h, int r, const uint32_t* id) {
+  Scratch<float> out(raw.size());
   tbb::parallel_for(tbb::blocked_range<int>(0, h, 8), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y != rows.end(); ++y)
       for (int x = 0; x < w; ++x) {
@@ -116,19 +153,21 @@ Prepared prepare(const FeatureFrame& f, int pad) {
   p.color[0] = f.color[0].data();
   p.color[1] = f.color[1].data();
   p.id = f.id.empty() ? nullptr : f.id.data();
-  p.features.resize(kFeatures * n);
-  std::vector<float> raw(3 * n);
-  for (size_t i = 0; i < n; ++i) {
-    float* ft = &p.features[kFeatures * i];
-    for (int c = 0; c < 3; ++c) {
-      ft[c] = 0.5f * (f.albedo[0][3 * i + c] + f.albedo[1][3 * i + c]);
-      ft[3 + c] = 0.5f * (f.normal[0][3 * i + c] + f.normal[1][3 * i + c]);
-      const float d = f.color[0][3 * i + c] - f.color[1][3 * i + c];
-      raw[3 * i + c] = 0.5f * d * d;  // E[(A - B)^2] = 2 var(half mean)
+  p.features = Scratch<float>(kFeatures * n);
+  Scratch<float> raw(3 * n);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 8192), [&](const tbb::blocked_range<size_t>& b) {
+    for (size_t i = b.begin(); i != b.end(); ++i) {
+      float* ft = &p.features[kFeatures * i];
+      for (int c = 0; c < 3; ++c) {
+        ft[c] = 0.5f * (f.albedo[0][3 * i + c] + f.albedo[1][3 * i + c]);
+        ft[3 + c] = 0.5f * (f.normal[0][3 * i + c] + f.normal[1][3 * i + c]);
+        const float d = f.color[0][3 * i + c] - f.color[1][3 * i + c];
+        raw[3 * i + c] = 0.5f * d * d;  // E[(A - B)^2] = 2 var(half mean)
+      }
+      const float depth = f.depth[i];
+      ft[6] = std::isfinite(depth) && depth > 1e-3f ? 1.0f / depth : 0.0f;
     }
-    const float depth = f.depth[i];
-    ft[6] = std::isfinite(depth) && depth > 1e-3f ? 1.0f / depth : 0.0f;
-  }
+  });
   // One difference per pixel is a 1-degree-of-freedom estimate: average it over a small box of pixels
   // of the same id (in a fixed order).
   p.variance = same_id_box(raw, 3, w, h, kVarianceRadius, p.id);
@@ -136,8 +175,8 @@ Prepared prepare(const FeatureFrame& f, int pad) {
   p.padded_width = w + 2 * pad + kLaneSlack;
   const int ph = h + 2 * pad;
   p.plane_size = static_cast<size_t>(p.padded_width) * ph;
-  p.planes.resize(9 * p.plane_size);
-  if (p.id) p.padded_id.resize(p.plane_size);
+  p.planes = Scratch<float>(9 * p.plane_size);
+  if (p.id) p.padded_id = Scratch<uint32_t>(p.plane_size);
   tbb::parallel_for(tbb::blocked_range<int>(0, ph, 16), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y != rows.end(); ++y) {
       const int sy = std::clamp(y - pad, 0, h - 1);
@@ -156,18 +195,12 @@ Prepared prepare(const FeatureFrame& f, int pad) {
   return p;
 }
 
-struct TileOutput {
-  // Per pixel of the image: 4 combos (half 0 small, half 0 large, half 1 small, half 1 large) x 3.
-  std::vector<float> filtered;
-  std::vector<float> leverage;  // 4 per pixel: d filtered / d own half value
-};
-
 // Per pixel of the image and combo (half 0 small, half 0 large, half 1 small, half 1 large): the sums
 // of the collaborative output, sum_p w_pq, sum_p w_pq yhat_p(q) (3), sum_p w_pq H_p(q, q).
 constexpr int kAcc = 5;
 
 struct Accumulator {
-  std::vector<float> sums;  // kAcc x 4 per pixel
+  Scratch<float> sums;  // kAcc x 4 per pixel
   float* at(size_t pixel, int combo) { return &sums[(pixel * 4 + static_cast<size_t>(combo)) * kAcc]; }
 };
 
@@ -517,12 +550,16 @@ Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& 
   const int tiles_x = (W + tile - 1) / tile, tiles_y = (H + tile - 1) / tile;
   const size_t weights_per_window = frames.size() * static_cast<size_t>((2 * opt.radius + 1) * (2 * opt.radius + 1)) * 4;
   Accumulator acc;
-  acc.sums.assign(n * 4 * kAcc, 0.0f);
+  acc.sums = Scratch<float>(n * 4 * kAcc);
   Result result;
-  result.color.assign(3 * n, 0.0f);
-  result.noisy_variance.assign(3 * n, 0.0f);
+  result.color.resize(3 * n);
+  result.noisy_variance.resize(3 * n);
 
   auto run = [&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, acc.sums.size(), size_t{1} << 18),
+                      [&](const tbb::blocked_range<size_t>& b) {
+                        std::fill(acc.sums.data() + b.begin(), acc.sums.data() + b.end(), 0.0f);
+                      });
     tbb::parallel_for(tbb::blocked_range<size_t>(0, frames.size(), 1), [&](const tbb::blocked_range<size_t>& b) {
       for (size_t i = b.begin(); i != b.end(); ++i) prepared[i] = prepare(frames[i], opt.radius + opt.patch_radius);
     });
@@ -559,32 +596,30 @@ Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& 
           if (thin) fit_window(prepared, centre, opt, x, y, true, wbuf, acc);
         }
     });
-    TileOutput tiles;
-    tiles.filtered.resize(n * 4 * 3);
-    tiles.leverage.resize(n * 4);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& b) {
-      for (size_t i = b.begin(); i != b.end(); ++i)
-        for (int k = 0; k < 4; ++k) {
-          const float* a = acc.at(i, k);
-          for (int c = 0; c < 3; ++c) tiles.filtered[(i * 4 + k) * 3 + c] = a[1 + c] / a[0];
-          tiles.leverage[i * 4 + k] = std::clamp(a[4] / a[0], 0.0f, 1.0f);
-        }
-    });
+    // The filtered value and the leverage of pixel i and combo k, from its sums.
+    const auto filtered = [&](size_t i, int k, int c) {
+      const float* a = acc.at(i, k);
+      return a[1 + c] / a[0];
+    };
+    const auto leverage = [&](size_t i, int k) {
+      const float* a = acc.at(i, k);
+      return std::clamp(a[4] / a[0], 0.0f, 1.0f);
+    };
 
     // SURE per half and bandwidth (the filter of half h is linear in half h: its weights come from the
     // other half), E|F - mu|^2 = |F - y_h|^2 - var_h + 2 var_h dF/dy_h, then the two halves' mean.
     const Prepared& C = prepared[centre];
-    std::vector<float> sure(2 * n);
+    Scratch<float> sure(2 * n);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& b) {
       for (size_t i = b.begin(); i != b.end(); ++i)
         for (int k = 0; k < 2; ++k) {
           double s = 0;
           for (int h = 0; h < 2; ++h) {
             const int combo = 2 * h + k;
-            const float lev = tiles.leverage[i * 4 + combo];
+            const float lev = leverage(i, combo);
             for (int c = 0; c < 3; ++c) {
               const double v = C.variance[3 * i + c];
-              const double d = tiles.filtered[(i * 4 + combo) * 3 + c] - C.color[h][3 * i + c];
+              const double d = filtered(i, combo, c) - C.color[h][3 * i + c];
               s += d * d - v + 2.0 * v * lev;
             }
           }
@@ -608,8 +643,8 @@ Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& 
           const double a = 1.0 / std::max(e[0], floor), bl = 1.0 / std::max(e[1], floor);
           const double ws = a / (a + bl);
           for (int c = 0; c < 3; ++c) {
-            const double fs = 0.5 * (tiles.filtered[(i * 4 + 0) * 3 + c] + tiles.filtered[(i * 4 + 2) * 3 + c]);
-            const double fl = 0.5 * (tiles.filtered[(i * 4 + 1) * 3 + c] + tiles.filtered[(i * 4 + 3) * 3 + c]);
+            const double fs = 0.5 * (filtered(i, 0, c) + filtered(i, 2, c));
+            const double fl = 0.5 * (filtered(i, 1, c) + filtered(i, 3, c));
             result.color[3 * i + c] = static_cast<float>(ws * fs + (1.0 - ws) * fl);
             result.noisy_variance[3 * i + c] = 0.5f * C.variance[3 * i + c];
           }
