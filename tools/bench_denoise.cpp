@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
   app.add_option("--k-small", opt.k_small, "small NL-means bandwidth");
   app.add_option("--k-large", opt.k_large, "large NL-means bandwidth");
   app.add_option("--error-radius", opt.error_radius, "SURE box radius")->check(CLI::Range(0, 16));
+  app.add_option("--space-time", opt.space_time_windows, "temporal mode: windows on every frame's grid (1, default) or the centre frame's only (0)");
   CLI11_PARSE(app, argc, argv);
   if (centre < 0) centre = static_cast<int>(inputs.size()) / 2;
   if (centre >= static_cast<int>(inputs.size())) {

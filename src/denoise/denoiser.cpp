@@ -403,16 +403,20 @@ struct Fit {
 // doubles per instruction) and for baseline x86-64. Neither uses fused multiply-add, so both give the
 // same bits.
 [[gnu::target_clones("avx2", "default")]]
-void fit_window(const std::vector<Prepared>& frames, int centre, const Options& opt, int px, int py, bool self_only,
+void fit_window(const std::vector<Prepared>& frames, int centre, int window_frame, const Options& opt, int px, int py,
+                bool self_only,
                 std::vector<float>& wbuf, Accumulator& acc) {
+  // The window is centred on pixel (px, py) of frame window_frame; its fits are evaluated at the pixels
+  // of the output frame `centre` (the same frame, or in the temporal mode also a neighbour).
   const Prepared& C = frames[centre];
+  const Prepared& G = frames[window_frame];
   const int W = C.width;
   const int r = opt.radius, side = 2 * r + 1, offsets = side * side;
   const int nf = static_cast<int>(frames.size());
-  centre_weights(frames, centre, opt, px, py, wbuf.data());
+  centre_weights(frames, window_frame, opt, px, py, wbuf.data());
   const float* wp = wbuf.data();
   const size_t pi = static_cast<size_t>(py) * W + px;
-  const float* fp = &C.features[kFeatures * pi];
+  const float* fp = &G.features[kFeatures * pi];
   float range[kFeatures] = {};
   for (int f = 0; f < nf; ++f)
     for (int dy = -r; dy <= r; ++dy)
@@ -494,7 +498,7 @@ void fit_window(const std::vector<Prepared>& frames, int centre, const Options& 
         if (w[k] == 0) continue;
         float* a = acc.at(qi, k);
         if (!ok[k]) {  // cannot happen with the ridge and w_pp = 1; the noisy value, leverage 1
-          if (dx != 0 || dy != 0) continue;
+          if (dx != 0 || dy != 0 || window_frame != centre) continue;
           a[0] += 1.0f;
           for (int c = 0; c < 3; ++c) a[1 + c] += C.color[k / 2][3 * qi + c];
           a[4] += 1.0f;
@@ -566,6 +570,12 @@ Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& 
     // Windows centred on a grid of every stride-th pixel add their fits to all pixels they cover. The
     // tiles are run in four phases (a 2 x 2 colouring), so the windows of tiles that run at the same
     // time never touch the same pixel, and every pixel receives its sums in a fixed order.
+    // Temporal mode: windows centred on the grid of every frame of the window (space-time collaborative
+    // output), all evaluated at the centre frame's pixels.
+    const bool space_time = opt.space_time_windows && frames.size() > 1;
+    const int window_frames = space_time ? static_cast<int>(frames.size()) : 1;
+    // A pixel's coverage grows with the number of frames whose windows reach it.
+    const float own_fit_below = kOwnFitBelow * static_cast<float>(window_frames);
     for (int phase = 0; phase < 4; ++phase) {
       const int px0 = phase % 2, py0 = phase / 2;
       const int ntx = (tiles_x - px0 + 1) / 2, nty = (tiles_y - py0 + 1) / 2;
@@ -579,7 +589,8 @@ Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& 
               const int x1 = std::min(W, x0 + tile), y1 = std::min(H, y0 + tile);
               for (int y = (y0 + stride - 1) / stride * stride; y < y1; y += stride)
                 for (int x = (x0 + stride - 1) / stride * stride; x < x1; x += stride)
-                  fit_window(prepared, centre, opt, x, y, false, wbuf, acc);
+                  for (int g = 0; g < window_frames; ++g)
+                    fit_window(prepared, centre, space_time ? g : centre, opt, x, y, false, wbuf, acc);
             }
           },
           tbb::simple_partitioner());
@@ -592,8 +603,14 @@ Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& 
         for (int x = 0; x < W; ++x) {
           const size_t i = static_cast<size_t>(y) * W + x;
           bool thin = false;
-          for (int k = 0; k < 4; ++k) thin = thin || acc.at(i, k)[0] < kOwnFitBelow;
-          if (thin) fit_window(prepared, centre, opt, x, y, true, wbuf, acc);
+          for (int k = 0; k < 4; ++k) thin = thin || acc.at(i, k)[0] < own_fit_below;
+          if (thin) {
+            fit_window(prepared, centre, centre, opt, x, y, true, wbuf, acc);
+            // Temporal mode: and the windows centred on the same pixel of the other frames.
+            if (space_time)
+              for (int g = 0; g < window_frames; ++g)
+                if (g != centre) fit_window(prepared, centre, g, opt, x, y, true, wbuf, acc);
+          }
         }
     });
     // The filtered value and the leverage of pixel i and combo k, from its sums.

@@ -39,6 +39,11 @@ struct Options {
   // covering it. stride 1 fits a window around every pixel.
   int stride = 3;
   int error_radius = 3;  // box over which the per-pixel error estimates are averaged
+  // Temporal mode (more than one frame): windows are centred on the grid of every frame, not only the
+  // centre frame's, and all evaluated at the centre frame's pixels (as are the own fits of poorly
+  // covered pixels), so consecutive frames of a held pose share most of their fits. false: windows on
+  // the centre frame only (the neighbours enter the fits as more samples).
+  bool space_time_windows = true;
   int threads = 0;  // 0 = all cores; the result does not depend on it
 };
 
