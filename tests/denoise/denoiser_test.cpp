@@ -287,6 +287,45 @@ TEST(Denoise, TemporalWindowReducesFlickerOnAHeldPose) {
   EXPECT_LT(ft, 0.75 * fs);
 }
 
+TEST(Denoise, SpaceTimeWindowsFlickerLessAndDoNotDependOnThreads) {
+  // As above, over three frames: windows centred on every frame's grid (the default) against windows
+  // on the centre frame only; and the temporal result is bit-identical for any thread count.
+  std::vector<Buffers> seq;
+  for (int f = 0; f < 6; ++f) {
+    seq.emplace_back(70, 45);
+    seq.back().fill([](int x, int y, int c) { return 0.3f + 0.002f * x * (c + 1) + 0.004f * y; }, 0.1f, 200 + f);
+    for (int y = 0; y < 45; ++y)
+      for (int x = 0; x < 70; ++x) seq.back().id[seq.back().at(x, y)] = (x / 20 + y / 15) % 3;
+  }
+  std::vector<FeatureFrame> frames;
+  for (const Buffers& b : seq) frames.push_back(b.frame());
+  Options st, centre_only;
+  centre_only.space_time_windows = false;
+  std::vector<std::vector<float>> a, b;
+  for (int f = 1; f <= 4; ++f) {
+    a.push_back(gt::denoise::denoise(std::span<const FeatureFrame>(&frames[f - 1], 3), 1, st).color);
+    b.push_back(gt::denoise::denoise(std::span<const FeatureFrame>(&frames[f - 1], 3), 1, centre_only).color);
+  }
+  const auto flicker = [](const std::vector<std::vector<float>>& s) {
+    double d = 0;
+    size_t n = 0;
+    for (size_t f = 1; f < s.size(); ++f)
+      for (size_t i = 0; i < s[f].size(); ++i, ++n) d += std::abs(s[f][i] - s[f - 1][i]);
+    return d / n;
+  };
+  const double fst = flicker(a), fc = flicker(b);
+  std::printf("flicker space-time %.5f centre-frame windows %.5f\n", fst, fc);
+  EXPECT_LT(fst, fc);
+  Options one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const auto r1 = gt::denoise::denoise(std::span<const FeatureFrame>(&frames[0], 3), 1, one).color;
+  const auto r2 = gt::denoise::denoise(std::span<const FeatureFrame>(&frames[0], 3), 1, two).color;
+  ASSERT_EQ(r1.size(), r2.size());
+  EXPECT_EQ(std::memcmp(r1.data(), r2.data(), r1.size() * sizeof(float)), 0);
+  EXPECT_EQ(std::memcmp(r1.data(), a[0].data(), r1.size() * sizeof(float)), 0);
+}
+
 TEST(Denoise, RejectsMismatchedFrames) {
   Buffers a(16, 16), b(16, 8);
   const FeatureFrame frames[2] = {a.frame(), b.frame()};
