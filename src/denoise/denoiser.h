@@ -30,7 +30,7 @@ struct FeatureFrame {
 };
 
 struct Options {
-  int radius = 5;        // window (2 radius + 1)^2 pixels
+  int radius = 5;        // window (2 radius + 1)^2 pixels; 0 .. 16
   int patch_radius = 1;  // NL-means patch (2 patch_radius + 1)^2
   float k_small = 0.5f;  // NL-means bandwidths (Rousselle et al. 2012 notation), blended per pixel
   float k_large = 1.0f;
