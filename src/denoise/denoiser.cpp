@@ -17,8 +17,15 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
+#include <cstdlib>
+#include <memory>
 #include <stdexcept>
 #include <string>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 namespace gt::denoise {
 
@@ -27,18 +34,77 @@ namespace {
 constexpr int kFeatures = 7;       // albedo RGB, normal XYZ, inverse depth
 constexpr int kX = kFeatures + 1;  // with the intercept
 constexpr int kTile = 32;
+constexpr int kMaxRadius = 16;  // window radius (the lanes of a row of neighbours)
+constexpr int kMaxSide = 2 * kMaxRadius + 1;
+constexpr int kMaxVec = (kMaxSide + 3) / 4;
+constexpr int kLaneSlack = 4;  // extra padded columns: a row's last 4-lane vector may read past the window
+
+// Four lanes (GCC / Clang vector extensions: plain IEEE operations lane by lane, as the scalar code).
+typedef float v4f __attribute__((vector_size(16)));
+typedef uint32_t v4u __attribute__((vector_size(16)));
+typedef double v4d __attribute__((vector_size(32)));
+inline v4f load4(const float* p) {
+  v4f v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline v4u load4(const uint32_t* p) {
+  v4u v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
 constexpr float kAlpha = 1.0f;  // NL-means variance cancellation (Rousselle et al. 2012)
 constexpr float kEpsilon = 1e-10f;
 constexpr double kRidge = 1e-7;  // relative to the total weight; on the feature terms only
 constexpr int kVarianceRadius = 2;
 constexpr float kOwnFitBelow = 1.0f;  // coverage below which a pixel gets a fit of its own
 
+// A large scratch array, not initialised (every element is written before it is read, or it is zeroed
+// explicitly in parallel), 2 MiB aligned with transparent huge pages asked for: a 1080p frame's
+// buffers are some 400 MB, and 4 KiB page faults on them cost about a tenth of the denoiser's time.
+template <class T>
+class Scratch {
+ public:
+  Scratch() = default;
+  explicit Scratch(size_t n) : n_(n) {
+    constexpr size_t kHuge = size_t{2} << 20;
+    const size_t bytes = std::max<size_t>(1, (n * sizeof(T) + kHuge - 1) / kHuge * kHuge);
+    p_.reset(static_cast<T*>(std::aligned_alloc(kHuge, bytes)));
+    if (!p_) throw std::bad_alloc();
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    madvise(p_.get(), bytes, MADV_HUGEPAGE);  // a hint; without it the pages are ordinary ones
+#endif
+  }
+  T* data() { return p_.get(); }
+  const T* data() const { return p_.get(); }
+  T& operator[](size_t i) { return p_[i]; }
+  const T& operator[](size_t i) const { return p_[i]; }
+  size_t size() const { return n_; }
+  bool empty() const { return n_ == 0; }
+
+ private:
+  struct Free {
+    void operator()(T* p) const { std::free(p); }
+  };
+  std::unique_ptr<T[], Free> p_;
+  size_t n_ = 0;
+};
+
 struct Prepared {
   int width = 0, height = 0;
   const float* color[2] = {nullptr, nullptr};
-  std::vector<float> variance;  // 3 per pixel: variance of one half buffer's mean (box-averaged, same id)
-  std::vector<float> features;  // kFeatures per pixel
+  Scratch<float> variance;  // 3 per pixel: variance of one half buffer's mean (box-averaged, same id)
+  Scratch<float> features;  // kFeatures per pixel
   const uint32_t* id = nullptr;
+  // For the NL-means distances: planar copies (colour half 0 RGB, half 1 RGB, variance RGB) and the id,
+  // padded by `pad` pixels on every side with the nearest edge pixel's value, so a patch that reaches
+  // past the border reads the clamped pixel without a test, and a row of neighbours is contiguous.
+  int pad = 0, padded_width = 0;
+  size_t plane_size = 0;
+  Scratch<float> planes;         // 9 planes of plane_size
+  Scratch<uint32_t> padded_id;  // empty without ids
+  const float* colour_plane(int half, int c) const { return planes.data() + static_cast<size_t>(3 * half + c) * plane_size; }
+  const float* variance_plane(int c) const { return planes.data() + static_cast<size_t>(6 + c) * plane_size; }
 };
 
 void check_frame(const FeatureFrame& f, int w, int h, size_t index) {
@@ -57,8 +123,8 @@ void check_frame(const FeatureFrame& f, int w, int h, size_t index) {
 }
 
 // Box average of `channels` values per pixel over (2r+1)^2 pixels of the same id, rows in parallel.
-std::vector<float> same_id_box(const std::vector<float>& raw, int channels, int w, int h, int r, const uint32_t* id) {
-  std::vector<float> out(raw.size());
+Scratch<float> same_id_box(const Scratch<float>& raw, int channels, int w, int h, int r, const uint32_t* id) {
+  Scratch<float> out(raw.size());
   tbb::parallel_for(tbb::blocked_range<int>(0, h, 8), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y != rows.end(); ++y)
       for (int x = 0; x < w; ++x) {
@@ -78,7 +144,7 @@ std::vector<float> same_id_box(const std::vector<float>& raw, int channels, int 
   return out;
 }
 
-Prepared prepare(const FeatureFrame& f) {
+Prepared prepare(const FeatureFrame& f, int pad) {
   Prepared p;
   p.width = f.width;
   p.height = f.height;
@@ -87,85 +153,130 @@ Prepared prepare(const FeatureFrame& f) {
   p.color[0] = f.color[0].data();
   p.color[1] = f.color[1].data();
   p.id = f.id.empty() ? nullptr : f.id.data();
-  p.features.resize(kFeatures * n);
-  std::vector<float> raw(3 * n);
-  for (size_t i = 0; i < n; ++i) {
-    float* ft = &p.features[kFeatures * i];
-    for (int c = 0; c < 3; ++c) {
-      ft[c] = 0.5f * (f.albedo[0][3 * i + c] + f.albedo[1][3 * i + c]);
-      ft[3 + c] = 0.5f * (f.normal[0][3 * i + c] + f.normal[1][3 * i + c]);
-      const float d = f.color[0][3 * i + c] - f.color[1][3 * i + c];
-      raw[3 * i + c] = 0.5f * d * d;  // E[(A - B)^2] = 2 var(half mean)
+  p.features = Scratch<float>(kFeatures * n);
+  Scratch<float> raw(3 * n);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 8192), [&](const tbb::blocked_range<size_t>& b) {
+    for (size_t i = b.begin(); i != b.end(); ++i) {
+      float* ft = &p.features[kFeatures * i];
+      for (int c = 0; c < 3; ++c) {
+        ft[c] = 0.5f * (f.albedo[0][3 * i + c] + f.albedo[1][3 * i + c]);
+        ft[3 + c] = 0.5f * (f.normal[0][3 * i + c] + f.normal[1][3 * i + c]);
+        const float d = f.color[0][3 * i + c] - f.color[1][3 * i + c];
+        raw[3 * i + c] = 0.5f * d * d;  // E[(A - B)^2] = 2 var(half mean)
+      }
+      const float depth = f.depth[i];
+      ft[6] = std::isfinite(depth) && depth > 1e-3f ? 1.0f / depth : 0.0f;
     }
-    const float depth = f.depth[i];
-    ft[6] = std::isfinite(depth) && depth > 1e-3f ? 1.0f / depth : 0.0f;
-  }
+  });
   // One difference per pixel is a 1-degree-of-freedom estimate: average it over a small box of pixels
   // of the same id (in a fixed order).
   p.variance = same_id_box(raw, 3, w, h, kVarianceRadius, p.id);
+  p.pad = pad;
+  p.padded_width = w + 2 * pad + kLaneSlack;
+  const int ph = h + 2 * pad;
+  p.plane_size = static_cast<size_t>(p.padded_width) * ph;
+  p.planes = Scratch<float>(9 * p.plane_size);
+  if (p.id) p.padded_id = Scratch<uint32_t>(p.plane_size);
+  tbb::parallel_for(tbb::blocked_range<int>(0, ph, 16), [&](const tbb::blocked_range<int>& rows) {
+    for (int y = rows.begin(); y != rows.end(); ++y) {
+      const int sy = std::clamp(y - pad, 0, h - 1);
+      for (int x = 0; x < p.padded_width; ++x) {
+        const size_t i = static_cast<size_t>(sy) * w + static_cast<size_t>(std::clamp(x - pad, 0, w - 1));
+        const size_t o = static_cast<size_t>(y) * p.padded_width + x;
+        for (int c = 0; c < 3; ++c) {
+          p.planes[static_cast<size_t>(c) * p.plane_size + o] = p.color[0][3 * i + c];
+          p.planes[static_cast<size_t>(3 + c) * p.plane_size + o] = p.color[1][3 * i + c];
+          p.planes[static_cast<size_t>(6 + c) * p.plane_size + o] = p.variance[3 * i + c];
+        }
+        if (p.id) p.padded_id[o] = p.id[i];
+      }
+    }
+  });
   return p;
 }
-
-struct TileOutput {
-  // Per pixel of the image: 4 combos (half 0 small, half 0 large, half 1 small, half 1 large) x 3.
-  std::vector<float> filtered;
-  std::vector<float> leverage;  // 4 per pixel: d filtered / d own half value
-};
 
 // Per pixel of the image and combo (half 0 small, half 0 large, half 1 small, half 1 large): the sums
 // of the collaborative output, sum_p w_pq, sum_p w_pq yhat_p(q) (3), sum_p w_pq H_p(q, q).
 constexpr int kAcc = 5;
 
 struct Accumulator {
-  std::vector<float> sums;  // kAcc x 4 per pixel
+  Scratch<float> sums;  // kAcc x 4 per pixel
   float* at(size_t pixel, int combo) { return &sums[(pixel * 4 + static_cast<size_t>(combo)) * kAcc]; }
 };
 
 // NL-means weights of centre pixel (px, py) to every neighbour of its window (and neighbouring frame):
-// w[nb * 4 + combo], 0 outside the image or across an id change.
-void centre_weights(const std::vector<Prepared>& frames, int centre, const Options& opt, int px, int py, float* w) {
+// w[nb * 4 + combo], 0 outside the image or across an id change. Per row of neighbours, the patch
+// distances of all 2r + 1 neighbours are formed together (lanes; the padded planar copies make each
+// lane's input contiguous), each lane summing its terms in the order (patch y, patch x, channel).
+[[gnu::always_inline]] inline void centre_weights(const std::vector<Prepared>& frames, int centre, const Options& opt, int px,
+                                                  int py, float* w) {
   const Prepared& C = frames[centre];
   const int W = C.width, H = C.height;
   const int r = opt.radius, pr = opt.patch_radius, side = 2 * r + 1, offsets = side * side;
   const float k2s = opt.k_small * opt.k_small, k2l = opt.k_large * opt.k_large;
   const float patch_norm = 1.0f / (3.0f * static_cast<float>((2 * pr + 1) * (2 * pr + 1)));
-  const auto clampi = [](int v, int lo, int hi) { return v < lo ? lo : (v > hi ? hi : v); };
   const size_t pc = static_cast<size_t>(py) * W + px;
+  const int P = C.pad;
+  const size_t PW = static_cast<size_t>(C.padded_width);
   for (size_t f = 0; f < frames.size(); ++f) {
     const Prepared& F = frames[f];
-    for (int dy = -r; dy <= r; ++dy)
+    const bool use_id = C.id && F.id;
+    const int nv = (side + 3) / 4;
+    for (int dy = -r; dy <= r; ++dy) {
+      v4f t0[kMaxVec], t1[kMaxVec];
+      for (int v = 0; v < nv; ++v) t0[v] = t1[v] = v4f{0, 0, 0, 0};
+      for (int sy = -pr; sy <= pr; ++sy)
+        for (int sx = -pr; sx <= pr; ++sx) {
+          const size_t pidx = static_cast<size_t>(py + sy + P) * PW + static_cast<size_t>(px + sx + P);
+          const size_t qb = static_cast<size_t>(py + dy + sy + P) * PW + static_cast<size_t>(px - r + sx + P);
+          const uint32_t ip = use_id ? C.padded_id[pidx] : 0;
+          const uint32_t* iq = use_id ? F.padded_id.data() + qb : nullptr;
+          for (int c = 0; c < 3; ++c) {
+            const float va = C.variance_plane(c)[pidx];
+            // Weights for filtering half h come from the other half.
+            const float a0 = C.colour_plane(1, c)[pidx], a1 = C.colour_plane(0, c)[pidx];
+            const float* vb = F.variance_plane(c) + qb;
+            const float* b0 = F.colour_plane(1, c) + qb;
+            const float* b1 = F.colour_plane(0, c) + qb;
+            const v4f vva = v4f{va, va, va, va}, va0 = v4f{a0, a0, a0, a0}, va1 = v4f{a1, a1, a1, a1};
+            for (int v = 0; v < nv; ++v) {
+              const v4f vvb = load4(vb + 4 * v);
+              const v4f lo = vvb < vva ? vvb : vva;  // std::min(va, vb)
+              const v4f penalty = kAlpha * (vva + lo);
+              const v4f inv = 1.0f / (kEpsilon + vva + vvb);  // the bandwidths k^2 are applied below
+              const v4f d0 = va0 - load4(b0 + 4 * v), d1 = va1 - load4(b1 + 4 * v);
+              v4f e0 = (d0 * d0 - penalty) * inv, e1 = (d1 * d1 - penalty) * inv;
+              if (use_id) {
+                // A patch pixel pair across an id change (the other bone, the backdrop) says nothing
+                // about whether the centres are alike: it counts as similar (adds nothing), so edge
+                // pixels are filtered too.
+                const auto same = load4(iq + 4 * v) == ip;
+                e0 = same ? e0 : v4f{0, 0, 0, 0};
+                e1 = same ? e1 : v4f{0, 0, 0, 0};
+              }
+              t0[v] += e0;
+              t1[v] += e1;
+            }
+          }
+        }
+      float tl0[4 * kMaxVec], tl1[4 * kMaxVec];
+      std::memcpy(tl0, t0, sizeof(v4f) * nv);
+      std::memcpy(tl1, t1, sizeof(v4f) * nv);
       for (int dx = -r; dx <= r; ++dx) {
         float* wo = w + (f * offsets + static_cast<size_t>((dy + r) * side + (dx + r))) * 4;
         const int qx = px + dx, qy = py + dy;
         wo[0] = wo[1] = wo[2] = wo[3] = 0.0f;
         if (qx < 0 || qy < 0 || qx >= W || qy >= H) continue;
         const size_t qc = static_cast<size_t>(qy) * W + qx;
-        if (C.id && F.id && C.id[pc] != F.id[qc]) continue;
-        float t[2] = {0, 0};
-        for (int sy = -pr; sy <= pr; ++sy)
-          for (int sx = -pr; sx <= pr; ++sx) {
-            const size_t pi = static_cast<size_t>(clampi(py + sy, 0, H - 1)) * W + clampi(px + sx, 0, W - 1);
-            const size_t qi = static_cast<size_t>(clampi(qy + sy, 0, H - 1)) * W + clampi(qx + sx, 0, W - 1);
-            // A patch pixel pair across an id change (the other bone, the backdrop) says nothing about
-            // whether the centres are alike: it counts as similar, so edge pixels are filtered too.
-            if (C.id && F.id && C.id[pi] != F.id[qi]) continue;
-            for (int c = 0; c < 3; ++c) {
-              const float va = C.variance[3 * pi + c], vb = F.variance[3 * qi + c];
-              const float penalty = kAlpha * (va + std::min(va, vb));
-              const float inv = 1.0f / (kEpsilon + va + vb);  // the bandwidths k^2 are applied below
-              for (int h = 0; h < 2; ++h) {
-                // Weights for filtering half h come from the other half.
-                const float d = C.color[1 - h][3 * pi + c] - F.color[1 - h][3 * qi + c];
-                t[h] += (d * d - penalty) * inv;
-              }
-            }
-          }
+        if (use_id && C.id[pc] != F.id[qc]) continue;
+        const float t[2] = {tl0[dx + r], tl1[dx + r]};
         const float tk[4] = {t[0] / k2s, t[0] / k2l, t[1] / k2s, t[1] / k2l};
         for (int k = 0; k < 4; ++k) {
           const float d = std::max(0.0f, tk[k] * patch_norm);
           wo[k] = d > 30.0f ? 0.0f : std::exp(-d);
         }
       }
+    }
   }
 }
 
@@ -220,20 +331,92 @@ struct Fit {
   }
 };
 
+// The four fits of a window at once, one lane per combo, with the operations of Fit::solve and
+// Fit::apply_inverse in the same order (so each lane equals the scalar solve): Cholesky of the normal
+// matrix (upper triangle `tri`) plus ridge, the coefficients for `rhs`, and the inverse's columns.
+// ok[k] false where combo k's matrix is not positive definite (its outputs are then zero).
+[[gnu::always_inline]] inline void solve_fits(const v4d* tri, const v4d (*rhs)[3], int n, bool ok[4], v4f (*beta)[kX], v4f (*inv)[kX]) {
+  int index[kX][kX];
+  for (int i = 0, t = 0; i < n; ++i)
+    for (int j = i; j < n; ++j, ++t) index[i][j] = index[j][i] = t;
+  v4d ridge;
+  for (int k = 0; k < 4; ++k) ridge[k] = kRidge * std::max(tri[0][k], 1e-30);
+  v4d l[kX][kX];
+  bool good[4] = {true, true, true, true};
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j <= i; ++j) {
+      v4d s = tri[index[i][j]] + (i == j && i > 0 ? ridge : v4d{0, 0, 0, 0});
+      for (int k = 0; k < j; ++k) s -= l[i][k] * l[j][k];
+      if (i == j) {
+        for (int k = 0; k < 4; ++k) {
+          if (!(s[k] > 0)) good[k] = false;
+          l[i][i][k] = good[k] ? std::sqrt(s[k]) : 1.0;
+        }
+      } else {
+        l[i][j] = s / l[j][j];
+      }
+    }
+  v4d b[kX][3];
+  for (int c = 0; c < 3; ++c) {
+    v4d z[kX];
+    for (int i = 0; i < n; ++i) {
+      v4d s = rhs[i][c];
+      for (int k = 0; k < i; ++k) s -= l[i][k] * z[k];
+      z[i] = s / l[i][i];
+    }
+    for (int i = n - 1; i >= 0; --i) {
+      v4d s = z[i];
+      for (int k = i + 1; k < n; ++k) s -= l[k][i] * b[k][c];
+      b[i][c] = s / l[i][i];
+    }
+  }
+  const v4d lane_ok = {good[0] ? 1.0 : 0.0, good[1] ? 1.0 : 0.0, good[2] ? 1.0 : 0.0, good[3] ? 1.0 : 0.0};
+  const auto keep = [&](v4d v) {
+    for (int k = 0; k < 4; ++k) v[k] = lane_ok[k] != 0 ? v[k] : 0.0;
+    return __builtin_convertvector(v, v4f);
+  };
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) beta[c][i] = keep(b[i][c]);
+  for (int j = 0; j < n; ++j) {
+    // column j of the inverse: apply_inverse(e_j)
+    v4d z[kX], col[kX];
+    for (int i = 0; i < n; ++i) {
+      v4d s = i == j ? v4d{1, 1, 1, 1} : v4d{0, 0, 0, 0};
+      for (int k = 0; k < i; ++k) s -= l[i][k] * z[k];
+      z[i] = s / l[i][i];
+    }
+    for (int i = n - 1; i >= 0; --i) {
+      v4d s = z[i];
+      for (int k = i + 1; k < n; ++k) s -= l[k][i] * col[k];
+      col[i] = s / l[i][i];
+    }
+    for (int i = 0; i < n; ++i) inv[i][j] = keep(col[i]);
+  }
+  for (int k = 0; k < 4; ++k) ok[k] = good[k];
+}
+
 // One window: the four weighted affine fits of centre pixel (px, py) on its window's neighbours, whose
 // predictions are added to every pixel q of the centre frame in the window (collaborative output,
 // Bitterli et al. 2016 section 4): weight w_pq, value w_pq yhat_p(q), leverage w_pq H_p(q, q).
 // self_only: add to the centre pixel alone (a pixel that no window of the grid covers enough).
-void fit_window(const std::vector<Prepared>& frames, int centre, const Options& opt, int px, int py, bool self_only,
+// Compiled twice (GCC function multi-versioning, chosen at load time by the CPU): for AVX2 (8 floats, 4
+// doubles per instruction) and for baseline x86-64. Neither uses fused multiply-add, so both give the
+// same bits.
+[[gnu::target_clones("avx2", "default")]]
+void fit_window(const std::vector<Prepared>& frames, int centre, int window_frame, const Options& opt, int px, int py,
+                bool self_only,
                 std::vector<float>& wbuf, Accumulator& acc) {
+  // The window is centred on pixel (px, py) of frame window_frame; its fits are evaluated at the pixels
+  // of the output frame `centre` (the same frame, or in the temporal mode also a neighbour).
   const Prepared& C = frames[centre];
+  const Prepared& G = frames[window_frame];
   const int W = C.width;
   const int r = opt.radius, side = 2 * r + 1, offsets = side * side;
   const int nf = static_cast<int>(frames.size());
-  centre_weights(frames, centre, opt, px, py, wbuf.data());
+  centre_weights(frames, window_frame, opt, px, py, wbuf.data());
   const float* wp = wbuf.data();
   const size_t pi = static_cast<size_t>(py) * W + px;
-  const float* fp = &C.features[kFeatures * pi];
+  const float* fp = &G.features[kFeatures * pi];
   float range[kFeatures] = {};
   for (int f = 0; f < nf; ++f)
     for (int dy = -r; dy <= r; ++dy)
@@ -258,8 +441,13 @@ void fit_window(const std::vector<Prepared>& frames, int centre, const Options& 
     for (int d = 1; d < dims; ++d) x[d] = (fq[active[d - 1]] - fp[active[d - 1]]) * scale[d - 1];
   };
   constexpr int kTri = kX * (kX + 1) / 2;
-  double tri[kTri][4] = {};  // upper triangle of the four normal matrices, combos innermost
-  double rhs[4][kX][3] = {};
+  // Upper triangle of the four normal matrices and the right-hand sides, one lane per combo (each
+  // combo's sums formed in the neighbours' order, as four scalar sums would be).
+  const int ntri = dims * (dims + 1) / 2;
+  v4d tri[kTri], rhs[kX][3];
+  for (int t = 0; t < ntri; ++t) tri[t] = v4d{0, 0, 0, 0};
+  for (int i = 0; i < dims; ++i)
+    for (int c = 0; c < 3; ++c) rhs[i][c] = v4d{0, 0, 0, 0};
   for (int f = 0; f < nf; ++f) {
     const Prepared& F = frames[f];
     for (int dy = -r; dy <= r; ++dy)
@@ -269,47 +457,23 @@ void fit_window(const std::vector<Prepared>& frames, int centre, const Options& 
         const size_t qi = static_cast<size_t>(py + dy) * W + (px + dx);
         double x[kX];
         regressors(&F.features[kFeatures * qi], x);
-        const double wd[4] = {w[0], w[1], w[2], w[3]};
+        const v4d wd = {w[0], w[1], w[2], w[3]};
         int t = 0;
         for (int i = 0; i < dims; ++i)
-          for (int j = i; j < dims; ++j, ++t) {
-            const double xx = x[i] * x[j];
-            for (int k = 0; k < 4; ++k) tri[t][k] += wd[k] * xx;
-          }
+          for (int j = i; j < dims; ++j, ++t) tri[t] += wd * (x[i] * x[j]);
         const float* y0 = &F.color[0][3 * qi];
         const float* y1 = &F.color[1][3 * qi];
-        for (int k = 0; k < 4; ++k) {
-          const float* y = k < 2 ? y0 : y1;
-          for (int i = 0; i < dims; ++i) {
-            const double wx = wd[k] * x[i];
-            for (int c = 0; c < 3; ++c) rhs[k][i][c] += wx * y[c];
-          }
+        v4d yv[3];
+        for (int c = 0; c < 3; ++c) yv[c] = v4d{y0[c], y0[c], y1[c], y1[c]};
+        for (int i = 0; i < dims; ++i) {
+          const v4d wx = wd * x[i];
+          for (int c = 0; c < 3; ++c) rhs[i][c] += wx * yv[c];
         }
       }
   }
-  Fit fit[4];
   bool ok[4];
-  for (int k = 0; k < 4; ++k) {
-    double m[kX][kX] = {};
-    int t = 0;
-    for (int i = 0; i < dims; ++i)
-      for (int j = i; j < dims; ++j, ++t) m[i][j] = m[j][i] = tri[t][k];
-    ok[k] = fit[k].solve(m, rhs[k], dims);
-  }
-  // The fits in float, padded to kX (zeros beyond dims), for the evaluation at every covered pixel:
-  // value beta^T x and leverage w x^T (M + ridge)^-1 x.
-  alignas(16) float beta[4][3][kX] = {}, inv[4][kX][kX] = {};
-  for (int k = 0; k < 4; ++k) {
-    if (!ok[k]) continue;
-    for (int i = 0; i < dims; ++i)
-      for (int c = 0; c < 3; ++c) beta[k][c][i] = static_cast<float>(fit[k].beta[i][c]);
-    for (int j = 0; j < dims; ++j) {
-      double e[kX] = {}, col[kX];
-      e[j] = 1.0;
-      fit[k].apply_inverse(e, col);
-      for (int i = 0; i < dims; ++i) inv[k][i][j] = static_cast<float>(col[i]);
-    }
-  }
+  alignas(16) v4f beta[3][kX], inv[kX][kX];
+  solve_fits(tri, rhs, dims, ok, beta, inv);
   const int rr = self_only ? 0 : r;
   for (int dy = -rr; dy <= rr; ++dy)
     for (int dx = -rr; dx <= rr; ++dx) {
@@ -317,32 +481,32 @@ void fit_window(const std::vector<Prepared>& frames, int centre, const Options& 
       if (w[0] == 0 && w[1] == 0 && w[2] == 0 && w[3] == 0) continue;
       const size_t qi = static_cast<size_t>(py + dy) * W + (px + dx);
       const float* fq = &C.features[kFeatures * qi];
-      alignas(16) float x[kX] = {1.0f};
+      float x[kX];
+      x[0] = 1.0f;
       for (int d = 1; d < dims; ++d) x[d] = (fq[active[d - 1]] - fp[active[d - 1]]) * scale[d - 1];
+      // Value beta^T x and leverage x^T (M + ridge)^-1 x per combo (lane); the terms beyond dims, which
+      // the padded scalar form had, would add exact zeros.
+      v4f y[3] = {}, quad = {};
+      for (int c = 0; c < 3; ++c)
+        for (int i = 0; i < dims; ++i) y[c] += beta[c][i] * x[i];
+      for (int i = 0; i < dims; ++i) {
+        v4f v = {};
+        for (int j = 0; j < dims; ++j) v += inv[i][j] * x[j];
+        quad += v * x[i];
+      }
       for (int k = 0; k < 4; ++k) {
         if (w[k] == 0) continue;
         float* a = acc.at(qi, k);
         if (!ok[k]) {  // cannot happen with the ridge and w_pp = 1; the noisy value, leverage 1
-          if (dx != 0 || dy != 0) continue;
+          if (dx != 0 || dy != 0 || window_frame != centre) continue;
           a[0] += 1.0f;
           for (int c = 0; c < 3; ++c) a[1 + c] += C.color[k / 2][3 * qi + c];
           a[4] += 1.0f;
           continue;
         }
-        float y[3], quad = 0;
-        for (int c = 0; c < 3; ++c) {
-          float v = 0;
-          for (int i = 0; i < kX; ++i) v += beta[k][c][i] * x[i];
-          y[c] = v;
-        }
-        for (int i = 0; i < kX; ++i) {
-          float v = 0;
-          for (int j = 0; j < kX; ++j) v += inv[k][i][j] * x[j];
-          quad += v * x[i];
-        }
-        const float lev = std::clamp(w[k] * quad, 0.0f, 1.0f);
+        const float lev = std::clamp(w[k] * quad[k], 0.0f, 1.0f);
         a[0] += w[k];
-        for (int c = 0; c < 3; ++c) a[1 + c] += w[k] * y[c];
+        for (int c = 0; c < 3; ++c) a[1 + c] += w[k] * y[c][k];
         a[4] += w[k] * lev;
       }
     }
@@ -376,9 +540,9 @@ void affine_fit(int dims, std::span<const float> features, std::span<const float
 Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& opt) {
   if (frames.empty() || centre < 0 || centre >= static_cast<int>(frames.size()))
     throw std::invalid_argument("denoise: no centre frame");
-  if (opt.radius < 0 || opt.patch_radius < 0 || opt.error_radius < 0 || opt.stride < 1 || !(opt.k_small > 0) ||
-      !(opt.k_large > 0))
-    throw std::invalid_argument("denoise: radii must be >= 0, stride >= 1 and bandwidths > 0");
+  if (opt.radius < 0 || opt.radius > kMaxRadius || opt.patch_radius < 0 || opt.error_radius < 0 || opt.stride < 1 ||
+      !(opt.k_small > 0) || !(opt.k_large > 0))
+    throw std::invalid_argument("denoise: radius must be 0 .. 16, the other radii >= 0, stride >= 1 and bandwidths > 0");
   const int W = frames[centre].width, H = frames[centre].height;
   if (W <= 0 || H <= 0) throw std::invalid_argument("denoise: empty frame");
   for (size_t i = 0; i < frames.size(); ++i) check_frame(frames[i], W, H, i);
@@ -390,18 +554,28 @@ Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& 
   const int tiles_x = (W + tile - 1) / tile, tiles_y = (H + tile - 1) / tile;
   const size_t weights_per_window = frames.size() * static_cast<size_t>((2 * opt.radius + 1) * (2 * opt.radius + 1)) * 4;
   Accumulator acc;
-  acc.sums.assign(n * 4 * kAcc, 0.0f);
+  acc.sums = Scratch<float>(n * 4 * kAcc);
   Result result;
-  result.color.assign(3 * n, 0.0f);
-  result.noisy_variance.assign(3 * n, 0.0f);
+  result.color.resize(3 * n);
+  result.noisy_variance.resize(3 * n);
 
   auto run = [&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, acc.sums.size(), size_t{1} << 18),
+                      [&](const tbb::blocked_range<size_t>& b) {
+                        std::fill(acc.sums.data() + b.begin(), acc.sums.data() + b.end(), 0.0f);
+                      });
     tbb::parallel_for(tbb::blocked_range<size_t>(0, frames.size(), 1), [&](const tbb::blocked_range<size_t>& b) {
-      for (size_t i = b.begin(); i != b.end(); ++i) prepared[i] = prepare(frames[i]);
+      for (size_t i = b.begin(); i != b.end(); ++i) prepared[i] = prepare(frames[i], opt.radius + opt.patch_radius);
     });
     // Windows centred on a grid of every stride-th pixel add their fits to all pixels they cover. The
     // tiles are run in four phases (a 2 x 2 colouring), so the windows of tiles that run at the same
     // time never touch the same pixel, and every pixel receives its sums in a fixed order.
+    // Temporal mode: windows centred on the grid of every frame of the window (space-time collaborative
+    // output), all evaluated at the centre frame's pixels.
+    const bool space_time = opt.space_time_windows && frames.size() > 1;
+    const int window_frames = space_time ? static_cast<int>(frames.size()) : 1;
+    // A pixel's coverage grows with the number of frames whose windows reach it.
+    const float own_fit_below = kOwnFitBelow * static_cast<float>(window_frames);
     for (int phase = 0; phase < 4; ++phase) {
       const int px0 = phase % 2, py0 = phase / 2;
       const int ntx = (tiles_x - px0 + 1) / 2, nty = (tiles_y - py0 + 1) / 2;
@@ -415,7 +589,8 @@ Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& 
               const int x1 = std::min(W, x0 + tile), y1 = std::min(H, y0 + tile);
               for (int y = (y0 + stride - 1) / stride * stride; y < y1; y += stride)
                 for (int x = (x0 + stride - 1) / stride * stride; x < x1; x += stride)
-                  fit_window(prepared, centre, opt, x, y, false, wbuf, acc);
+                  for (int g = 0; g < window_frames; ++g)
+                    fit_window(prepared, centre, space_time ? g : centre, opt, x, y, false, wbuf, acc);
             }
           },
           tbb::simple_partitioner());
@@ -428,36 +603,40 @@ Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& 
         for (int x = 0; x < W; ++x) {
           const size_t i = static_cast<size_t>(y) * W + x;
           bool thin = false;
-          for (int k = 0; k < 4; ++k) thin = thin || acc.at(i, k)[0] < kOwnFitBelow;
-          if (thin) fit_window(prepared, centre, opt, x, y, true, wbuf, acc);
+          for (int k = 0; k < 4; ++k) thin = thin || acc.at(i, k)[0] < own_fit_below;
+          if (thin) {
+            fit_window(prepared, centre, centre, opt, x, y, true, wbuf, acc);
+            // Temporal mode: and the windows centred on the same pixel of the other frames.
+            if (space_time)
+              for (int g = 0; g < window_frames; ++g)
+                if (g != centre) fit_window(prepared, centre, g, opt, x, y, true, wbuf, acc);
+          }
         }
     });
-    TileOutput tiles;
-    tiles.filtered.resize(n * 4 * 3);
-    tiles.leverage.resize(n * 4);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& b) {
-      for (size_t i = b.begin(); i != b.end(); ++i)
-        for (int k = 0; k < 4; ++k) {
-          const float* a = acc.at(i, k);
-          for (int c = 0; c < 3; ++c) tiles.filtered[(i * 4 + k) * 3 + c] = a[1 + c] / a[0];
-          tiles.leverage[i * 4 + k] = std::clamp(a[4] / a[0], 0.0f, 1.0f);
-        }
-    });
+    // The filtered value and the leverage of pixel i and combo k, from its sums.
+    const auto filtered = [&](size_t i, int k, int c) {
+      const float* a = acc.at(i, k);
+      return a[1 + c] / a[0];
+    };
+    const auto leverage = [&](size_t i, int k) {
+      const float* a = acc.at(i, k);
+      return std::clamp(a[4] / a[0], 0.0f, 1.0f);
+    };
 
     // SURE per half and bandwidth (the filter of half h is linear in half h: its weights come from the
     // other half), E|F - mu|^2 = |F - y_h|^2 - var_h + 2 var_h dF/dy_h, then the two halves' mean.
     const Prepared& C = prepared[centre];
-    std::vector<float> sure(2 * n);
+    Scratch<float> sure(2 * n);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& b) {
       for (size_t i = b.begin(); i != b.end(); ++i)
         for (int k = 0; k < 2; ++k) {
           double s = 0;
           for (int h = 0; h < 2; ++h) {
             const int combo = 2 * h + k;
-            const float lev = tiles.leverage[i * 4 + combo];
+            const float lev = leverage(i, combo);
             for (int c = 0; c < 3; ++c) {
               const double v = C.variance[3 * i + c];
-              const double d = tiles.filtered[(i * 4 + combo) * 3 + c] - C.color[h][3 * i + c];
+              const double d = filtered(i, combo, c) - C.color[h][3 * i + c];
               s += d * d - v + 2.0 * v * lev;
             }
           }
@@ -481,8 +660,8 @@ Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& 
           const double a = 1.0 / std::max(e[0], floor), bl = 1.0 / std::max(e[1], floor);
           const double ws = a / (a + bl);
           for (int c = 0; c < 3; ++c) {
-            const double fs = 0.5 * (tiles.filtered[(i * 4 + 0) * 3 + c] + tiles.filtered[(i * 4 + 2) * 3 + c]);
-            const double fl = 0.5 * (tiles.filtered[(i * 4 + 1) * 3 + c] + tiles.filtered[(i * 4 + 3) * 3 + c]);
+            const double fs = 0.5 * (filtered(i, 0, c) + filtered(i, 2, c));
+            const double fl = 0.5 * (filtered(i, 1, c) + filtered(i, 3, c));
             result.color[3 * i + c] = static_cast<float>(ws * fs + (1.0 - ws) * fl);
             result.noisy_variance[3 * i + c] = 0.5f * C.variance[3 * i + c];
           }
