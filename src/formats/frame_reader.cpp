@@ -164,47 +164,69 @@ ReadFrame read_exr_frame(const fs::path& path, bool require_denoise_layers) {
   render::FrameBuffers& f = r.film;
   f.resize(spec.width, spec.height);
   const size_t n = static_cast<size_t>(spec.width) * spec.height;
-  std::vector<float> one(n);
   const auto channel_index = [&](const std::string& name) {
     return static_cast<int>(std::find(spec.channelnames.begin(), spec.channelnames.end(), name) -
                             spec.channelnames.begin());
   };
-  const auto read_into = [&](const std::string& name, std::vector<float>& dst, int stride, int offset) {
-    const int c = channel_index(name);
-    if (!in->read_image(0, 0, c, c + 1, OIIO::TypeDesc::FLOAT, one.data()))
-      throw InputError(path.string(), "layer " + name, "cannot read: " + without_name(in->geterror(), path.string()));
-    for (size_t i = 0; i < n; ++i) dst[stride * i + offset] = one[i];
+  // Every float layer goes through one pass over the file: strips of scanlines with all channels, each
+  // scattered to its buffers. Reading channel by channel made OpenEXR decompress every chunk once per
+  // channel (38 times for a frame with the denoiser's layers: 20 s of zlib for one 1920x1080 frame).
+  struct Target {
+    int channel;
+    std::vector<float>* dst;
+    int stride, offset;
+  };
+  std::vector<Target> targets;
+  const auto want = [&](const std::string& name, std::vector<float>& dst, int stride, int offset) {
+    targets.push_back({channel_index(name), &dst, stride, offset});
   };
   const char* rgba[] = {"R", "G", "B", "A"};
-  for (int c = 0; c < 4; ++c) read_into(rgba[c], f.rgba, 4, c);
-  read_into("Z", f.depth, 1, 0);
+  for (int c = 0; c < 4; ++c) want(rgba[c], f.rgba, 4, c);
+  want("Z", f.depth, 1, 0);
   const char* xyz[] = {"X", "Y", "Z"};
   const char* rgb[] = {"R", "G", "B"};
   for (int c = 0; c < 3; ++c) {
-    read_into(std::string("N.") + xyz[c], f.normal, 3, c);
-    read_into(std::string("albedo.") + rgb[c], f.albedo, 3, c);
-  }
-  {
-    const int c = channel_index("boneid.id");
-    if (!in->read_image(0, 0, c, c + 1, OIIO::TypeDesc::UINT32, f.bone_id.data()))
-      throw InputError(path.string(), "layer boneid", "cannot read: " + without_name(in->geterror(), path.string()));
+    want(std::string("N.") + xyz[c], f.normal, 3, c);
+    want(std::string("albedo.") + rgb[c], f.albedo, 3, c);
   }
   if (header.has("variance.R"))
-    for (int c = 0; c < 3; ++c) read_into(std::string("variance.") + rgb[c], f.variance, 3, c);
+    for (int c = 0; c < 3; ++c) want(std::string("variance.") + rgb[c], f.variance, 3, c);
   if (missing.empty()) {
     f.resize_halves();
     std::vector<float>* dst[] = {&f.color_half[0],  &f.color_half[1],  &f.albedo_half[0],
                                  &f.albedo_half[1], &f.normal_half[0], &f.normal_half[1]};
     for (size_t l = 0; l < kDenoiseLayers.size(); ++l)
-      for (int c = 0; c < 3; ++c) read_into(kDenoiseLayers[l].channels[c], *dst[l], 3, c);
+      for (int c = 0; c < 3; ++c) want(kDenoiseLayers[l].channels[c], *dst[l], 3, c);
   }
   if (header.has(kMotionChannels[0])) {
     f.motion.assign(4 * n, 0.0f);
-    for (int c = 0; c < 4; ++c) read_into(kMotionChannels[c], f.motion, 4, c);
+    for (int c = 0; c < 4; ++c) want(kMotionChannels[c], f.motion, 4, c);
   }
   if (header.has("noisy.R")) {
     f.noisy.assign(3 * n, 0.0f);
-    for (int c = 0; c < 3; ++c) read_into(std::string("noisy.") + rgb[c], f.noisy, 3, c);
+    for (int c = 0; c < 3; ++c) want(std::string("noisy.") + rgb[c], f.noisy, 3, c);
+  }
+  {
+    const int nch = spec.nchannels, w = spec.width;
+    constexpr int kStrip = 64;  // rows per read: whole ZIP chunks (16 rows), a few MB of floats
+    std::vector<float> strip(static_cast<size_t>(kStrip) * w * nch);
+    for (int y0 = 0; y0 < spec.height; y0 += kStrip) {
+      const int y1 = std::min(spec.height, y0 + kStrip);
+      if (!in->read_scanlines(0, 0, spec.y + y0, spec.y + y1, 0, 0, nch, OIIO::TypeDesc::FLOAT, strip.data()))
+        throw InputError(path.string(), "scanlines " + std::to_string(y0) + "-" + std::to_string(y1 - 1),
+                         "cannot read: " + without_name(in->geterror(), path.string()));
+      const size_t first = static_cast<size_t>(y0) * w, count = static_cast<size_t>(y1 - y0) * w;
+      for (const Target& t : targets) {
+        float* d = t.dst->data() + first * t.stride + t.offset;
+        const float* src = strip.data() + t.channel;
+        for (size_t i = 0; i < count; ++i) d[i * t.stride] = src[i * nch];
+      }
+    }
+  }
+  {  // The ids as integers (a float read would normalise them): their own pass.
+    const int c = channel_index("boneid.id");
+    if (!in->read_image(0, 0, c, c + 1, OIIO::TypeDesc::UINT32, f.bone_id.data()))
+      throw InputError(path.string(), "layer boneid", "cannot read: " + without_name(in->geterror(), path.string()));
   }
   FrameMetadata& m = r.meta;
   m.frame = spec.get_int_attribute("gt:frame", 0);
