@@ -207,19 +207,37 @@ ReadFrame read_exr_frame(const fs::path& path, bool require_denoise_layers) {
     for (int c = 0; c < 3; ++c) want(std::string("noisy.") + rgb[c], f.noisy, 3, c);
   }
   {
-    const int nch = spec.nchannels, w = spec.width;
-    constexpr int kStrip = 64;  // rows per read: whole ZIP chunks (16 rows), a few MB of floats
-    std::vector<float> strip(static_cast<size_t>(kStrip) * w * nch);
-    for (int y0 = 0; y0 < spec.height; y0 += kStrip) {
-      const int y1 = std::min(spec.height, y0 + kStrip);
-      if (!in->read_scanlines(0, 0, spec.y + y0, spec.y + y1, 0, 0, nch, OIIO::TypeDesc::FLOAT, strip.data()))
-        throw InputError(path.string(), "scanlines " + std::to_string(y0) + "-" + std::to_string(y1 - 1),
-                         "cannot read: " + without_name(in->geterror(), path.string()));
-      const size_t first = static_cast<size_t>(y0) * w, count = static_cast<size_t>(y1 - y0) * w;
+    // Only the channel range the targets span, in strips of at most 64 rows (whole ZIP chunks of 16) and
+    // about 32 MB of floats; a frame whose row alone would pass 64 MB (a legal header can declare a very
+    // wide frame or many channels) is read a channel at a time instead, as small as the layer buffers.
+    int c0 = spec.nchannels, c1 = 0;
+    for (const Target& t : targets) c0 = std::min(c0, t.channel), c1 = std::max(c1, t.channel + 1);
+    const int nch = c1 - c0, w = spec.width;
+    const size_t row_floats = static_cast<size_t>(w) * nch;
+    const size_t rows = std::clamp<size_t>((size_t{32} << 20) / sizeof(float) / std::max<size_t>(row_floats, 1), 1, 64);
+    const bool by_channel = row_floats * sizeof(float) > (size_t{64} << 20);
+    const int chans = by_channel ? 1 : nch, strip_rows = by_channel ? spec.height : static_cast<int>(rows);
+    std::vector<float> strip(static_cast<size_t>(strip_rows) * w * chans);
+    const auto fail = [&](const std::string& what) {
+      throw InputError(path.string(), what, "cannot read: " + without_name(in->geterror(), path.string()));
+    };
+    if (by_channel) {
       for (const Target& t : targets) {
-        float* d = t.dst->data() + first * t.stride + t.offset;
-        const float* src = strip.data() + t.channel;
-        for (size_t i = 0; i < count; ++i) d[i * t.stride] = src[i * nch];
+        if (!in->read_image(0, 0, t.channel, t.channel + 1, OIIO::TypeDesc::FLOAT, strip.data()))
+          fail("layer " + spec.channelnames[t.channel]);
+        for (size_t i = 0; i < n; ++i) (*t.dst)[t.stride * i + t.offset] = strip[i];
+      }
+    } else {
+      for (int y0 = 0; y0 < spec.height; y0 += strip_rows) {
+        const int y1 = std::min(spec.height, y0 + strip_rows);
+        if (!in->read_scanlines(0, 0, spec.y + y0, spec.y + y1, 0, c0, c1, OIIO::TypeDesc::FLOAT, strip.data()))
+          fail("scanlines " + std::to_string(y0) + "-" + std::to_string(y1 - 1));
+        const size_t first = static_cast<size_t>(y0) * w, count = static_cast<size_t>(y1 - y0) * w;
+        for (const Target& t : targets) {
+          float* d = t.dst->data() + first * t.stride + t.offset;
+          const float* src = strip.data() + (t.channel - c0);
+          for (size_t i = 0; i < count; ++i) d[i * t.stride] = src[i * nch];
+        }
       }
     }
   }
