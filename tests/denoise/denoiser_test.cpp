@@ -256,6 +256,15 @@ TEST(Denoise, BitIdenticalForAnyThreadCount) {
   EXPECT_EQ(std::memcmp(a.data(), d.data(), a.size() * sizeof(float)), 0);
 }
 
+// Mean absolute frame-to-frame difference of a sequence of images (the flicker figure).
+double flicker(const std::vector<std::vector<float>>& s) {
+  double d = 0;
+  size_t n = 0;
+  for (size_t f = 1; f < s.size(); ++f)
+    for (size_t i = 0; i < s[f].size(); ++i, ++n) d += std::abs(s[f][i] - s[f - 1][i]);
+  return d / n;
+}
+
 TEST(Denoise, TemporalWindowReducesFlickerOnAHeldPose) {
   // Five frames of the same still image with independent noise: frame-to-frame differences of the
   // single-frame results are residual noise; filtering over three frames reduces them.
@@ -275,13 +284,6 @@ TEST(Denoise, TemporalWindowReducesFlickerOnAHeldPose) {
     single.push_back(gt::denoise::denoise(std::span<const FeatureFrame>(&frames[f], 1), 0, o).color);
     temporal.push_back(gt::denoise::denoise(std::span<const FeatureFrame>(&frames[f - 1], 3), 1, o).color);
   }
-  const auto flicker = [](const std::vector<std::vector<float>>& s) {
-    double d = 0;
-    size_t n = 0;
-    for (size_t f = 1; f < s.size(); ++f)
-      for (size_t i = 0; i < s[f].size(); ++i, ++n) d += std::abs(s[f][i] - s[f - 1][i]);
-    return d / n;
-  };
   const double fs = flicker(single), ft = flicker(temporal);
   std::printf("flicker single %.5f temporal %.5f\n", fs, ft);
   EXPECT_LT(ft, 0.75 * fs);
@@ -306,13 +308,6 @@ TEST(Denoise, SpaceTimeWindowsFlickerLessAndDoNotDependOnThreads) {
     a.push_back(gt::denoise::denoise(std::span<const FeatureFrame>(&frames[f - 1], 3), 1, st).color);
     b.push_back(gt::denoise::denoise(std::span<const FeatureFrame>(&frames[f - 1], 3), 1, centre_only).color);
   }
-  const auto flicker = [](const std::vector<std::vector<float>>& s) {
-    double d = 0;
-    size_t n = 0;
-    for (size_t f = 1; f < s.size(); ++f)
-      for (size_t i = 0; i < s[f].size(); ++i, ++n) d += std::abs(s[f][i] - s[f - 1][i]);
-    return d / n;
-  };
   const double fst = flicker(a), fc = flicker(b);
   std::printf("flicker space-time %.5f centre-frame windows %.5f\n", fst, fc);
   EXPECT_LT(fst, fc);
