@@ -72,40 +72,66 @@ float mis_bsdf_hit(SamplingStrategy strategy, float bsdf_pdf, float light_pdf) {
 
 }  // namespace
 
+void PathIntegrator::next_event(const Bsdf& bsdf, const SurfacePoint& sp, const Imath::V3f& weight, float scale,
+                                bool clamp, const Imath::V2f& u_light, uint32_t group_base, int split_groups, float time,
+                                PixelSampler& sampler, Imath::V3f& L, uint32_t& rays) const {
+  auto add = [&](const LightSample& ls) {
+    if (!ls.delta && settings_.strategy == SamplingStrategy::BsdfOnly) return;
+    float bsdf_pdf;
+    const Imath::V3f f = bsdf.eval(ls.wi, bsdf_pdf);
+    if (!(f.x > 0 || f.y > 0 || f.z > 0)) return;
+    const float tfar = std::isinf(ls.distance) ? kInf : ls.distance * (1.0f - 1e-4f);
+    const bool blocked = scene_.occluded(Ray{offset_origin(sp.p, sp.ng, ls.wi), ls.wi, 0.0f, tfar, time});
+    ++rays;
+    if (blocked) return;
+    const float w =
+        (ls.delta || settings_.strategy == SamplingStrategy::LightsOnly) ? 1.0f : power_heuristic(ls.pdf, bsdf_pdf);
+    const Imath::V3f c = weight * f * ls.radiance * (w * scale / ls.pdf);
+    L += clamp ? clamped(c, settings_.clamp) : c;
+  };
+  if (split_groups > 0) {
+    for (int gi = 0; gi < split_groups; ++gi) {
+      Imath::V2f u = u_light;
+      if (gi > 0) {
+        sampler.set_dimension(group_base + static_cast<uint32_t>(gi));
+        u = sampler.next_2d();
+      }
+      if (const std::optional<LightSample> ls = lights_.sample_group(gi, sp.p, u, time)) add(*ls);
+    }
+  } else if (const std::optional<LightSample> ls = lights_.sample(sp.p, u_light, time)) {
+    add(*ls);
+  }
+}
+
+Imath::V3f PathIntegrator::escaped_emission(const Imath::V3f& dir, const Imath::V3f& beta, float bsdf_pdf, float scale,
+                                            bool split) const {
+  float env_pdf;
+  const Imath::V3f Le = environment_.eval(dir, env_pdf);
+  if (!(Le.x > 0 || Le.y > 0 || Le.z > 0)) return Imath::V3f(0, 0, 0);
+  const float w = mis_bsdf_hit(settings_.strategy, bsdf_pdf, lights_.environment_pdf_scale(split) * env_pdf);
+  return clamped(beta * Le * (w * scale), settings_.clamp);
+}
+
+Imath::V3f PathIntegrator::emitter_emission(int inst, unsigned prim, const SurfacePoint& p, const Imath::V3f& wo,
+                                            const Imath::V3f& from, const Imath::V3f& beta, float bsdf_pdf, float scale,
+                                            float time, bool split) const {
+  const Imath::V3f Le = lights_.emitted(inst, p, wo);
+  if (!(Le.x > 0 || Le.y > 0 || Le.z > 0)) return Imath::V3f(0, 0, 0);
+  const float w = mis_bsdf_hit(settings_.strategy, bsdf_pdf, lights_.pdf_emitter(inst, prim, from, p, time, split));
+  return clamped(beta * Le * (w * scale), settings_.clamp);
+}
+
 void PathIntegrator::exit_direct(int inst, const SurfacePoint& xp, const Imath::V3f& w, uint32_t dim, int split_groups,
                                  float time, PixelSampler& sampler, Imath::V3f& L, uint32_t& rays) const {
   const SceneGeometry& g = scene_.geometry();
   SurfaceSample xs = evaluate_material(material_of(g, inst), g.textures, xp.uv, xp.n, xp.tangent, xp.ng, xp.ng);
   xs.layer = SurfaceSample::Layer::SubsurfaceExit;
   const Bsdf xb(xs, xp.ng);
-  const bool split = split_groups > 0;
   sampler.set_dimension(dim);
   const Imath::V2f u_light = sampler.next_2d();
   const Imath::V2f u_bsdf = sampler.next_2d();
-  auto add = [&](const LightSample& ls) {
-    if (!ls.delta && settings_.strategy == SamplingStrategy::BsdfOnly) return;
-    float bsdf_pdf;
-    const Imath::V3f f = xb.eval(ls.wi, bsdf_pdf);
-    if (!(f.x > 0 || f.y > 0 || f.z > 0)) return;
-    const float tfar = std::isinf(ls.distance) ? kInf : ls.distance * (1.0f - 1e-4f);
-    ++rays;
-    if (scene_.occluded(Ray{offset_origin(xp.p, xp.ng, ls.wi), ls.wi, 0.0f, tfar, time})) return;
-    const float mw =
-        (ls.delta || settings_.strategy == SamplingStrategy::LightsOnly) ? 1.0f : power_heuristic(ls.pdf, bsdf_pdf);
-    L += w * f * ls.radiance * (mw / ls.pdf);
-  };
-  if (split) {
-    for (int gi = 0; gi < split_groups; ++gi) {
-      Imath::V2f u = u_light;
-      if (gi > 0) {
-        sampler.set_dimension(dim + 1 + static_cast<uint32_t>(gi));
-        u = sampler.next_2d();
-      }
-      if (const std::optional<LightSample> ls = lights_.sample_group(gi, xp.p, u, time)) add(*ls);
-    }
-  } else if (const std::optional<LightSample> ls = lights_.sample(xp.p, u_light, time)) {
-    add(*ls);
-  }
+  // Exits of camera-visible entries only (depth 0): not clamped, as the loop's depth-0 light samples.
+  next_event(xb, xp, w, 1.0f, false, u_light, dim + 1, split_groups, time, sampler, L, rays);
   // The emission a BSDF sample finds (the path does not continue from here), clamped as at depth 1.
   BsdfSample bs;
   if (!xb.sample(u_bsdf, bs) || !(bs.pdf > 0)) return;
@@ -113,21 +139,14 @@ void PathIntegrator::exit_direct(int inst, const SurfacePoint& xp, const Imath::
   if (!(max_component(wb) > 0)) return;
   const std::optional<Hit> hit = scene_.intersect(Ray{offset_origin(xp.p, xp.ng, bs.wi), bs.wi, 0.0f, kInf, time}, false);
   ++rays;
+  const bool split = split_groups > 0;
   if (!hit) {
-    float env_pdf;
-    const Imath::V3f Le = environment_.eval(bs.wi, env_pdf);
-    if (Le.x > 0 || Le.y > 0 || Le.z > 0)
-      L += clamped(wb * Le * mis_bsdf_hit(settings_.strategy, bs.pdf, lights_.environment_pdf_scale(split) * env_pdf),
-                   settings_.clamp);
+    L += escaped_emission(bs.wi, wb, bs.pdf, 1.0f, split);
     return;
   }
   if (!lights_.is_emitter(hit->instance)) return;
   const SurfacePoint hp = scene_.surface_point(hit->instance, hit->prim, hit->u, hit->v, time);
-  const Imath::V3f Le = lights_.emitted(hit->instance, hp, -bs.wi);
-  if (Le.x > 0 || Le.y > 0 || Le.z > 0)
-    L += clamped(wb * Le * mis_bsdf_hit(settings_.strategy, bs.pdf,
-                                        lights_.pdf_emitter(hit->instance, hit->prim, xp.p, hp, time, split)),
-                 settings_.clamp);
+  L += emitter_emission(hit->instance, hit->prim, hp, -bs.wi, xp.p, wb, bs.pdf, 1.0f, time, split);
 }
 
 PathIntegrator::PathIntegrator(const TracingScene& scene, const LightSet& lights, const Environment& environment,
@@ -139,10 +158,6 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
   PathResult result;
   const SceneGeometry& g = scene_.geometry();
 
-  // Weight of emission found by BSDF sampling (the light-sampling side uses the complement).
-  auto mis_for_bsdf_hit = [&](float bsdf_pdf, float light_pdf) {
-    return mis_bsdf_hit(settings_.strategy, bsdf_pdf, light_pdf);
-  };
   Imath::V3f L(0, 0, 0), beta(1, 1, 1);
   Imath::V3f org = origin, dir = dir0;
   float prev_bsdf_pdf = 0.0f;
@@ -186,12 +201,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
         if (depth == 0) {
           if (!settings_.transparent) L += environment_.eval(dir);
         } else {
-          float env_pdf;
-          const Imath::V3f Le = environment_.eval(dir, env_pdf);
-          if (Le.x > 0 || Le.y > 0 || Le.z > 0) {
-            const float w = mis_for_bsdf_hit(prev_bsdf_pdf, lights_.environment_pdf_scale(split) * env_pdf);
-            L += clamped(beta * Le * (w * emission_scale), settings_.clamp);
-          }
+          L += escaped_emission(dir, beta, prev_bsdf_pdf, emission_scale, split);
         }
         break;
       }
@@ -208,14 +218,11 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
       wo = -dir;
 
       if (lights_.is_emitter(inst)) {
-        const Imath::V3f Le = lights_.emitted(inst, sp, wo);
-        if (Le.x > 0 || Le.y > 0 || Le.z > 0) {
-          if (depth == 0) {
-            L += Le;
-          } else {
-            const float w = mis_for_bsdf_hit(prev_bsdf_pdf, lights_.pdf_emitter(inst, prim, prev_p, sp, time, split));
-            L += clamped(beta * Le * (w * emission_scale), settings_.clamp);
-          }
+        if (depth == 0) {
+          const Imath::V3f Le = lights_.emitted(inst, sp, wo);
+          if (Le.x > 0 || Le.y > 0 || Le.z > 0) L += Le;
+        } else {
+          L += emitter_emission(inst, prim, sp, wo, prev_p, beta, prev_bsdf_pdf, emission_scale, time, split);
         }
       }
       emission_scale = 1.0f;
@@ -244,37 +251,12 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
     // The third pair (Russian roulette) only where roulette can run: the same value, drawn later.
     const uint32_t rr_dimension = dim0 + 3 * static_cast<uint32_t>(depth) + 2;
 
-    // Next-event estimation: one light picked by power, or one sample of every light group (split).
-    auto add_light_sample = [&](const LightSample& ls) {
-      if (!ls.delta && settings_.strategy == SamplingStrategy::BsdfOnly) return;
-      float bsdf_pdf;
-      const Imath::V3f f = bsdf.eval(ls.wi, bsdf_pdf);
-      if (!(f.x > 0 || f.y > 0 || f.z > 0)) return;
-      const Imath::V3f so = offset_origin(sp.p, sp.ng, ls.wi);
-      const float tfar = std::isinf(ls.distance) ? kInf : ls.distance * (1.0f - 1e-4f);
-      const bool blocked = scene_.occluded(Ray{so, ls.wi, 0.0f, tfar, time});
-      ++result.rays;
-      if (blocked) return;
-      const float w =
-          (ls.delta || settings_.strategy == SamplingStrategy::LightsOnly) ? 1.0f : power_heuristic(ls.pdf, bsdf_pdf);
-      const Imath::V3f c = beta * f * ls.radiance * (w * exit_direct_scale / ls.pdf);
-      L += depth == 0 ? c : clamped(c, settings_.clamp);
-    };
-    if (split) {
-      // Group 0 uses this vertex's light pair; the others pairs of their own past every vertex's three.
-      const uint32_t extra = dim0 + 3 * static_cast<uint32_t>(settings_.max_depth + 1) +
-                             static_cast<uint32_t>(depth) * (LightSet::kMaxSplitGroups - 1);
-      for (int gi = 0; gi < split_groups; ++gi) {
-        Imath::V2f u = u_light;
-        if (gi > 0) {
-          sampler.set_dimension(extra + static_cast<uint32_t>(gi - 1));
-          u = sampler.next_2d();
-        }
-        if (const std::optional<LightSample> ls = lights_.sample_group(gi, sp.p, u, time)) add_light_sample(*ls);
-      }
-    } else if (const std::optional<LightSample> ls = lights_.sample(sp.p, u_light, time)) {
-      add_light_sample(*ls);
-    }
+    // Next-event estimation: one light picked by power, or one sample of every light group (split):
+    // group 0 uses this vertex's light pair, the others pairs of their own past every vertex's three.
+    const uint32_t group_base = dim0 + 3 * static_cast<uint32_t>(settings_.max_depth + 1) +
+                                static_cast<uint32_t>(depth) * (LightSet::kMaxSplitGroups - 1) - 1;
+    next_event(bsdf, sp, beta, exit_direct_scale, depth > 0, u_light, group_base, split_groups, time, sampler, L,
+               result.rays);
 
     // BSDF sampling for the next vertex.
     emission_scale = exit_direct_scale;

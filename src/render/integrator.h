@@ -3,6 +3,7 @@
 // sample per vertex, Russian roulette on throughput after rr_start_depth, optional clamp of indirect light.
 #pragma once
 
+#include "render/bsdf.h"
 #include "render/embree_scene.h"
 #include "render/environment.h"
 #include "render/lights.h"
@@ -41,6 +42,20 @@ class PathIntegrator {
                    const Imath::V3f& forward) const;
 
  private:
+  // Next-event estimation at vertex sp: one light picked by power, or one sample of every light group
+  // (split_groups > 0; group gi > 0 draws its pair at dimension group_base + gi). Adds
+  // weight * f * Le * (mis * scale / pdf) to L, clamped (RenderSettings::clamp) if clamp.
+  void next_event(const Bsdf& bsdf, const SurfacePoint& sp, const Imath::V3f& weight, float scale, bool clamp,
+                  const Imath::V2f& u_light, uint32_t group_base, int split_groups, float time, PixelSampler& sampler,
+                  Imath::V3f& L, uint32_t& rays) const;
+  // The emission a BSDF sample (pdf bsdf_pdf) finds, MIS-weighted against light sampling, times
+  // beta * scale, clamped: from the environment (the ray escaped along dir) or from emitter inst at p,
+  // seen from `from`.
+  Imath::V3f escaped_emission(const Imath::V3f& dir, const Imath::V3f& beta, float bsdf_pdf, float scale,
+                              bool split) const;
+  Imath::V3f emitter_emission(int inst, unsigned prim, const SurfacePoint& p, const Imath::V3f& wo,
+                              const Imath::V3f& from, const Imath::V3f& beta, float bsdf_pdf, float scale, float time,
+                              bool split) const;
   // Direct light (NEE and BSDF-sampled emission, MIS-weighted) at an extra walk's exit, weight w.
   void exit_direct(int inst, const SurfacePoint& exit, const Imath::V3f& w, uint32_t dim, int split_groups, float time,
                    PixelSampler& sampler, Imath::V3f& L, uint32_t& rays) const;
