@@ -268,20 +268,19 @@ std::optional<Hit> TracingScene::intersect(const Ray& ray, bool coherent) const 
   return h;
 }
 
-namespace {
 // rtcIntersect1 with a context filter that keeps hits on one instance (and never on one of its
 // triangles, the walk's entry triangle): Embree goes on looking behind every rejected hit, so a surface
 // of another object that coincides with the instance's own (touching objects) cannot hide it.
-struct ConfinedContext {
+struct TracingScene::ConfinedContext {
   RTCIntersectContext ctx;  // first: Embree passes &ctx back to the filter
   unsigned instance;
-  unsigned skip_prim;  // as Embree reports it (a deforming instance's: within its part skip_geom)
-  unsigned skip_geom;  // RTC_INVALID_GEOMETRY_ID: any
-  int skip_half;       // a skin quad's half (TracingScene::quad_half), -1: not a quad
-  bool skip_lone;      // that quad is a lone triangle (only half 0)
+  unsigned skip_prim;          // as Embree reports it (a deforming instance's: within its part skip_geom)
+  unsigned skip_geom;          // RTC_INVALID_GEOMETRY_ID: any
+  const SkinQuad* skip_quad;   // a skin quad (part 1) and the half of it to skip; nullptr: not a quad
+  int skip_half;
 };
 
-void confine_to_instance(const RTCFilterFunctionNArguments* args) {
+void TracingScene::confine_to_instance(const RTCFilterFunctionNArguments* args) {
   const auto* c = reinterpret_cast<const ConfinedContext*>(args->context);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
@@ -293,14 +292,12 @@ void confine_to_instance(const RTCFilterFunctionNArguments* args) {
     }
     if (RTCHitN_primID(args->hit, args->N, i) != c->skip_prim) continue;
     if (c->skip_geom != RTC_INVALID_GEOMETRY_ID && RTCHitN_geomID(args->hit, args->N, i) != c->skip_geom) continue;
-    if (c->skip_half >= 0) {  // the half TracingScene::quad_half names
-      const bool second = !c->skip_lone && RTCHitN_u(args->hit, args->N, i) + RTCHitN_v(args->hit, args->N, i) > 1.0f;
-      if (static_cast<int>(second) != c->skip_half) continue;
-    }
+    if (c->skip_quad &&
+        quad_half(*c->skip_quad, RTCHitN_u(args->hit, args->N, i), RTCHitN_v(args->hit, args->N, i)) != c->skip_half)
+      continue;
     args->valid[i] = 0;
   }
 }
-}  // namespace
 
 std::optional<Hit> TracingScene::intersect_instance(const Ray& ray, int inst, int skip_prim) const {
   ConfinedContext c;
@@ -310,8 +307,8 @@ std::optional<Hit> TracingScene::intersect_instance(const Ray& ray, int inst, in
   c.instance = static_cast<unsigned>(inst);
   c.skip_prim = skip_prim < 0 ? RTC_INVALID_GEOMETRY_ID : static_cast<unsigned>(skip_prim);
   c.skip_geom = RTC_INVALID_GEOMETRY_ID;
-  c.skip_half = -1;
-  c.skip_lone = false;
+  c.skip_quad = nullptr;
+  c.skip_half = 0;
   if (skip_prim >= 0 && deformed_set(inst)) {  // the skin's parts: Embree's IDs of mesh triangle skip_prim
     const Deformed& d = deformed_[inst];
     const size_t t = static_cast<size_t>(skip_prim);
@@ -319,8 +316,8 @@ std::optional<Hit> TracingScene::intersect_instance(const Ray& ray, int inst, in
     c.skip_prim = d.local_of[t];
     if (d.part_of[t] == 1) {
       c.skip_prim = d.local_of[t] / 2;
+      c.skip_quad = &d.quads[c.skip_prim];
       c.skip_half = static_cast<int>(d.local_of[t] % 2);
-      c.skip_lone = d.quads[c.skip_prim].tri[1] == kNoTriangle;
     }
   }
   RTCRayHit rh;

@@ -175,6 +175,9 @@ class TracingScene {
   // v0) + v (v3 - v0) on the first triangle (u + v <= 1), v2 + (1 - u) (v3 - v2) + (1 - v) (v1 - v2)
   // on the second.
   static int quad_half(const SkinQuad& q, float u, float v) { return q.tri[1] != kNoTriangle && u + v > 1.0f; }
+  // intersect_instance's Embree context and its filter (hits on one instance, never on the skipped triangle).
+  struct ConfinedContext;
+  static void confine_to_instance(const RTCFilterFunctionNArguments* args);
   // An Embree hit on instance inst (geomID, primID, u, v as Embree reports them) as mesh triangle and
   // its barycentrics.
   void to_mesh_hit(int inst, unsigned geom, Hit& h) const;
