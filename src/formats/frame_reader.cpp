@@ -208,34 +208,27 @@ ReadFrame read_exr_frame(const fs::path& path, bool require_denoise_layers) {
   }
   {
     // Only the channel range the targets span, in strips of at most 64 rows (whole ZIP chunks of 16) and
-    // about 32 MB of floats; a frame whose row alone would pass 64 MB (a legal header can declare a very
-    // wide frame or many channels) is read a channel at a time instead, as small as the layer buffers.
+    // about 32 MB of floats. A legal header can declare a very wide frame or many channels: when a row of
+    // the whole range would pass that, the range is read in groups of channels (each a pass of its own),
+    // as few rows at a time as the budget needs, down to one row of one channel.
     int c0 = spec.nchannels, c1 = 0;
     for (const Target& t : targets) c0 = std::min(c0, t.channel), c1 = std::max(c1, t.channel + 1);
-    const int nch = c1 - c0, w = spec.width;
-    const size_t row_floats = static_cast<size_t>(w) * nch;
-    const size_t rows = std::clamp<size_t>((size_t{32} << 20) / sizeof(float) / std::max<size_t>(row_floats, 1), 1, 64);
-    const bool by_channel = row_floats * sizeof(float) > (size_t{64} << 20);
-    const int chans = by_channel ? 1 : nch, strip_rows = by_channel ? spec.height : static_cast<int>(rows);
-    std::vector<float> strip(static_cast<size_t>(strip_rows) * w * chans);
-    const auto fail = [&](const std::string& what) {
-      throw InputError(path.string(), what, "cannot read: " + without_name(in->geterror(), path.string()));
-    };
-    if (by_channel) {
-      for (const Target& t : targets) {
-        if (!in->read_image(0, 0, t.channel, t.channel + 1, OIIO::TypeDesc::FLOAT, strip.data()))
-          fail("layer " + spec.channelnames[t.channel]);
-        for (size_t i = 0; i < n; ++i) (*t.dst)[t.stride * i + t.offset] = strip[i];
-      }
-    } else {
+    const size_t w = static_cast<size_t>(spec.width), budget = (size_t{32} << 20) / sizeof(float);
+    const int group = static_cast<int>(std::clamp<size_t>(budget / w, 1, static_cast<size_t>(std::max(c1 - c0, 1))));
+    const int strip_rows = static_cast<int>(std::clamp<size_t>(budget / (w * group), 1, 64));
+    std::vector<float> strip(static_cast<size_t>(strip_rows) * w * group);
+    for (int g0 = c0; g0 < c1; g0 += group) {
+      const int g1 = std::min(c1, g0 + group), nch = g1 - g0;
       for (int y0 = 0; y0 < spec.height; y0 += strip_rows) {
         const int y1 = std::min(spec.height, y0 + strip_rows);
-        if (!in->read_scanlines(0, 0, spec.y + y0, spec.y + y1, 0, c0, c1, OIIO::TypeDesc::FLOAT, strip.data()))
-          fail("scanlines " + std::to_string(y0) + "-" + std::to_string(y1 - 1));
+        if (!in->read_scanlines(0, 0, spec.y + y0, spec.y + y1, 0, g0, g1, OIIO::TypeDesc::FLOAT, strip.data()))
+          throw InputError(path.string(), "scanlines " + std::to_string(y0) + "-" + std::to_string(y1 - 1),
+                           "cannot read: " + without_name(in->geterror(), path.string()));
         const size_t first = static_cast<size_t>(y0) * w, count = static_cast<size_t>(y1 - y0) * w;
         for (const Target& t : targets) {
+          if (t.channel < g0 || t.channel >= g1) continue;
           float* d = t.dst->data() + first * t.stride + t.offset;
-          const float* src = strip.data() + (t.channel - c0);
+          const float* src = strip.data() + (t.channel - g0);
           for (size_t i = 0; i < count; ++i) d[i * t.stride] = src[i * nch];
         }
       }
