@@ -1,4 +1,5 @@
-// EXR frames back into FrameBuffers (formats/frame_reader.h), one channel at a time through OIIO.
+// EXR frames back into FrameBuffers (formats/frame_reader.h) through OIIO: the float layers in one pass of
+// row strips (channel groups only for hostile widths), the bone ids in a second.
 #include "formats/frame_reader.h"
 
 #include "common/input_error.h"
