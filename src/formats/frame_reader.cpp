@@ -145,7 +145,7 @@ std::string missing_denoise_channel(const ExrHeader& h) {
   return "";
 }
 
-ReadFrame read_exr_frame(const fs::path& path, bool require_denoise_layers) {
+ReadFrame read_exr_frame(const fs::path& path, bool require_denoise_layers, size_t budget_floats) {
   auto in = open_exr(path);
   const OIIO::ImageSpec spec = in->spec();
   ExrHeader header;
@@ -209,12 +209,12 @@ ReadFrame read_exr_frame(const fs::path& path, bool require_denoise_layers) {
   }
   {
     // Only the channel range the targets span, in strips of at most 64 rows (whole ZIP chunks of 16) and
-    // about 32 MB of floats. A legal header can declare a very wide frame or many channels: when a row of
+    // budget_floats (32 MB). A legal header can declare a very wide frame or many channels: when a row of
     // the whole range would pass that, the range is read in groups of channels (each a pass of its own),
     // as few rows at a time as the budget needs, down to one row of one channel.
     int c0 = spec.nchannels, c1 = 0;
     for (const Target& t : targets) c0 = std::min(c0, t.channel), c1 = std::max(c1, t.channel + 1);
-    const size_t w = static_cast<size_t>(spec.width), budget = (size_t{32} << 20) / sizeof(float);
+    const size_t w = static_cast<size_t>(spec.width), budget = std::max<size_t>(budget_floats, 1);
     const int group = static_cast<int>(std::clamp<size_t>(budget / w, 1, static_cast<size_t>(std::max(c1 - c0, 1))));
     const int strip_rows = static_cast<int>(std::clamp<size_t>(budget / (w * group), 1, 64));
     std::vector<float> strip(static_cast<size_t>(strip_rows) * w * group);

@@ -6,6 +6,7 @@
 #include "formats/frame_writer.h"
 #include "render/frame_buffers.h"
 
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -33,8 +34,13 @@ struct ReadFrame {
   FrameMetadata meta;
 };
 
+// The float layers are read in row strips of all their channels, at most this many floats at a time
+// (fewer channels per pass when one row of them would pass it).
+inline constexpr size_t kFrameReadBudgetFloats = (size_t{32} << 20) / sizeof(float);
+
 // Reads the whole frame. require_denoise_layers: throw InputError(path, "layer <name>", "missing ...")
-// when a channel of missing_denoise_channel is absent.
-ReadFrame read_exr_frame(const std::filesystem::path& path, bool require_denoise_layers);
+// when a channel of missing_denoise_channel is absent. budget_floats: for tests of the strip logic.
+ReadFrame read_exr_frame(const std::filesystem::path& path, bool require_denoise_layers,
+                         size_t budget_floats = kFrameReadBudgetFloats);
 
 }  // namespace gt::formats

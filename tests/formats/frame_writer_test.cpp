@@ -1,5 +1,5 @@
 // Frame output: EXR round trip (names, per-channel types, exact ids, finite depth, metadata),
-// byte identity of deterministic writes, PNG view-transform values at 0, 0.18, 1 and 4.
+// byte identity of deterministic writes, read back by formats::read_exr_frame in any strip shape, PNG view-transform values at 0, 0.18, 1 and 4.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +11,7 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include "formats/frame_reader.h"
 #include "formats/frame_writer.h"
 
 namespace fs = std::filesystem;
@@ -149,6 +150,30 @@ TEST(FrameWriter, ExrRoundTripChannelsTypesIdsDepthMetadata) {
   EXPECT_FLOAT_EQ(m[14], -0.45f);
   EXPECT_FLOAT_EQ(static_cast<const float*>(w2n->data())[11], 1.0f);
   EXPECT_FALSE(fs::exists(d / (".t.0017.exr.tmp." + std::to_string(::getpid()))));
+}
+
+// formats::read_exr_frame reads the float layers in strips of rows; a budget too small for one row of
+// all channels splits them into groups of channels, down to one row of one channel (hostile wide
+// headers). Every shape gives the buffers the one-pass read gives.
+TEST(FrameWriter, ExrReadBackIsTheSameInEveryStripShape) {
+  const fs::path d = fresh_dir("strips");
+  const int w = 40, h = 24;
+  ExrOptions opt;
+  opt.noise_aovs = true;
+  write_exr(test_film(w, h), test_meta(), opt, d / "f.exr");
+  const FrameBuffers whole = read_exr_frame(d / "f.exr", false).film;
+  ASSERT_EQ(whole.width, w);
+  EXPECT_GT(whole.variance[3 * 100 + 1], 0.0f);  // the variance layer was read
+  // 2 channels a row, 1 row; 3 channels x 5 rows; one channel x 1 row; all channels x 7 rows.
+  for (const size_t budget : {size_t{2} * w, size_t{3} * w * 5, size_t{1}, size_t{11} * w * 7}) {
+    const FrameBuffers f = read_exr_frame(d / "f.exr", false, budget).film;
+    EXPECT_EQ(f.rgba, whole.rgba) << budget;
+    EXPECT_EQ(f.depth, whole.depth) << budget;
+    EXPECT_EQ(f.normal, whole.normal) << budget;
+    EXPECT_EQ(f.albedo, whole.albedo) << budget;
+    EXPECT_EQ(f.variance, whole.variance) << budget;
+    EXPECT_EQ(f.bone_id, whole.bone_id) << budget;
+  }
 }
 
 TEST(FrameWriter, NoiseAovsAreOptIn) {
