@@ -38,6 +38,7 @@ struct RenderOptions {
   long long seed = 0;
   double adaptive_threshold = 0;
   int adaptive_min_spp = 0;
+  int feature_spp = 0;
   std::string light_sampling, resolution, format, view, material_override;
   bool list_frames = false;
   SafetyOptions safety;
@@ -116,6 +117,10 @@ void add_render_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--adaptive-min-spp", opt->adaptive_min_spp,
                   "samples before a pixel may stop (default max(16, 4 sqrt(spp)))")
       ->check(CLI::Range(2, 1 << 20));
+  cmd->add_option("--feature-spp", opt->feature_spp,
+                  "denoiser features (albedo, normal) from this many primary-ray-only samples per pixel (0 = from "
+                  "the beauty samples; overrides the scene's render.feature_spp)")
+      ->check(CLI::Range(0, 1 << 16));
   cmd->add_option("--light-sampling", opt->light_sampling,
                   "next-event estimation: all = one sample of every light group per vertex (up to 8 groups), "
                   "one = pick one light by power (overrides the scene's render.light_sampling)")
@@ -151,6 +156,7 @@ void add_render_command(CLI::App& app, int& exit_code) {
     if (given("--seed")) r.seed = static_cast<uint32_t>(opt->seed);
     if (given("--adaptive")) r.adaptive_threshold = static_cast<float>(opt->adaptive_threshold);
     if (given("--adaptive-min-spp")) r.adaptive_min_spp = opt->adaptive_min_spp;
+    if (given("--feature-spp")) r.feature_spp = opt->feature_spp;
     if (given("--light-sampling")) r.sample_all_lights = parse_name(render::kLightSamplingNames, opt->light_sampling);
     if (given("--format")) r.format = parse_name(formats::kImageFormatNames, opt->format);
     if (given("--view")) r.view = parse_name(formats::kViewTransformNames, opt->view);

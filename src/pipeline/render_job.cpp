@@ -35,6 +35,7 @@ render::RenderSettings effective_settings(const Scene& scene, const RenderReques
   if (r.seed) s.seed = *r.seed;
   if (r.adaptive_threshold) s.adaptive_threshold = *r.adaptive_threshold;
   if (r.adaptive_min_spp) s.adaptive_min_spp = *r.adaptive_min_spp;
+  if (r.feature_spp) s.feature_spp = *r.feature_spp;
   if (r.sample_all_lights) s.sample_all_lights = *r.sample_all_lights;
   if (r.width) s.width = *r.width;
   if (r.height) s.height = *r.height;

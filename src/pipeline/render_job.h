@@ -23,6 +23,7 @@ struct RenderRequest {
   std::optional<uint32_t> seed;
   std::optional<float> adaptive_threshold;
   std::optional<int> adaptive_min_spp;
+  std::optional<int> feature_spp;  // --feature-spp: primary-only samples for the denoiser's features
   std::optional<bool> sample_all_lights;
   std::optional<int> width, height;
   int threads = 0;  // 0 = all cores

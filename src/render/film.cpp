@@ -119,15 +119,32 @@ void PixelAccumulator::add_half(int parity, const Imath::V3f& radiance, bool hit
   ++half_samples[parity];
 }
 
+void PixelAccumulator::add_feature(int parity, bool hit, const Imath::V3f& normal_w, const Imath::V3f& albedo_c) {
+  if (hit) {
+    double* nrm = feature_normal[parity];
+    double* alb = feature_albedo[parity];
+    nrm[0] += normal_w.x;
+    nrm[1] += normal_w.y;
+    nrm[2] += normal_w.z;
+    alb[0] += albedo_c.x;
+    alb[1] += albedo_c.y;
+    alb[2] += albedo_c.z;
+  }
+  ++feature_samples[parity];
+}
+
 void PixelAccumulator::write_halves(FrameBuffers& fb, int x, int y) const {
   const size_t p = static_cast<size_t>(y) * fb.width + x;
+  const bool features = feature_samples[0] > 0 && feature_samples[1] > 0;
   for (int h = 0; h < 2; ++h) {
     const double inv = half_samples[h] > 0 ? 1.0 / half_samples[h] : 0.0;
-    const double* nrm = half_normal[h];
+    const double finv = features ? 1.0 / feature_samples[h] : inv;
+    const double* nrm = features ? feature_normal[h] : half_normal[h];
+    const double* alb = features ? feature_albedo[h] : half_albedo[h];
     const double nl = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
     for (int c = 0; c < 3; ++c) {
       fb.color_half[h][3 * p + c] = static_cast<float>(half_rgb[h][c] * inv);
-      fb.albedo_half[h][3 * p + c] = static_cast<float>(half_albedo[h][c] * inv);
+      fb.albedo_half[h][3 * p + c] = static_cast<float>(alb[c] * finv);
       fb.normal_half[h][3 * p + c] = nl > 0 ? static_cast<float>(nrm[c] / nl) : 0.0f;
     }
   }

@@ -48,6 +48,11 @@ struct PixelAccumulator {
   double half_normal[2][3] = {};
   double half_albedo[2][3] = {};
   int half_samples[2] = {0, 0};
+  // add_feature: the primary-only feature samples' sums per half (RenderSettings::feature_spp); when
+  // there are any, write_halves writes their albedo and normal instead of the beauty samples'.
+  double feature_normal[2][3] = {};
+  double feature_albedo[2][3] = {};
+  int feature_samples[2] = {0, 0};
 
   // One camera sample: radiance, coverage, first-hit data (hit false = background).
   void add(const Imath::V3f& radiance, float coverage, bool hit, const Imath::V3f& normal_w, const Imath::V3f& albedo_c,
@@ -55,6 +60,8 @@ struct PixelAccumulator {
   // Also the sample's share of the half buffers (denoiser features): parity = sample index % 2.
   void add_half(int parity, const Imath::V3f& radiance, bool hit, const Imath::V3f& normal_w,
                 const Imath::V3f& albedo_c);
+  // One primary-only feature sample of half `parity` (first hit or background).
+  void add_feature(int parity, bool hit, const Imath::V3f& normal_w, const Imath::V3f& albedo_c);
   // Standard error of the mean luminance, carried to display values by the slope of Y^(1/2.2) at the
   // mean (Y floored at 1e-3 so black pixels do not need infinite precision). Infinite below 2 samples.
   double display_standard_error() const;

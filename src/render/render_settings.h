@@ -64,6 +64,10 @@ struct RenderSettings {
   // Also fill FrameBuffers' half buffers (colour, albedo, normal over even / odd sample indices) for
   // the denoiser. Off by default: the beauty and AOVs do not change either way.
   bool denoise_features = false;
+  // With denoise_features: the half buffers' albedo and normal come from this many extra primary-only
+  // samples per pixel (camera ray and first hit, no shading; their own sampler stream, the beauty's
+  // filter and shutter sampling) instead of the beauty samples. 0 = from the beauty samples.
+  int feature_spp = 0;
   // Also fill FrameBuffers::motion (needs Renderer::set_neighbour_transforms per frame).
   bool motion_vectors = false;
 };

@@ -290,6 +290,13 @@ void Renderer::render(int frame, FrameBuffers& fb) {
   const int tile = std::max(4, s.tile_size);
   const int tiles_x = (s.width + tile - 1) / tile, tiles_y = (s.height + tile - 1) / tile;
   const PathIntegrator integrator(*m.scene, *m.lights, m.environment, m.flags, s);
+  // The denoiser's feature samples: the same camera sampling, a path of no vertices after the camera
+  // (max_depth 0: the first hit's albedo and normal, camera-invisible lights passed, no light sampled).
+  const int feature_spp = halves ? std::max(0, s.feature_spp) : 0;
+  RenderSettings primary_settings = s;
+  primary_settings.max_depth = 0;
+  const PathIntegrator primary(*m.scene, *m.lights, m.environment, m.flags, primary_settings);
+  const uint32_t feature_seed[2] = {hash_u32(s.seed ^ 0x66656130u), hash_u32(s.seed ^ 0x66656131u)};  // "fea0", "fea1"
   const bool motion = s.shutter > 0;
   const bool adaptive = s.adaptive_threshold > 0;
   const int min_spp = adaptive_min_samples(s);
@@ -341,6 +348,28 @@ void Renderer::render(int frame, FrameBuffers& fb) {
           if (!std::isfinite(L.x + L.y + L.z)) L = Imath::V3f(0, 0, 0);  // never let one NaN poison a pixel
           acc.add(L, r.hit ? 1.0f : 0.0f, r.hit, r.normal, r.albedo, r.depth, r.bone_id, off.length2());
           if (halves) acc.add_half(i & 1, L, r.hit, r.normal, r.albedo);
+        }
+        if (feature_spp > 0) {
+          // Primary-only samples for the denoiser's albedo and normal (RenderSettings::feature_spp): two
+          // sequences of their own (sample j is index j/2 of sequence j%2, as the beauty's halves), the
+          // beauty's filter, lens and shutter sampling, so the features' expectation is the colour's
+          // first-hit mixture, with far less noise and independent of the colour's samples.
+          const PixelSeeds fseeds[2] = {
+              PixelSeeds(feature_seed[0], static_cast<uint32_t>(frame), static_cast<uint32_t>(x),
+                         static_cast<uint32_t>(y), 3),
+              PixelSeeds(feature_seed[1], static_cast<uint32_t>(frame), static_cast<uint32_t>(x),
+                         static_cast<uint32_t>(y), 3)};
+          for (int j = 0; j < feature_spp; ++j) {
+            PixelSampler sampler(fseeds[j & 1], static_cast<uint32_t>(j >> 1));
+            const Imath::V2f off = m.filter->sample(sampler.next_2d());
+            const Imath::V2f lens = sampler.next_2d();
+            const float time = motion ? sampler.next_1d() : 0.5f;
+            Imath::V3f o, d;
+            m.camera.generate_ray(static_cast<float>(x) + 0.5f + off.x, static_cast<float>(y) + 0.5f + off.y, lens, o, d);
+            const PathResult r = primary.trace(o, d, time, sampler, m.camera.forward());
+            rays += r.rays;
+            acc.add_feature(j & 1, r.hit, r.normal, r.albedo);
+          }
         }
         acc.write(fb, x, y, !s.transparent);
         if (halves) acc.write_halves(fb, x, y);

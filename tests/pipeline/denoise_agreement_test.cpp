@@ -9,9 +9,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <vector>
 
 namespace gt::pipeline {
 namespace {
@@ -21,13 +23,17 @@ struct CountingScene {
   render::SceneGeometry geometry;
   explicit CountingScene(const std::string& path) : scene(load_scene(path)), geometry(scene_geometry(*scene)) {}
 
-  render::FrameBuffers render(int frame, int w, int h, int spp, uint32_t seed) const {
+  // feature_spp < 0: the settings' default.
+  render::FrameBuffers render(int frame, int w, int h, int spp, uint32_t seed, int feature_spp = -1,
+                              int threads = 0) const {
     render::RenderParts parts = scene->render;
     parts.settings.width = w;
     parts.settings.height = h;
     parts.settings.spp = spp;
     parts.settings.seed = seed;
     parts.settings.denoise_features = true;
+    if (feature_spp >= 0) parts.settings.feature_spp = feature_spp;
+    parts.settings.threads = threads;
     render::Renderer r(geometry, parts);
     r.set_instance_transforms(instance_transforms(*scene, geometry, parts.settings, frame));
     render::FrameBuffers fb;
@@ -109,6 +115,90 @@ TEST(DenoiseAgreement, ANoiseFreeRenderComesBackUnchanged) {
     for (int c = 0; c < 3; ++c)
       worst = std::max(worst, std::abs(static_cast<double>(out.rgba[4 * i + c]) - fb.color_half[0][3 * i + c]));
   EXPECT_LT(worst, 1e-4);
+}
+
+// The half buffers' albedo of a frame: mean of the halves (what the denoiser regresses on) and the
+// half-buffer estimate of its variance, (A - B)^2 / 4, per pixel and channel.
+struct AlbedoFeature {
+  std::vector<double> mean, variance;
+};
+AlbedoFeature albedo_feature(const render::FrameBuffers& fb) {
+  AlbedoFeature a;
+  for (size_t i = 0; i < fb.albedo_half[0].size(); ++i) {
+    const double x = fb.albedo_half[0][i], y = fb.albedo_half[1][i];
+    a.mean.push_back(0.5 * (x + y));
+    a.variance.push_back(0.25 * (x - y) * (x - y));
+  }
+  return a;
+}
+double mean_squared_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double s = 0;
+  for (size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
+  return s / static_cast<double>(a.size());
+}
+double mean_of(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+TEST(DenoiseAgreement, FeatureSamplesLeaveTheBeautyAloneAndTheirNoiseFallsWithTheirCount) {
+  // Frame 18: fingers moving (motion blur) over the backdrop, so the albedo mixes at silhouettes.
+  const CountingScene s(kCounting);
+  constexpr int kW = 64, kH = 36, kSpp = 4;
+  const render::FrameBuffers from_beauty = s.render(18, kW, kH, kSpp, 1, 0);
+  const render::FrameBuffers ref = s.render(18, kW, kH, kSpp, 9, 1024);  // another seed: independent features
+  // The beauty, its half buffers and the AOVs do not depend on the feature samples.
+  const render::FrameBuffers with64 = s.render(18, kW, kH, kSpp, 1, 64);
+  EXPECT_EQ(with64.rgba, from_beauty.rgba);
+  EXPECT_EQ(with64.color_half[0], from_beauty.color_half[0]);
+  EXPECT_EQ(with64.color_half[1], from_beauty.color_half[1]);
+  EXPECT_EQ(with64.albedo, from_beauty.albedo);
+  EXPECT_EQ(with64.depth, from_beauty.depth);
+  EXPECT_EQ(with64.bone_id, from_beauty.bone_id);
+  // The feature samples are a pure function of (seed, frame, pixel, index): the same bits on one thread.
+  const render::FrameBuffers one_thread = s.render(18, kW, kH, kSpp, 1, 64, 1);
+  for (int h = 0; h < 2; ++h) {
+    EXPECT_EQ(one_thread.albedo_half[h], with64.albedo_half[h]);
+    EXPECT_EQ(one_thread.normal_half[h], with64.normal_half[h]);
+  }
+  const AlbedoFeature r = albedo_feature(ref);
+  double previous = mean_squared_difference(albedo_feature(from_beauty).mean, r.mean);
+  std::printf("albedo feature error, %d beauty samples: %.3g\n", kSpp, previous);
+  for (int fs : {16, 64, 256}) {
+    const double e = mean_squared_difference(albedo_feature(s.render(18, kW, kH, kSpp, 1, fs)).mean, r.mean);
+    std::printf("albedo feature error, %3d feature samples: %.3g\n", fs, e);
+    // 4x the samples: at least 3x less error (stratified samples of an edge: more than 4x)
+    EXPECT_LT(e, previous / 3.0) << fs;
+    previous = e;
+  }
+}
+
+TEST(DenoiseAgreement, FeatureSamplesHaveTheBeautySamplesExpectation) {
+  // The feature samples must see the pixel as the colour does: the same pixel filter, lens and shutter
+  // sampling, so at a (moving) silhouette their albedo converges to the beauty samples' mixture. Many
+  // samples of both (independent seeds), frame 10 (fist -> one, fingers moving): over the pixels whose
+  // albedo is noisy (silhouettes: constant surfaces have none), the summed squared difference of the
+  // two means over the summed variances (half-buffer estimates) is about 1 when the expectations
+  // agree. Sampling the pixel centre instead makes it many times larger.
+  const CountingScene s(kCounting);
+  constexpr int kW = 64, kH = 36;
+  const AlbedoFeature beauty = albedo_feature(s.render(10, kW, kH, 256, 5, 0));
+  const AlbedoFeature features = albedo_feature(s.render(10, kW, kH, 1, 6, 1024));
+  double d2 = 0, v = 0;
+  int mixed = 0;
+  for (size_t i = 0; i < beauty.mean.size(); ++i) {
+    const double vi = beauty.variance[i] + features.variance[i];
+    if (!(vi > 1e-8)) continue;
+    const double d = beauty.mean[i] - features.mean[i];
+    d2 += d * d;
+    v += vi;
+    ++mixed;
+  }
+  std::printf("albedo, beauty (256 samples) vs features (1024): squared difference / variance %.3f over %d noisy values\n",
+              d2 / v, mixed);
+  EXPECT_GT(mixed, 100);
+  EXPECT_LT(d2 / v, 1.5);
 }
 
 }  // namespace
