@@ -44,6 +44,8 @@ int main(int argc, char** argv) {
   app.add_option("--patch-radius", opt.patch_radius, "NL-means patch radius")->check(CLI::Range(0, 4));
   app.add_option("--k-small", opt.k_small, "small NL-means bandwidth");
   app.add_option("--k-large", opt.k_large, "large NL-means bandwidth");
+  app.add_option("--ridge", opt.ridge, "ridge of the fits, relative to the total weight");
+  app.add_option("--ridge-large", opt.ridge_large, "ridge of the large bandwidth's fits");
   app.add_option("--error-radius", opt.error_radius, "SURE box radius")->check(CLI::Range(0, 16));
   app.add_option("--space-time", opt.space_time_windows, "temporal mode: windows on every frame's grid (1, default) or the centre frame's only (0)");
   CLI11_PARSE(app, argc, argv);

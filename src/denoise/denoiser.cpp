@@ -55,7 +55,7 @@ inline v4u load4(const uint32_t* p) {
 }
 constexpr float kAlpha = 1.0f;  // NL-means variance cancellation (Rousselle et al. 2012)
 constexpr float kEpsilon = 1e-10f;
-constexpr double kRidge = 1e-7;  // relative to the total weight; on the feature terms only
+constexpr double kRidge = 1e-7;  // relative to the total weight; on the feature terms only (affine_fit)
 constexpr int kVarianceRadius = 2;
 constexpr float kOwnFitBelow = 1.0f;  // coverage below which a pixel gets a fit of its own
 
@@ -335,12 +335,13 @@ struct Fit {
 // Fit::apply_inverse in the same order (so each lane equals the scalar solve): Cholesky of the normal
 // matrix (upper triangle `tri`) plus ridge, the coefficients for `rhs`, and the inverse's columns.
 // ok[k] false where combo k's matrix is not positive definite (its outputs are then zero).
-[[gnu::always_inline]] inline void solve_fits(const v4d* tri, const v4d (*rhs)[3], int n, bool ok[4], v4f (*beta)[kX], v4f (*inv)[kX]) {
+[[gnu::always_inline]] inline void solve_fits(const v4d* tri, const v4d (*rhs)[3], int n, bool ok[4], v4f (*beta)[kX], v4f (*inv)[kX],
+                                              v4d ridge_rel) {
   int index[kX][kX];
   for (int i = 0, t = 0; i < n; ++i)
     for (int j = i; j < n; ++j, ++t) index[i][j] = index[j][i] = t;
   v4d ridge;
-  for (int k = 0; k < 4; ++k) ridge[k] = kRidge * std::max(tri[0][k], 1e-30);
+  for (int k = 0; k < 4; ++k) ridge[k] = ridge_rel[k] * std::max(tri[0][k], 1e-30);
   v4d l[kX][kX];
   bool good[4] = {true, true, true, true};
   for (int i = 0; i < n; ++i)
@@ -473,7 +474,7 @@ void fit_window(const std::vector<Prepared>& frames, int centre, int window_fram
   }
   bool ok[4];
   alignas(16) v4f beta[3][kX], inv[kX][kX];
-  solve_fits(tri, rhs, dims, ok, beta, inv);
+  solve_fits(tri, rhs, dims, ok, beta, inv, v4d{opt.ridge, opt.ridge_large, opt.ridge, opt.ridge_large});
   const int rr = self_only ? 0 : r;
   for (int dy = -rr; dy <= rr; ++dy)
     for (int dx = -rr; dx <= rr; ++dx) {
@@ -658,7 +659,9 @@ Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& 
           // Weights inversely proportional to the estimated error (floored: SURE can be <= 0).
           const double floor = 1e-12;
           const double a = 1.0 / std::max(e[0], floor), bl = 1.0 / std::max(e[1], floor);
-          const double ws = a / (a + bl);
+          // Both estimates at or below the floor (no measurable error): the small bandwidth, whose fits
+          // carry no ridge (an affine colour comes back exactly).
+          const double ws = e[0] <= floor && e[1] <= floor ? 1.0 : a / (a + bl);
           for (int c = 0; c < 3; ++c) {
             const double fs = 0.5 * (filtered(i, 0, c) + filtered(i, 2, c));
             const double fl = 0.5 * (filtered(i, 1, c) + filtered(i, 3, c));

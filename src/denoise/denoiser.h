@@ -39,6 +39,12 @@ struct Options {
   // covering it. stride 1 fits a window around every pixel.
   int stride = 3;
   int error_radius = 3;  // box over which the per-pixel error estimates are averaged
+  // Ridge on the feature terms of the fits (relative to the window's total weight; features scaled to
+  // their range in the window), for the small and the large bandwidth. The large bandwidth's fits shrink
+  // toward the weighted mean (less variance where a pixel's features are unlike its window's: antialiased
+  // silhouettes); the small one's stay unbiased, so SURE keeps exact fits where there is no noise.
+  double ridge = 1e-7;
+  double ridge_large = 1e-2;
   // Temporal mode (more than one frame): windows are centred on the grid of every frame, not only the
   // centre frame's, and all evaluated at the centre frame's pixels (as are the own fits of poorly
   // covered pixels), so consecutive frames of a held pose share most of their fits. false: windows on
