@@ -98,6 +98,20 @@ TEST(DenoiseAgreement, DenoisedSixteenSppIsFarCloserToTheReferenceAndErrorFallsW
     EXPECT_LT(den, previous) << spp;           // error falls as spp rises
     if (spp == 16) EXPECT_LT(den, 0.5 * raw);  // measured 2.6x at this size (docs/denoising.md: more at 640x360)
     previous = den;
+    if (spp == 16) {
+      // The large bandwidth's ridge (denoise::Options::ridge_large) must lower the error: without it
+      // the silhouette pixels, whose features are unlike their windows', keep most of their noise.
+      denoise::Options unregularised;
+      unregularised.ridge_large = unregularised.ridge;
+      const denoise::FeatureFrame f = feature_frame(noisy);
+      render::FrameBuffers plain = noisy;
+      const std::vector<float> c = denoise::denoise(std::span<const denoise::FeatureFrame>(&f, 1), 0, unregularised).color;
+      for (size_t i = 0; i < c.size() / 3; ++i)
+        for (int k = 0; k < 3; ++k) plain.rgba[4 * i + k] = c[3 * i + k];
+      const double without = rel_mse(plain, ref);
+      std::printf("16 spp: relMSE denoised without the large bandwidth's ridge %.6f (with: %.6f)\n", without, den);
+      EXPECT_LT(den, 0.97 * without);
+    }
   }
 }
 
