@@ -1,6 +1,8 @@
 // Path tracing kernel (pbrt-v4 section 13.4 PathIntegrator::Li), single precision, no allocation.
 #include "render/integrator.h"
 
+#include "common/math.h"
+
 #include "render/bsdf.h"
 #include "render/material.h"
 #include "render/subsurface.h"
@@ -103,11 +105,39 @@ void PathIntegrator::next_event(const Bsdf& bsdf, const SurfacePoint& sp, const 
   }
 }
 
+float PathIntegrator::environment_nee_pdf(const Imath::V3f& ng, const Imath::V3f& wi) const {
+  return environment_nee_weight_ > 0.0f ? environment_nee_weight_ * std::max(0.0f, wi.dot(ng)) / kPiF : 0.0f;
+}
+
+void PathIntegrator::environment_nee(const Bsdf& bsdf, const SurfacePoint& sp, const Imath::V3f& ng,
+                                     const Imath::V3f& weight, float scale, bool clamp, const Imath::V2f& u, float time,
+                                     Imath::V3f& L, uint32_t& rays) const {
+  // Cosine-weighted about ng (orthonormal basis of Duff et al. 2017).
+  const float sign = std::copysign(1.0f, ng.z);
+  const float a = -1.0f / (sign + ng.z), b = ng.x * ng.y * a;
+  const Imath::V3f t(1.0f + sign * ng.x * ng.x * a, sign * b, -sign * ng.x), bt(b, sign + ng.y * ng.y * a, -ng.y);
+  const float r = std::sqrt(u.x), phi = 2.0f * kPiF * u.y, cz = std::sqrt(std::max(0.0f, 1.0f - u.x));
+  const Imath::V3f wi = (r * std::cos(phi) * t + r * std::sin(phi) * bt + cz * ng).normalized();
+  const float cos_i = wi.dot(ng);
+  if (!(cos_i > 0.0f)) return;
+  float bsdf_pdf;
+  const Imath::V3f f = bsdf.eval(wi, bsdf_pdf);
+  if (!(f.x > 0 || f.y > 0 || f.z > 0)) return;
+  const bool blocked = scene_.occluded(Ray{offset_origin(sp.p, sp.ng, wi), wi, 0.0f, kInf, time});
+  ++rays;
+  if (blocked) return;
+  const float pdf = cos_i / kPiF, light_pdf = environment_nee_weight_ * pdf;
+  const float w = light_pdf / (light_pdf + bsdf_pdf);  // balance heuristic, counts a : 1
+  const Imath::V3f c = weight * f * environment_.eval(wi) * (w * scale / pdf);
+  L += clamp ? clamped(c, settings_.clamp) : c;
+}
+
 Imath::V3f PathIntegrator::escaped_emission(const Imath::V3f& dir, const Imath::V3f& beta, float bsdf_pdf, float scale,
-                                            bool split) const {
+                                            bool split, float env_nee_pdf) const {
   float env_pdf;
   const Imath::V3f Le = environment_.eval(dir, env_pdf);
   if (!(Le.x > 0 || Le.y > 0 || Le.z > 0)) return Imath::V3f(0, 0, 0);
+  if (env_nee_pdf > 0.0f) return clamped(beta * Le * (bsdf_pdf / (bsdf_pdf + env_nee_pdf) * scale), settings_.clamp);
   const float w = mis_bsdf_hit(settings_.strategy, bsdf_pdf, lights_.environment_pdf_scale(split) * env_pdf);
   return clamped(beta * Le * (w * scale), settings_.clamp);
 }
@@ -151,7 +181,50 @@ void PathIntegrator::exit_direct(int inst, const SurfacePoint& xp, const Imath::
 
 PathIntegrator::PathIntegrator(const TracingScene& scene, const LightSet& lights, const Environment& environment,
                                const std::vector<InstanceFlags>& flags, const RenderSettings& settings)
-    : scene_(scene), lights_(lights), environment_(environment), flags_(flags), settings_(settings) {}
+    : scene_(scene), lights_(lights), environment_(environment), flags_(flags), settings_(settings) {
+  // A constant sky alone is left to BSDF sampling where what hides the sky is about as bright as the sky
+  // (lights.cpp), but where it is dark a second, independent look at the sky halves the variance. With the
+  // two strategies' densities alike (cosine), counts a : 1 give the sky sample the weight c = a / (1 + a);
+  // if a hidden direction returns rho times the sky's radiance, the variance of the sum over visibility is
+  // proportional to c^2 + (1 - c - rho)^2, least at c = (1 - rho) / 2. rho: the scene's mean albedo.
+  // Environment preset, 320x240, 4 spp, frames 1 and 4: rel. RMSE as authored 0.245 -> 0.17, Lambertian
+  // 0.066 -> 0.049 (docs/cycles-benchmark.md).
+  if (settings_.strategy == SamplingStrategy::Mis && lights_.empty() && environment_.is_constant() &&
+      !environment_.is_black()) {
+    const float rho = std::clamp(scene_mean_albedo(scene_.geometry()), 0.0f, 1.0f);
+    const float c = 0.5f * (1.0f - rho);
+    environment_nee_weight_ = c > 0.0f ? c / (1.0f - c) : 0.0f;
+  }
+}
+
+float scene_mean_albedo(const SceneGeometry& g) {
+  double area_sum = 0.0, weighted = 0.0;
+  for (const MeshInstance& inst : g.instances) {
+    if (inst.mesh < 0 || inst.mesh >= static_cast<int>(g.meshes.size())) continue;
+    const Mesh& mesh = g.meshes[inst.mesh];
+    static const Material kDefault{};
+    const Material& m =
+        mesh.material >= 0 && mesh.material < static_cast<int>(g.materials.size()) ? g.materials[mesh.material] : kDefault;
+    if (m.is_emissive()) continue;
+    double area = 0.0;
+    for (size_t k = 0; k + 2 < mesh.indices.size(); k += 3) {
+      const uint32_t i0 = mesh.indices[k], i1 = mesh.indices[k + 1], i2 = mesh.indices[k + 2];
+      if (i0 >= mesh.positions.size() || i1 >= mesh.positions.size() || i2 >= mesh.positions.size()) continue;
+      Imath::V3d p[3];
+      const uint32_t idx[3] = {i0, i1, i2};
+      for (int j = 0; j < 3; ++j) {
+        const Imath::V3f& q = mesh.positions[idx[j]];
+        inst.offset.multVecMatrix(Imath::V3d(q.x, q.y, q.z), p[j]);
+      }
+      area += 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).length();
+    }
+    const Imath::V4f& c = m.base_color_factor;
+    const double rho = std::clamp(0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z, 0.0, 1.0);
+    area_sum += area;
+    weighted += area * rho;
+  }
+  return area_sum > 0.0 ? static_cast<float>(weighted / area_sum) : 0.0f;
+}
 
 PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir0, float time, PixelSampler& sampler,
                                  const Imath::V3f& forward) const {
@@ -160,7 +233,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
 
   Imath::V3f L(0, 0, 0), beta(1, 1, 1);
   Imath::V3f org = origin, dir = dir0;
-  float prev_bsdf_pdf = 0.0f;
+  float prev_bsdf_pdf = 0.0f, prev_env_nee_pdf = 0.0f;
   const int split_groups = settings_.sample_all_lights ? lights_.split_groups() : 0;
   // Every vertex samples every light group (or every vertex picks one): this sets the light pdf that
   // MIS weighs emission found by BSDF sampling against.
@@ -201,7 +274,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
         if (depth == 0) {
           if (!settings_.transparent) L += environment_.eval(dir);
         } else {
-          L += escaped_emission(dir, beta, prev_bsdf_pdf, emission_scale, split);
+          L += escaped_emission(dir, beta, prev_bsdf_pdf, emission_scale, split, prev_env_nee_pdf);
         }
         break;
       }
@@ -257,6 +330,8 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
                                 static_cast<uint32_t>(depth) * (LightSet::kMaxSplitGroups - 1) - 1;
     next_event(bsdf, sp, beta, exit_direct_scale, depth > 0, u_light, group_base, split_groups, time, sampler, L,
                result.rays);
+    if (environment_nee_weight_ > 0.0f)
+      environment_nee(bsdf, sp, s.geometric_normal, beta, exit_direct_scale, depth > 0, u_light, time, L, result.rays);
 
     // BSDF sampling for the next vertex.
     emission_scale = exit_direct_scale;
@@ -297,6 +372,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
       continue;
     }
     prev_bsdf_pdf = bs.pdf;
+    prev_env_nee_pdf = environment_nee_pdf(s.geometric_normal, bs.wi);
     prev_p = sp.p;
     ++depth;
     if (depth >= settings_.rr_start_depth) {

@@ -1,6 +1,7 @@
 // Unidirectional path tracing with next-event estimation and multiple importance sampling (power
 // heuristic, Veach 1997 chapter 9; pbrt-v4 PathIntegrator, section 13.4): one light sample and one BSDF
 // sample per vertex, Russian roulette on throughput after rr_start_depth, optional clamp of indirect light.
+// A constant sky with no other light gets a second, cosine-distributed sample per vertex (environment_nee).
 #pragma once
 
 #include "render/bsdf.h"
@@ -51,8 +52,17 @@ class PathIntegrator {
   // The emission a BSDF sample (pdf bsdf_pdf) finds, MIS-weighted against light sampling, times
   // beta * scale, clamped: from the environment (the ray escaped along dir) or from emitter inst at p,
   // seen from `from`.
-  Imath::V3f escaped_emission(const Imath::V3f& dir, const Imath::V3f& beta, float bsdf_pdf, float scale,
-                              bool split) const;
+  // env_nee_pdf: the density (times environment_nee_weight_) with which environment_nee() at the vertex the ray
+  // left could have drawn dir; 0 where it ran not.
+  Imath::V3f escaped_emission(const Imath::V3f& dir, const Imath::V3f& beta, float bsdf_pdf, float scale, bool split,
+                              float env_nee_pdf = 0.0f) const;
+  // A constant environment with no other light (environment_nee_weight_ > 0): one cosine-distributed sample of the
+  // sky about the geometric normal ng per vertex, from the vertex's light pair (unused: there is no light to pick),
+  // combined with the BSDF sample's escapes by the balance heuristic with counts a : 1 (a = environment_nee_weight_).
+  // Returns the MIS partner's density a * cos / pi of wi for escaped_emission; adds to L as next_event does.
+  void environment_nee(const Bsdf& bsdf, const SurfacePoint& sp, const Imath::V3f& ng, const Imath::V3f& weight,
+                       float scale, bool clamp, const Imath::V2f& u, float time, Imath::V3f& L, uint32_t& rays) const;
+  float environment_nee_pdf(const Imath::V3f& ng, const Imath::V3f& wi) const;
   Imath::V3f emitter_emission(int inst, unsigned prim, const SurfacePoint& p, const Imath::V3f& wo,
                               const Imath::V3f& from, const Imath::V3f& beta, float bsdf_pdf, float scale, float time,
                               bool split) const;
@@ -65,6 +75,13 @@ class PathIntegrator {
   const Environment& environment_;
   const std::vector<InstanceFlags>& flags_;
   const RenderSettings& settings_;
+  // The sample count a of environment_nee() against the BSDF sample's one (0: off). See the constructor.
+  float environment_nee_weight_ = 0.0f;
 };
+
+// The area-weighted mean luminance of the base colour factors of the scene's non-emitting surfaces (textures not
+// read), from every instance's triangles in its mesh-local frame times its offset: the estimate of how bright
+// the surfaces that hide a constant sky are, relative to it, that sets PathIntegrator's environment NEE weight.
+float scene_mean_albedo(const SceneGeometry& g);
 
 }  // namespace gt::render

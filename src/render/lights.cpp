@@ -47,6 +47,8 @@ LightSet::LightSet(const TracingScene& scene, const std::vector<PunctualLight>& 
   // sampling alone, 0.126 with one cosine-distributed NEE sample per vertex added under MIS (Cycles: 0.094).
   // The light sample sees sky or nothing, while the BSDF's ray sees sky or the lit surface that hides it,
   // about as bright; uniform sphere samples would get MIS weights near zero against any lobe anyway.
+  // Where the surfaces are darker than the sky, the integrator adds a cosine-distributed sky sample of its own,
+  // weighted by the scene's mean albedo (PathIntegrator::environment_nee, only when there is no light here).
   if (!environment_.is_black() && !environment_.is_constant()) {
     env_index_ = static_cast<int>(lights_.size());
     lights_.emplace_back(EnvironmentLight(environment_));

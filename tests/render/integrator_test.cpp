@@ -1,6 +1,7 @@
 // Integrator correctness on scenes with known answers (pbrt-v4 integrators_test.cpp style): white
 // furnace, a point light inside a diffuse sphere, a plane under a directional light, and an area light
 // estimated by light sampling, BSDF sampling and MIS. All use the real Bsdf and material evaluation.
+#include "render/integrator.h"
 #include "render/renderer.h"
 #include "render_test_scenes.h"
 
@@ -187,6 +188,58 @@ TEST(Integrator, SampleAllLightsAgreesWithPickingOneAndIsQuieter) {
   std::printf("all lights: mean %.4f seed-to-seed rms %.5f; one light: mean %.4f rms %.5f (expected %.4f)\n", mean[0],
               rms_seed_diff[0], mean[1], rms_seed_diff[1], expected);
   EXPECT_LT(rms_seed_diff[0], 0.5 * rms_seed_diff[1]);
+}
+
+// A constant sky alone over dark surfaces (albedo 0.2: a floor and a sphere on it) is sampled twice per vertex
+// under MIS, once by the BSDF and once cosine-distributed toward the sky (PathIntegrator::environment_nee). The
+// image must agree with BSDF sampling alone (the estimator before, and still SamplingStrategy::BsdfOnly) and be
+// quieter: with a hidden direction returning rho = 0.2 of the sky, the variance over visibility falls from
+// (1 - rho)^2 = 0.64 to c^2 + (1 - c - rho)^2 = 0.32 (c = 0.4); measured seed-to-seed rms ratio ~0.75 here
+// (the BSDF's own weight noise and the indirect part are unchanged). Without the sky sample the ratio is 1.
+TEST(Integrator, ConstantSkySampleAgreesWithBsdfSamplingAndIsQuieter) {
+  SceneGeometry g;
+  add_object(g, make_floor(3.0f), diffuse(0.2f));
+  add_object(g, make_sphere(0.3f), diffuse(0.2f), translate(0, 0.3, 0));
+  EXPECT_NEAR(scene_mean_albedo(g), 0.2, 1e-6);
+  RenderParts p = basic_parts(24, 24, 16);
+  set_constant_environment(p, 1.0f);
+  p.camera.position = {0, 0.9, 1.6};
+  p.camera.look_at = {0, 0.15, 0};
+  p.camera.fov_deg = 40;
+  p.settings.max_depth = 4;
+  double mean[2], rms_seed_diff[2];
+  for (int mode = 0; mode < 2; ++mode) {
+    p.settings.strategy = mode == 0 ? SamplingStrategy::Mis : SamplingStrategy::BsdfOnly;
+    FrameBuffers fb[2];
+    for (int seed = 0; seed < 2; ++seed) {
+      p.settings.seed = 21u + static_cast<uint32_t>(seed);
+      Renderer r(g, p);
+      r.render(0, fb[seed]);
+    }
+    mean[mode] = 0.5 * (mean_channel(fb[0], 1, 0, 0, 24, 24) + mean_channel(fb[1], 1, 0, 0, 24, 24));
+    double se = 0;
+    for (int i = 0; i < 24 * 24; ++i) se += std::pow(fb[0].rgba[4 * i + 1] - fb[1].rgba[4 * i + 1], 2.0);
+    rms_seed_diff[mode] = std::sqrt(se / (24 * 24));
+  }
+  std::printf("sky sample + BSDF: mean %.5f seed-to-seed rms %.5f; BSDF alone: mean %.5f rms %.5f\n", mean[0],
+              rms_seed_diff[0], mean[1], rms_seed_diff[1]);
+  EXPECT_NEAR(mean[0], mean[1], 0.01 * mean[1]);
+  EXPECT_LT(rms_seed_diff[0], 0.85 * rms_seed_diff[1]);
+}
+
+// The sky sample's weight comes from the area-weighted mean base colour of the non-emitting surfaces.
+TEST(Integrator, SceneMeanAlbedoIsAreaWeighted) {
+  SceneGeometry g;
+  EXPECT_EQ(scene_mean_albedo(g), 0.0f);
+  add_object(g, make_floor(1.0f), diffuse(0.2f));                                    // area 4
+  add_object(g, make_floor(0.5f), diffuse(0.7f), translate(0, 1, 0));                // area 1
+  Material lamp = diffuse(1.0f);
+  lamp.emissive_factor = {1, 1, 1};
+  add_object(g, make_floor(2.0f), lamp, translate(0, 2, 0));                         // emitter: not counted
+  Imath::M44d scaled;
+  scaled.setScale(Imath::V3d(2, 1, 2));
+  add_object(g, make_floor(0.5f), diffuse(0.45f), scaled);                           // area 4 after the offset
+  EXPECT_NEAR(scene_mean_albedo(g), (4 * 0.2 + 1 * 0.7 + 4 * 0.45) / 9.0, 1e-5);
 }
 
 // The studio rig lights a camera-invisible-light scene without black or blown-out object pixels.
