@@ -91,6 +91,56 @@ void Environment::build_distribution() {
   mean_luminance_ = static_cast<float>(lum_sum / std::max(weight_sum, 1e-30)) * strength_;
   black_ = !(lum_sum > 0) || !(strength_ > 0);
   dist_ = Distribution2D(weights, w, h);
+
+  // The bright part (environment.h): disjoint texel sets, each its own distribution.
+  parts_ = 1;
+  bright_.clear();
+  if (black_) return;
+  const double threshold = kBrightFactor * lum_sum / std::max(weight_sum, 1e-30);
+  std::vector<float> bright(weights.size(), 0.0f), rest(weights.size(), 0.0f);
+  std::vector<unsigned char> is_bright(weights.size(), 0);
+  double bright_sum = 0, rest_sum = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      if (luminance(texel(x, y)) > threshold) {
+        bright[i] = weights[i];
+        is_bright[i] = 1;
+        bright_sum += weights[i];
+      } else {
+        rest[i] = weights[i];
+        rest_sum += weights[i];
+      }
+    }
+  const double share = bright_sum / std::max(bright_sum + rest_sum, 1e-30);
+  if (!(share >= 0.1 && share <= 0.9)) return;
+  parts_ = 2;
+  part_share_[0] = static_cast<float>(share);
+  part_share_[1] = static_cast<float>(1.0 - share);
+  part_dist_[0] = Distribution2D(bright, w, h);
+  part_dist_[1] = Distribution2D(rest, w, h);
+  bright_ = std::move(is_bright);
+}
+
+float Environment::texel_pdf(const Distribution2D& d, const Imath::V2f& uv) const {
+  const float sin_theta = std::sin(uv.y * kPiF);
+  if (!(sin_theta > 0)) return 0.0f;
+  return d.pdf(uv) / (2 * kPiF * kPiF * sin_theta);
+}
+
+EnvironmentSample Environment::sample_part(const Imath::V2f& u, int part) const {
+  if (parts_ == 1 || part < 0) return sample(u);
+  return sample_from(part_dist_[part], u);
+}
+
+float Environment::pdf_part(const Imath::V3f& dir, int& part_out) const {
+  part_out = 0;
+  if (parts_ == 1) return pdf(dir);
+  const Imath::V2f uv = dir_to_uv(dir);
+  const int x = std::min(static_cast<int>(uv.x * map_.width), map_.width - 1);
+  const int y = std::min(static_cast<int>(uv.y * map_.height), map_.height - 1);
+  part_out = bright_[static_cast<size_t>(y) * map_.width + x] ? 0 : 1;
+  return texel_pdf(part_dist_[part_out], uv);
 }
 
 Imath::V2f Environment::dir_to_uv(const Imath::V3f& d) const {
@@ -145,7 +195,12 @@ EnvironmentSample Environment::sample(const Imath::V2f& u) const {
     s.radiance = color_ * strength_;
     return s;
   }
-  const Distribution2D::Sample m = dist_.sample(u);
+  return sample_from(dist_, u);
+}
+
+EnvironmentSample Environment::sample_from(const Distribution2D& dist, const Imath::V2f& u) const {
+  EnvironmentSample s;
+  const Distribution2D::Sample m = dist.sample(u);
   const Imath::V2f uv = m.uv;
   const float sin_theta = std::sin(uv.y * kPiF);
   if (!(m.pdf > 0) || !(sin_theta > 0)) return s;

@@ -12,6 +12,7 @@
 #include <Imath/ImathVec.h>
 
 #include <string>
+#include <vector>
 
 namespace gt::render {
 
@@ -48,6 +49,18 @@ class Environment {
   // Mean radiance luminance over the sphere (for light selection by power).
   float mean_luminance() const { return mean_luminance_; }
 
+  // A map with a small, very bright part (a sun: texels above kBrightFactor times the mean luminance, holding
+  // between 10% and 90% of the sampling weight) is also split into two disjoint parts, 0 = bright, 1 = the rest,
+  // each with a distribution of its own, so that next-event estimation can sample both at every vertex
+  // (LightSet makes them two lights) instead of choosing between them. parts() is 1 otherwise.
+  static constexpr float kBrightFactor = 32.0f;
+  int parts() const { return parts_; }
+  // Share of the luminance * sin(theta) weight in part k (1 for the whole map).
+  float part_share(int part) const { return part < 0 || parts_ == 1 ? 1.0f : part_share_[part]; }
+  EnvironmentSample sample_part(const Imath::V2f& u, int part) const;
+  // Density of dir under the distribution of the part its texel belongs to (written to part_out).
+  float pdf_part(const Imath::V3f& dir, int& part_out) const;
+
  private:
   void build_distribution();
   Imath::V2f dir_to_uv(const Imath::V3f& d) const;
@@ -61,6 +74,12 @@ class Environment {
   bool black_ = true;
   float mean_luminance_ = 0.0f;
   Distribution2D dist_;
+  int parts_ = 1;
+  float part_share_[2] = {1.0f, 0.0f};
+  Distribution2D part_dist_[2];
+  std::vector<unsigned char> bright_;  // per texel (parts_ == 2): 1 if in part 0
+  float texel_pdf(const Distribution2D& d, const Imath::V2f& uv) const;
+  EnvironmentSample sample_from(const Distribution2D& d, const Imath::V2f& u) const;
 };
 
 inline float luminance(const Imath::V3f& c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }

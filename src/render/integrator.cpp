@@ -138,7 +138,9 @@ Imath::V3f PathIntegrator::escaped_emission(const Imath::V3f& dir, const Imath::
   const Imath::V3f Le = environment_.eval(dir, env_pdf);
   if (!(Le.x > 0 || Le.y > 0 || Le.z > 0)) return Imath::V3f(0, 0, 0);
   if (env_nee_pdf > 0.0f) return clamped(beta * Le * (bsdf_pdf / (bsdf_pdf + env_nee_pdf) * scale), settings_.clamp);
-  const float w = mis_bsdf_hit(settings_.strategy, bsdf_pdf, lights_.environment_pdf_scale(split) * env_pdf);
+  const float light_pdf = lights_.environment_split() ? lights_.pdf_environment(dir, split)
+                                                      : lights_.environment_pdf_scale(split) * env_pdf;
+  const float w = mis_bsdf_hit(settings_.strategy, bsdf_pdf, light_pdf);
   return clamped(beta * Le * (w * scale), settings_.clamp);
 }
 

@@ -266,11 +266,11 @@ float RectangleLight::pdf(const Imath::V3f& from, const SurfacePoint& sp, float 
 }
 
 float EnvironmentLight::power(float scene_radius) const {
-  return kPiF * kPiF * scene_radius * scene_radius * env_->mean_luminance();
+  return kPiF * kPiF * scene_radius * scene_radius * env_->mean_luminance() * env_->part_share(part_);
 }
 
 std::optional<LightSample> EnvironmentLight::sample(const Imath::V2f& u, float pmf) const {
-  const EnvironmentSample e = env_->sample(u);
+  const EnvironmentSample e = part_ < 0 ? env_->sample(u) : env_->sample_part(u, part_);
   if (!(e.pdf > 0)) return std::nullopt;
   LightSample s;
   s.radiance = e.radiance;
@@ -280,7 +280,12 @@ std::optional<LightSample> EnvironmentLight::sample(const Imath::V2f& u, float p
   return s;
 }
 
-float EnvironmentLight::pdf(const Imath::V3f& dir) const { return env_->pdf(dir); }
+float EnvironmentLight::pdf(const Imath::V3f& dir) const {
+  if (part_ < 0) return env_->pdf(dir);
+  int part;
+  const float p = env_->pdf_part(dir, part);
+  return part == part_ ? p : 0.0f;
+}
 
 Light make_punctual_light(const PunctualLight& desc) {
   switch (desc.type) {

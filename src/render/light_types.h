@@ -123,7 +123,8 @@ class RectangleLight {
 // constant one uniformly over the sphere (render/environment.h). LightSet uses it for maps only.
 class EnvironmentLight {
  public:
-  explicit EnvironmentLight(const Environment& environment) : env_(&environment) {}
+  // part: -1 the whole map, else one of its Environment::parts() (a sun and the rest, sampled as two lights).
+  explicit EnvironmentLight(const Environment& environment, int part = -1) : env_(&environment), part_(part) {}
   // Irradiance pi L on a disc of the scene's radius (one side), pi^2 r^2 L, not pbrt's full-sphere
   // 4 pi^2 r^2 L: in studio scenes most of the environment is hidden by the backdrop, and this only
   // steers variance.
@@ -133,6 +134,7 @@ class EnvironmentLight {
 
  private:
   const Environment* env_;
+  int part_ = -1;
 };
 
 using Light = std::variant<PointLight, SpotLight, DirectionalLight, TriangleLight, RectangleLight, EnvironmentLight>;

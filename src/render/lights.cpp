@@ -51,9 +51,19 @@ LightSet::LightSet(const TracingScene& scene, const std::vector<PunctualLight>& 
   // weighted by the scene's mean albedo (PathIntegrator::environment_nee, only when there is no light here).
   if (!environment_.is_black() && !environment_.is_constant()) {
     env_index_ = static_cast<int>(lights_.size());
-    lights_.emplace_back(EnvironmentLight(environment_));
+    if (environment_.parts() == 2) {
+      // A sun and the rest of the map: two lights, two groups, each sampled at every vertex when light
+      // sampling splits (environment.h). hdri preset, 4 spp: rel. RMSE 0.254 -> 0.086 (docs/cycles-benchmark.md).
+      lights_.emplace_back(EnvironmentLight(environment_, 0));
+      lights_.emplace_back(EnvironmentLight(environment_, 1));
+      groups_.push_back(Group{env_index_, env_index_ + 1, {}});
+      groups_.push_back(Group{env_index_ + 1, env_index_ + 2, {}});
+      env_parts_ = 2;
+    } else {
+      lights_.emplace_back(EnvironmentLight(environment_));
+      groups_.push_back(Group{env_index_, env_index_ + 1, {}});
+    }
   }
-  if (env_index_ >= 0) groups_.push_back(Group{env_index_, env_index_ + 1, {}});
   update();
 }
 
@@ -142,6 +152,12 @@ float LightSet::environment_pdf_scale(bool split) const {
 
 float LightSet::pdf_environment(const Imath::V3f& dir, bool split) const {
   if (env_index_ < 0) return 0.0f;
+  if (env_parts_ == 2) {
+    // The part dir's texel belongs to (the other part's density there is zero).
+    int part;
+    const float p = environment_.pdf_part(dir, part);
+    return split ? p : select_.pmf(env_index_ + part) * p;
+  }
   const auto& env = std::get<EnvironmentLight>(lights_[env_index_]);
   if (split) return env.pdf(dir);
   return select_.pmf(env_index_) * env.pdf(dir);

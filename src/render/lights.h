@@ -57,6 +57,8 @@ class LightSet {
   // pdf_environment(dir, split) = environment_pdf_scale(split) * Environment::pdf(dir) (0 when the
   // environment is not a sampled light).
   float environment_pdf_scale(bool split = false) const;
+  // The map is two lights (Environment::parts() == 2): use pdf_environment, not environment_pdf_scale.
+  bool environment_split() const { return env_parts_ == 2; }
 
  private:
   // Light k, chosen with probability pmf, sampled at u from point p.
@@ -70,6 +72,7 @@ class LightSet {
   std::vector<int> tri_base_;  // per instance: index of its first triangle light (or its rectangle), -1 none
   std::vector<char> rect_;     // per instance: lit by one RectangleLight instead of triangle lights
   int env_index_ = -1;
+  int env_parts_ = 1;  // 2: the map's bright part is light env_index_, the rest env_index_ + 1
   float scene_radius_ = 1.0f;
   Distribution1D select_;
   struct Group {

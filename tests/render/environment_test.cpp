@@ -137,6 +137,93 @@ TEST(Environment, MapLightsPlaneSameWithMisAndBsdfSampling) {
   std::filesystem::remove(path);
 }
 
+// spot_map with a dimmer sun (20 instead of ~190): about 60% of the sampling weight, so the map splits.
+Texture sun_and_sky_map(int w, int h) {
+  Texture t = spot_map(w, h);
+  for (float& v : t.texels)
+    if (v > 1) v = 20.0f;
+  return t;
+}
+
+// A sun holding 10-90% of the map's weight is a part of its own (Environment::parts): the two parts are
+// disjoint, each part's samples have the density pdf_part gives them, and their estimates sum to the integral.
+TEST(Environment, SunAndSkyPartsAreDisjointAndEachSampledExactly) {
+  EXPECT_EQ(Environment(spot_map(128, 64), 1.0f, 0.0f).parts(), 1);  // ~94% in the sun: one part
+  const Texture map = sun_and_sky_map(128, 64);
+  const Environment env(map, 1.5f, 30.0f);
+  ASSERT_EQ(env.parts(), 2);
+  EXPECT_NEAR(env.part_share(0) + env.part_share(1), 1.0f, 1e-6f);
+  EXPECT_GT(env.part_share(0), 0.4f);
+  EXPECT_LT(env.part_share(0), 0.8f);
+  const double exact = exact_integral(map, 1.5f);
+  const int n = 1 << 15;
+  double est[2] = {0, 0};
+  for (int part = 0; part < 2; ++part)
+    for (int i = 0; i < n; ++i) {
+      PixelSampler s(9, 0, 1, 2, static_cast<uint32_t>(i));
+      const EnvironmentSample es = env.sample_part(s.next_2d(), part);
+      ASSERT_GT(es.pdf, 0);
+      int got = -1;
+      const float pdf = env.pdf_part(es.dir, got);
+      ASSERT_EQ(got, part);
+      EXPECT_NEAR(pdf, es.pdf, 2e-3f * es.pdf + 1e-6f);
+      EXPECT_EQ(part == 0, luminance(es.radiance) > 10);
+      est[part] += luminance(es.radiance) / es.pdf / n;
+    }
+  EXPECT_NEAR(est[0] + est[1], exact, 0.01 * exact);
+  EXPECT_NEAR(est[0] / (est[0] + est[1]), env.part_share(0), 0.02);
+}
+
+// Sampling both parts at every vertex (light_sampling "all") against picking one by power ("one"): the same
+// mean (and BSDF sampling's), less noise: seed-to-seed rms ratio 0.775 measured (direct light only; the rest
+// is the sphere's penumbra). Without the split both modes take the same one sample: ratio 1.
+TEST(Environment, SunAndSkySampledTogetherAgreeAndAreQuieter) {
+  const Texture map = sun_and_sky_map(64, 32);
+  const std::string path = std::string(GT_BINARY_DIR) + "/environment_test_sun_sky.exr";
+  {
+    auto out = OIIO::ImageOutput::create(path);
+    ASSERT_TRUE(out);
+    OIIO::ImageSpec spec(map.width, map.height, 3, OIIO::TypeDesc::FLOAT);
+    ASSERT_TRUE(out->open(path, spec));
+    ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, map.texels.data()));
+    out->close();
+  }
+  SceneGeometry g;
+  testing::add_object(g, testing::make_floor(50.0f), testing::diffuse(0.5f));
+  testing::add_object(g, testing::make_sphere(0.1f), testing::diffuse(0.5f), testing::translate(0, 0.1, 0));
+  RenderParts p = testing::basic_parts(16, 16, 16);
+  p.environment.type = EnvironmentDesc::Type::Map;
+  p.environment.map_path = path;
+  p.environment.strength = 0.5f;
+  p.environment_given = true;
+  p.camera.position = {0, 1, 0.6};
+  p.camera.look_at = {0, 0, 0};
+  p.camera.fov_deg = 30;
+  p.settings.max_depth = 1;
+  double mean[3], rms[3];
+  for (int mode = 0; mode < 3; ++mode) {
+    p.settings.sample_all_lights = mode == 0;
+    p.settings.strategy = mode == 2 ? SamplingStrategy::BsdfOnly : SamplingStrategy::Mis;
+    p.settings.spp = mode == 2 ? 256 : 16;
+    FrameBuffers fb[2];
+    for (int seed = 0; seed < 2; ++seed) {
+      p.settings.seed = 5u + static_cast<uint32_t>(seed);
+      Renderer r(g, p);
+      r.render(0, fb[seed]);
+    }
+    mean[mode] = 0.5 * (testing::mean_channel(fb[0], 1, 0, 0, 16, 16) + testing::mean_channel(fb[1], 1, 0, 0, 16, 16));
+    double se = 0;
+    for (int i = 0; i < 256; ++i) se += std::pow(fb[0].rgba[4 * i + 1] - fb[1].rgba[4 * i + 1], 2.0);
+    rms[mode] = std::sqrt(se / 256);
+  }
+  std::printf("both parts: mean %.5f rms %.5f; one picked: mean %.5f rms %.5f; BSDF only (256 spp): mean %.5f\n",
+              mean[0], rms[0], mean[1], rms[1], mean[2]);
+  EXPECT_NEAR(mean[0], mean[1], 0.02 * mean[1]);
+  EXPECT_NEAR(mean[0], mean[2], 0.03 * mean[2]);
+  EXPECT_LT(rms[0], 0.85 * rms[1]);
+  std::filesystem::remove(path);
+}
+
 TEST(Environment, MissingMapIsAnInputError) {
   EnvironmentDesc d;
   d.type = EnvironmentDesc::Type::Map;
