@@ -280,60 +280,9 @@ struct Accumulator {
   }
 }
 
-// Solves (M + ridge) B = R by Cholesky (M symmetric dims x dims, R dims x 3) for all of B; keeps L for
-// the leverages x^T (M + ridge)^-1 x. false if M is not positive definite.
-struct Fit {
-  int dims = 0;
-  double l[kX][kX] = {};
-  double beta[kX][3] = {};
-  bool solve(const double (&m)[kX][kX], const double (&rhs)[kX][3], int n) {
-    dims = n;
-    const double ridge = kRidge * std::max(m[0][0], 1e-30);
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j <= i; ++j) {
-        double s = m[i][j] + (i == j && i > 0 ? ridge : 0.0);
-        for (int k = 0; k < j; ++k) s -= l[i][k] * l[j][k];
-        if (i == j) {
-          if (!(s > 0)) return false;
-          l[i][i] = std::sqrt(s);
-        } else {
-          l[i][j] = s / l[j][j];
-        }
-      }
-    for (int c = 0; c < 3; ++c) {
-      double z[kX];
-      for (int i = 0; i < n; ++i) {
-        double s = rhs[i][c];
-        for (int k = 0; k < i; ++k) s -= l[i][k] * z[k];
-        z[i] = s / l[i][i];
-      }
-      for (int i = n - 1; i >= 0; --i) {
-        double s = z[i];
-        for (int k = i + 1; k < n; ++k) s -= l[k][i] * beta[k][c];
-        beta[i][c] = s / l[i][i];
-      }
-    }
-    return true;
-  }
-  // out = (M + ridge)^-1 b
-  void apply_inverse(const double* b, double* out) const {
-    double z[kX];
-    for (int i = 0; i < dims; ++i) {
-      double s = b[i];
-      for (int k = 0; k < i; ++k) s -= l[i][k] * z[k];
-      z[i] = s / l[i][i];
-    }
-    for (int i = dims - 1; i >= 0; --i) {
-      double s = z[i];
-      for (int k = i + 1; k < dims; ++k) s -= l[k][i] * out[k];
-      out[i] = s / l[i][i];
-    }
-  }
-};
-
-// The four fits of a window at once, one lane per combo, with the operations of Fit::solve and
-// Fit::apply_inverse in the same order (so each lane equals the scalar solve): Cholesky of the normal
-// matrix (upper triangle `tri`) plus ridge, the coefficients for `rhs`, and the inverse's columns.
+// The four fits of a window at once, one lane per combo (affine_fit uses one lane): Cholesky of the
+// normal matrix (upper triangle `tri`) plus ridge_rel x tri[0] on the feature terms, the coefficients
+// for `rhs` (forward and back substitution), and the inverse's columns (the same substitutions of e_j).
 // ok[k] false where combo k's matrix is not positive definite (its outputs are then zero).
 [[gnu::always_inline]] inline void solve_fits(const v4d* tri, const v4d (*rhs)[3], int n, bool ok[4], v4f (*beta)[kX], v4f (*inv)[kX],
                                               v4d ridge_rel) {
@@ -533,9 +482,17 @@ void affine_fit(int dims, std::span<const float> features, std::span<const float
       for (int c = 0; c < 3; ++c) rhs[i][c] += wx * values[q * 3 + c];
     }
   }
-  Fit fit;
-  if (!fit.solve(m, rhs, kX)) throw std::invalid_argument("affine_fit: no positive weight");
-  for (int c = 0; c < 3; ++c) out[c] = static_cast<float>(fit.beta[0][c]);
+  // The window fits' solver, every lane the same fit.
+  v4d tri[kX * (kX + 1) / 2], r[kX][3];
+  for (int i = 0, t = 0; i < kX; ++i)
+    for (int j = i; j < kX; ++j, ++t) tri[t] = v4d{1, 1, 1, 1} * m[j][i];
+  for (int i = 0; i < kX; ++i)
+    for (int c = 0; c < 3; ++c) r[i][c] = v4d{1, 1, 1, 1} * rhs[i][c];
+  bool ok[4];
+  v4f beta[3][kX], inv[kX][kX];
+  solve_fits(tri, r, kX, ok, beta, inv, v4d{kRidge, kRidge, kRidge, kRidge});
+  if (!ok[0]) throw std::invalid_argument("affine_fit: no positive weight");
+  for (int c = 0; c < 3; ++c) out[c] = beta[c][0][0];
 }
 
 Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& opt) {
