@@ -73,6 +73,18 @@ float FilterSampler::invert_cdf(float u) const {
   return -radius_ + 2 * radius_ * (static_cast<float>(i) + t) / kTableSize;
 }
 
+namespace {
+// A first hit's normal and albedo into per-parity sums (the pixel's, the half buffers', the feature samples').
+void add_first_hit(double* nrm, double* alb, const Imath::V3f& normal_w, const Imath::V3f& albedo_c) {
+  nrm[0] += normal_w.x;
+  nrm[1] += normal_w.y;
+  nrm[2] += normal_w.z;
+  alb[0] += albedo_c.x;
+  alb[1] += albedo_c.y;
+  alb[2] += albedo_c.z;
+}
+}  // namespace
+
 void PixelAccumulator::add(const Imath::V3f& radiance, float coverage, bool hit, const Imath::V3f& normal_w,
                            const Imath::V3f& albedo_c, float depth_m, uint32_t bone, float offset2) {
   rgb[0] += radiance.x;
@@ -84,14 +96,7 @@ void PixelAccumulator::add(const Imath::V3f& radiance, float coverage, bool hit,
   const double y = kLumR * radiance.x + kLumG * radiance.y + kLumB * radiance.z;
   lum_sq += y * y;
   alpha += coverage;
-  if (hit) {
-    normal[0] += normal_w.x;
-    normal[1] += normal_w.y;
-    normal[2] += normal_w.z;
-    albedo[0] += albedo_c.x;
-    albedo[1] += albedo_c.y;
-    albedo[2] += albedo_c.z;
-  }
+  if (hit) add_first_hit(normal, albedo, normal_w, albedo_c);
   if (offset2 < best_offset2) {
     best_offset2 = offset2;
     depth = hit ? depth_m : FrameBuffers::kBackgroundDepth;
@@ -106,30 +111,12 @@ void PixelAccumulator::add_half(int parity, const Imath::V3f& radiance, bool hit
   c[0] += radiance.x;
   c[1] += radiance.y;
   c[2] += radiance.z;
-  if (hit) {
-    double* nrm = half_normal[parity];
-    double* alb = half_albedo[parity];
-    nrm[0] += normal_w.x;
-    nrm[1] += normal_w.y;
-    nrm[2] += normal_w.z;
-    alb[0] += albedo_c.x;
-    alb[1] += albedo_c.y;
-    alb[2] += albedo_c.z;
-  }
+  if (hit) add_first_hit(half_normal[parity], half_albedo[parity], normal_w, albedo_c);
   ++half_samples[parity];
 }
 
 void PixelAccumulator::add_feature(int parity, bool hit, const Imath::V3f& normal_w, const Imath::V3f& albedo_c) {
-  if (hit) {
-    double* nrm = feature_normal[parity];
-    double* alb = feature_albedo[parity];
-    nrm[0] += normal_w.x;
-    nrm[1] += normal_w.y;
-    nrm[2] += normal_w.z;
-    alb[0] += albedo_c.x;
-    alb[1] += albedo_c.y;
-    alb[2] += albedo_c.z;
-  }
+  if (hit) add_first_hit(feature_normal[parity], feature_albedo[parity], normal_w, albedo_c);
   ++feature_samples[parity];
 }
 

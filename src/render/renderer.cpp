@@ -298,6 +298,15 @@ void Renderer::render(int frame, FrameBuffers& fb) {
   const PathIntegrator primary(*m.scene, *m.lights, m.environment, m.flags, primary_settings);
   const uint32_t feature_seed[2] = {hash_u32(s.seed ^ 0x66656130u), hash_u32(s.seed ^ 0x66656131u)};  // "fea0", "fea1"
   const bool motion = s.shutter > 0;
+  // A camera sample's first dimensions, the beauty's and the feature samples' alike: the pixel filter's
+  // offset, the lens, the shutter time; then the ray through them.
+  auto camera_sample = [&](PixelSampler& sampler, int x, int y, Imath::V2f& off, float& time, Imath::V3f& o,
+                           Imath::V3f& d) {
+    off = m.filter->sample(sampler.next_2d());
+    const Imath::V2f lens = sampler.next_2d();
+    time = motion ? sampler.next_1d() : 0.5f;
+    m.camera.generate_ray(static_cast<float>(x) + 0.5f + off.x, static_cast<float>(y) + 0.5f + off.y, lens, o, d);
+  };
   const bool adaptive = s.adaptive_threshold > 0;
   const int min_spp = adaptive_min_samples(s);
   constexpr int kAdaptiveStep = 8;
@@ -337,11 +346,10 @@ void Renderer::render(int frame, FrameBuffers& fb) {
             break;
           PixelSampler sampler = halves ? PixelSampler((i & 1) ? *odd_seeds : seeds, static_cast<uint32_t>(i >> 1))
                                         : PixelSampler(seeds, static_cast<uint32_t>(i));
-          const Imath::V2f off = m.filter->sample(sampler.next_2d());
-          const Imath::V2f lens = sampler.next_2d();
-          const float time = motion ? sampler.next_1d() : 0.5f;
+          Imath::V2f off;
+          float time;
           Imath::V3f o, d;
-          m.camera.generate_ray(static_cast<float>(x) + 0.5f + off.x, static_cast<float>(y) + 0.5f + off.y, lens, o, d);
+          camera_sample(sampler, x, y, off, time, o, d);
           const PathResult r = integrator.trace(o, d, time, sampler, m.camera.forward());
           rays += r.rays;
           Imath::V3f L = r.radiance;
@@ -361,11 +369,10 @@ void Renderer::render(int frame, FrameBuffers& fb) {
                          static_cast<uint32_t>(y), 3)};
           for (int j = 0; j < feature_spp; ++j) {
             PixelSampler sampler(fseeds[j & 1], static_cast<uint32_t>(j >> 1));
-            const Imath::V2f off = m.filter->sample(sampler.next_2d());
-            const Imath::V2f lens = sampler.next_2d();
-            const float time = motion ? sampler.next_1d() : 0.5f;
+            Imath::V2f off;
+            float time;
             Imath::V3f o, d;
-            m.camera.generate_ray(static_cast<float>(x) + 0.5f + off.x, static_cast<float>(y) + 0.5f + off.y, lens, o, d);
+            camera_sample(sampler, x, y, off, time, o, d);
             const PathResult r = primary.trace(o, d, time, sampler, m.camera.forward());
             rays += r.rays;
             acc.add_feature(j & 1, r.hit, r.normal, r.albedo);
