@@ -38,6 +38,16 @@ Texture spot_map(int w, int h) {
   return t;
 }
 
+// Writes a map as a float EXR, so the OIIO loading path is exercised too.
+void write_map(const Texture& map, const std::string& path) {
+  auto out = OIIO::ImageOutput::create(path);
+  ASSERT_TRUE(out);
+  OIIO::ImageSpec spec(map.width, map.height, 3, OIIO::TypeDesc::FLOAT);
+  ASSERT_TRUE(out->open(path, spec));
+  ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, map.texels.data()));
+  out->close();
+}
+
 double exact_integral(const Texture& t, float strength) {
   double s = 0;
   for (int y = 0; y < t.height; ++y) {
@@ -101,17 +111,9 @@ TEST(Environment, RotationTurnsTheMapAboutY) {
 }
 
 TEST(Environment, MapLightsPlaneSameWithMisAndBsdfSampling) {
-  // Write the map as an EXR so the OIIO loading path is exercised too.
   const Texture map = spot_map(64, 32);
   const std::string path = std::string(GT_BINARY_DIR) + "/environment_test_map.exr";
-  {
-    auto out = OIIO::ImageOutput::create(path);
-    ASSERT_TRUE(out);
-    OIIO::ImageSpec spec(map.width, map.height, 3, OIIO::TypeDesc::FLOAT);
-    ASSERT_TRUE(out->open(path, spec));
-    ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, map.texels.data()));
-    out->close();
-  }
+  write_map(map, path);
   SceneGeometry g;
   testing::add_object(g, testing::make_floor(50.0f), testing::diffuse(0.5f));
   RenderParts p = testing::basic_parts(8, 8, 512);
@@ -180,14 +182,7 @@ TEST(Environment, SunAndSkyPartsAreDisjointAndEachSampledExactly) {
 TEST(Environment, SunAndSkySampledTogetherAgreeAndAreQuieter) {
   const Texture map = sun_and_sky_map(64, 32);
   const std::string path = std::string(GT_BINARY_DIR) + "/environment_test_sun_sky.exr";
-  {
-    auto out = OIIO::ImageOutput::create(path);
-    ASSERT_TRUE(out);
-    OIIO::ImageSpec spec(map.width, map.height, 3, OIIO::TypeDesc::FLOAT);
-    ASSERT_TRUE(out->open(path, spec));
-    ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, map.texels.data()));
-    out->close();
-  }
+  write_map(map, path);
   SceneGeometry g;
   testing::add_object(g, testing::make_floor(50.0f), testing::diffuse(0.5f));
   testing::add_object(g, testing::make_sphere(0.1f), testing::diffuse(0.5f), testing::translate(0, 0.1, 0));
@@ -205,16 +200,9 @@ TEST(Environment, SunAndSkySampledTogetherAgreeAndAreQuieter) {
     p.settings.sample_all_lights = mode == 0;
     p.settings.strategy = mode == 2 ? SamplingStrategy::BsdfOnly : SamplingStrategy::Mis;
     p.settings.spp = mode == 2 ? 256 : 16;
-    FrameBuffers fb[2];
-    for (int seed = 0; seed < 2; ++seed) {
-      p.settings.seed = 5u + static_cast<uint32_t>(seed);
-      Renderer r(g, p);
-      r.render(0, fb[seed]);
-    }
-    mean[mode] = 0.5 * (testing::mean_channel(fb[0], 1, 0, 0, 16, 16) + testing::mean_channel(fb[1], 1, 0, 0, 16, 16));
-    double se = 0;
-    for (int i = 0; i < 256; ++i) se += std::pow(fb[0].rgba[4 * i + 1] - fb[1].rgba[4 * i + 1], 2.0);
-    rms[mode] = std::sqrt(se / 256);
+    const testing::SeedPairNoise n = testing::seed_pair_noise(g, p, 5u);
+    mean[mode] = n.mean;
+    rms[mode] = n.rms;
   }
   std::printf("both parts: mean %.5f rms %.5f; one picked: mean %.5f rms %.5f; BSDF only (256 spp): mean %.5f\n",
               mean[0], rms[0], mean[1], rms[1], mean[2]);

@@ -210,16 +210,9 @@ TEST(Integrator, ConstantSkySampleAgreesWithBsdfSamplingAndIsQuieter) {
   double mean[2], rms_seed_diff[2];
   for (int mode = 0; mode < 2; ++mode) {
     p.settings.strategy = mode == 0 ? SamplingStrategy::Mis : SamplingStrategy::BsdfOnly;
-    FrameBuffers fb[2];
-    for (int seed = 0; seed < 2; ++seed) {
-      p.settings.seed = 21u + static_cast<uint32_t>(seed);
-      Renderer r(g, p);
-      r.render(0, fb[seed]);
-    }
-    mean[mode] = 0.5 * (mean_channel(fb[0], 1, 0, 0, 24, 24) + mean_channel(fb[1], 1, 0, 0, 24, 24));
-    double se = 0;
-    for (int i = 0; i < 24 * 24; ++i) se += std::pow(fb[0].rgba[4 * i + 1] - fb[1].rgba[4 * i + 1], 2.0);
-    rms_seed_diff[mode] = std::sqrt(se / (24 * 24));
+    const SeedPairNoise n = seed_pair_noise(g, p, 21u);
+    mean[mode] = n.mean;
+    rms_seed_diff[mode] = n.rms;
   }
   std::printf("sky sample + BSDF: mean %.5f seed-to-seed rms %.5f; BSDF alone: mean %.5f rms %.5f\n", mean[0],
               rms_seed_diff[0], mean[1], rms_seed_diff[1]);

@@ -4,6 +4,7 @@
 
 #include "render/frame_buffers.h"
 #include "render/render_settings.h"
+#include "render/renderer.h"
 #include "render/scene_geometry.h"
 
 #include <Imath/ImathMatrix.h>
@@ -142,6 +143,28 @@ inline double mean_channel(const FrameBuffers& fb, int c, int x0, int y0, int x1
       ++n;
     }
   return n ? s / n : 0.0;
+}
+
+// Renders p twice with seeds seed and seed + 1: the frame mean of channel c over both, and the rms of
+// the two frames' per-pixel difference (seed-to-seed noise; twice the variance of one frame).
+struct SeedPairNoise {
+  double mean = 0, rms = 0;
+};
+inline SeedPairNoise seed_pair_noise(const SceneGeometry& g, RenderParts p, uint32_t seed, int c = 1) {
+  FrameBuffers fb[2];
+  for (int k = 0; k < 2; ++k) {
+    p.settings.seed = seed + static_cast<uint32_t>(k);
+    Renderer r(g, p);
+    r.render(0, fb[k]);
+  }
+  const int w = fb[0].width, h = fb[0].height;
+  double se = 0;
+  for (size_t i = 0; i < static_cast<size_t>(w) * h; ++i) {
+    const double d = fb[0].rgba[4 * i + c] - fb[1].rgba[4 * i + c];
+    se += d * d;
+  }
+  return {0.5 * (mean_channel(fb[0], c, 0, 0, w, h) + mean_channel(fb[1], c, 0, 0, w, h)),
+          std::sqrt(se / (static_cast<double>(w) * h))};
 }
 
 }  // namespace gt::render::testing
