@@ -285,7 +285,7 @@ struct Accumulator {
 // for `rhs` (forward and back substitution), and the inverse's columns (the same substitutions of e_j).
 // ok[k] false where combo k's matrix is not positive definite (its outputs are then zero).
 [[gnu::always_inline]] inline void solve_fits(const v4d* tri, const v4d (*rhs)[3], int n, bool ok[4], v4f (*beta)[kX], v4f (*inv)[kX],
-                                              v4d ridge_rel) {
+                                              const v4d& ridge_rel) {
   int index[kX][kX];
   for (int i = 0, t = 0; i < n; ++i)
     for (int j = i; j < n; ++j, ++t) index[i][j] = index[j][i] = t;
