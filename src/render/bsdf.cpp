@@ -84,12 +84,7 @@ Bsdf::Bsdf(const SurfaceSample& s, const V3f& wo, bool multiple_scattering) : s_
   // normal does not; bend it just enough that wo is above the shading horizon.
   const float d = wo.dot(n_);
   if (d < 1.0e-2f) n_ = (n_ + (1.0e-2f - d) * wo).normalized();
-  // Orthonormal basis (Duff et al. 2017).
-  const float sign = std::copysign(1.0f, n_.z);
-  const float a = -1.0f / (sign + n_.z);
-  const float b = n_.x * n_.y * a;
-  t_ = V3f(1.0f + sign * n_.x * n_.x * a, sign * b, -sign * n_.x);
-  b_ = V3f(b, sign + n_.y * n_.y * a, -n_.y);
+  orthonormal_basis(n_, t_, b_);
   wo_local_ = V3f(wo.dot(t_), wo.dot(b_), std::max(1.0e-4f, wo.dot(n_)));
 
   const float metallic = std::clamp(s.metallic, 0.0f, 1.0f);
@@ -229,8 +224,7 @@ bool Bsdf::sample(float u_lobe, const Imath::V2f& u, BsdfSample& out) const {
     const V3f m = ggx::sample_visible_normal(wo_local_, alpha_, u.x, u.y);
     l = 2.0f * wo_local_.dot(m) * m - wo_local_;
   } else {
-    const float r = std::sqrt(u.x), phi = 2.0f * kPiF * u.y;
-    l = V3f(r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0f, 1.0f - u.x)));
+    l = cosine_local(u);
   }
   if (l.z <= 0.0f) return false;
   const V3f wi = (l.x * t_ + l.y * b_ + l.z * n_).normalized();
@@ -249,9 +243,9 @@ bool Bsdf::sample(const Imath::V2f& u, BsdfSample& out) const {
     if (u.x < sss_prob_) {
       // Into the object: cosine-weighted about the inward shading normal, below the geometric surface.
       const float x = std::min(u.x / sss_prob_, kBelowOne);
-      const float r = std::sqrt(x), phi = 2.0f * kPiF * u.y;
-      const float cz = std::sqrt(std::max(0.0f, 1.0f - x));
-      V3f wi = (r * std::cos(phi) * t_ + r * std::sin(phi) * b_ - cz * n_).normalized();
+      const V3f l = cosine_local(Imath::V2f(x, u.y));
+      const float cz = l.z;
+      V3f wi = (l.x * t_ + l.y * b_ - cz * n_).normalized();
       if (wi.dot(ng_) >= 0.0f) wi = wi - 2.0f * wi.dot(ng_) * ng_;  // keep it inside the geometric surface
       out.wi = wi;
       out.pdf = sss_prob_ * cz / kPiF;

@@ -3,11 +3,32 @@
 // visible normals (Heitz 2018). All directions are world space, unit, pointing away from the surface.
 #pragma once
 
+#include "common/math.h"
 #include "render/material.h"
 
 #include <Imath/ImathVec.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace gt::render {
+
+// Orthonormal basis t, b about the unit vector n (Duff et al. 2017, "Building an orthonormal basis,
+// revisited"): branch-free and exact at n = (0, 0, -1).
+inline void orthonormal_basis(const Imath::V3f& n, Imath::V3f& t, Imath::V3f& b) {
+  const float sign = std::copysign(1.0f, n.z);
+  const float a = -1.0f / (sign + n.z);
+  const float c = n.x * n.y * a;
+  t = Imath::V3f(1.0f + sign * n.x * n.x * a, sign * c, -sign * n.x);
+  b = Imath::V3f(c, sign + n.y * n.y * a, -n.y);
+}
+
+// A cosine-distributed direction in the local frame (z up) from u in [0, 1)^2 (Malley's method: a
+// uniform point on the unit disk by polar mapping, lifted to the hemisphere); density z / pi.
+inline Imath::V3f cosine_local(const Imath::V2f& u) {
+  const float r = std::sqrt(u.x), phi = 2.0f * kPiF * u.y;
+  return Imath::V3f(r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0f, 1.0f - u.x)));
+}
 
 struct BsdfSample {
   Imath::V3f wi{0, 0, 1};

@@ -112,12 +112,11 @@ float PathIntegrator::environment_nee_pdf(const Imath::V3f& ng, const Imath::V3f
 void PathIntegrator::environment_nee(const Bsdf& bsdf, const SurfacePoint& sp, const Imath::V3f& ng,
                                      const Imath::V3f& weight, float scale, bool clamp, const Imath::V2f& u, float time,
                                      Imath::V3f& L, uint32_t& rays) const {
-  // Cosine-weighted about ng (orthonormal basis of Duff et al. 2017).
-  const float sign = std::copysign(1.0f, ng.z);
-  const float a = -1.0f / (sign + ng.z), b = ng.x * ng.y * a;
-  const Imath::V3f t(1.0f + sign * ng.x * ng.x * a, sign * b, -sign * ng.x), bt(b, sign + ng.y * ng.y * a, -ng.y);
-  const float r = std::sqrt(u.x), phi = 2.0f * kPiF * u.y, cz = std::sqrt(std::max(0.0f, 1.0f - u.x));
-  const Imath::V3f wi = (r * std::cos(phi) * t + r * std::sin(phi) * bt + cz * ng).normalized();
+  // Cosine-weighted about ng.
+  Imath::V3f t, bt;
+  orthonormal_basis(ng, t, bt);
+  const Imath::V3f l = cosine_local(u);
+  const Imath::V3f wi = (l.x * t + l.y * bt + l.z * ng).normalized();
   const float cos_i = wi.dot(ng);
   if (!(cos_i > 0.0f)) return;
   float bsdf_pdf;

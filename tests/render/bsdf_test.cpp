@@ -529,5 +529,43 @@ TEST(BsdfTables, GgxAlbedoTableMatchesKnownValues) {
   EXPECT_GT(ggx_average_albedo(1e-3f), 0.99f);
 }
 
+TEST(BsdfFrame, OrthonormalBasisIsRightHandedForEveryNormal) {
+  // Duff et al.'s basis has no branch: it must hold at the poles (n.z = -1 is where older forms divide
+  // by zero) and everywhere between.
+  std::mt19937 rng(7);
+  std::normal_distribution<float> g;
+  std::vector<V3f> normals = {V3f(0, 0, 1), V3f(0, 0, -1), V3f(1, 0, 0), V3f(0, -1, 0), V3f(1e-7f, 0, -1).normalized()};
+  for (int i = 0; i < 2000; ++i) normals.push_back(V3f(g(rng), g(rng), g(rng)).normalized());
+  for (const V3f& n : normals) {
+    V3f t, b;
+    orthonormal_basis(n, t, b);
+    ASSERT_NEAR(t.length(), 1.0f, 1e-5f);
+    ASSERT_NEAR(b.length(), 1.0f, 1e-5f);
+    ASSERT_NEAR(t.dot(n), 0.0f, 1e-5f);
+    ASSERT_NEAR(b.dot(n), 0.0f, 1e-5f);
+    ASSERT_NEAR(t.dot(b), 0.0f, 1e-5f);
+    ASSERT_GT(t.cross(b).dot(n), 1.0f - 1e-5f);
+  }
+}
+
+TEST(BsdfFrame, CosineLocalHasTheCosineDensity) {
+  // Under the density cos / pi: E[z] = 2/3, E[z^2] = 1/2, and the azimuth is uniform (E[x] = E[y] = 0).
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const int n = 200000;
+  double z = 0, z2 = 0, x = 0, y = 0;
+  for (int i = 0; i < n; ++i) {
+    const V3f l = cosine_local(Imath::V2f(u(rng), u(rng)));
+    ASSERT_NEAR(l.length(), 1.0f, 1e-5f);
+    ASSERT_GE(l.z, 0.0f);
+    z += l.z, z2 += l.z * l.z, x += l.x, y += l.y;
+  }
+  // Standard errors: about 0.0005 for the moments of z, 0.0013 for x and y.
+  EXPECT_NEAR(z / n, 2.0 / 3.0, 0.003);
+  EXPECT_NEAR(z2 / n, 0.5, 0.003);
+  EXPECT_NEAR(x / n, 0.0, 0.006);
+  EXPECT_NEAR(y / n, 0.0, 0.006);
+}
+
 }  // namespace
 }  // namespace gt::render
