@@ -190,8 +190,10 @@ PathIntegrator::PathIntegrator(const TracingScene& scene, const LightSet& lights
   // proportional to c^2 + (1 - c - rho)^2, least at c = (1 - rho) / 2. rho: the scene's mean albedo.
   // Environment preset, 320x240, 4 spp, frames 1 and 4: rel. RMSE as authored 0.245 -> 0.17, Lambertian
   // 0.066 -> 0.049 (docs/cycles-benchmark.md).
-  if (settings_.strategy == SamplingStrategy::Mis && lights_.empty() && environment_.is_constant() &&
-      !environment_.is_black()) {
+  // Computed once a frame (a skinned surface's area changes with the pose), and not for paths that end at
+  // the first hit (max_depth 0: the denoiser's feature samples sample no light).
+  if (settings_.max_depth > 0 && settings_.strategy == SamplingStrategy::Mis && lights_.empty() &&
+      environment_.is_constant() && !environment_.is_black()) {
     const float rho = std::clamp(scene_mean_albedo(scene_.geometry()), 0.0f, 1.0f);
     const float c = 0.5f * (1.0f - rho);
     environment_nee_weight_ = c > 0.0f ? c / (1.0f - c) : 0.0f;
