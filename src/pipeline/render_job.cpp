@@ -18,6 +18,7 @@
 #include "pipeline/skin_pose.h"
 #include "render/renderer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <optional>
@@ -36,6 +37,7 @@ render::RenderSettings effective_settings(const Scene& scene, const RenderReques
   if (r.adaptive_threshold) s.adaptive_threshold = *r.adaptive_threshold;
   if (r.adaptive_min_spp) s.adaptive_min_spp = *r.adaptive_min_spp;
   if (r.feature_spp) s.feature_spp = *r.feature_spp;
+  if (r.edge_spp) s.edge_spp = *r.edge_spp;
   if (r.sample_all_lights) s.sample_all_lights = *r.sample_all_lights;
   if (r.width) s.width = *r.width;
   if (r.height) s.height = *r.height;
@@ -78,10 +80,12 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
   const int crop = scene.output.crop.size;
   if (crop > 0) parts.settings.width = parts.settings.height = crop;
   const render::RenderSettings& settings = parts.settings;
-  // Resolution x spp, after the command line's overrides, before any film is allocated (issue 18).
-  check_limit(scene.path, "/render", "samples_per_frame", int64_t{settings.width} * settings.height * settings.spp,
+  // Resolution x spp, after the command line's overrides, before any film is allocated (issue 18); with
+  // edge samples the worst case, every pixel on an edge.
+  const int pixel_spp = std::max(settings.spp, settings.edge_spp);
+  check_limit(scene.path, "/render", "samples_per_frame", int64_t{settings.width} * settings.height * pixel_spp,
               std::to_string(settings.width) + "x" + std::to_string(settings.height) + " pixels at " +
-                  std::to_string(settings.spp) + " spp");
+                  std::to_string(pixel_spp) + (pixel_spp > settings.spp ? " spp (edge_spp)" : " spp"));
   const bool denoise = denoise_requested(scene, request);
   const std::vector<int> frames =
       parse_frame_spec(request.frames.empty() ? "1-" + std::to_string(n) : request.frames, 1, n);

@@ -309,6 +309,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
         result.depth = (sp.p - origin).dot(forward);
         const int joint = scene_.hit_joint(inst, prim, hit->u, hit->v);  // skinned: the vertex's dominant joint
         result.bone_id = joint >= 0 ? static_cast<uint32_t>(joint + 1) : 0u;
+        result.instance = static_cast<uint32_t>(inst);
       }
     }
     const InstanceFlags& fl = flags_[inst];

@@ -25,6 +25,7 @@ struct PathResult {
   Imath::V3f albedo{0, 0, 0};  // first hit: Bsdf::albedo()
   float depth = 0.0f;          // first hit: distance along the camera forward axis
   uint32_t bone_id = 0;        // first hit: 1 + joint, 0 static
+  uint32_t instance = 0;       // first hit: the instance (0 if no hit)
   uint32_t rays = 0;           // rays traced for this path (camera, extension, shadow)
 };
 

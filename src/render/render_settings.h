@@ -68,6 +68,12 @@ struct RenderSettings {
   // samples per pixel (camera ray and first hit, no shading; their own sampler stream, the beauty's
   // filter and shutter sampling) instead of the beauty samples. 0 = from the beauty samples.
   int feature_spp = 0;
+  // Object edges: a pixel whose first spp samples see more than one surface at their first hit (another
+  // instance or bone id, or some camera rays miss) takes samples up to edge_spp in all (0 or <= spp: none
+  // extra; adaptive sampling may still stop it early). The decision uses the pixel's own samples only, so
+  // it is the same for any thread count or frame range. Such pixels mix two surfaces by their coverage,
+  // resemble few neighbours and are where the denoiser removes least noise (docs/denoising.md).
+  int edge_spp = 0;
   // Also fill FrameBuffers::motion (needs Renderer::set_neighbour_transforms per frame).
   bool motion_vectors = false;
 };

@@ -78,8 +78,8 @@ Renderer::Renderer(const SceneGeometry& geometry, const RenderParts& parts)
     : impl_(std::make_unique<Impl>(geometry, parts)) {
   Impl& m = *impl_;
   const RenderSettings& s = m.settings;
-  if (s.width <= 0 || s.height <= 0 || s.spp <= 0 || s.max_depth < 0)
-    throw std::invalid_argument("Renderer: resolution, spp must be positive and max_depth >= 0");
+  if (s.width <= 0 || s.height <= 0 || s.spp <= 0 || s.max_depth < 0 || s.edge_spp < 0)
+    throw std::invalid_argument("Renderer: resolution, spp must be positive and max_depth, edge_spp >= 0");
   if (!(s.adaptive_threshold >= 0) || !std::isfinite(s.adaptive_threshold) || s.adaptive_min_spp < 0)
     throw std::invalid_argument("Renderer: adaptive_threshold must be finite and >= 0, adaptive_min_spp >= 0");
   m.caller_instances = static_cast<int>(m.geometry.instances.size());
@@ -338,7 +338,13 @@ void Renderer::render(int frame, FrameBuffers& fb) {
                 ? std::optional<PixelSeeds>(std::in_place, hash_u32(s.seed ^ 0x68616c66u), static_cast<uint32_t>(frame),
                                             static_cast<uint32_t>(x), static_cast<uint32_t>(y), pairs)
                 : std::nullopt;
-        for (int i = 0; i < s.spp; ++i) {
+        // Object edges (RenderSettings::edge_spp): the first sample's surface (hit, instance, bone: a skinned
+        // mesh's vertex joints tell a finger from the palm behind it), and whether another was seen.
+        const int extended_spp = std::max(s.spp, s.edge_spp);
+        int spp = s.spp;
+        bool first_hit = false, mixed = false;
+        uint32_t first_instance = 0, first_id = 0;
+        for (int i = 0; i < spp; ++i) {
           // Adaptive sampling: the decision uses only this pixel's own samples, so it is the same for
           // any thread count, tile order or frame range.
           if (adaptive && i >= min_spp && (i - min_spp) % kAdaptiveStep == 0 &&
@@ -356,6 +362,12 @@ void Renderer::render(int frame, FrameBuffers& fb) {
           if (!std::isfinite(L.x + L.y + L.z)) L = Imath::V3f(0, 0, 0);  // never let one NaN poison a pixel
           acc.add(L, r.hit ? 1.0f : 0.0f, r.hit, r.normal, r.albedo, r.depth, r.bone_id, off.length2());
           if (halves) acc.add_half(i & 1, L, r.hit, r.normal, r.albedo);
+          if (i == 0) {
+            first_hit = r.hit, first_instance = r.instance, first_id = r.bone_id;
+          } else if (r.hit != first_hit || r.instance != first_instance || r.bone_id != first_id) {
+            mixed = true;
+          }
+          if (i + 1 == s.spp && mixed) spp = extended_spp;
         }
         if (feature_spp > 0) {
           // Primary-only samples for the denoiser's albedo and normal (RenderSettings::feature_spp): two

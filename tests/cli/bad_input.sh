@@ -43,6 +43,7 @@ scene bad_output_format "{$ok_hand, $base_seq, \"output\": {\"format\": \"tiff\"
 scene bad_spp_scene "{$ok_hand, $base_seq, \"render\": {\"spp\": 0}}"
 scene bad_resolution_scene "{$ok_hand, $base_seq, \"render\": {\"resolution\": [100000, 100000]}}"
 scene string_spp "{$ok_hand, $base_seq, \"render\": {\"spp\": \"many\"}}"
+scene bad_edge_spp "{$ok_hand, $base_seq, \"render\": {\"edge_spp\": -1}}"
 scene adaptive_neg "{$ok_hand, $base_seq, \"render\": {\"adaptive\": {\"threshold\": -0.01}}}"
 scene adaptive_nothr "{$ok_hand, $base_seq, \"render\": {\"adaptive\": {\"min_spp\": 8}}}"
 scene light_sampling "{$ok_hand, $base_seq, \"render\": {\"light_sampling\": \"some\"}}"
@@ -267,6 +268,7 @@ scene output format          | bad_output_format.json: /output/format        | r
 scene render spp 0           | bad_spp_scene.json: /render/spp               | render $W/bad_spp_scene.json -o $W/out
 scene render resolution      | bad_resolution_scene.json: /render/resolution | render $W/bad_resolution_scene.json -o $W/out
 scene render spp string      | string_spp.json: /render/spp                  | render $W/string_spp.json -o $W/out
+scene render edge_spp -1     | bad_edge_spp.json: /render/edge_spp          | render $W/bad_edge_spp.json -o $W/out
 scene adaptive threshold < 0 | adaptive_neg.json: /render/adaptive/threshold | render $W/adaptive_neg.json -o $W/out
 scene adaptive no threshold  | adaptive_nothr.json: /render/adaptive/threshold | render $W/adaptive_nothr.json -o $W/out
 scene light_sampling value   | light_sampling.json: /render/light_sampling   | render $W/light_sampling.json -o $W/out
@@ -321,6 +323,7 @@ denoise no feature layers    | dn_plain/frame.0001.exr: layer colorA: missing ch
 denoise truncated EXR        | dn_trunc/frame.0003.exr: truncated EXR        | denoise $W/dn_trunc -o $W/out
 denoise frames of two sizes  | dn_sizes/frame.0002.exr: size: 10x6 differs from frame.0001.exr's 8x6 | denoise $W/dn_sizes -o $W/out
 cli spp 0                    | --spp                                         | render $W/good.json -o $W/out --spp 0
+cli edge-spp -1              | --edge-spp                                    | render $W/good.json -o $W/out --edge-spp -1
 cli spp -4                   | --spp                                         | render $W/good.json -o $W/out --spp -4
 cli seed -1                  | --seed                                        | render $W/good.json -o $W/out --seed -1
 cli adaptive -1              | --adaptive                                    | render $W/good.json -o $W/out --adaptive -1
@@ -366,6 +369,7 @@ limit triangles per mesh     | four-triangles.gltf: /meshes/0: mesh of 4 triangl
 limit triangles in total     | exceeds the limit total_triangles=4           | render $W/four_triangles.json -o $W/out --limit total_triangles=4
 limit frames                 | big_frames.json: /sequence: a sequence of 41 frames exceeds the limit frames=40 | render $W/big_frames.json -o $W/out --limit frames=40
 limit samples per frame      | /render: 16x12 pixels at 2 spp exceeds the limit samples_per_frame=200 | render $W/good.json -o $W/out --spp 2 --limit samples_per_frame=200
+limit edge samples per frame | /render: 16x12 pixels at 4 spp (edge_spp) exceeds the limit samples_per_frame=700 | render $W/good.json -o $W/out --spp 2 --edge-spp 4 --limit samples_per_frame=700
 limit environment map        | big-env.exr: environment map of 1100x1000 pixels exceeds the limit environment_mpixels=1 | render $W/big_env.json -o $W/out --limit environment_mpixels=1
 limit csv line               | long-line.csv: line 1: line longer than 1048576 bytes exceeds the limit csv_line_kb=1024 | decode $W/long-line.csv -o $W/out.csv
 limit csv columns            | wide.csv: line 1: more than 4096 fields exceeds the limit csv_columns=4096 | decode $W/wide.csv -o $W/out.csv

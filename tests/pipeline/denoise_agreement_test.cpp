@@ -23,9 +23,9 @@ struct CountingScene {
   render::SceneGeometry geometry;
   explicit CountingScene(const std::string& path) : scene(load_scene(path)), geometry(scene_geometry(*scene)) {}
 
-  // feature_spp < 0: the settings' default.
+  // feature_spp < 0: the settings' default. edge_spp: 0 unless given (the tests measure plain spp).
   render::FrameBuffers render(int frame, int w, int h, int spp, uint32_t seed, int feature_spp = -1,
-                              int threads = 0) const {
+                              int threads = 0, int edge_spp = 0) const {
     render::RenderParts parts = scene->render;
     parts.settings.width = w;
     parts.settings.height = h;
@@ -33,6 +33,7 @@ struct CountingScene {
     parts.settings.seed = seed;
     parts.settings.denoise_features = true;
     if (feature_spp >= 0) parts.settings.feature_spp = feature_spp;
+    parts.settings.edge_spp = edge_spp;
     parts.settings.threads = threads;
     render::Renderer r(geometry, parts);
     r.set_instance_transforms(instance_transforms(*scene, geometry, parts.settings, frame));
@@ -111,6 +112,13 @@ TEST(DenoiseAgreement, DenoisedSixteenSppIsFarCloserToTheReferenceAndErrorFallsW
       const double without = rel_mse(plain, ref);
       std::printf("16 spp: relMSE denoised without the large bandwidth's ridge %.6f (with: %.6f)\n", without, den);
       EXPECT_LT(den, 0.97 * without);
+      // Edge samples (render.edge_spp): the pixels that see two surfaces, where the denoiser removes
+      // least noise, take 128 samples (a larger share of the pixels at this size than the 1% at 640x360).
+      // Measured 0.000241 against 0.000554.
+      const render::FrameBuffers edged = s.render(12, kW, kH, spp, 1, -1, 0, 128);
+      const double with_edges = rel_mse(denoised(edged), ref);
+      std::printf("16 spp: relMSE denoised with edge_spp 128 %.6f (without: %.6f)\n", with_edges, den);
+      EXPECT_LT(with_edges, 0.8 * den);
     }
   }
 }

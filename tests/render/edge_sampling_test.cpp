@@ -1,0 +1,154 @@
+// Object-edge samples (RenderSettings::edge_spp): a pixel whose first spp samples see more than one
+// surface takes edge_spp samples in all; every other pixel is bit-identical to a render without them;
+// the extended pixels lie on the edges (within the pixel filter's reach of an id change) and cover them;
+// an edge between two static objects (same bone id, other instance) counts; the edge pixels' error
+// against a converged render falls with the extra samples; the result is the same for any thread count.
+#include "render/renderer.h"
+#include "render_test_scenes.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+namespace gt::render {
+namespace {
+
+using namespace testing;
+
+// A sphere (bone id 1 when as_bone, else a second static object) on a floor, under an area light and a
+// dim sky; the camera looks down past the sphere, so its silhouette lies against the floor and the sky.
+SceneGeometry edge_scene(bool as_bone) {
+  SceneGeometry g;
+  add_object(g, make_sphere(0.05f, 24, 48), diffuse(0.7f), translate(0, 0.05, 0), as_bone ? 0 : -1);
+  add_object(g, make_floor(0.12f), diffuse(0.4f));
+  return g;
+}
+
+RenderParts edge_parts(int spp, int edge_spp, uint32_t seed = 1, int threads = 2) {
+  RenderParts p = basic_parts(48, 32, spp);
+  set_constant_environment(p, 0.3f);
+  p.lights.areas.push_back(area_light({0.2f, 0.3f, 0.2f}, {0, 0, 0}, {0.1f, 0.1f}, 20));
+  p.camera.position = {0, 0.12, 0.3};
+  p.camera.look_at = {0, 0.04, 0};
+  p.camera.fov_deg = 40;
+  p.settings.seed = seed;
+  p.settings.threads = threads;
+  p.settings.max_depth = 3;
+  p.settings.edge_spp = edge_spp;
+  return p;
+}
+
+FrameBuffers render(const SceneGeometry& g, const RenderParts& p) {
+  Renderer r(g, p);
+  FrameBuffers fb;
+  r.render(1, fb);
+  return fb;
+}
+
+// Pixels within `reach` pixels (Chebyshev) of a pixel-centre change of bone id or of hit / miss (alpha).
+std::vector<bool> near_id_change(const FrameBuffers& fb, int reach) {
+  const int w = fb.width, h = fb.height;
+  auto key = [&](int x, int y) {
+    const size_t i = static_cast<size_t>(y) * w + x;
+    return fb.bone_id[i] * 2u + (fb.depth[i] < FrameBuffers::kBackgroundDepth ? 1u : 0u);
+  };
+  std::vector<bool> change(static_cast<size_t>(w) * h, false), near(change.size(), false);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if ((x + 1 < w && key(x, y) != key(x + 1, y)) || (y + 1 < h && key(x, y) != key(x, y + 1)))
+        change[static_cast<size_t>(y) * w + x] = true;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int dy = -reach; dy <= reach; ++dy)
+        for (int dx = -reach; dx <= reach; ++dx) {
+          const int u = x + dx, v = y + dy;
+          if (u >= 0 && v >= 0 && u < w && v < h && change[static_cast<size_t>(v) * w + u])
+            near[static_cast<size_t>(y) * w + x] = true;
+        }
+  return near;
+}
+
+TEST(EdgeSamples, OnlyEdgePixelsTakeThemAndEveryOtherPixelIsBitIdentical) {
+  const SceneGeometry g = edge_scene(true);
+  const FrameBuffers plain = render(g, edge_parts(8, 0));
+  const FrameBuffers edged = render(g, edge_parts(8, 64));
+  // The filter (Blackman-Harris, radius 1.5 px) reaches 2 pixel centres from an edge.
+  const std::vector<bool> near = near_id_change(plain, 2), at = near_id_change(plain, 0);
+  size_t extended = 0, at_edge = 0, at_edge_extended = 0;
+  for (size_t i = 0; i < plain.samples.size(); ++i) {
+    ASSERT_EQ(plain.samples[i], 8u);
+    ASSERT_TRUE(edged.samples[i] == 8u || edged.samples[i] == 64u) << edged.samples[i];
+    if (edged.samples[i] == 64u) {
+      ++extended;
+      EXPECT_TRUE(near[i]) << "pixel " << i << " took edge samples far from any edge";
+    } else {
+      EXPECT_EQ(std::memcmp(&plain.rgba[4 * i], &edged.rgba[4 * i], 4 * sizeof(float)), 0) << "pixel " << i;
+      EXPECT_EQ(std::memcmp(&plain.variance[3 * i], &edged.variance[3 * i], 3 * sizeof(float)), 0);
+      EXPECT_EQ(std::memcmp(&plain.albedo[3 * i], &edged.albedo[3 * i], 3 * sizeof(float)), 0);
+      EXPECT_EQ(plain.bone_id[i], edged.bone_id[i]);
+      EXPECT_EQ(plain.depth[i], edged.depth[i]);
+    }
+    if (at[i]) {
+      ++at_edge;
+      at_edge_extended += edged.samples[i] == 64u;
+    }
+  }
+  // A pixel whose centre differs from its right or lower neighbour's reaches the other side with a good
+  // part of its filter, so its 8 samples see both surfaces nearly always (measured 129 of 146; the rest
+  // have the edge near their far border).
+  ASSERT_GT(at_edge, 40u);
+  EXPECT_GT(at_edge_extended, 0.8 * at_edge) << at_edge_extended << " of " << at_edge;
+  EXPECT_LT(extended, plain.samples.size() / 3);
+}
+
+TEST(EdgeSamples, AnEdgeBetweenTwoStaticObjectsCounts) {
+  // Sphere and floor both static (bone id 0): the instance tells them apart.
+  const FrameBuffers bone = render(edge_scene(true), edge_parts(8, 64));
+  const FrameBuffers statics = render(edge_scene(false), edge_parts(8, 64));
+  size_t n_bone = 0, n_static = 0;
+  for (size_t i = 0; i < bone.samples.size(); ++i) {
+    n_bone += bone.samples[i] == 64u;
+    n_static += statics.samples[i] == 64u;
+  }
+  ASSERT_GT(n_bone, 40u);
+  EXPECT_NEAR(static_cast<double>(n_static), static_cast<double>(n_bone), 0.1 * n_bone);
+}
+
+TEST(EdgeSamples, EdgePixelsConvergeWithTheExtraSamples) {
+  const SceneGeometry g = edge_scene(true);
+  const FrameBuffers ref = render(g, edge_parts(1024, 0, 99));
+  const FrameBuffers edged0 = render(g, edge_parts(8, 64, 5));
+  const std::vector<bool> at = near_id_change(ref, 0);
+  double err_plain = 0, err_edge = 0;
+  size_t n = 0;
+  for (uint32_t seed = 5; seed < 9; ++seed) {
+    const FrameBuffers plain = render(g, edge_parts(8, 0, seed));
+    const FrameBuffers edged = seed == 5 ? edged0 : render(g, edge_parts(8, 64, seed));
+    for (size_t i = 0; i < ref.samples.size(); ++i) {
+      if (!at[i] || edged.samples[i] != 64u) continue;
+      for (int c = 0; c < 3; ++c) {
+        err_plain += std::pow(plain.rgba[4 * i + c] - ref.rgba[4 * i + c], 2);
+        err_edge += std::pow(edged.rgba[4 * i + c] - ref.rgba[4 * i + c], 2);
+      }
+      ++n;
+    }
+  }
+  ASSERT_GT(n, 100u);
+  // 8x the samples: the variance of the mean falls about 8x (Sobol strata do better); asserted 4x.
+  EXPECT_LT(err_edge * 4, err_plain) << "plain " << err_plain / n << " edge " << err_edge / n;
+}
+
+TEST(EdgeSamples, SameBitsForAnyThreadCount) {
+  const SceneGeometry g = edge_scene(true);
+  RenderParts one = edge_parts(8, 64, 3, 1), two = edge_parts(8, 64, 3, 2);
+  one.settings.denoise_features = two.settings.denoise_features = true;
+  const FrameBuffers a = render(g, one), b = render(g, two);
+  EXPECT_EQ(a.samples, b.samples);
+  EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0);
+  for (int h = 0; h < 2; ++h)
+    EXPECT_EQ(std::memcmp(a.color_half[h].data(), b.color_half[h].data(), a.color_half[h].size() * sizeof(float)), 0);
+}
+
+}  // namespace
+}  // namespace gt::render
