@@ -37,20 +37,13 @@ RenderParts lit_parts(int spp, uint32_t seed, float threshold, int threads = 2) 
   return p;
 }
 
-FrameBuffers render(const SceneGeometry& g, const RenderParts& p) {
-  Renderer r(g, p);
-  FrameBuffers fb;
-  r.render(1, fb);
-  return fb;
-}
-
 double luminance(const FrameBuffers& fb, size_t i) {
   return 0.2126 * fb.rgba[4 * i] + 0.7152 * fb.rgba[4 * i + 1] + 0.0722 * fb.rgba[4 * i + 2];
 }
 
 TEST(AdaptiveSampling, OffTakesEverySampleAndReportsVariance) {
   const SceneGeometry g = lit_scene();
-  const FrameBuffers fb = render(g, lit_parts(16, 1, 0));
+  const FrameBuffers fb = render_frame(g, lit_parts(16, 1, 0));
   size_t noisy = 0;
   for (size_t i = 0; i < fb.samples.size(); ++i) {
     EXPECT_EQ(fb.samples[i], 16u);
@@ -75,16 +68,17 @@ double squared_difference(const FrameBuffers& a, const FrameBuffers& b) {
 
 TEST(AdaptiveSampling, VarianceAovIsCalibratedAndBoundsTheError) {
   const SceneGeometry g = lit_scene();
-  const FrameBuffers v = render(g, lit_parts(64, 3, 0));
+  const FrameBuffers v = render_frame(g, lit_parts(64, 3, 0));
   double sigma2 = 0;
   for (size_t i = 0; i < v.samples.size(); ++i)
     for (int c = 0; c < 3; ++c) sigma2 += 64.0 * v.variance[3 * i + c];
   ASSERT_GT(sigma2, 0);
-  const double one = squared_difference(render(g, lit_parts(1, 1, 0)), render(g, lit_parts(1, 2, 0))) / (2 * sigma2);
+  const double one =
+      squared_difference(render_frame(g, lit_parts(1, 1, 0)), render_frame(g, lit_parts(1, 2, 0))) / (2 * sigma2);
   std::printf("1 spp: measured / predicted squared difference %.3f\n", one);
   EXPECT_NEAR(one, 1.0, 0.15);
 
-  const FrameBuffers a = render(g, lit_parts(32, 1, 0)), b = render(g, lit_parts(32, 2, 0));
+  const FrameBuffers a = render_frame(g, lit_parts(32, 1, 0)), b = render_frame(g, lit_parts(32, 2, 0));
   double predicted = 0;
   for (size_t i = 0; i < a.variance.size(); ++i) predicted += a.variance[i] + b.variance[i];
   const double many = squared_difference(a, b) / predicted;
@@ -99,10 +93,10 @@ TEST(AdaptiveSampling, NoiselessPixelsStopAtTheMinimum) {
   set_constant_environment(p, 0.3f);
   p.settings.adaptive_threshold = 0.001f;
   EXPECT_EQ(adaptive_min_samples(p.settings), 64);  // max(16, 4 sqrt(256))
-  FrameBuffers fb = render(g, p);
+  FrameBuffers fb = render_frame(g, p);
   for (uint32_t n : fb.samples) EXPECT_EQ(n, 64u);
   p.settings.adaptive_min_spp = 20;
-  fb = render(g, p);
+  fb = render_frame(g, p);
   for (uint32_t n : fb.samples) EXPECT_EQ(n, 20u);
   for (size_t i = 0; i < fb.samples.size(); ++i) EXPECT_FLOAT_EQ(fb.rgba[4 * i], 0.3f);
 }
@@ -113,8 +107,8 @@ TEST(AdaptiveSampling, NoiselessPixelsStopAtTheMinimum) {
 TEST(AdaptiveSampling, StoppedPixelsMeetTheThreshold) {
   const SceneGeometry g = lit_scene();
   constexpr float kThreshold = 0.005f;
-  const FrameBuffers test = render(g, lit_parts(512, 3, kThreshold));
-  const FrameBuffers ref = render(g, lit_parts(2048, 4, 0));
+  const FrameBuffers test = render_frame(g, lit_parts(512, 3, kThreshold));
+  const FrameBuffers ref = render_frame(g, lit_parts(2048, 4, 0));
   auto display = [](double y) { return std::pow(std::max(y, 0.0), 1 / 2.2); };
   double sum2 = 0, total = 0;
   size_t stopped = 0, full = 0;
@@ -137,7 +131,7 @@ TEST(AdaptiveSampling, StoppedPixelsMeetTheThreshold) {
   EXPECT_GT(rms, 0.1 * kThreshold);  // the threshold is not trivially over-met (it does stop early)
   EXPECT_LT(total / test.samples.size(), 0.7 * 512);
   // Lowering the threshold takes more samples.
-  const FrameBuffers finer = render(g, lit_parts(512, 3, kThreshold / 2));
+  const FrameBuffers finer = render_frame(g, lit_parts(512, 3, kThreshold / 2));
   double total_finer = 0;
   for (uint32_t n : finer.samples) total_finer += n;
   EXPECT_GT(total_finer, 1.3 * total);
@@ -145,7 +139,7 @@ TEST(AdaptiveSampling, StoppedPixelsMeetTheThreshold) {
 
 TEST(AdaptiveSampling, ThreadCountDoesNotChangeDecisions) {
   const SceneGeometry g = lit_scene();
-  const FrameBuffers a = render(g, lit_parts(128, 5, 0.01f, 1)), b = render(g, lit_parts(128, 5, 0.01f, 2));
+  const FrameBuffers a = render_frame(g, lit_parts(128, 5, 0.01f, 1)), b = render_frame(g, lit_parts(128, 5, 0.01f, 2));
   EXPECT_EQ(a.samples, b.samples);
   EXPECT_EQ(0, std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)));
   EXPECT_EQ(0, std::memcmp(a.variance.data(), b.variance.data(), a.variance.size() * sizeof(float)));

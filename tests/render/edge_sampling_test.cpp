@@ -39,13 +39,6 @@ RenderParts edge_parts(int spp, int edge_spp, uint32_t seed = 1, int threads = 2
   return p;
 }
 
-FrameBuffers render(const SceneGeometry& g, const RenderParts& p) {
-  Renderer r(g, p);
-  FrameBuffers fb;
-  r.render(1, fb);
-  return fb;
-}
-
 // Pixels within `reach` pixels (Chebyshev) of a pixel-centre change of bone id or of hit / miss (alpha).
 std::vector<bool> near_id_change(const FrameBuffers& fb, int reach) {
   const int w = fb.width, h = fb.height;
@@ -71,8 +64,8 @@ std::vector<bool> near_id_change(const FrameBuffers& fb, int reach) {
 
 TEST(EdgeSamples, OnlyEdgePixelsTakeThemAndEveryOtherPixelIsBitIdentical) {
   const SceneGeometry g = edge_scene(true);
-  const FrameBuffers plain = render(g, edge_parts(8, 0));
-  const FrameBuffers edged = render(g, edge_parts(8, 64));
+  const FrameBuffers plain = render_frame(g, edge_parts(8, 0));
+  const FrameBuffers edged = render_frame(g, edge_parts(8, 64));
   // The filter (Blackman-Harris, radius 1.5 px) reaches 2 pixel centres from an edge.
   const std::vector<bool> near = near_id_change(plain, 2), at = near_id_change(plain, 0);
   size_t extended = 0, at_edge = 0, at_edge_extended = 0;
@@ -104,8 +97,8 @@ TEST(EdgeSamples, OnlyEdgePixelsTakeThemAndEveryOtherPixelIsBitIdentical) {
 
 TEST(EdgeSamples, AnEdgeBetweenTwoStaticObjectsCounts) {
   // Sphere and floor both static (bone id 0): the instance tells them apart.
-  const FrameBuffers bone = render(edge_scene(true), edge_parts(8, 64));
-  const FrameBuffers statics = render(edge_scene(false), edge_parts(8, 64));
+  const FrameBuffers bone = render_frame(edge_scene(true), edge_parts(8, 64));
+  const FrameBuffers statics = render_frame(edge_scene(false), edge_parts(8, 64));
   size_t n_bone = 0, n_static = 0;
   for (size_t i = 0; i < bone.samples.size(); ++i) {
     n_bone += bone.samples[i] == 64u;
@@ -117,14 +110,14 @@ TEST(EdgeSamples, AnEdgeBetweenTwoStaticObjectsCounts) {
 
 TEST(EdgeSamples, EdgePixelsConvergeWithTheExtraSamples) {
   const SceneGeometry g = edge_scene(true);
-  const FrameBuffers ref = render(g, edge_parts(1024, 0, 99));
-  const FrameBuffers edged0 = render(g, edge_parts(8, 64, 5));
+  const FrameBuffers ref = render_frame(g, edge_parts(1024, 0, 99));
+  const FrameBuffers edged0 = render_frame(g, edge_parts(8, 64, 5));
   const std::vector<bool> at = near_id_change(ref, 0);
   double err_plain = 0, err_edge = 0;
   size_t n = 0;
   for (uint32_t seed = 5; seed < 9; ++seed) {
-    const FrameBuffers plain = render(g, edge_parts(8, 0, seed));
-    const FrameBuffers edged = seed == 5 ? edged0 : render(g, edge_parts(8, 64, seed));
+    const FrameBuffers plain = render_frame(g, edge_parts(8, 0, seed));
+    const FrameBuffers edged = seed == 5 ? edged0 : render_frame(g, edge_parts(8, 64, seed));
     for (size_t i = 0; i < ref.samples.size(); ++i) {
       if (!at[i] || edged.samples[i] != 64u) continue;
       for (int c = 0; c < 3; ++c) {
@@ -143,7 +136,7 @@ TEST(EdgeSamples, SameBitsForAnyThreadCount) {
   const SceneGeometry g = edge_scene(true);
   RenderParts one = edge_parts(8, 64, 3, 1), two = edge_parts(8, 64, 3, 2);
   one.settings.denoise_features = two.settings.denoise_features = true;
-  const FrameBuffers a = render(g, one), b = render(g, two);
+  const FrameBuffers a = render_frame(g, one), b = render_frame(g, two);
   EXPECT_EQ(a.samples, b.samples);
   EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0);
   for (int h = 0; h < 2; ++h)

@@ -133,6 +133,14 @@ inline void set_constant_environment(RenderParts& p, float radiance) {
   p.environment_given = true;
 }
 
+// Renders frame 1 of g with p.
+inline FrameBuffers render_frame(const SceneGeometry& g, const RenderParts& p) {
+  Renderer r(g, p);
+  FrameBuffers fb;
+  r.render(1, fb);
+  return fb;
+}
+
 // Mean of channel c over pixels whose alpha coverage is 1 (all samples hit) or, if want_all, all.
 inline double mean_channel(const FrameBuffers& fb, int c, int x0, int y0, int x1, int y1) {
   double s = 0;
