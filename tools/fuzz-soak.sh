@@ -77,12 +77,16 @@ fi
 launcher=()
 command -v ccache >/dev/null 2>&1 &&
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
-cmake --preset fuzz ${launcher[@]+"${launcher[@]}"} >/dev/null
-nice -n "${FUZZ_NICE:-19}" cmake --build --preset fuzz -j"${FUZZ_BUILD_JOBS:-1}"
-
 bin=build-fuzz/tests/fuzz
 soak=build-fuzz/soak
 mkdir -p "$soak"
+# One soak at a time: soaks share the work corpora, the per-process logs and the summary (a second one
+# truncated the first's logs and lost its counts), and a second build would replace running binaries.
+exec 9>"$soak.lock"
+flock -n 9 || { echo "fuzz-soak: another soak is running (lock $soak.lock); one at a time" >&2; exit 2; }
+
+cmake --preset fuzz ${launcher[@]+"${launcher[@]}"} >/dev/null
+nice -n "${FUZZ_NICE:-19}" cmake --build --preset fuzz -j"${FUZZ_BUILD_JOBS:-1}"
 # quarantine_size_mb=64: ASan holds freed memory back to catch a use after free; its default 256 MB kept
 # every execution touching fresh pages (kernel time), and 64 MB is still many executions' worth here.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1:quarantine_size_mb=64}
@@ -116,8 +120,9 @@ fuzz_process() {
       -artifact_prefix="$art/" ${dict[@]+"${dict[@]}"} "$work" >"$log.part" 2>&1
     rc=$?
     set -e
-    n=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log.part" | grep -o '[0-9]*$' | tail -1)
-    [ -n "$n" ] || n=$(grep -oE '^#[0-9]+' "$log.part" | tail -1 | tr -d '#')
+    # -a: a log can hold bytes that make grep call it binary and print no match.
+    n=$(grep -ao 'stat::number_of_executed_units: *[0-9]*' "$log.part" | grep -o '[0-9]*$' | tail -1)
+    [ -n "$n" ] || n=$(grep -aoE '^#[0-9]+' "$log.part" | tail -1 | tr -d '#')
     done_runs=$((done_runs + ${n:-0}))
     cpu=$(awk -v c="$cpu" '{ for (i = 1; i <= NF; ++i) if ($i ~ /^[0-9.]+$/) s += $i } END { print c + s }' "$log.cpu")
     cat "$log.part" >>"$log"
