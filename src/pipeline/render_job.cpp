@@ -38,6 +38,7 @@ render::RenderSettings effective_settings(const Scene& scene, const RenderReques
   if (r.adaptive_min_spp) s.adaptive_min_spp = *r.adaptive_min_spp;
   if (r.feature_spp) s.feature_spp = *r.feature_spp;
   if (r.edge_spp) s.edge_spp = *r.edge_spp;
+  if (r.edge_radius_px) s.edge_radius_px = *r.edge_radius_px;
   if (r.sample_all_lights) s.sample_all_lights = *r.sample_all_lights;
   if (r.width) s.width = *r.width;
   if (r.height) s.height = *r.height;

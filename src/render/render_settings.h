@@ -74,6 +74,11 @@ struct RenderSettings {
   // it is the same for any thread count or frame range. Such pixels mix two surfaces by their coverage,
   // resemble few neighbours and are where the denoiser removes least noise (docs/denoising.md).
   int edge_spp = 0;
+  // With edge_spp: a pixel also counts as an edge pixel when the first surface seen edge_radius_px to its
+  // left, right, top or bottom (four probe rays through the lens centre at mid-shutter, traced after its
+  // spp samples) differs from its first sample's. Pixels a few pixels from an edge have few same-object
+  // neighbours in the denoiser's window too. 0: the pixel's own samples only.
+  float edge_radius_px = 0.0f;
   // Also fill FrameBuffers::motion (needs Renderer::set_neighbour_transforms per frame).
   bool motion_vectors = false;
 };

@@ -78,8 +78,10 @@ Renderer::Renderer(const SceneGeometry& geometry, const RenderParts& parts)
     : impl_(std::make_unique<Impl>(geometry, parts)) {
   Impl& m = *impl_;
   const RenderSettings& s = m.settings;
-  if (s.width <= 0 || s.height <= 0 || s.spp <= 0 || s.max_depth < 0 || s.edge_spp < 0)
-    throw std::invalid_argument("Renderer: resolution, spp must be positive and max_depth, edge_spp >= 0");
+  if (s.width <= 0 || s.height <= 0 || s.spp <= 0 || s.max_depth < 0 || s.edge_spp < 0 ||
+      !(s.edge_radius_px >= 0 && s.edge_radius_px <= 64))
+    throw std::invalid_argument(
+        "Renderer: resolution, spp must be positive, max_depth and edge_spp >= 0, edge_radius_px in [0, 64]");
   if (!(s.adaptive_threshold >= 0) || !std::isfinite(s.adaptive_threshold) || s.adaptive_min_spp < 0)
     throw std::invalid_argument("Renderer: adaptive_threshold must be finite and >= 0, adaptive_min_spp >= 0");
   m.caller_instances = static_cast<int>(m.geometry.instances.size());
@@ -307,6 +309,7 @@ void Renderer::render(int frame, FrameBuffers& fb) {
     time = motion ? sampler.next_1d() : 0.5f;
     m.camera.generate_ray(static_cast<float>(x) + 0.5f + off.x, static_cast<float>(y) + 0.5f + off.y, lens, o, d);
   };
+  const float probe_px = s.edge_radius_px;
   const bool adaptive = s.adaptive_threshold > 0;
   const int min_spp = adaptive_min_samples(s);
   constexpr int kAdaptiveStep = 8;
@@ -366,6 +369,20 @@ void Renderer::render(int frame, FrameBuffers& fb) {
             first_hit = r.hit, first_instance = r.instance, first_id = r.bone_id;
           } else if (r.hit != first_hit || r.instance != first_instance || r.bone_id != first_id) {
             mixed = true;
+          }
+          // RenderSettings::edge_radius_px: four probes of the first surface, through the lens centre at
+          // mid-shutter, edge_radius_px left, right, above and below the pixel centre.
+          if (i + 1 == s.spp && !mixed && probe_px > 0 && extended_spp > s.spp) {
+            const float dx[4] = {probe_px, -probe_px, 0, 0}, dy[4] = {0, 0, probe_px, -probe_px};
+            for (int k = 0; k < 4 && !mixed; ++k) {
+              PixelSampler ps(seeds, 0);
+              Imath::V3f po, pd;
+              m.camera.generate_ray(static_cast<float>(x) + 0.5f + dx[k], static_cast<float>(y) + 0.5f + dy[k],
+                                    Imath::V2f(0.5f, 0.5f), po, pd);
+              const PathResult pr = primary.trace(po, pd, 0.5f, ps, m.camera.forward());
+              rays += pr.rays;
+              if (pr.hit != first_hit || pr.instance != first_instance || pr.bone_id != first_id) mixed = true;
+            }
           }
           if (i + 1 == s.spp && mixed) spp = extended_spp;
         }

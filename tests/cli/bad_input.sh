@@ -44,6 +44,7 @@ scene bad_spp_scene "{$ok_hand, $base_seq, \"render\": {\"spp\": 0}}"
 scene bad_resolution_scene "{$ok_hand, $base_seq, \"render\": {\"resolution\": [100000, 100000]}}"
 scene string_spp "{$ok_hand, $base_seq, \"render\": {\"spp\": \"many\"}}"
 scene bad_edge_spp "{$ok_hand, $base_seq, \"render\": {\"edge_spp\": -1}}"
+scene bad_edge_radius "{$ok_hand, $base_seq, \"render\": {\"edge_radius_px\": 65}}"
 scene adaptive_neg "{$ok_hand, $base_seq, \"render\": {\"adaptive\": {\"threshold\": -0.01}}}"
 scene adaptive_nothr "{$ok_hand, $base_seq, \"render\": {\"adaptive\": {\"min_spp\": 8}}}"
 scene light_sampling "{$ok_hand, $base_seq, \"render\": {\"light_sampling\": \"some\"}}"
@@ -269,6 +270,7 @@ scene render spp 0           | bad_spp_scene.json: /render/spp               | r
 scene render resolution      | bad_resolution_scene.json: /render/resolution | render $W/bad_resolution_scene.json -o $W/out
 scene render spp string      | string_spp.json: /render/spp                  | render $W/string_spp.json -o $W/out
 scene render edge_spp -1     | bad_edge_spp.json: /render/edge_spp          | render $W/bad_edge_spp.json -o $W/out
+scene render edge_radius 65  | bad_edge_radius.json: /render/edge_radius_px | render $W/bad_edge_radius.json -o $W/out
 scene adaptive threshold < 0 | adaptive_neg.json: /render/adaptive/threshold | render $W/adaptive_neg.json -o $W/out
 scene adaptive no threshold  | adaptive_nothr.json: /render/adaptive/threshold | render $W/adaptive_nothr.json -o $W/out
 scene light_sampling value   | light_sampling.json: /render/light_sampling   | render $W/light_sampling.json -o $W/out
@@ -324,6 +326,7 @@ denoise truncated EXR        | dn_trunc/frame.0003.exr: truncated EXR        | d
 denoise frames of two sizes  | dn_sizes/frame.0002.exr: size: 10x6 differs from frame.0001.exr's 8x6 | denoise $W/dn_sizes -o $W/out
 cli spp 0                    | --spp                                         | render $W/good.json -o $W/out --spp 0
 cli edge-spp -1              | --edge-spp                                    | render $W/good.json -o $W/out --edge-spp -1
+cli edge-radius -1           | --edge-radius                                 | render $W/good.json -o $W/out --edge-radius -1
 cli spp -4                   | --spp                                         | render $W/good.json -o $W/out --spp -4
 cli seed -1                  | --seed                                        | render $W/good.json -o $W/out --seed -1
 cli adaptive -1              | --adaptive                                    | render $W/good.json -o $W/out --adaptive -1

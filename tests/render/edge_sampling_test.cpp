@@ -1,6 +1,7 @@
 // Object-edge samples (RenderSettings::edge_spp): a pixel whose first spp samples see more than one
 // surface takes edge_spp samples in all; every other pixel is bit-identical to a render without them;
 // the extended pixels lie on the edges (within the pixel filter's reach of an id change) and cover them;
+// with edge_radius_px a band of that width around them too;
 // an edge between two static objects (same bone id, other instance) counts; the edge pixels' error
 // against a converged render falls with the extra samples; the result is the same for any thread count.
 #include "render/renderer.h"
@@ -9,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 namespace gt::render {
@@ -25,7 +27,7 @@ SceneGeometry edge_scene(bool as_bone) {
   return g;
 }
 
-RenderParts edge_parts(int spp, int edge_spp, uint32_t seed = 1, int threads = 2) {
+RenderParts edge_parts(int spp, int edge_spp, uint32_t seed = 1, int threads = 2, float radius = 0) {
   RenderParts p = basic_parts(48, 32, spp);
   set_constant_environment(p, 0.3f);
   p.lights.areas.push_back(area_light({0.2f, 0.3f, 0.2f}, {0, 0, 0}, {0.1f, 0.1f}, 20));
@@ -36,6 +38,7 @@ RenderParts edge_parts(int spp, int edge_spp, uint32_t seed = 1, int threads = 2
   p.settings.threads = threads;
   p.settings.max_depth = 3;
   p.settings.edge_spp = edge_spp;
+  p.settings.edge_radius_px = radius;
   return p;
 }
 
@@ -95,6 +98,33 @@ TEST(EdgeSamples, OnlyEdgePixelsTakeThemAndEveryOtherPixelIsBitIdentical) {
   EXPECT_LT(extended, plain.samples.size() / 3);
 }
 
+TEST(EdgeSamples, ARadiusAlsoTakesThePixelsNearAnEdgeAndNoOthers) {
+  // edge_radius_px 3: probes 3 px left, right, up and down. Every pixel the own-samples rule takes is
+  // still taken; more are; none is farther from an id change than the probe and the filter reach; the
+  // rest keep their bits.
+  const SceneGeometry g = edge_scene(true);
+  const FrameBuffers plain = render_frame(g, edge_parts(8, 0));
+  const FrameBuffers own = render_frame(g, edge_parts(8, 64));
+  const FrameBuffers probed = render_frame(g, edge_parts(8, 64, 1, 2, 3.0f));
+  const std::vector<bool> near = near_id_change(plain, 3 + 2);
+  size_t n_own = 0, n_probed = 0;
+  for (size_t i = 0; i < plain.samples.size(); ++i) {
+    n_own += own.samples[i] == 64u;
+    n_probed += probed.samples[i] == 64u;
+    if (own.samples[i] == 64u) EXPECT_EQ(probed.samples[i], 64u) << "pixel " << i;
+    if (probed.samples[i] == 64u) {
+      EXPECT_TRUE(near[i]) << "pixel " << i << " took edge samples far from any edge";
+    } else {
+      EXPECT_EQ(probed.samples[i], 8u);
+      EXPECT_EQ(std::memcmp(&plain.rgba[4 * i], &probed.rgba[4 * i], 4 * sizeof(float)), 0) << "pixel " << i;
+    }
+  }
+  std::printf("edge pixels: own samples %zu, radius 3 %zu, of %zu\n", n_own, n_probed, plain.samples.size());
+  // A band about 2 x 3 px wide instead of about 2 px along every edge (measured 597 against 202).
+  EXPECT_GT(n_probed, 2 * n_own) << n_probed << " vs " << n_own;
+  EXPECT_LT(n_probed, plain.samples.size() / 2);
+}
+
 TEST(EdgeSamples, AnEdgeBetweenTwoStaticObjectsCounts) {
   // Sphere and floor both static (bone id 0): the instance tells them apart.
   const FrameBuffers bone = render_frame(edge_scene(true), edge_parts(8, 64));
@@ -134,7 +164,7 @@ TEST(EdgeSamples, EdgePixelsConvergeWithTheExtraSamples) {
 
 TEST(EdgeSamples, SameBitsForAnyThreadCount) {
   const SceneGeometry g = edge_scene(true);
-  RenderParts one = edge_parts(8, 64, 3, 1), two = edge_parts(8, 64, 3, 2);
+  RenderParts one = edge_parts(8, 64, 3, 1, 2.0f), two = edge_parts(8, 64, 3, 2, 2.0f);
   one.settings.denoise_features = two.settings.denoise_features = true;
   const FrameBuffers a = render_frame(g, one), b = render_frame(g, two);
   EXPECT_EQ(a.samples, b.samples);
