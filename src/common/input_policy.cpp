@@ -48,6 +48,8 @@ const std::vector<LimitName>& limit_names() {
       {"csv_line_kb", &InputLimits::csv_line_bytes, 1LL << 10, "KiB of one landmark CSV line"},
       {"csv_columns", &InputLimits::csv_columns, 1, "fields of one landmark CSV line"},
       {"frame_mpixels", &InputLimits::frame_pixels, 1LL << 20, "megapixels of one EXR frame denoise reads"},
+      {"frame_chunk_mb", &InputLimits::frame_chunk_bytes, 1LL << 20,
+       "MiB to decode one chunk of scanlines of such a frame (rows x width x channels x 4 bytes)"},
   };
   return names;
 }

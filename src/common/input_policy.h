@@ -28,6 +28,7 @@ struct InputLimits {
   int64_t csv_line_bytes = 1LL << 20;       // csv_line_kb: one landmark CSV line (decode streams rows)
   int64_t csv_columns = 4096;               // csv_columns: fields of one landmark CSV line
   int64_t frame_pixels = 64LL << 20;        // frame_mpixels: one EXR frame `denoise` reads
+  int64_t frame_chunk_bytes = 512LL << 20;  // frame_chunk_mb: decoding one chunk of scanlines of such a frame
 };
 
 // One limit as the command line names it: "texture_mb" etc.; `scale` converts the user's unit.

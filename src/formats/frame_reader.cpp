@@ -12,7 +12,9 @@
 #include <algorithm>
 #include <cstdint>
 #include <fstream>
+#include <map>
 #include <memory>
+#include <set>
 
 namespace gt::formats {
 namespace fs = std::filesystem;
@@ -34,6 +36,35 @@ void silent(exr_const_context_t, exr_result_t, const char*) {}
 // "Software" string declared 1.7 GB: 2 GB of RSS under ASan), so the attribute list (name, type, int32
 // size, value; an empty name ends a header; a multi-part file ends its headers with an empty one) is walked
 // here first, seeking over each value.
+// The size of an attribute value of a fixed-size OpenEXR type, -1 for the others (string, chlist, preview,
+// vectors, opaque types). OpenEXR's C++ reader reads such a value as its type's size whatever size the
+// attribute declares, and then goes on from there; the core API skips the declared size. A header on
+// which the two disagree reads as two different headers (the denoise_frame fuzz target found one whose
+// second reading declared a 1.9 GB string), so the sizes must match.
+int fixed_attribute_size(const std::string& type) {
+  static const std::map<std::string, int> sizes = {
+      {"box2i", 16},  {"box2f", 16},         {"chromaticities", 32}, {"compression", 1}, {"double", 8},
+      {"envmap", 1},  {"float", 4},          {"int", 4},             {"keycode", 28},    {"lineOrder", 1},
+      {"m33f", 36},   {"m33d", 72},          {"m44f", 64},           {"m44d", 128},      {"rational", 8},
+      {"tiledesc", 9}, {"timecode", 8},      {"v2i", 8},             {"v2f", 8},         {"v2d", 16},
+      {"v3i", 12},    {"v3f", 12},           {"v3d", 24},            {"deepImageState", 1}};
+  const auto it = sizes.find(type);
+  return it == sizes.end() ? -1 : it->second;
+}
+
+// Bytes of a channel list as OpenEXR's C++ reader parses it: entries of a name, its NUL and 16 bytes, up
+// to and including an empty name; npos if it runs past the value.
+size_t chlist_length(const std::string& v) {
+  size_t p = 0;
+  for (;;) {
+    const size_t end = v.find('\0', p);
+    if (end == std::string::npos) return std::string::npos;
+    if (end == p) return p + 1;  // the empty name ends the list
+    p = end + 1 + 16;
+    if (p > v.size()) return std::string::npos;
+  }
+}
+
 void check_header_sizes(const fs::path& path, uint64_t size) {
   std::ifstream in(path, std::ios::binary);
   const auto fail = [&](const std::string& what) { throw InputError(path.string(), "", "not an EXR frame: " + what); };
@@ -54,6 +85,7 @@ void check_header_sizes(const fs::path& path, uint64_t size) {
   for (;;) {
     std::string name, type;
     int attributes = 0;
+    std::set<std::string> seen;
     for (;;) {
       read_string(name);
       if (name.empty()) break;
@@ -66,14 +98,33 @@ void check_header_sizes(const fs::path& path, uint64_t size) {
       if (n < 0 || static_cast<uint64_t>(n) > size - std::min(size, at))
         fail("header attribute '" + printable(name) + "' declares " + std::to_string(n) + " bytes, more than the " +
              std::to_string(size) + "-byte file holds");
-      in.seekg(n, std::ios::cur);
+      if (!seen.insert(name).second) fail("header attribute '" + printable(name) + "' appears twice");
+      if (const int expected = fixed_attribute_size(type); expected >= 0 && n != expected)
+        fail("header attribute '" + printable(name) + "' of type " + printable(type) + " declares " +
+             std::to_string(n) + " bytes, not " + std::to_string(expected));
+      if (type == "chlist") {
+        // OpenEXR's C++ reader parses a channel list up to its empty name, not by its declared size.
+        std::string value(static_cast<size_t>(n), '\0');
+        if (!in.read(value.data(), n)) fail("header cut short");
+        if (chlist_length(value) != value.size())
+          fail("header attribute '" + printable(name) + "': its channel list does not end at its declared " +
+               std::to_string(n) + " bytes");
+      } else {
+        in.seekg(n, std::ios::cur);
+      }
       ++attributes;
     }
     if (!multipart || attributes == 0) return;
   }
 }
 
-void check_complete(const fs::path& path) {
+// What the OpenEXR core API read from the header, for the check against OpenImageIO's reading of it.
+struct CoreHeader {
+  int64_t x = 0, y = 0, width = 0, height = 0;
+  int channels = 0;
+};
+
+CoreHeader check_complete(const fs::path& path) {
   std::error_code ec;
   const uint64_t size = fs::file_size(path, ec);
   if (ec) throw InputError(path.string(), "", "cannot read EXR: " + ec.message());
@@ -99,6 +150,16 @@ void check_complete(const fs::path& path) {
   if (w < 1 || h < 1) throw InputError(path.string(), "", "EXR frame with an empty data window");
   check_limit(path.string(), "", "frame_mpixels", w * h,
               "frame of " + std::to_string(w) + "x" + std::to_string(h) + " pixels");
+  // OpenImageIO decodes a whole chunk of scanlines with every channel, as float, whatever rows and
+  // channels are asked for: a legal 2-million-pixel-wide header in DWAA chunks of 32 rows made it
+  // allocate 3.3 GB (the denoise_frame fuzz target).
+  const exr_attr_chlist_t* channels = nullptr;
+  if (exr_get_channels(ctx, 0, &channels) != EXR_ERR_SUCCESS || channels == nullptr || channels->num_channels < 1)
+    throw InputError(path.string(), "", "EXR frame without channels");
+  const int64_t rows = std::min<int64_t>(lines, h);
+  check_limit(path.string(), "", "frame_chunk_mb", rows * w * channels->num_channels * 4,
+              "a chunk of " + std::to_string(rows) + " scanlines x " + std::to_string(w) + " pixels x " +
+                  std::to_string(channels->num_channels) + " channels");
   for (int64_t y = dw.min.y; y <= dw.max.y; y += lines) {
     exr_chunk_info_t c{};
     if (exr_read_scanline_chunk_info(ctx, 0, static_cast<int>(y), &c) != EXR_ERR_SUCCESS || c.data_offset > size ||
@@ -106,14 +167,26 @@ void check_complete(const fs::path& path) {
       throw InputError(path.string(), "",
                        "truncated EXR: the pixels of scanline " + std::to_string(y) + " are not in the file");
   }
+  return CoreHeader{dw.min.x, dw.min.y, w, h, channels->num_channels};
 }
 
 std::unique_ptr<OIIO::ImageInput> open_exr(const fs::path& path) {
-  check_complete(path);  // header, size limit and chunk table first
+  const CoreHeader core = check_complete(path);  // header, size limits and chunk table first
   auto in = OIIO::ImageInput::open(path.string());
   // OpenImageIO's messages name the file; the error's file part already does.
   if (!in) throw InputError(path.string(), "", "cannot read EXR: " + without_name(OIIO::geterror(), path.string()));
   if (std::string(in->format_name()) != "openexr") throw InputError(path.string(), "", "not an OpenEXR file");
+  // OpenImageIO reads the header with OpenEXR's C++ library, which can read it otherwise than the core
+  // API did (a header with two dataWindow attributes: the fuzz target's 2162694x4 frame passed the
+  // checks above as a small one). The checks hold only for the header they read.
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.x != core.x || spec.y != core.y || spec.width != core.width || spec.height != core.height ||
+      spec.nchannels != core.channels)
+    throw InputError(path.string(), "",
+                     "ambiguous EXR header: it reads as " + std::to_string(core.width) + "x" +
+                         std::to_string(core.height) + " pixels, " + std::to_string(core.channels) + " channels and as " +
+                         std::to_string(spec.width) + "x" + std::to_string(spec.height) + " pixels, " +
+                         std::to_string(spec.nchannels) + " channels");
   return in;
 }
 

@@ -222,6 +222,12 @@ f3=$(ls "$W"/dn_trunc/*0003.exr)
 head -c "$(($(stat -c %s "$f3") * 2 / 3))" "$f3" >"$W/cut.exr" && mv "$W/cut.exr" "$f3"
 dn_render 1 "$W/dn_sizes" --denoise-features
 dn_render 2 "$W/dn_sizes" --denoise-features --resolution 10x6
+dn_render 1 "$W/dn_wide" --denoise-features --resolution 8192x2
+# Headers OpenEXR's two readers read two ways (the denoise_frame fuzz target's out-of-memory inputs).
+R=$src/tests/fuzz/regressions/denoise_frame
+mkdir -p "$W/dn_twice" "$W/dn_chlist"
+cp "$R/oom-de75977d676e9d92398de9cc54b9883721c9ce1c" "$W/dn_twice/frame.0001.exr"
+cp "$R/oom-0f6d5be1405f5ea91d58a472a7298fc83bb27774" "$W/dn_chlist/frame.0001.exr"
 
 # A regular file where the output folder's parent should be.
 : >"$W/plainfile"
@@ -324,6 +330,9 @@ skin with no hand joint      | skin-no-hand-joint.gltf: /skins/0: none of its 1 
 denoise no feature layers    | dn_plain/frame.0001.exr: layer colorA: missing channel colorA.R | denoise $W/dn_plain -o $W/out
 denoise truncated EXR        | dn_trunc/frame.0003.exr: truncated EXR        | denoise $W/dn_trunc -o $W/out
 denoise frames of two sizes  | dn_sizes/frame.0002.exr: size: 10x6 differs from frame.0001.exr's 8x6 | denoise $W/dn_sizes -o $W/out
+denoise attribute twice      | dn_twice/frame.0001.exr: not an EXR frame: header attribute 'gt:frame' appears twice | denoise $W/dn_twice -o $W/out
+denoise chlist past its size | dn_chlist/frame.0001.exr: not an EXR frame: header attribute 'channels': its channel list does not end | denoise $W/dn_chlist -o $W/out
+denoise chunk limit          | dn_wide/frame.0001.exr: a chunk of 2 scanlines x 8192 pixels x | denoise $W/dn_wide -o $W/out --limit frame_chunk_mb=1
 cli spp 0                    | --spp                                         | render $W/good.json -o $W/out --spp 0
 cli edge-spp -1              | --edge-spp                                    | render $W/good.json -o $W/out --edge-spp -1
 cli edge-radius -1           | --edge-radius                                 | render $W/good.json -o $W/out --edge-radius -1

@@ -351,5 +351,57 @@ TEST_F(FarmSafety, DenoiseFrameLimitAndTruncatedFrame) {
   }
 }
 
+// OpenImageIO decodes a whole chunk of scanlines, every channel as float: frame_chunk_mb bounds it before
+// OpenImageIO sees the file (just at the limit passes, one byte under fails).
+TEST_F(FarmSafety, DenoiseFrameChunkLimit) {
+  const auto sc = load_scene(scene("props/tri.gltf"));
+  RenderRequest r;
+  r.output_folder = dir.file("frames");
+  r.frames = "1";
+  r.reproducible = true;
+  r.format = formats::ImageFormat::kExr;
+  r.denoise_features = true;
+  RenderObserver quiet;
+  ASSERT_EQ(run_render_job(*sc, r, quiet).frames_failed, 0);
+  const fs::path frame = dir.file("frames/frame.0001.exr");
+  const int64_t channels = static_cast<int64_t>(formats::read_exr_header(frame).channels.size());
+  // 16x12 pixels in ZIP chunks of 16 scanlines: one chunk of all 12 rows.
+  InputLimits l;
+  l.frame_chunk_bytes = 12 * 16 * channels * 4;
+  confine({}, l);
+  EXPECT_EQ(formats::read_exr_frame(frame, true).film.width, 16);
+  l.frame_chunk_bytes -= 1;
+  confine({}, l);
+  try {
+    (void)formats::read_exr_header(frame);
+    ADD_FAILURE() << "frame accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("a chunk of 12 scanlines x 16 pixels x " + std::to_string(channels) +
+                                         " channels exceeds the limit frame_chunk_mb"),
+              std::string::npos)
+        << e.what();
+  }
+  confine({});
+}
+
+// Headers that OpenEXR's two readers read differently (the denoise_frame fuzz target's out-of-memory
+// inputs, kept as regression inputs): the core API's checks would hold for another header than the one
+// OpenImageIO then reads (a 2162694x4 frame; a 1.9 GB string attribute). Refused while the header is walked.
+TEST_F(FarmSafety, DenoiseFrameHeadersThatReadTwoWays) {
+  const std::string dir_in = std::string(GT_SOURCE_DIR) + "/tests/fuzz/regressions/denoise_frame/";
+  const std::pair<const char*, const char*> cases[] = {
+      {"oom-de75977d676e9d92398de9cc54b9883721c9ce1c", "header attribute 'gt:frame' appears twice"},
+      {"oom-0f6d5be1405f5ea91d58a472a7298fc83bb27774",
+       "header attribute 'channels': its channel list does not end at its declared 864 bytes"}};
+  for (const auto& [file, message] : cases) {
+    try {
+      (void)formats::read_exr_header(dir_in + file);
+      ADD_FAILURE() << file << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace gt::pipeline
