@@ -392,7 +392,9 @@ TEST_F(FarmSafety, DenoiseFrameHeadersThatReadTwoWays) {
   const std::pair<const char*, const char*> cases[] = {
       {"oom-de75977d676e9d92398de9cc54b9883721c9ce1c", "header attribute 'gt:frame' appears twice"},
       {"oom-0f6d5be1405f5ea91d58a472a7298fc83bb27774",
-       "header attribute 'channels': its channel list does not end at its declared 864 bytes"}};
+       "header attribute 'channels': its channel list does not end at its declared 864 bytes"},
+      {"oom-ed3f2b22fc16a2bb0b6ac05fee317a39350d254a", "header attribute 'gt:frame' appears twice"},
+      {"oom-50004a0cae88daa3499f3dd96b86eac6c1b29ef2", "header attribute 'channels' appears twice"}};
   for (const auto& [file, message] : cases) {
     try {
       (void)formats::read_exr_header(dir_in + file);
