@@ -31,11 +31,6 @@ namespace {
 // cut after its offset table passes it.)
 void silent(exr_const_context_t, exr_result_t, const char*) {}
 
-// Every header attribute's declared size fits in the file. OpenEXR 3.1's core reader allocates an
-// attribute's declared size before reading it (the denoise_frame fuzz target found a 2 KB file whose
-// "Software" string declared 1.7 GB: 2 GB of RSS under ASan), so the attribute list (name, type, int32
-// size, value; an empty name ends a header; a multi-part file ends its headers with an empty one) is walked
-// here first, seeking over each value.
 // The size of an attribute value of a fixed-size OpenEXR type, -1 for the others (string, chlist, preview,
 // vectors, opaque types). OpenEXR's C++ reader reads such a value as its type's size whatever size the
 // attribute declares, and then goes on from there; the core API skips the declared size. A header on
@@ -65,6 +60,11 @@ size_t chlist_length(const std::string& v) {
   }
 }
 
+// Every header attribute's declared size fits in the file. OpenEXR 3.1's core reader allocates an
+// attribute's declared size before reading it (the denoise_frame fuzz target found a 2 KB file whose
+// "Software" string declared 1.7 GB: 2 GB of RSS under ASan), so the attribute list (name, type, int32
+// size, value; an empty name ends a header; a multi-part file ends its headers with an empty one) is walked
+// here first, seeking over each value.
 void check_header_sizes(const fs::path& path, uint64_t size) {
   std::ifstream in(path, std::ios::binary);
   const auto fail = [&](const std::string& what) { throw InputError(path.string(), "", "not an EXR frame: " + what); };
