@@ -78,6 +78,24 @@ class FarmSafety : public ::testing::Test {
     return s.string();
   }
 
+  // props/tri.gltf rendered as one 16x12 EXR frame with the denoiser's feature layers; its path ("" and a
+  // test failure if the render fails).
+  fs::path feature_frame() {
+    const auto sc = load_scene(scene("props/tri.gltf"));
+    RenderRequest r;
+    r.output_folder = dir.file("frames");
+    r.frames = "1";
+    r.reproducible = true;
+    r.format = formats::ImageFormat::kExr;
+    r.denoise_features = true;
+    RenderObserver quiet;
+    if (run_render_job(*sc, r, quiet).frames_failed != 0) {
+      ADD_FAILURE() << "feature frame failed to render";
+      return {};
+    }
+    return dir.file("frames/frame.0001.exr");
+  }
+
   // The message of the InputError loading `scene_path` throws ("" if none).
   static std::string error_of(const std::string& scene_path) {
     try {
@@ -314,16 +332,8 @@ TEST_F(FarmSafety, EnvironmentMapErrorNamesTheFileOnce) {
 // The EXR frames `denoise` reads: the header's size against frame_mpixels before any buffer exists
 // (just under passes, just over fails), and a frame cut short fails when its header is checked.
 TEST_F(FarmSafety, DenoiseFrameLimitAndTruncatedFrame) {
-  const auto sc = load_scene(scene("props/tri.gltf"));
-  RenderRequest r;
-  r.output_folder = dir.file("frames");
-  r.frames = "1";
-  r.reproducible = true;
-  r.format = formats::ImageFormat::kExr;
-  r.denoise_features = true;
-  RenderObserver quiet;
-  ASSERT_EQ(run_render_job(*sc, r, quiet).frames_failed, 0);
-  const fs::path frame = dir.file("frames/frame.0001.exr");
+  const fs::path frame = feature_frame();
+  ASSERT_FALSE(frame.empty());
   InputLimits l;
   l.frame_pixels = 16 * 12;
   confine({}, l);
@@ -354,16 +364,8 @@ TEST_F(FarmSafety, DenoiseFrameLimitAndTruncatedFrame) {
 // OpenImageIO decodes a whole chunk of scanlines, every channel as float: frame_chunk_mb bounds it before
 // OpenImageIO sees the file (just at the limit passes, one byte under fails).
 TEST_F(FarmSafety, DenoiseFrameChunkLimit) {
-  const auto sc = load_scene(scene("props/tri.gltf"));
-  RenderRequest r;
-  r.output_folder = dir.file("frames");
-  r.frames = "1";
-  r.reproducible = true;
-  r.format = formats::ImageFormat::kExr;
-  r.denoise_features = true;
-  RenderObserver quiet;
-  ASSERT_EQ(run_render_job(*sc, r, quiet).frames_failed, 0);
-  const fs::path frame = dir.file("frames/frame.0001.exr");
+  const fs::path frame = feature_frame();
+  ASSERT_FALSE(frame.empty());
   const int64_t channels = static_cast<int64_t>(formats::read_exr_header(frame).channels.size());
   // 16x12 pixels in ZIP chunks of 16 scanlines: one chunk of all 12 rows.
   InputLimits l;
