@@ -4,7 +4,7 @@
 #   tests (any compiler): fuzz_replay_<target> replays corpus/<target>/ and regressions/<target>/ as
 #                         ctest fuzz.replay.<target>, so every kept crash input stays fixed in CI.
 # The list stays on one line: tools/fuzz-smoke.sh and tools/fuzz-soak.sh read it with sed.
-set(GT_FUZZ_TARGETS scene gesture_library decoding_library gltf landmark_csv keypoint_csv render_sections sequence denoise_frame)
+set(GT_FUZZ_TARGETS scene gesture_library decoding_library gltf landmark_csv keypoint_csv render_sections sequence denoise_frame dataset_sections)
 
 # The fuzz slice: only the sources the loaders use, compiled with coverage instrumentation for the
 # libFuzzer build: the renderer proper (Embree, integrator) is not input parsing and would only slow it.
