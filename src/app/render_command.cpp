@@ -40,6 +40,7 @@ struct RenderOptions {
   int adaptive_min_spp = 0;
   int feature_spp = 0;
   int edge_spp = 0;
+  int hand_spp = 0;
   double edge_radius = 0;
   std::string light_sampling, resolution, format, view, material_override;
   bool list_frames = false;
@@ -127,6 +128,10 @@ void add_render_command(CLI::App& app, int& exit_code) {
                   "samples in all for pixels whose first --spp samples see more than one object (an object "
                   "edge: another bone, or the background); 0 = none extra; overrides render.edge_spp")
       ->check(CLI::Range(0, 1 << 20));
+  cmd->add_option("--hand-spp", opt->hand_spp,
+                  "samples in all for pixels whose first --spp samples see the hand (with --edge-spp: edge "
+                  "pixels take the larger count); 0 = none extra; overrides render.hand_spp")
+      ->check(CLI::Range(0, 1 << 20));
   cmd->add_option("--edge-radius", opt->edge_radius,
                   "with --edge-spp: also pixels whose probes this many pixels left, right, up and down see another "
                   "surface (0 = the pixel's own samples only); overrides render.edge_radius_px")
@@ -168,6 +173,7 @@ void add_render_command(CLI::App& app, int& exit_code) {
     if (given("--adaptive-min-spp")) r.adaptive_min_spp = opt->adaptive_min_spp;
     if (given("--feature-spp")) r.feature_spp = opt->feature_spp;
     if (given("--edge-spp")) r.edge_spp = opt->edge_spp;
+    if (given("--hand-spp")) r.hand_spp = opt->hand_spp;
     if (given("--edge-radius")) r.edge_radius_px = static_cast<float>(opt->edge_radius);
     if (given("--light-sampling")) r.sample_all_lights = parse_name(render::kLightSamplingNames, opt->light_sampling);
     if (given("--format")) r.format = parse_name(formats::kImageFormatNames, opt->format);

@@ -42,7 +42,7 @@ const std::vector<LimitName>& limit_names() {
       {"mesh_triangles", &InputLimits::mesh_triangles, 1, "triangles of one glTF mesh"},
       {"total_triangles", &InputLimits::total_triangles, 1, "triangles of all models of a scene"},
       {"frames", &InputLimits::frames, 1, "frames of one sequence"},
-      {"samples_per_frame", &InputLimits::samples_per_frame, 1, "width x height x max(spp, edge_spp) of one frame"},
+      {"samples_per_frame", &InputLimits::samples_per_frame, 1, "width x height x max(spp, edge_spp, hand_spp) of one frame"},
       {"environment_mpixels", &InputLimits::environment_pixels, 1LL << 20, "megapixels of the environment map"},
       {"file_mb", &InputLimits::file_bytes, 1LL << 20, "MiB of one file a glTF names"},
       {"csv_line_kb", &InputLimits::csv_line_bytes, 1LL << 10, "KiB of one landmark CSV line"},

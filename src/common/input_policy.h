@@ -22,7 +22,7 @@ struct InputLimits {
   int64_t mesh_triangles = 8LL << 20;       // mesh_triangles: one glTF mesh (all its primitives)
   int64_t total_triangles = 32LL << 20;     // total_triangles: every mesh of every model of a scene
   int64_t frames = 100000;                  // frames: one sequence
-  int64_t samples_per_frame = 64LL << 30;   // samples_per_frame: width x height x max(spp, edge_spp)
+  int64_t samples_per_frame = 64LL << 30;   // samples_per_frame: width x height x max(spp, edge_spp, hand_spp)
   int64_t environment_pixels = 64LL << 20;  // environment_mpixels: the environment map
   int64_t file_bytes = 2048LL << 20;        // file_mb: one file a glTF names (buffer or image)
   int64_t csv_line_bytes = 1LL << 20;       // csv_line_kb: one landmark CSV line (decode streams rows)

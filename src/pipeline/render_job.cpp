@@ -38,6 +38,7 @@ render::RenderSettings effective_settings(const Scene& scene, const RenderReques
   if (r.adaptive_min_spp) s.adaptive_min_spp = *r.adaptive_min_spp;
   if (r.feature_spp) s.feature_spp = *r.feature_spp;
   if (r.edge_spp) s.edge_spp = *r.edge_spp;
+  if (r.hand_spp) s.hand_spp = *r.hand_spp;
   if (r.edge_radius_px) s.edge_radius_px = *r.edge_radius_px;
   if (r.sample_all_lights) s.sample_all_lights = *r.sample_all_lights;
   if (r.width) s.width = *r.width;
@@ -82,11 +83,14 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
   if (crop > 0) parts.settings.width = parts.settings.height = crop;
   const render::RenderSettings& settings = parts.settings;
   // Resolution x spp, after the command line's overrides, before any film is allocated (issue 18); with
-  // edge samples the worst case, every pixel on an edge.
-  const int pixel_spp = std::max(settings.spp, settings.edge_spp);
+  // edge or hand samples the worst case, every pixel on an edge or the hand.
+  const int pixel_spp = std::max({settings.spp, settings.edge_spp, settings.hand_spp});
+  const char* const which = pixel_spp == settings.spp        ? " spp"
+                            : pixel_spp == settings.edge_spp ? " spp (edge_spp)"
+                                                             : " spp (hand_spp)";
   check_limit(scene.path, "/render", "samples_per_frame", int64_t{settings.width} * settings.height * pixel_spp,
               std::to_string(settings.width) + "x" + std::to_string(settings.height) + " pixels at " +
-                  std::to_string(pixel_spp) + (pixel_spp > settings.spp ? " spp (edge_spp)" : " spp"));
+                  std::to_string(pixel_spp) + which);
   const bool denoise = denoise_requested(scene, request);
   const std::vector<int> frames =
       parse_frame_spec(request.frames.empty() ? "1-" + std::to_string(n) : request.frames, 1, n);

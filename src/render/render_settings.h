@@ -79,6 +79,12 @@ struct RenderSettings {
   // spp samples) differs from its first sample's. Pixels a few pixels from an edge have few same-object
   // neighbours in the denoiser's window too. 0: the pixel's own samples only.
   float edge_radius_px = 0.0f;
+  // The subject: a pixel any of whose first spp samples saw the hand (bone id > 0: a joint-attached or
+  // skinned instance) takes samples up to hand_spp in all (0 or <= spp: none extra; an edge pixel the
+  // larger of edge_spp and hand_spp). The hand is what a gesture frame is for and where the denoiser keeps
+  // most of its error (the bone interiors: docs/denoising.md), while the backdrop denoises well from fewer
+  // samples. Decided from the pixel's own samples, as edge_spp.
+  int hand_spp = 0;
   // Also fill FrameBuffers::motion (needs Renderer::set_neighbour_transforms per frame).
   bool motion_vectors = false;
 };

@@ -22,6 +22,7 @@
 #include <pmmintrin.h>
 #include <xmmintrin.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cmath>
@@ -78,10 +79,10 @@ Renderer::Renderer(const SceneGeometry& geometry, const RenderParts& parts)
     : impl_(std::make_unique<Impl>(geometry, parts)) {
   Impl& m = *impl_;
   const RenderSettings& s = m.settings;
-  if (s.width <= 0 || s.height <= 0 || s.spp <= 0 || s.max_depth < 0 || s.edge_spp < 0 ||
+  if (s.width <= 0 || s.height <= 0 || s.spp <= 0 || s.max_depth < 0 || s.edge_spp < 0 || s.hand_spp < 0 ||
       !(s.edge_radius_px >= 0 && s.edge_radius_px <= 64))
     throw std::invalid_argument(
-        "Renderer: resolution, spp must be positive, max_depth and edge_spp >= 0, edge_radius_px in [0, 64]");
+        "Renderer: resolution, spp must be positive, max_depth, edge_spp and hand_spp >= 0, edge_radius_px in [0, 64]");
   if (!(s.adaptive_threshold >= 0) || !std::isfinite(s.adaptive_threshold) || s.adaptive_min_spp < 0)
     throw std::invalid_argument("Renderer: adaptive_threshold must be finite and >= 0, adaptive_min_spp >= 0");
   m.caller_instances = static_cast<int>(m.geometry.instances.size());
@@ -345,7 +346,7 @@ void Renderer::render(int frame, FrameBuffers& fb) {
         // mesh's vertex joints tell a finger from the palm behind it), and whether another was seen.
         const int extended_spp = std::max(s.spp, s.edge_spp);
         int spp = s.spp;
-        bool first_hit = false, mixed = false;
+        bool first_hit = false, mixed = false, saw_hand = false;
         uint32_t first_instance = 0, first_id = 0;
         for (int i = 0; i < spp; ++i) {
           // Adaptive sampling: the decision uses only this pixel's own samples, so it is the same for
@@ -365,6 +366,7 @@ void Renderer::render(int frame, FrameBuffers& fb) {
           if (!std::isfinite(L.x + L.y + L.z)) L = Imath::V3f(0, 0, 0);  // never let one NaN poison a pixel
           acc.add(L, r.hit ? 1.0f : 0.0f, r.hit, r.normal, r.albedo, r.depth, r.bone_id, off.length2());
           if (halves) acc.add_half(i & 1, L, r.hit, r.normal, r.albedo);
+          saw_hand = saw_hand || r.bone_id > 0;
           if (i == 0) {
             first_hit = r.hit, first_instance = r.instance, first_id = r.bone_id;
           } else if (r.hit != first_hit || r.instance != first_instance || r.bone_id != first_id) {
@@ -384,7 +386,9 @@ void Renderer::render(int frame, FrameBuffers& fb) {
               if (pr.hit != first_hit || pr.instance != first_instance || pr.bone_id != first_id) mixed = true;
             }
           }
-          if (i + 1 == s.spp && mixed) spp = extended_spp;
+          // RenderSettings::hand_spp: any of the pixel's spp samples saw the hand (an edge pixel takes the
+          // larger of the two counts).
+          if (i + 1 == s.spp) spp = std::max({s.spp, mixed ? s.edge_spp : 0, saw_hand ? s.hand_spp : 0});
         }
         if (feature_spp > 0) {
           // Primary-only samples for the denoiser's albedo and normal (RenderSettings::feature_spp): two

@@ -44,6 +44,7 @@ scene bad_spp_scene "{$ok_hand, $base_seq, \"render\": {\"spp\": 0}}"
 scene bad_resolution_scene "{$ok_hand, $base_seq, \"render\": {\"resolution\": [100000, 100000]}}"
 scene string_spp "{$ok_hand, $base_seq, \"render\": {\"spp\": \"many\"}}"
 scene bad_edge_spp "{$ok_hand, $base_seq, \"render\": {\"edge_spp\": -1}}"
+scene bad_hand_spp "{$ok_hand, $base_seq, \"render\": {\"hand_spp\": 1.5}}"
 scene bad_edge_radius "{$ok_hand, $base_seq, \"render\": {\"edge_radius_px\": 65}}"
 scene adaptive_neg "{$ok_hand, $base_seq, \"render\": {\"adaptive\": {\"threshold\": -0.01}}}"
 scene adaptive_nothr "{$ok_hand, $base_seq, \"render\": {\"adaptive\": {\"min_spp\": 8}}}"
@@ -276,6 +277,7 @@ scene render spp 0           | bad_spp_scene.json: /render/spp               | r
 scene render resolution      | bad_resolution_scene.json: /render/resolution | render $W/bad_resolution_scene.json -o $W/out
 scene render spp string      | string_spp.json: /render/spp                  | render $W/string_spp.json -o $W/out
 scene render edge_spp -1     | bad_edge_spp.json: /render/edge_spp          | render $W/bad_edge_spp.json -o $W/out
+scene render hand_spp 1.5    | bad_hand_spp.json: /render/hand_spp          | render $W/bad_hand_spp.json -o $W/out
 scene render edge_radius 65  | bad_edge_radius.json: /render/edge_radius_px | render $W/bad_edge_radius.json -o $W/out
 scene adaptive threshold < 0 | adaptive_neg.json: /render/adaptive/threshold | render $W/adaptive_neg.json -o $W/out
 scene adaptive no threshold  | adaptive_nothr.json: /render/adaptive/threshold | render $W/adaptive_nothr.json -o $W/out
@@ -335,6 +337,7 @@ denoise chlist past its size | dn_chlist/frame.0001.exr: not an EXR frame: heade
 denoise chunk limit          | dn_wide/frame.0001.exr: a chunk of 2 scanlines x 8192 pixels x | denoise $W/dn_wide -o $W/out --limit frame_chunk_mb=1
 cli spp 0                    | --spp                                         | render $W/good.json -o $W/out --spp 0
 cli edge-spp -1              | --edge-spp                                    | render $W/good.json -o $W/out --edge-spp -1
+cli hand-spp -1              | --hand-spp                                    | render $W/good.json -o $W/out --hand-spp -1
 cli edge-radius -1           | --edge-radius                                 | render $W/good.json -o $W/out --edge-radius -1
 cli spp -4                   | --spp                                         | render $W/good.json -o $W/out --spp -4
 cli seed -1                  | --seed                                        | render $W/good.json -o $W/out --seed -1
@@ -382,6 +385,7 @@ limit triangles in total     | exceeds the limit total_triangles=4           | r
 limit frames                 | big_frames.json: /sequence: a sequence of 41 frames exceeds the limit frames=40 | render $W/big_frames.json -o $W/out --limit frames=40
 limit samples per frame      | /render: 16x12 pixels at 2 spp exceeds the limit samples_per_frame=200 | render $W/good.json -o $W/out --spp 2 --limit samples_per_frame=200
 limit edge samples per frame | /render: 16x12 pixels at 4 spp (edge_spp) exceeds the limit samples_per_frame=700 | render $W/good.json -o $W/out --spp 2 --edge-spp 4 --limit samples_per_frame=700
+limit hand samples per frame | /render: 16x12 pixels at 6 spp (hand_spp) exceeds the limit samples_per_frame=1000 | render $W/good.json -o $W/out --spp 2 --edge-spp 4 --hand-spp 6 --limit samples_per_frame=1000
 limit environment map        | big-env.exr: environment map of 1100x1000 pixels exceeds the limit environment_mpixels=1 | render $W/big_env.json -o $W/out --limit environment_mpixels=1
 limit csv line               | long-line.csv: line 1: line longer than 1048576 bytes exceeds the limit csv_line_kb=1024 | decode $W/long-line.csv -o $W/out.csv
 limit csv columns            | wide.csv: line 1: more than 4096 fields exceeds the limit csv_columns=4096 | decode $W/wide.csv -o $W/out.csv

@@ -4,6 +4,8 @@
 // with edge_radius_px a band of that width around them too;
 // an edge between two static objects (same bone id, other instance) counts; the edge pixels' error
 // against a converged render falls with the extra samples; the result is the same for any thread count.
+// Hand samples (RenderSettings::hand_spp): a pixel whose samples saw a bone takes hand_spp in all, an edge
+// pixel the larger count, a static object none; every other pixel keeps its bits.
 #include "render/renderer.h"
 #include "render_test_scenes.h"
 
@@ -27,7 +29,7 @@ SceneGeometry edge_scene(bool as_bone) {
   return g;
 }
 
-RenderParts edge_parts(int spp, int edge_spp, uint32_t seed = 1, int threads = 2, float radius = 0) {
+RenderParts edge_parts(int spp, int edge_spp, uint32_t seed = 1, int threads = 2, float radius = 0, int hand_spp = 0) {
   RenderParts p = basic_parts(48, 32, spp);
   set_constant_environment(p, 0.3f);
   p.lights.areas.push_back(area_light({0.2f, 0.3f, 0.2f}, {0, 0, 0}, {0.1f, 0.1f}, 20));
@@ -39,6 +41,7 @@ RenderParts edge_parts(int spp, int edge_spp, uint32_t seed = 1, int threads = 2
   p.settings.max_depth = 3;
   p.settings.edge_spp = edge_spp;
   p.settings.edge_radius_px = radius;
+  p.settings.hand_spp = hand_spp;
   return p;
 }
 
@@ -164,13 +167,63 @@ TEST(EdgeSamples, EdgePixelsConvergeWithTheExtraSamples) {
 
 TEST(EdgeSamples, SameBitsForAnyThreadCount) {
   const SceneGeometry g = edge_scene(true);
-  RenderParts one = edge_parts(8, 64, 3, 1, 2.0f), two = edge_parts(8, 64, 3, 2, 2.0f);
+  RenderParts one = edge_parts(8, 64, 3, 1, 2.0f, 24), two = edge_parts(8, 64, 3, 2, 2.0f, 24);
   one.settings.denoise_features = two.settings.denoise_features = true;
   const FrameBuffers a = render_frame(g, one), b = render_frame(g, two);
   EXPECT_EQ(a.samples, b.samples);
   EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0);
   for (int h = 0; h < 2; ++h)
     EXPECT_EQ(std::memcmp(a.color_half[h].data(), b.color_half[h].data(), a.color_half[h].size() * sizeof(float)), 0);
+}
+
+TEST(HandSamples, PixelsThatSawTheHandTakeThemAndEveryOtherPixelIsBitIdentical) {
+  const SceneGeometry g = edge_scene(true);
+  const FrameBuffers plain = render_frame(g, edge_parts(8, 0));
+  const FrameBuffers hand = render_frame(g, edge_parts(8, 0, 1, 2, 0, 32));
+  // A pixel's samples reach 2 pixel centres (the filter); its stored bone id is its centre sample's.
+  const std::vector<bool> near = near_id_change(plain, 2);
+  size_t interior = 0, taken = 0;
+  for (size_t i = 0; i < plain.samples.size(); ++i) {
+    ASSERT_TRUE(hand.samples[i] == 8u || hand.samples[i] == 32u) << hand.samples[i];
+    const bool bone = plain.bone_id[i] == 1u;
+    if (bone && !near[i]) {
+      ++interior;
+      EXPECT_EQ(hand.samples[i], 32u) << "pixel " << i << " on the bone took no hand samples";
+    }
+    if (hand.samples[i] == 32u) {
+      ++taken;
+      EXPECT_TRUE(bone || near[i]) << "pixel " << i << " took hand samples away from the bone";
+    } else {
+      EXPECT_FALSE(bone) << "pixel " << i;
+      EXPECT_EQ(std::memcmp(&plain.rgba[4 * i], &hand.rgba[4 * i], 4 * sizeof(float)), 0) << "pixel " << i;
+      EXPECT_EQ(std::memcmp(&plain.variance[3 * i], &hand.variance[3 * i], 3 * sizeof(float)), 0);
+    }
+  }
+  std::printf("hand samples: %zu pixels, %zu of them bone interior, of %zu\n", taken, interior, plain.samples.size());
+  ASSERT_GT(interior, 30u);  // measured 51 (the sphere's disc away from its silhouette)
+  EXPECT_LT(taken, plain.samples.size() / 2);
+}
+
+TEST(HandSamples, EdgePixelsTakeTheLargerCountAndStaticObjectsNone) {
+  const SceneGeometry g = edge_scene(true);
+  const FrameBuffers edges = render_frame(g, edge_parts(8, 64));
+  const FrameBuffers both = render_frame(g, edge_parts(8, 64, 1, 2, 0, 32));
+  size_t n64 = 0, n32 = 0;
+  for (size_t i = 0; i < edges.samples.size(); ++i) {
+    // The same pixels are edge pixels with or without hand samples; the others take 32 or keep 8.
+    EXPECT_EQ(edges.samples[i] == 64u, both.samples[i] == 64u) << "pixel " << i;
+    n64 += both.samples[i] == 64u;
+    n32 += both.samples[i] == 32u;
+  }
+  EXPECT_GT(n64, 40u);
+  EXPECT_GT(n32, 100u);
+  // Edge count below the hand count: a silhouette pixel that saw the bone takes the hand's 32.
+  const FrameBuffers low_edge = render_frame(g, edge_parts(8, 16, 1, 2, 0, 32));
+  for (size_t i = 0; i < edges.samples.size(); ++i)
+    if (both.samples[i] == 64u && low_edge.bone_id[i] == 1u) EXPECT_EQ(low_edge.samples[i], 32u) << "pixel " << i;
+  // The same sphere as a static object is no hand: edge samples only.
+  const FrameBuffers statics = render_frame(edge_scene(false), edge_parts(8, 0, 1, 2, 0, 32));
+  for (size_t i = 0; i < statics.samples.size(); ++i) EXPECT_EQ(statics.samples[i], 8u) << "pixel " << i;
 }
 
 }  // namespace
