@@ -23,7 +23,8 @@ struct CountingScene {
   render::SceneGeometry geometry;
   explicit CountingScene(const std::string& path) : scene(load_scene(path)), geometry(scene_geometry(*scene)) {}
 
-  // feature_spp < 0: the settings' default. edge_spp: 0 unless given (the tests measure plain spp).
+  // feature_spp < 0: the settings' default. edge_spp: 0 unless given, and no edge radius or hand samples
+  // (the tests measure plain spp).
   render::FrameBuffers render(int frame, int w, int h, int spp, uint32_t seed, int feature_spp = -1,
                               int threads = 0, int edge_spp = 0) const {
     render::RenderParts parts = scene->render;
@@ -34,6 +35,8 @@ struct CountingScene {
     parts.settings.denoise_features = true;
     if (feature_spp >= 0) parts.settings.feature_spp = feature_spp;
     parts.settings.edge_spp = edge_spp;
+    parts.settings.edge_radius_px = 0;
+    parts.settings.hand_spp = 0;
     parts.settings.threads = threads;
     render::Renderer r(geometry, parts);
     r.set_instance_transforms(instance_transforms(*scene, geometry, parts.settings, frame));
