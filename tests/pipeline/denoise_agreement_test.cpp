@@ -100,7 +100,9 @@ TEST(DenoiseAgreement, DenoisedSixteenSppIsFarCloserToTheReferenceAndErrorFallsW
     const double raw = rel_mse(noisy, ref), den = rel_mse(denoised(noisy), ref);
     std::printf("%2d spp: relMSE noisy %.5f denoised %.5f (%.1fx lower)\n", spp, raw, den, raw / den);
     EXPECT_LT(den, previous) << spp;           // error falls as spp rises
-    if (spp == 16) EXPECT_LT(den, 0.5 * raw);  // measured 2.6x at this size (docs/denoising.md: more at 640x360)
+    if (spp == 16) {
+      EXPECT_LT(den, 0.5 * raw);  // measured 2.6x at this size (docs/denoising.md: more at 640x360)
+    }
     previous = den;
     if (spp == 16) {
       // The large bandwidth's ridge (denoise::Options::ridge_large) must lower the error: without it
@@ -160,11 +162,6 @@ double mean_squared_difference(const std::vector<double>& a, const std::vector<d
   double s = 0;
   for (size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
   return s / static_cast<double>(a.size());
-}
-double mean_of(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v) s += x;
-  return s / static_cast<double>(v.size());
 }
 
 TEST(DenoiseAgreement, FeatureSamplesLeaveTheBeautyAloneAndTheirNoiseFallsWithTheirCount) {
