@@ -59,6 +59,10 @@ void add_denoise_command(CLI::App& app, int& exit_code) {
   cmd->add_option("-o,--output", r.output_folder, "output folder (default: FOLDER/denoised)");
   cmd->add_option("--temporal", r.temporal, "also filter over N frames before and after each frame (0 = off)")
       ->check(CLI::Range(0, 8));
+  cmd->add_option("--blend", r.blend,
+                  "with --temporal: blend each denoised frame with the denoised frames this many before and after, "
+                  "where they agree within their error estimates (0 = off; default 1)")
+      ->check(CLI::Range(0, 8));
   cmd->add_option("--frames", opt->frames, "only write frames A-B (neighbours outside are still read)");
   cmd->add_flag("--skip-existing", r.skip_existing, "keep frames whose denoised EXR and PNG exist (resume)");
   cmd->add_flag("--no-png", opt->no_png, "write the denoised EXR frames only");

@@ -516,6 +516,7 @@ Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& 
   Result result;
   result.color.resize(3 * n);
   result.noisy_variance.resize(3 * n);
+  if (opt.error_estimate) result.error.resize(n);
 
   auto run = [&] {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, acc.sums.size(), size_t{1} << 18),
@@ -602,6 +603,7 @@ Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& 
         }
     });
     const int er = opt.error_radius;
+    Scratch<float> output_variance(opt.error_estimate ? n : 0);
     tbb::parallel_for(tbb::blocked_range<int>(0, H, 1), [&](const tbb::blocked_range<int>& b) {
       for (int y = b.begin(); y != b.end(); ++y)
         for (int x = 0; x < W; ++x) {
@@ -625,6 +627,83 @@ Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& 
             result.color[3 * i + c] = static_cast<float>(ws * fs + (1.0 - ws) * fl);
             result.noisy_variance[3 * i + c] = 0.5f * C.variance[3 * i + c];
           }
+          // The variance of the output (what changes from one rendering of the same image to the next;
+          // a bias stays): each half's filter is linear in that half, of variance about v x leverage
+          // (v a half's variance, the leverage the filter's weight on the pixel's own value), and the
+          // output is the halves' mean. The two filtered halves share their windows and features, so
+          // their residues are strongly correlated: the mean keeps about a half's variance, not half of
+          // it (Denoise.ErrorEstimateTracksTheActualError).
+          if (!opt.error_estimate) continue;
+          const double lev = 0.5 * (ws * (leverage(i, 0) + leverage(i, 2)) + (1.0 - ws) * (leverage(i, 1) + leverage(i, 3)));
+          double v = 0;
+          for (int c = 0; c < 3; ++c) v += C.variance[3 * i + c];
+          output_variance[i] = static_cast<float>(v / 3.0 * lev);
+        }
+    });
+    if (opt.error_estimate) {
+      const Scratch<float> box = same_id_box(output_variance, 1, W, H, er, C.id);
+      for (size_t i = 0; i < n; ++i) result.error[i] = std::max(0.0f, box[i]);
+    }
+  };
+  if (opt.threads > 0) {
+    tbb::task_arena arena(opt.threads);
+    arena.execute(run);
+  } else {
+    run();
+  }
+  return result;
+}
+
+std::vector<float> temporal_blend(std::span<const BlendFrame> frames, int centre, const BlendOptions& opt) {
+  if (frames.empty() || centre < 0 || centre >= static_cast<int>(frames.size()))
+    throw std::invalid_argument("temporal_blend: no centre frame");
+  if (opt.patch_radius < 0 || !(opt.k > 0)) throw std::invalid_argument("temporal_blend: patch radius >= 0, k > 0");
+  const int W = frames[centre].width, H = frames[centre].height;
+  const size_t n = static_cast<size_t>(W) * static_cast<size_t>(H);
+  const bool ids = !frames[centre].id.empty();
+  for (size_t g = 0; g < frames.size(); ++g) {
+    const BlendFrame& f = frames[g];
+    const std::string at = "temporal_blend: frame " + std::to_string(g) + ": ";
+    if (f.width != W || f.height != H) throw std::invalid_argument(at + "size differs from the centre frame");
+    if (f.color.size() != 3 * n || f.error.size() != n) throw std::invalid_argument(at + "colour or error has the wrong size");
+    if (ids && f.id.size() != n) throw std::invalid_argument(at + "id buffer has the wrong size");
+  }
+  const BlendFrame& C = frames[centre];
+  const int pr = opt.patch_radius;
+  const float inv_k2 = 1.0f / (opt.k * opt.k);
+  std::vector<float> out(3 * n);
+  auto run = [&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, H, 4), [&](const tbb::blocked_range<int>& rows) {
+      for (int y = rows.begin(); y != rows.end(); ++y)
+        for (int x = 0; x < W; ++x) {
+          const size_t p = static_cast<size_t>(y) * W + x;
+          double sum[3] = {C.color[3 * p], C.color[3 * p + 1], C.color[3 * p + 2]};
+          double wsum = 1.0;
+          for (size_t g = 0; g < frames.size(); ++g) {
+            if (static_cast<int>(g) == centre) continue;
+            const BlendFrame& F = frames[g];
+            if (ids && F.id[p] != C.id[p]) continue;
+            // Patch distance over the pixels of the centre pixel's id in both frames.
+            double d = 0;
+            int terms = 0;
+            for (int yy = std::max(0, y - pr); yy <= std::min(H - 1, y + pr); ++yy)
+              for (int xx = std::max(0, x - pr); xx <= std::min(W - 1, x + pr); ++xx) {
+                const size_t q = static_cast<size_t>(yy) * W + xx;
+                if (ids && (C.id[q] != C.id[p] || F.id[q] != C.id[p])) continue;
+                const double expected = static_cast<double>(C.error[q]) + F.error[q] + 1e-12;
+                for (int c = 0; c < 3; ++c) {
+                  const double diff = static_cast<double>(C.color[3 * q + c]) - F.color[3 * q + c];
+                  d += diff * diff / expected;
+                }
+                terms += 3;
+              }
+            const double excess = std::max(0.0, d / terms - 1.0) * inv_k2;
+            if (excess > 30.0) continue;
+            const double w = std::exp(-excess);
+            for (int c = 0; c < 3; ++c) sum[c] += w * F.color[3 * p + c];
+            wsum += w;
+          }
+          for (int c = 0; c < 3; ++c) out[3 * p + c] = static_cast<float>(sum[c] / wsum);
         }
     });
   };
@@ -634,7 +713,7 @@ Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& 
   } else {
     run();
   }
-  return result;
+  return out;
 }
 
 }  // namespace gt::denoise

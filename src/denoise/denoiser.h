@@ -50,6 +50,7 @@ struct Options {
   // covered pixels), so consecutive frames of a held pose share most of their fits. false: windows on
   // the centre frame only (the neighbours enter the fits as more samples).
   bool space_time_windows = true;
+  bool error_estimate = false;  // also fill Result::error (the temporal blend's input)
   int threads = 0;  // 0 = all cores; the result does not depend on it
 };
 
@@ -58,11 +59,40 @@ struct Result {
   std::vector<float> color;  // 3 per pixel: the denoised colour
   // 3 per pixel: half-buffer estimate of the variance of the noisy (full) mean, before filtering
   std::vector<float> noisy_variance;
+  // 1 per pixel: estimated mean squared error of `color` per channel (the box-averaged SURE of the two
+  // bandwidths, blended as the colour is; >= 0). The temporal blend's scale for "alike". Empty unless
+  // Options::error_estimate.
+  std::vector<float> error;
 };
 
 // Denoises frames[centre] using frames[centre - n .. centre + n] (n = 0: a single frame). All frames
 // must have the same size and the required buffers (throws std::invalid_argument otherwise).
 Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& options);
+
+// The temporal blend, the second pass of the temporal mode: each frame's denoised colour is averaged with
+// its neighbours' denoised colours, resampled onto its pixels along its motion vectors, where they are
+// alike. A held pose (or a rigidly carried surface whose shading does not change) then shows the same
+// residue in consecutive frames instead of a new one each frame; a neighbour whose point is another
+// bone, or whose colour differs by more than the two frames' estimated errors allow (a moving shadow, a
+// highlight that slides), takes no weight, so nothing lags.
+struct BlendFrame {
+  int width = 0, height = 0;
+  std::span<const float> color;  // 3 per pixel: denoised colour (Result::color), on the centre's pixels
+  std::span<const float> error;  // 1 per pixel: Result::error, resampled likewise
+  std::span<const uint32_t> id;  // 1 per pixel, or empty; a neighbour's pixel counts only on the same id
+};
+
+struct BlendOptions {
+  int patch_radius = 1;  // the colour distance is averaged over (2 patch_radius + 1)^2 pixels
+  float k = 1.0f;        // bandwidth: weight exp(-max(0, d - 1) / k^2), d = patch distance / expected
+  int threads = 0;       // 0 = all cores; the result does not depend on it
+};
+
+// Per pixel of frames[centre] (3 per pixel): sum_g w_g color_g / sum_g w_g, w_centre = 1. d is the mean
+// over the patch and channels of (c_centre - c_g)^2 / (error_centre + error_g), about 1 or less for two
+// estimates of the same value. Throws std::invalid_argument for frames of another size or buffers of the
+// wrong length.
+std::vector<float> temporal_blend(std::span<const BlendFrame> frames, int centre, const BlendOptions& options);
 
 // Weighted least squares of values (3 per sample) on features (dims per sample), evaluated at `at`:
 // the affine fit's value there. Features are centred on `at` and scaled by their range; a feature that

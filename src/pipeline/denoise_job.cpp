@@ -107,12 +107,33 @@ RenderOutcome run_denoise_job(const DenoiseRequest& req, RenderObserver& observe
   for (const auto& entry : files)
     outcome.frames_requested += req.last == 0 || (entry.first >= req.first && entry.first <= req.last);
   observer.start(outcome.frames_requested);
-  std::map<int, formats::ReadFrame> cache;  // the window's frames, read once each
+  std::map<int, formats::ReadFrame> cache;  // the input frames of the current windows, read once each
   using Clock = std::chrono::steady_clock;
   if (req.last > 0 && (req.first < lo || req.last > hi || req.first > req.last))
     throw InputError("", "--frames",
                      std::to_string(req.first) + "-" + std::to_string(req.last) + " is outside the folder's frames " +
                          std::to_string(lo) + "-" + std::to_string(hi));
+  // The temporal blend's radius: with --temporal, each frame's denoised colour is then blended with its
+  // neighbours' (denoise::temporal_blend).
+  const int blend = req.temporal > 0 ? req.blend : 0;
+  // Frame g denoised from its window g-N .. g+N (clamped to the sequence), with its error estimate.
+  std::map<int, DenoisedFrame> denoised;
+  const auto denoise_frame = [&](int g) -> const DenoisedFrame& {
+    if (auto it = denoised.find(g); it != denoised.end()) return it->second;
+    const int a = std::max(lo, g - req.temporal), b = std::min(hi, g + req.temporal);
+    for (auto it = cache.begin(); it != cache.end();) it = it->first < a ? cache.erase(it) : std::next(it);
+    std::vector<const render::FrameBuffers*> window;
+    int centre = 0;
+    for (int k = a; k <= b; ++k) {
+      if (!files.count(k)) continue;  // without --temporal the window is the frame alone
+      if (!cache.count(k)) cache.emplace(k, formats::read_exr_frame(files.at(k).path, true));
+      if (k == g) centre = static_cast<int>(window.size());
+      window.push_back(&cache.at(k).film);
+    }
+    DenoisedFrame d;
+    d.film = denoised_frame(window, centre, req.threads, blend > 0 ? &d.error : nullptr);
+    return denoised.emplace(g, std::move(d)).first->second;
+  };
   for (const auto& [f, info] : files) {
     if (cancelled()) break;
     if (req.last > 0 && (f < req.first || f > req.last)) continue;
@@ -124,18 +145,22 @@ RenderOutcome run_denoise_job(const DenoiseRequest& req, RenderObserver& observe
     }
     const auto t0 = Clock::now();
     try {
-      const int a = std::max(lo, f - req.temporal), b = std::min(hi, f + req.temporal);
-      for (auto it = cache.begin(); it != cache.end();) it = it->first < a ? cache.erase(it) : std::next(it);
-      std::vector<const render::FrameBuffers*> window;
-      int centre = 0;
-      for (int g = a; g <= b; ++g) {
-        if (!files.count(g)) continue;  // without --temporal the window is the frame alone
-        if (!cache.count(g)) cache.emplace(g, formats::read_exr_frame(files.at(g).path, true));
-        if (g == f) centre = static_cast<int>(window.size());
-        window.push_back(&cache.at(g).film);
+      render::FrameBuffers out;
+      if (blend == 0) {
+        out = denoise_frame(f).film;
+        denoised.clear();
+      } else {
+        const int a = std::max(lo, f - blend), b = std::min(hi, f + blend);
+        for (auto it = denoised.begin(); it != denoised.end();) it = it->first < a ? denoised.erase(it) : std::next(it);
+        std::vector<const DenoisedFrame*> window;
+        int centre = 0;
+        for (int g = a; g <= b; ++g) {
+          if (g == f) centre = static_cast<int>(window.size());
+          window.push_back(&denoise_frame(g));
+        }
+        out = blended_frame(window, centre, req.threads);
       }
-      const render::FrameBuffers out = denoised_frame(window, centre, req.threads);
-      formats::FrameMetadata meta = cache.at(f).meta;
+      formats::FrameMetadata meta = cache.count(f) ? cache.at(f).meta : formats::read_exr_frame(info.path, false).meta;
       meta.denoised = true;
       meta.render_seconds = -1.0;
       formats::write_exr(out, meta, exr, out_exr);

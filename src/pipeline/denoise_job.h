@@ -17,6 +17,9 @@ struct DenoiseRequest {
   std::string folder;          // the rendered EXR frames
   std::string output_folder;   // "" = folder/denoised
   int temporal = 0;            // filter over frames f-N .. f+N (clamped to the sequence); needs every frame
+  // With temporal > 0: blend each denoised frame with the denoised frames f-M .. f+M where they agree
+  // (denoise::temporal_blend); 0 = off.
+  int blend = 1;
   int first = 0, last = 0;     // only write frames first..last (0 = all; neighbours are still read)
   bool skip_existing = false;  // keep frames whose EXR and PNG both exist
   int threads = 0;

@@ -25,39 +25,53 @@ denoise::FeatureFrame feature_frame(const render::FrameBuffers& fb) {
 
 namespace {
 
-// Frame `src`, `distance` frames from `centre` (negative = earlier), resampled onto the centre frame's
-// pixels along the centre frame's motion vectors (nearest pixel; motion scaled by |distance|). A pixel
-// whose surface point leaves the image gets an id no other pixel has, so it takes no weight.
-render::FrameBuffers warped(const render::FrameBuffers& src, const render::FrameBuffers& centre, int distance) {
-  render::FrameBuffers out = src;
+// For each pixel of `centre`, the pixel of the frame `distance` frames away (negative = earlier) that
+// its surface point lands on along the centre frame's motion vectors (nearest pixel; motion scaled by
+// |distance|), or -1 where the point leaves the image.
+std::vector<long> warp_sources(const render::FrameBuffers& centre, int distance) {
   const int w = centre.width, h = centre.height;
+  std::vector<long> src(static_cast<size_t>(w) * h);
+  const float k = static_cast<float>(std::abs(distance));
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const size_t p = static_cast<size_t>(y) * w + x;
       const float* mv = &centre.motion[4 * p + (distance < 0 ? 0 : 2)];
-      const float k = static_cast<float>(std::abs(distance));
       const int qx = static_cast<int>(std::floor(x + 0.5f + k * mv[0])),
                 qy = static_cast<int>(std::floor(y + 0.5f + k * mv[1]));
-      if (qx < 0 || qy < 0 || qx >= w || qy >= h) {
-        out.bone_id[p] = 0xFFFFFFFFu;
-        continue;
-      }
-      const size_t q = static_cast<size_t>(qy) * w + qx;
-      for (int hh = 0; hh < 2; ++hh)
-        for (int c = 0; c < 3; ++c) {
-          out.color_half[hh][3 * p + c] = src.color_half[hh][3 * q + c];
-          out.albedo_half[hh][3 * p + c] = src.albedo_half[hh][3 * q + c];
-          out.normal_half[hh][3 * p + c] = src.normal_half[hh][3 * q + c];
-        }
-      out.depth[p] = src.depth[q];
-      out.bone_id[p] = src.bone_id[q];
+      src[p] = qx < 0 || qy < 0 || qx >= w || qy >= h ? -1 : static_cast<long>(qy) * w + qx;
     }
+  return src;
+}
+
+constexpr uint32_t kLeftImage = 0xFFFFFFFFu;  // the id of a point that left the image: no pixel has it
+
+// Frame `src`, `distance` frames from `centre`, resampled onto the centre frame's pixels (warp_sources).
+// A pixel whose surface point leaves the image gets an id no other pixel has, so it takes no weight.
+render::FrameBuffers warped(const render::FrameBuffers& src, const render::FrameBuffers& centre, int distance) {
+  render::FrameBuffers out = src;
+  const std::vector<long> from = warp_sources(centre, distance);
+  for (size_t p = 0; p < from.size(); ++p) {
+    if (from[p] < 0) {
+      out.bone_id[p] = kLeftImage;
+      continue;
+    }
+    const size_t q = static_cast<size_t>(from[p]);
+    for (int hh = 0; hh < 2; ++hh)
+      for (int c = 0; c < 3; ++c) {
+        out.color_half[hh][3 * p + c] = src.color_half[hh][3 * q + c];
+        out.albedo_half[hh][3 * p + c] = src.albedo_half[hh][3 * q + c];
+        out.normal_half[hh][3 * p + c] = src.normal_half[hh][3 * q + c];
+      }
+    out.depth[p] = src.depth[q];
+    out.bone_id[p] = src.bone_id[q];
+  }
   return out;
 }
 
 }  // namespace
 
-render::FrameBuffers denoised_frame(std::span<const render::FrameBuffers* const> window, int centre, int threads) {
+render::FrameBuffers denoised_frame(std::span<const render::FrameBuffers* const> window, int centre, int threads,
+                                    std::vector<float>* error) {
   // Neighbouring frames (consecutive) follow the centre frame's motion vectors when it has them.
   std::vector<render::FrameBuffers> moved;
   moved.reserve(window.size());
@@ -73,6 +87,7 @@ render::FrameBuffers denoised_frame(std::span<const render::FrameBuffers* const>
     frames.push_back(feature_frame(has_motion && static_cast<int>(i) != centre ? moved[next_moved++] : *window[i]));
   denoise::Options opt;
   opt.threads = threads;
+  opt.error_estimate = error != nullptr;
   const denoise::Result r = denoise::denoise(frames, centre, opt);
   render::FrameBuffers out = *window[centre];
   const size_t n = static_cast<size_t>(out.width) * out.height;
@@ -83,6 +98,57 @@ render::FrameBuffers denoised_frame(std::span<const render::FrameBuffers* const>
   }
   for (size_t i = 0; i < n; ++i)
     for (int c = 0; c < 3; ++c) out.rgba[4 * i + c] = r.color[3 * i + c];
+  if (error) *error = r.error;
+  return out;
+}
+
+render::FrameBuffers blended_frame(std::span<const DenoisedFrame* const> window, int centre, int threads) {
+  const render::FrameBuffers& c = window[centre]->film;
+  const size_t n = static_cast<size_t>(c.width) * c.height;
+  const bool has_motion = !c.motion.empty();
+  const bool has_id = !c.bone_id.empty();
+  // Colour, error and id of every frame on the centre frame's pixels.
+  struct Moved {
+    std::vector<float> color, error;
+    std::vector<uint32_t> id;
+  };
+  std::vector<Moved> moved(window.size());
+  std::vector<denoise::BlendFrame> frames(window.size());
+  for (size_t i = 0; i < window.size(); ++i) {
+    const render::FrameBuffers& f = window[i]->film;
+    if (f.width != c.width || f.height != c.height || window[i]->error.size() != n)
+      throw std::invalid_argument("temporal blend: frames of different sizes");
+    Moved& m = moved[i];
+    const std::vector<long> from =
+        has_motion && static_cast<int>(i) != centre ? warp_sources(c, static_cast<int>(i) - centre) : std::vector<long>{};
+    m.color.resize(3 * n);
+    m.error.resize(n);
+    m.id.resize(n);
+    for (size_t p = 0; p < n; ++p) {
+      const long q = from.empty() ? static_cast<long>(p) : from[p];
+      if (q < 0) {  // the point left the image: an id no pixel has, so no weight
+        m.error[p] = 0;
+        for (int k = 0; k < 3; ++k) m.color[3 * p + k] = 0;
+        m.id[p] = kLeftImage;
+        continue;
+      }
+      for (int k = 0; k < 3; ++k) m.color[3 * p + k] = f.rgba[4 * q + k];
+      m.error[p] = window[i]->error[q];
+      m.id[p] = has_id ? f.bone_id[q] : 0;  // without ids every pixel that stays in the image counts
+    }
+    denoise::BlendFrame& b = frames[i];
+    b.width = c.width;
+    b.height = c.height;
+    b.color = m.color;
+    b.error = m.error;
+    b.id = m.id;
+  }
+  denoise::BlendOptions opt;
+  opt.threads = threads;
+  const std::vector<float> blended = denoise::temporal_blend(frames, centre, opt);
+  render::FrameBuffers out = c;
+  for (size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) out.rgba[4 * i + k] = blended[3 * i + k];
   return out;
 }
 

@@ -94,6 +94,17 @@ ls -A "$W/d1" | grep -q tmp && fail "temporaries left in the output folder"
 "$bin" denoise "$W/feat" -o "$W/t2" --temporal 1 --threads 1 --reproducible >/dev/null 2>&1 || fail "denoise --temporal 1 (1 thread)"
 cmp -s "$W/t1/counting.0002.exr" "$W/t2/counting.0002.exr" || fail "temporal result depends on the thread count"
 cmp -s "$W/t1/counting.0002.exr" "$W/d1/counting.0002.exr" && fail "--temporal 1 gave the single-frame result"
+# The temporal blend (on by default with --temporal): a frame range, and a resumed folder, give the bytes of
+# the whole run although each frame's blend reads its neighbours' denoised colour; --blend 0 turns it off.
+"$bin" denoise "$W/feat" -o "$W/t3" --temporal 1 --frames 2-2 --reproducible >/dev/null 2>&1 || fail "denoise --frames 2-2"
+cmp -s "$W/t1/counting.0002.exr" "$W/t3/counting.0002.exr" || fail "temporal frame 2 alone differs from the whole run's"
+[ -e "$W/t3/counting.0001.exr" ] && fail "--frames 2-2 wrote frame 1"
+rm "$W/t1/counting.0001.exr" "$W/t1/counting.0001.png"
+"$bin" denoise "$W/feat" -o "$W/t1" --temporal 1 --skip-existing --reproducible >/dev/null 2>&1 || fail "temporal resume"
+cmp -s "$W/t1/counting.0001.exr" "$W/t2/counting.0001.exr" || fail "resumed temporal frame 1 differs"
+"$bin" denoise "$W/feat" -o "$W/t4" --temporal 1 --blend 0 --reproducible >/dev/null 2>&1 || fail "denoise --blend 0"
+cmp -s "$W/t1/counting.0002.exr" "$W/t4/counting.0002.exr" && fail "--blend 0 gave the blended result"
+"$bin" denoise "$W/feat" -o "$W/t5" --temporal 1 --blend 9 >/dev/null 2>&1 && fail "--blend 9 accepted"
 
 # The farm script's second array: depends on the render array, denoises the same chunks.
 dry=$("$src/tools/slurm-render.sh" "$scene" -o "$W/farm" --frames 1-20 --chunk 10 --denoise --temporal 1 --dry-run \

@@ -328,3 +328,116 @@ TEST(Denoise, RejectsMismatchedFrames) {
 }
 
 }  // namespace
+
+// --- The temporal blend (denoise::temporal_blend) ---
+
+TEST(Denoise, ErrorEstimateTracksTheActualError) {
+  // A smooth gradient with noise: the per-pixel error estimate, averaged over the image, is within a
+  // factor 2 of the actual mean squared error of the output (it is the blend's scale for "alike").
+  Buffers b(64, 48);
+  const auto truth = [](int x, int y, int c) { return 0.3f + 0.003f * x * (c + 1) + 0.002f * y; };
+  b.fill(truth, 0.08f, 5);
+  const FeatureFrame f = b.frame();
+  Options o;
+  o.error_estimate = true;
+  const gt::denoise::Result r = gt::denoise::denoise(std::span<const FeatureFrame>(&f, 1), 0, o);
+  ASSERT_EQ(r.error.size(), static_cast<size_t>(b.w * b.h));
+  double actual = 0, estimated = 0;
+  for (int y = 0; y < b.h; ++y)
+    for (int x = 0; x < b.w; ++x) {
+      const size_t i = b.at(x, y);
+      for (int c = 0; c < 3; ++c) actual += std::pow(r.color[3 * i + c] - truth(x, y, c), 2) / 3;
+      estimated += r.error[i];
+      EXPECT_GE(r.error[i], 0.0f);
+    }
+  std::printf("mean squared error actual %.3g estimated %.3g\n", actual / (b.w * b.h), estimated / (b.w * b.h));
+  EXPECT_GT(estimated, 0.5 * actual);
+  EXPECT_LT(estimated, 2.0 * actual);
+}
+
+// Frames of a still value 0.5 with independent noise of deviation sigma (error sigma^2), as the blend
+// sees them; `changed(x, y)` pixels of the centre frame (index 1) hold 0.9 instead.
+struct BlendSet {
+  int w = 40, h = 30;
+  float sigma = 0.01f;
+  std::vector<std::vector<float>> color, error;
+  std::vector<std::vector<uint32_t>> id;
+  template <class F>
+  BlendSet(int frames, F changed) {
+    std::mt19937 rng(77);
+    std::normal_distribution<float> g(0.0f, 1.0f);
+    const size_t n = static_cast<size_t>(w) * h;
+    for (int f = 0; f < frames; ++f) {
+      color.emplace_back(3 * n);
+      error.emplace_back(n, sigma * sigma);
+      id.emplace_back(n, 1u);
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+          for (int c = 0; c < 3; ++c)
+            color[f][3 * (static_cast<size_t>(y) * w + x) + c] = (f == 1 && changed(x, y) ? 0.9f : 0.5f) + sigma * g(rng);
+    }
+  }
+  std::vector<float> blend(int threads = 0) const {
+    std::vector<gt::denoise::BlendFrame> frames(color.size());
+    for (size_t f = 0; f < color.size(); ++f) frames[f] = {w, h, color[f], error[f], id[f]};
+    gt::denoise::BlendOptions o;
+    o.threads = threads;
+    return gt::denoise::temporal_blend(frames, 1, o);
+  }
+};
+
+TEST(TemporalBlend, AveragesAlikeFramesAndLeavesAChangedRegionAlone) {
+  // Three frames; in the centre frame the right half changed (a shadow moved away, a highlight arrived)
+  // by 40 sigma. Where the frames agree the blend is their mean (variance about a third); where they do
+  // not, the centre frame's own value comes back: nothing of the neighbours' 0.5 lags into it.
+  const BlendSet s(3, [](int x, int) { return x >= 20; });
+  const std::vector<float> out = s.blend();
+  double var_in = 0, var_out = 0, worst_lag = 0;
+  int n_left = 0;
+  for (int y = 0; y < s.h; ++y)
+    for (int x = 0; x < s.w; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const size_t i = 3 * (static_cast<size_t>(y) * s.w + x) + c;
+        if (x < 18) {  // away from the change (the patch reaches 1 pixel)
+          var_in += std::pow(s.color[1][i] - 0.5, 2);
+          var_out += std::pow(out[i] - 0.5, 2);
+          ++n_left;
+        } else if (x >= 20) {
+          worst_lag = std::max(worst_lag, std::abs(static_cast<double>(out[i]) - s.color[1][i]));
+        }
+      }
+  std::printf("variance kept %.3f, largest pull of a changed pixel %.2g\n", var_out / var_in, worst_lag);
+  EXPECT_LT(var_out / var_in, 0.45);
+  EXPECT_GT(var_out / var_in, 0.25);  // three frames' mean, not more (the weights stay near 1)
+  EXPECT_LT(worst_lag, 1e-6);
+}
+
+TEST(TemporalBlend, NeverCrossesAnIdChangeAndDoesNotDependOnThreads) {
+  // A neighbour's pixels on another id (another bone, or a point that left the image) take no weight,
+  // even where their colour agrees: the centre value comes back bit for bit.
+  BlendSet s(3, [](int, int) { return false; });
+  for (int f : {0, 2})
+    for (int y = 0; y < 10; ++y)
+      for (int x = 0; x < 10; ++x) s.id[f][static_cast<size_t>(y) * s.w + x] = 2u;
+  const std::vector<float> out = s.blend(1), two = s.blend(2);
+  for (int y = 0; y < 10; ++y)
+    for (int x = 0; x < 10; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const size_t i = 3 * (static_cast<size_t>(y) * s.w + x) + c;
+        EXPECT_EQ(out[i], s.color[1][i]) << x << "," << y;
+      }
+  ASSERT_EQ(out.size(), two.size());
+  EXPECT_EQ(std::memcmp(out.data(), two.data(), out.size() * sizeof(float)), 0);
+  // and elsewhere the neighbours did count
+  const size_t from = 3 * 20 * static_cast<size_t>(s.w);
+  size_t moved = 0;
+  for (size_t i = from; i < out.size(); ++i) moved += out[i] != s.color[1][i];
+  EXPECT_GT(moved, (out.size() - from) * 9 / 10);
+}
+
+TEST(TemporalBlend, RejectsFramesOfAnotherSize) {
+  BlendSet s(2, [](int, int) { return false; });
+  std::vector<gt::denoise::BlendFrame> frames = {{s.w, s.h, s.color[0], s.error[0], s.id[0]},
+                                                 {s.w, s.h - 1, s.color[1], s.error[1], s.id[1]}};
+  EXPECT_THROW(gt::denoise::temporal_blend(frames, 0, {}), std::invalid_argument);
+}
