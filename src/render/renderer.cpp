@@ -344,7 +344,6 @@ void Renderer::render(int frame, FrameBuffers& fb) {
                 : std::nullopt;
         // Object edges (RenderSettings::edge_spp): the first sample's surface (hit, instance, bone: a skinned
         // mesh's vertex joints tell a finger from the palm behind it), and whether another was seen.
-        const int extended_spp = std::max(s.spp, s.edge_spp);
         int spp = s.spp;
         bool first_hit = false, mixed = false, saw_hand = false;
         uint32_t first_instance = 0, first_id = 0;
@@ -374,7 +373,7 @@ void Renderer::render(int frame, FrameBuffers& fb) {
           }
           // RenderSettings::edge_radius_px: four probes of the first surface, through the lens centre at
           // mid-shutter, edge_radius_px left, right, above and below the pixel centre.
-          if (i + 1 == s.spp && !mixed && probe_px > 0 && extended_spp > s.spp) {
+          if (i + 1 == s.spp && !mixed && probe_px > 0 && s.edge_spp > s.spp) {
             const float dx[4] = {probe_px, -probe_px, 0, 0}, dy[4] = {0, 0, probe_px, -probe_px};
             for (int k = 0; k < 4 && !mixed; ++k) {
               PixelSampler ps(seeds, 0);
