@@ -24,7 +24,9 @@ usage: slurm-render.sh SCENE -o DIR [options] [--] [extra render args...]
   --denoise             render EXR with the denoiser's layers (--format exr --denoise-features --no-denoise), then
                         submit a second job array, depending on the render array (afterok), that runs
                         `gesturetrace denoise DIR -o DIR/denoised --frames A-B --skip-existing` per chunk
-  --temporal N          with --denoise: filter over N frames before and after (default 0)
+  --temporal N          with --denoise: filter over N frames before and after (default 0; 2 meets the
+                        flicker target), then blend each frame with its neighbours (denoise --blend 1);
+                        each chunk recomputes what it needs beyond its ends, so it gives the same bytes
   --gesturetrace BIN    the gesturetrace binary, same path on every node
                         (default: $GESTURETRACE, else build/gesturetrace next to tools/, else PATH)
   --allow-path DIR      another folder the scene's files may come from (repeatable; made absolute and
