@@ -67,8 +67,9 @@ class Scratch {
  public:
   Scratch() = default;
   explicit Scratch(size_t n) : n_(n) {
+    if (n == 0) return;  // empty: aligned_alloc needs a size that is a multiple of the alignment
     constexpr size_t kHuge = size_t{2} << 20;
-    const size_t bytes = std::max<size_t>(1, (n * sizeof(T) + kHuge - 1) / kHuge * kHuge);
+    const size_t bytes = (n * sizeof(T) + kHuge - 1) / kHuge * kHuge;
     p_.reset(static_cast<T*>(std::aligned_alloc(kHuge, bytes)));
     if (!p_) throw std::bad_alloc();
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
