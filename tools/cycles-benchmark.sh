@@ -187,7 +187,7 @@ eq_row() {  # label spp threshold render kind reference
 }
 : >"$out/equal-quality.jsonl"
 if [[ "$eq_spp" -gt 0 ]]; then
-  echo "cycles-benchmark: equal quality: Cycles $eq_spp spp vs gesturetrace adaptive (references $eq_ref_spp spp)" >&2
+  echo "cycles-benchmark: equal quality: Cycles $eq_spp spp vs gesturetrace $eq_mode (references $eq_ref_spp spp)" >&2
   ( gt_render gt-eq-ref "$eq_ref_spp" "$ref_frames" --seed "$ref_seed" ) &
   gt_job=$!
   cy_render cycles-eq-ref "$eq_ref_spp" "$ref_frames" --seed "$ref_seed"
