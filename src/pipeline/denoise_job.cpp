@@ -116,23 +116,30 @@ RenderOutcome run_denoise_job(const DenoiseRequest& req, RenderObserver& observe
   // The temporal blend's radius: with --temporal, each frame's denoised colour is then blended with its
   // neighbours' (denoise::temporal_blend).
   const int blend = req.temporal > 0 ? req.blend : 0;
-  // Frame g denoised from its window g-N .. g+N (clamped to the sequence), with its error estimate.
-  std::map<int, DenoisedFrame> denoised;
-  const auto denoise_frame = [&](int g) -> const DenoisedFrame& {
-    if (auto it = denoised.find(g); it != denoised.end()) return it->second;
+  // The input frame g (read once while the windows need it).
+  const auto input = [&](int g) -> const formats::ReadFrame& {
+    if (!cache.count(g)) cache.emplace(g, formats::read_exr_frame(files.at(g).path, true));
+    return cache.at(g);
+  };
+  // The input frames of g's window g-N .. g+N (clamped to the sequence); earlier inputs are dropped.
+  const auto window_of = [&](int g, int& centre) {
     const int a = std::max(lo, g - req.temporal), b = std::min(hi, g + req.temporal);
     for (auto it = cache.begin(); it != cache.end();) it = it->first < a ? cache.erase(it) : std::next(it);
     std::vector<const render::FrameBuffers*> window;
-    int centre = 0;
     for (int k = a; k <= b; ++k) {
       if (!files.count(k)) continue;  // without --temporal the window is the frame alone
-      if (!cache.count(k)) cache.emplace(k, formats::read_exr_frame(files.at(k).path, true));
       if (k == g) centre = static_cast<int>(window.size());
-      window.push_back(&cache.at(k).film);
+      window.push_back(&input(k).film);
     }
-    DenoisedFrame d;
-    d.film = denoised_frame(window, centre, req.threads, blend > 0 ? &d.error : nullptr);
-    return denoised.emplace(g, std::move(d)).first->second;
+    return window;
+  };
+  // With the blend: frame g's first pass (colour, error, ids), computed once while the blend needs it.
+  std::map<int, DenoisedFrame> denoised;
+  const auto first_pass = [&](int g) -> const DenoisedFrame& {
+    if (auto it = denoised.find(g); it != denoised.end()) return it->second;
+    int centre = 0;
+    const std::vector<const render::FrameBuffers*> window = window_of(g, centre);
+    return denoised.emplace(g, denoised_colour(window, centre, req.threads)).first->second;
   };
   for (const auto& [f, info] : files) {
     if (cancelled()) break;
@@ -147,8 +154,9 @@ RenderOutcome run_denoise_job(const DenoiseRequest& req, RenderObserver& observe
     try {
       render::FrameBuffers out;
       if (blend == 0) {
-        out = denoise_frame(f).film;
-        denoised.clear();
+        int centre = 0;
+        const std::vector<const render::FrameBuffers*> window = window_of(f, centre);
+        out = denoised_frame(window, centre, req.threads);
       } else {
         const int a = std::max(lo, f - blend), b = std::min(hi, f + blend);
         for (auto it = denoised.begin(); it != denoised.end();) it = it->first < a ? denoised.erase(it) : std::next(it);
@@ -156,11 +164,11 @@ RenderOutcome run_denoise_job(const DenoiseRequest& req, RenderObserver& observe
         int centre = 0;
         for (int g = a; g <= b; ++g) {
           if (g == f) centre = static_cast<int>(window.size());
-          window.push_back(&denoise_frame(g));
+          window.push_back(&first_pass(g));
         }
-        out = blended_frame(window, centre, req.threads);
+        out = blended_frame(input(f).film, window, centre, req.threads);
       }
-      formats::FrameMetadata meta = cache.count(f) ? cache.at(f).meta : formats::read_exr_frame(info.path, false).meta;
+      formats::FrameMetadata meta = input(f).meta;
       meta.denoised = true;
       meta.render_seconds = -1.0;
       formats::write_exr(out, meta, exr, out_exr);

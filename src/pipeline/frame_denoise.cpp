@@ -70,8 +70,11 @@ render::FrameBuffers warped(const render::FrameBuffers& src, const render::Frame
 
 }  // namespace
 
-render::FrameBuffers denoised_frame(std::span<const render::FrameBuffers* const> window, int centre, int threads,
-                                    std::vector<float>* error) {
+namespace {
+
+// The denoiser's result for window[centre] (neighbours resampled along its motion vectors).
+denoise::Result denoise_window(std::span<const render::FrameBuffers* const> window, int centre, int threads,
+                               bool error_estimate) {
   // Neighbouring frames (consecutive) follow the centre frame's motion vectors when it has them.
   std::vector<render::FrameBuffers> moved;
   moved.reserve(window.size());
@@ -87,23 +90,42 @@ render::FrameBuffers denoised_frame(std::span<const render::FrameBuffers* const>
     frames.push_back(feature_frame(has_motion && static_cast<int>(i) != centre ? moved[next_moved++] : *window[i]));
   denoise::Options opt;
   opt.threads = threads;
-  opt.error_estimate = error != nullptr;
-  const denoise::Result r = denoise::denoise(frames, centre, opt);
-  render::FrameBuffers out = *window[centre];
+  opt.error_estimate = error_estimate;
+  return denoise::denoise(frames, centre, opt);
+}
+
+}  // namespace
+
+render::FrameBuffers with_denoised_colour(const render::FrameBuffers& raw, std::span<const float> color) {
+  render::FrameBuffers out = raw;
   const size_t n = static_cast<size_t>(out.width) * out.height;
+  if (color.size() != 3 * n) throw std::invalid_argument("denoise: colour of the wrong size");
   if (out.noisy.empty()) {
     out.noisy.resize(3 * n);
     for (size_t i = 0; i < n; ++i)
       for (int c = 0; c < 3; ++c) out.noisy[3 * i + c] = out.rgba[4 * i + c];
   }
   for (size_t i = 0; i < n; ++i)
-    for (int c = 0; c < 3; ++c) out.rgba[4 * i + c] = r.color[3 * i + c];
-  if (error) *error = r.error;
+    for (int c = 0; c < 3; ++c) out.rgba[4 * i + c] = color[3 * i + c];
   return out;
 }
 
-render::FrameBuffers blended_frame(std::span<const DenoisedFrame* const> window, int centre, int threads) {
-  const render::FrameBuffers& c = window[centre]->film;
+render::FrameBuffers denoised_frame(std::span<const render::FrameBuffers* const> window, int centre, int threads) {
+  return with_denoised_colour(*window[centre], denoise_window(window, centre, threads, false).color);
+}
+
+DenoisedFrame denoised_colour(std::span<const render::FrameBuffers* const> window, int centre, int threads) {
+  denoise::Result r = denoise_window(window, centre, threads, true);
+  DenoisedFrame d;
+  d.color = std::move(r.color);
+  d.error = std::move(r.error);
+  d.id = window[centre]->bone_id;
+  return d;
+}
+
+render::FrameBuffers blended_frame(const render::FrameBuffers& raw, std::span<const DenoisedFrame* const> window,
+                                   int centre, int threads) {
+  const render::FrameBuffers& c = raw;
   const size_t n = static_cast<size_t>(c.width) * c.height;
   const bool has_motion = !c.motion.empty();
   const bool has_id = !c.bone_id.empty();
@@ -115,8 +137,8 @@ render::FrameBuffers blended_frame(std::span<const DenoisedFrame* const> window,
   std::vector<Moved> moved(window.size());
   std::vector<denoise::BlendFrame> frames(window.size());
   for (size_t i = 0; i < window.size(); ++i) {
-    const render::FrameBuffers& f = window[i]->film;
-    if (f.width != c.width || f.height != c.height || window[i]->error.size() != n)
+    const DenoisedFrame& f = *window[i];
+    if (f.color.size() != 3 * n || f.error.size() != n || (has_id && f.id.size() != n))
       throw std::invalid_argument("temporal blend: frames of different sizes");
     Moved& m = moved[i];
     const std::vector<long> from =
@@ -132,9 +154,9 @@ render::FrameBuffers blended_frame(std::span<const DenoisedFrame* const> window,
         m.id[p] = kLeftImage;
         continue;
       }
-      for (int k = 0; k < 3; ++k) m.color[3 * p + k] = f.rgba[4 * q + k];
-      m.error[p] = window[i]->error[q];
-      m.id[p] = has_id ? f.bone_id[q] : 0;  // without ids every pixel that stays in the image counts
+      for (int k = 0; k < 3; ++k) m.color[3 * p + k] = f.color[3 * q + k];
+      m.error[p] = f.error[q];
+      m.id[p] = has_id ? f.id[q] : 0;  // without ids every pixel that stays in the image counts
     }
     denoise::BlendFrame& b = frames[i];
     b.width = c.width;
@@ -145,11 +167,7 @@ render::FrameBuffers blended_frame(std::span<const DenoisedFrame* const> window,
   }
   denoise::BlendOptions opt;
   opt.threads = threads;
-  const std::vector<float> blended = denoise::temporal_blend(frames, centre, opt);
-  render::FrameBuffers out = c;
-  for (size_t i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k) out.rgba[4 * i + k] = blended[3 * i + k];
-  return out;
+  return with_denoised_colour(raw, denoise::temporal_blend(frames, centre, opt));
 }
 
 }  // namespace gt::pipeline

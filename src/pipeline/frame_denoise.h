@@ -17,19 +17,24 @@ denoise::FeatureFrame feature_frame(const render::FrameBuffers& fb);
 // buffers; neighbours are resampled along the centre frame's motion vectors when it has them) and
 // returns its buffers with rgba RGB replaced by the denoised colour and `noisy` holding the raw beauty
 // (the frame's own `noisy` if it already had one). Alpha and every AOV are copied unchanged.
-// error (if given) receives the denoiser's per-pixel error estimate (denoise::Result::error).
-render::FrameBuffers denoised_frame(std::span<const render::FrameBuffers* const> window, int centre, int threads,
-                                    std::vector<float>* error = nullptr);
+render::FrameBuffers denoised_frame(std::span<const render::FrameBuffers* const> window, int centre, int threads);
 
-// A denoised frame (denoised_frame's output) and its error estimate: the temporal blend's input.
+// raw with rgba RGB replaced by `color` (3 per pixel) and the raw beauty kept as `noisy`.
+render::FrameBuffers with_denoised_colour(const render::FrameBuffers& raw, std::span<const float> color);
+
+// The first pass of the temporal mode as the blend needs it: the denoised colour of window[centre], the
+// denoiser's error estimate and the frame's ids (about 20 bytes a pixel, not a whole frame's buffers).
 struct DenoisedFrame {
-  render::FrameBuffers film;
-  std::vector<float> error;  // 1 per pixel
+  std::vector<float> color;   // 3 per pixel
+  std::vector<float> error;   // 1 per pixel (denoise::Result::error)
+  std::vector<uint32_t> id;   // the frame's bone ids (empty if it has none)
 };
+DenoisedFrame denoised_colour(std::span<const render::FrameBuffers* const> window, int centre, int threads);
 
-// The temporal blend (denoise::temporal_blend) of window[centre] with its neighbours (consecutive
-// denoised frames, resampled along the centre frame's motion vectors when it has them): the centre's
-// buffers with rgba RGB replaced by the blend; `noisy`, alpha and every AOV unchanged.
-render::FrameBuffers blended_frame(std::span<const DenoisedFrame* const> window, int centre, int threads);
+// The temporal blend (denoise::temporal_blend) of window[centre], whose rendered buffers are `raw`, with
+// its neighbours (consecutive first-pass frames, resampled along raw's motion vectors when it has them):
+// raw with rgba RGB replaced by the blend and `noisy` the raw beauty; alpha and every AOV unchanged.
+render::FrameBuffers blended_frame(const render::FrameBuffers& raw, std::span<const DenoisedFrame* const> window,
+                                   int centre, int threads);
 
 }  // namespace gt::pipeline
