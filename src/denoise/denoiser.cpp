@@ -91,6 +91,17 @@ class Scratch {
   size_t n_ = 0;
 };
 
+// Runs f on `threads` worker threads (0 = all cores); the results of this file never depend on it.
+template <class F>
+void run_on_threads(int threads, F&& f) {
+  if (threads > 0) {
+    tbb::task_arena arena(threads);
+    arena.execute(f);
+  } else {
+    f();
+  }
+}
+
 struct Prepared {
   int width = 0, height = 0;
   const float* color[2] = {nullptr, nullptr};
@@ -646,12 +657,7 @@ Result denoise(std::span<const FeatureFrame> frames, int centre, const Options& 
       for (size_t i = 0; i < n; ++i) result.error[i] = std::max(0.0f, box[i]);
     }
   };
-  if (opt.threads > 0) {
-    tbb::task_arena arena(opt.threads);
-    arena.execute(run);
-  } else {
-    run();
-  }
+  run_on_threads(opt.threads, run);
   return result;
 }
 
@@ -708,12 +714,7 @@ std::vector<float> temporal_blend(std::span<const BlendFrame> frames, int centre
         }
     });
   };
-  if (opt.threads > 0) {
-    tbb::task_arena arena(opt.threads);
-    arena.execute(run);
-  } else {
-    run();
-  }
+  run_on_threads(opt.threads, run);
   return out;
 }
 

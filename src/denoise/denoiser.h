@@ -59,8 +59,9 @@ struct Result {
   std::vector<float> color;  // 3 per pixel: the denoised colour
   // 3 per pixel: half-buffer estimate of the variance of the noisy (full) mean, before filtering
   std::vector<float> noisy_variance;
-  // 1 per pixel: estimated mean squared error of `color` per channel (the box-averaged SURE of the two
-  // bandwidths, blended as the colour is; >= 0). The temporal blend's scale for "alike". Empty unless
+  // 1 per pixel: estimated variance of `color` per channel (a half's variance times the filter's
+  // leverage, at the colour's bandwidth blend, box-averaged over the same id; >= 0): what changes from
+  // one rendering of the same image to the next. The temporal blend's scale for "alike". Empty unless
   // Options::error_estimate.
   std::vector<float> error;
 };

@@ -68,10 +68,6 @@ render::FrameBuffers warped(const render::FrameBuffers& src, const render::Frame
   return out;
 }
 
-}  // namespace
-
-namespace {
-
 // The denoiser's result for window[centre] (neighbours resampled along its motion vectors).
 denoise::Result denoise_window(std::span<const render::FrameBuffers* const> window, int centre, int threads,
                                bool error_estimate) {
@@ -94,8 +90,7 @@ denoise::Result denoise_window(std::span<const render::FrameBuffers* const> wind
   return denoise::denoise(frames, centre, opt);
 }
 
-}  // namespace
-
+// raw with rgba RGB replaced by `color` (3 per pixel) and the raw beauty kept as `noisy`.
 render::FrameBuffers with_denoised_colour(const render::FrameBuffers& raw, std::span<const float> color) {
   render::FrameBuffers out = raw;
   const size_t n = static_cast<size_t>(out.width) * out.height;
@@ -109,6 +104,8 @@ render::FrameBuffers with_denoised_colour(const render::FrameBuffers& raw, std::
     for (int c = 0; c < 3; ++c) out.rgba[4 * i + c] = color[3 * i + c];
   return out;
 }
+
+}  // namespace
 
 render::FrameBuffers denoised_frame(std::span<const render::FrameBuffers* const> window, int centre, int threads) {
   return with_denoised_colour(*window[centre], denoise_window(window, centre, threads, false).color);

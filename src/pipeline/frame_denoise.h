@@ -19,9 +19,6 @@ denoise::FeatureFrame feature_frame(const render::FrameBuffers& fb);
 // (the frame's own `noisy` if it already had one). Alpha and every AOV are copied unchanged.
 render::FrameBuffers denoised_frame(std::span<const render::FrameBuffers* const> window, int centre, int threads);
 
-// raw with rgba RGB replaced by `color` (3 per pixel) and the raw beauty kept as `noisy`.
-render::FrameBuffers with_denoised_colour(const render::FrameBuffers& raw, std::span<const float> color);
-
 // The first pass of the temporal mode as the blend needs it: the denoised colour of window[centre], the
 // denoiser's error estimate and the frame's ids (about 20 bytes a pixel, not a whole frame's buffers).
 struct DenoisedFrame {
