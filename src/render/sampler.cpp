@@ -87,4 +87,11 @@ Imath::V2f PixelSampler::next_2d() {
   return {static_cast<float>(x >> 8) * k, static_cast<float>(y >> 8) * k};
 }
 
+Imath::V2f PixelSampler::pair_at(uint32_t pair, uint32_t sample_index) const {
+  PixelSampler other = *this;
+  other.reversed_index_ = reverse_bits_inline(sample_index);
+  other.pair_ = pair;
+  return other.next_2d();
+}
+
 }  // namespace gt::render

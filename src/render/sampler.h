@@ -67,6 +67,11 @@ class PixelSampler {
   void set_dimension(uint32_t pair) { pair_ = pair; }
   Imath::V2f next_2d();
   float next_1d() { return next_2d().x; }
+  // Pair `pair` at another sample index of the same pixel sequence; this sampler's own dimension is left as
+  // it is. Drawing index n * i + k (k < n) for each sample i gives one path n points of one stratified set:
+  // over the pixel's first spp samples, n * spp points of the (0, 2)-sequence.
+  Imath::V2f pair_at(uint32_t pair, uint32_t sample_index) const;
+  uint32_t sample_index() const { return reverse_bits_inline(reversed_index_); }
 
  private:
   uint32_t pixel_seed_;

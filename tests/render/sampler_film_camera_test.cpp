@@ -59,6 +59,41 @@ TEST(Sampler, FirstPowerOfTwoPointsAreStratified) {
   }
 }
 
+// pair_at(p, j) is pair p of sample j's own stream, whatever the sampler's index and dimension; indices n i + k
+// over i < spp, k < n are the first n spp points of the sequence, so they are stratified as one set (the camera
+// vertex's sky samples, PathIntegrator), while the n points of one sample are not the same point.
+TEST(Sampler, PairAtIsAnotherSamplesPairAndNSamplesOfEachAreOneStratifiedSet) {
+  const PixelSeeds seeds(9, 1, 17, 33, 12);
+  for (uint32_t pair : {3u, 5u, 40u}) {
+    for (uint32_t j : {0u, 1u, 6u, 1000u}) {
+      PixelSampler other(seeds, j);
+      other.set_dimension(pair);
+      const Imath::V2f want = other.next_2d();
+      PixelSampler s(seeds, 3);
+      s.set_dimension(7);
+      const Imath::V2f got = s.pair_at(pair, j);
+      EXPECT_EQ(got.x, want.x);
+      EXPECT_EQ(got.y, want.y);
+      EXPECT_EQ(s.next_2d().x, PixelSampler(seeds, 3).pair_at(7, 3).x);  // the dimension is untouched
+      EXPECT_EQ(PixelSampler(seeds, j).sample_index(), j);
+    }
+    const int n = 4, spp = 16;  // 64 points: one per elementary interval of every shape of area 1/64
+    std::set<int> rows, cols, cells;
+    for (int i = 0; i < spp; ++i) {
+      const PixelSampler s(seeds, static_cast<uint32_t>(i));
+      for (int k = 0; k < n; ++k) {
+        const Imath::V2f u = s.pair_at(pair, static_cast<uint32_t>(n * i + k));
+        rows.insert(static_cast<int>(u.y * n * spp));
+        cols.insert(static_cast<int>(u.x * n * spp));
+        cells.insert(static_cast<int>(u.x * 8) * 8 + static_cast<int>(u.y * 8));
+      }
+    }
+    EXPECT_EQ(rows.size(), size_t(n * spp)) << pair;
+    EXPECT_EQ(cols.size(), size_t(n * spp)) << pair;
+    EXPECT_EQ(cells.size(), size_t(n * spp)) << pair;
+  }
+}
+
 TEST(Sampler, DimensionsAreDecorrelated) {
   // Correlation between pair 0's x and pair 1's x over 4096 samples is near zero.
   double sx = 0, sy = 0, sxy = 0, sxx = 0, syy = 0;
