@@ -105,13 +105,13 @@ void PathIntegrator::next_event(const Bsdf& bsdf, const SurfacePoint& sp, const 
   }
 }
 
-float PathIntegrator::environment_nee_pdf(const Imath::V3f& ng, const Imath::V3f& wi) const {
-  return environment_nee_weight_ > 0.0f ? environment_nee_weight_ * std::max(0.0f, wi.dot(ng)) / kPiF : 0.0f;
+float PathIntegrator::environment_nee_pdf(const Imath::V3f& ng, const Imath::V3f& wi, float count) {
+  return count > 0.0f ? count * std::max(0.0f, wi.dot(ng)) / kPiF : 0.0f;
 }
 
 void PathIntegrator::environment_nee(const Bsdf& bsdf, const SurfacePoint& sp, const Imath::V3f& ng,
                                      const Imath::V3f& weight, float scale, bool clamp, const Imath::V2f& u, float time,
-                                     Imath::V3f& L, uint32_t& rays) const {
+                                     float count, Imath::V3f& L, uint32_t& rays) const {
   // Cosine-weighted about ng.
   Imath::V3f t, bt;
   orthonormal_basis(ng, t, bt);
@@ -119,13 +119,15 @@ void PathIntegrator::environment_nee(const Bsdf& bsdf, const SurfacePoint& sp, c
   const Imath::V3f wi = (l.x * t + l.y * bt + l.z * ng).normalized();
   const float cos_i = wi.dot(ng);
   if (!(cos_i > 0.0f)) return;
-  float bsdf_pdf;
-  const Imath::V3f f = bsdf.eval(wi, bsdf_pdf);
-  if (!(f.x > 0 || f.y > 0 || f.z > 0)) return;
+  // Visibility first: a third to a half of the sky samples are hidden on the presets, and the ray costs less
+  // than the layered BSDF's evaluation it saves (f is 0 only below the shading normal, rare for a cosine sample).
   const bool blocked = scene_.occluded(Ray{offset_origin(sp.p, sp.ng, wi), wi, 0.0f, kInf, time});
   ++rays;
   if (blocked) return;
-  const float pdf = cos_i / kPiF, light_pdf = environment_nee_weight_ * pdf;
+  float bsdf_pdf;
+  const Imath::V3f f = bsdf.eval(wi, bsdf_pdf);
+  if (!(f.x > 0 || f.y > 0 || f.z > 0)) return;
+  const float pdf = cos_i / kPiF, light_pdf = count * pdf;
   const float w = light_pdf / (light_pdf + bsdf_pdf);  // balance heuristic, counts a : 1
   const Imath::V3f c = weight * f * environment_.eval(wi) * (w * scale / pdf);
   L += clamp ? clamped(c, settings_.clamp) : c;
@@ -190,13 +192,24 @@ PathIntegrator::PathIntegrator(const TracingScene& scene, const LightSet& lights
   // proportional to c^2 + (1 - c - rho)^2, least at c = (1 - rho) / 2. rho: the scene's mean albedo.
   // Environment preset, 320x240, 4 spp, frames 1 and 4: rel. RMSE as authored 0.245 -> 0.17, Lambertian
   // 0.066 -> 0.049 (docs/cycles-benchmark.md).
+  // At the camera vertex K = camera_sky_samples sky samples share the weight c: the variance is c^2 / K +
+  // (1 - c - rho)^2, least at c = K (1 - rho) / (K + 1), (1 - rho)^2 / (K + 1) instead of (1 - rho)^2 / 2. The K
+  // directions are indices K i + k of the vertex's light pair, so a pixel's K spp directions are one stratified
+  // set. Environment preset frame 4, 4 spp, K = 4: rel. RMSE 0.171 -> 0.108 (0.146 with K independent samples at
+  // the weight of one, the variant tried before) for ~20% more CPU.
   // Computed once a frame (a skinned surface's area changes with the pose), and not for paths that end at
   // the first hit (max_depth 0: the denoiser's feature samples sample no light).
   if (settings_.max_depth > 0 && settings_.strategy == SamplingStrategy::Mis && lights_.empty() &&
       environment_.is_constant() && !environment_.is_black()) {
     const float rho = std::clamp(scene_mean_albedo(scene_.geometry()), 0.0f, 1.0f);
     const float c = 0.5f * (1.0f - rho);
-    environment_nee_weight_ = c > 0.0f ? c / (1.0f - c) : 0.0f;
+    if (c > 0.0f) {
+      environment_nee_weight_ = c / (1.0f - c);
+      camera_sky_samples_ = std::clamp(settings_.camera_sky_samples, 1, 64);
+      const float k = static_cast<float>(camera_sky_samples_);
+      const float ck = k * (1.0f - rho) / (k + 1.0f);  // < 1: rho > 0 or k finite
+      camera_nee_count_ = ck / (1.0f - ck);
+    }
   }
 }
 
@@ -334,8 +347,21 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
                                 static_cast<uint32_t>(depth) * (LightSet::kMaxSplitGroups - 1) - 1;
     next_event(bsdf, sp, beta, exit_direct_scale, depth > 0, u_light, group_base, split_groups, time, sampler, L,
                result.rays);
-    if (environment_nee_weight_ > 0.0f)
-      environment_nee(bsdf, sp, s.geometric_normal, beta, exit_direct_scale, depth > 0, u_light, time, L, result.rays);
+    // The sky samples' count: camera_nee_count_ at the camera vertex (not a walk's exit), for its K samples.
+    const bool camera_vertex = depth == 0 && !at_exit;
+    const float nee_count = camera_vertex ? camera_nee_count_ : environment_nee_weight_;
+    if (environment_nee_weight_ > 0.0f) {
+      if (camera_vertex && camera_sky_samples_ > 1) {
+        const uint32_t k_n = static_cast<uint32_t>(camera_sky_samples_), first = k_n * sampler.sample_index();
+        const float scale = exit_direct_scale / static_cast<float>(k_n);
+        for (uint32_t k = 0; k < k_n; ++k)
+          environment_nee(bsdf, sp, s.geometric_normal, beta, scale, false, sampler.pair_at(dim0, first + k), time,
+                          nee_count, L, result.rays);
+      } else {
+        environment_nee(bsdf, sp, s.geometric_normal, beta, exit_direct_scale, depth > 0, u_light, time, nee_count, L,
+                        result.rays);
+      }
+    }
 
     // BSDF sampling for the next vertex.
     emission_scale = exit_direct_scale;
@@ -376,7 +402,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
       continue;
     }
     prev_bsdf_pdf = bs.pdf;
-    prev_env_nee_pdf = environment_nee_pdf(s.geometric_normal, bs.wi);
+    prev_env_nee_pdf = environment_nee_weight_ > 0.0f ? environment_nee_pdf(s.geometric_normal, bs.wi, nee_count) : 0.0f;
     prev_p = sp.p;
     ++depth;
     if (depth >= settings_.rr_start_depth) {

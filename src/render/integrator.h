@@ -1,7 +1,8 @@
 // Unidirectional path tracing with next-event estimation and multiple importance sampling (power
 // heuristic, Veach 1997 chapter 9; pbrt-v4 PathIntegrator, section 13.4): one light sample and one BSDF
 // sample per vertex, Russian roulette on throughput after rr_start_depth, optional clamp of indirect light.
-// A constant sky with no other light gets a second, cosine-distributed sample per vertex (environment_nee).
+// A constant sky with no other light gets a second, cosine-distributed sample per vertex (environment_nee), and
+// RenderSettings::camera_sky_samples of them at the camera vertex.
 #pragma once
 
 #include "render/bsdf.h"
@@ -59,11 +60,14 @@ class PathIntegrator {
                               float env_nee_pdf = 0.0f) const;
   // A constant environment with no other light (environment_nee_weight_ > 0): one cosine-distributed sample of the
   // sky about the geometric normal ng per vertex, from the vertex's light pair (unused: there is no light to pick),
-  // combined with the BSDF sample's escapes by the balance heuristic with counts a : 1 (a = environment_nee_weight_).
-  // Returns the MIS partner's density a * cos / pi of wi for escaped_emission; adds to L as next_event does.
+  // combined with the BSDF sample's escapes by the balance heuristic with counts `count` : 1 (count =
+  // environment_nee_weight_; at the camera vertex camera_nee_count_ over its RenderSettings::camera_sky_samples
+  // samples, each scaled 1 / K by the caller). Adds to L as next_event does.
   void environment_nee(const Bsdf& bsdf, const SurfacePoint& sp, const Imath::V3f& ng, const Imath::V3f& weight,
-                       float scale, bool clamp, const Imath::V2f& u, float time, Imath::V3f& L, uint32_t& rays) const;
-  float environment_nee_pdf(const Imath::V3f& ng, const Imath::V3f& wi) const;
+                       float scale, bool clamp, const Imath::V2f& u, float time, float count, Imath::V3f& L,
+                       uint32_t& rays) const;
+  // The MIS partner's density count * cos / pi of wi for escaped_emission (0 below the surface).
+  static float environment_nee_pdf(const Imath::V3f& ng, const Imath::V3f& wi, float count);
   Imath::V3f emitter_emission(int inst, unsigned prim, const SurfacePoint& p, const Imath::V3f& wo,
                               const Imath::V3f& from, const Imath::V3f& beta, float bsdf_pdf, float scale, float time,
                               bool split) const;
@@ -76,8 +80,11 @@ class PathIntegrator {
   const Environment& environment_;
   const std::vector<InstanceFlags>& flags_;
   const RenderSettings& settings_;
-  // The sample count a of environment_nee() against the BSDF sample's one (0: off). See the constructor.
+  // The sample count a of environment_nee() against the BSDF sample's one (0: off), and at the camera vertex the
+  // total count of its camera_sky_samples_ sky samples. See the constructor.
   float environment_nee_weight_ = 0.0f;
+  float camera_nee_count_ = 0.0f;
+  int camera_sky_samples_ = 1;
 };
 
 // The area-weighted mean luminance of the base colour factors of the scene's non-emitting surfaces (textures not
