@@ -192,11 +192,12 @@ PathIntegrator::PathIntegrator(const TracingScene& scene, const LightSet& lights
   // proportional to c^2 + (1 - c - rho)^2, least at c = (1 - rho) / 2. rho: the scene's mean albedo.
   // Environment preset, 320x240, 4 spp, frames 1 and 4: rel. RMSE as authored 0.245 -> 0.17, Lambertian
   // 0.066 -> 0.049 (docs/cycles-benchmark.md).
-  // At the camera vertex K = camera_sky_samples sky samples share the weight c: the variance is c^2 / K +
+  // At the camera vertex and the next K = sky_samples sky samples share the weight c: the variance is c^2 / K +
   // (1 - c - rho)^2, least at c = K (1 - rho) / (K + 1), (1 - rho)^2 / (K + 1) instead of (1 - rho)^2 / 2. The K
   // directions are indices K i + k of the vertex's light pair, so a pixel's K spp directions are one stratified
-  // set. Environment preset frame 4, 4 spp, K = 4: rel. RMSE 0.171 -> 0.108 (0.146 with K independent samples at
-  // the weight of one, the variant tried before) for ~20% more CPU.
+  // set. Environment preset frame 4, 4 spp, K = 4 at the camera vertex: rel. RMSE 0.171 -> 0.108 (0.146 with K
+  // independent samples at the weight of one, the variant tried before); at the next vertex too: 0.100 for ~5%
+  // more CPU (fewer paths reach it; its light reaches the pixel through one bounce).
   // Computed once a frame (a skinned surface's area changes with the pose), and not for paths that end at
   // the first hit (max_depth 0: the denoiser's feature samples sample no light).
   if (settings_.max_depth > 0 && settings_.strategy == SamplingStrategy::Mis && lights_.empty() &&
@@ -205,10 +206,10 @@ PathIntegrator::PathIntegrator(const TracingScene& scene, const LightSet& lights
     const float c = 0.5f * (1.0f - rho);
     if (c > 0.0f) {
       environment_nee_weight_ = c / (1.0f - c);
-      camera_sky_samples_ = std::clamp(settings_.camera_sky_samples, 1, 64);
-      const float k = static_cast<float>(camera_sky_samples_);
-      const float ck = k * (1.0f - rho) / (k + 1.0f);  // < 1: rho > 0 or k finite
-      camera_nee_count_ = ck / (1.0f - ck);
+      sky_samples_ = std::clamp(settings_.sky_samples, 1, 64);
+      const float k = static_cast<float>(sky_samples_);
+      const float ck = k * (1.0f - rho) / (k + 1.0f);  // < 1
+      sky_count_ = ck / (1.0f - ck);
     }
   }
 }
@@ -347,15 +348,17 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
                                 static_cast<uint32_t>(depth) * (LightSet::kMaxSplitGroups - 1) - 1;
     next_event(bsdf, sp, beta, exit_direct_scale, depth > 0, u_light, group_base, split_groups, time, sampler, L,
                result.rays);
-    // The sky samples' count: camera_nee_count_ at the camera vertex (not a walk's exit), for its K samples.
-    const bool camera_vertex = depth == 0 && !at_exit;
-    const float nee_count = camera_vertex ? camera_nee_count_ : environment_nee_weight_;
+    // The sky samples' count: sky_count_ at the first two vertices (not a walk's exit), for their K samples
+    // (indices K i + k of the vertex's light pair).
+    const bool near_camera = depth <= 1 && !at_exit;
+    const float nee_count = near_camera ? sky_count_ : environment_nee_weight_;
     if (environment_nee_weight_ > 0.0f) {
-      if (camera_vertex && camera_sky_samples_ > 1) {
-        const uint32_t k_n = static_cast<uint32_t>(camera_sky_samples_), first = k_n * sampler.sample_index();
+      if (near_camera && sky_samples_ > 1) {
+        const uint32_t k_n = static_cast<uint32_t>(sky_samples_), first = k_n * sampler.sample_index();
+        const uint32_t pair = dim0 + 3 * static_cast<uint32_t>(depth);
         const float scale = exit_direct_scale / static_cast<float>(k_n);
         for (uint32_t k = 0; k < k_n; ++k)
-          environment_nee(bsdf, sp, s.geometric_normal, beta, scale, false, sampler.pair_at(dim0, first + k), time,
+          environment_nee(bsdf, sp, s.geometric_normal, beta, scale, depth > 0, sampler.pair_at(pair, first + k), time,
                           nee_count, L, result.rays);
       } else {
         environment_nee(bsdf, sp, s.geometric_normal, beta, exit_direct_scale, depth > 0, u_light, time, nee_count, L,

@@ -2,7 +2,7 @@
 // heuristic, Veach 1997 chapter 9; pbrt-v4 PathIntegrator, section 13.4): one light sample and one BSDF
 // sample per vertex, Russian roulette on throughput after rr_start_depth, optional clamp of indirect light.
 // A constant sky with no other light gets a second, cosine-distributed sample per vertex (environment_nee), and
-// RenderSettings::camera_sky_samples of them at the camera vertex.
+// RenderSettings::sky_samples of them at the camera vertex and the next.
 #pragma once
 
 #include "render/bsdf.h"
@@ -61,8 +61,8 @@ class PathIntegrator {
   // A constant environment with no other light (environment_nee_weight_ > 0): one cosine-distributed sample of the
   // sky about the geometric normal ng per vertex, from the vertex's light pair (unused: there is no light to pick),
   // combined with the BSDF sample's escapes by the balance heuristic with counts `count` : 1 (count =
-  // environment_nee_weight_; at the camera vertex camera_nee_count_ over its RenderSettings::camera_sky_samples
-  // samples, each scaled 1 / K by the caller). Adds to L as next_event does.
+  // environment_nee_weight_; at the first two vertices sky_count_ over their RenderSettings::sky_samples samples,
+  // each scaled 1 / K by the caller). Adds to L as next_event does.
   void environment_nee(const Bsdf& bsdf, const SurfacePoint& sp, const Imath::V3f& ng, const Imath::V3f& weight,
                        float scale, bool clamp, const Imath::V2f& u, float time, float count, Imath::V3f& L,
                        uint32_t& rays) const;
@@ -81,10 +81,10 @@ class PathIntegrator {
   const std::vector<InstanceFlags>& flags_;
   const RenderSettings& settings_;
   // The sample count a of environment_nee() against the BSDF sample's one (0: off), and at the camera vertex the
-  // total count of its camera_sky_samples_ sky samples. See the constructor.
+  // total count of the sky_samples_ sky samples at each of the first two vertices. See the constructor.
   float environment_nee_weight_ = 0.0f;
-  float camera_nee_count_ = 0.0f;
-  int camera_sky_samples_ = 1;
+  float sky_count_ = 0.0f;
+  int sky_samples_ = 1;
 };
 
 // The area-weighted mean luminance of the base colour factors of the scene's non-emitting surfaces (textures not

@@ -52,11 +52,11 @@ struct RenderSettings {
   // (LightSet::split_groups; Arnold's practice), false picks one light by power (pbrt-v4, Cycles).
   // On the Cycles benchmark "all" gives 16-spp error 0.045 instead of 0.074 for ~25% more time.
   bool sample_all_lights = true;
-  // A constant sky with no other light: this many cosine-distributed sky samples at the camera vertex (one at
-  // every later vertex), drawn as one stratified set, their MIS count set for the scene's albedo
-  // (PathIntegrator's constructor). On the environment preset 4 halves the error squared at equal spp for
-  // ~20% more time (docs/cycles-benchmark.md). 1: one sample, as at every other vertex.
-  int camera_sky_samples = 4;
+  // A constant sky with no other light: this many cosine-distributed sky samples at the camera vertex and at the
+  // vertex after it (one at every later vertex), drawn as one stratified set, their MIS count set for the scene's
+  // albedo (PathIntegrator's constructor). On the environment preset 4 cuts the error squared at equal spp to
+  // 0.34x for ~1.7x the render's CPU (docs/cycles-benchmark.md). 1: one sample, as at every later vertex.
+  int sky_samples = 4;
   int threads = 0;  // 0 = all cores (TBB default)
   int tile_size = 16;
   SamplingStrategy strategy = SamplingStrategy::Mis;

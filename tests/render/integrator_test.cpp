@@ -195,7 +195,7 @@ TEST(Integrator, SampleAllLightsAgreesWithPickingOneAndIsQuieter) {
 // image must agree with BSDF sampling alone (the estimator before, and still SamplingStrategy::BsdfOnly) and be
 // quieter: with a hidden direction returning rho = 0.2 of the sky, the variance over visibility falls from
 // (1 - rho)^2 = 0.64 to c^2 + (1 - c - rho)^2 = 0.32 (c = 0.4); measured seed-to-seed rms ratio 0.62 here with
-// the camera vertex's 4 samples (RenderSettings::camera_sky_samples; ~0.75 with one; the BSDF's own weight noise
+// the first two vertices' 4 samples (RenderSettings::sky_samples; ~0.75 with one; the BSDF's own weight noise
 // and the indirect part are unchanged). Without the sky sample the ratio is 1.
 TEST(Integrator, ConstantSkySampleAgreesWithBsdfSamplingAndIsQuieter) {
   SceneGeometry g;
@@ -221,11 +221,11 @@ TEST(Integrator, ConstantSkySampleAgreesWithBsdfSamplingAndIsQuieter) {
   EXPECT_LT(rms_seed_diff[0], 0.85 * rms_seed_diff[1]);
 }
 
-// RenderSettings::camera_sky_samples: K sky samples at the camera vertex with the MIS count of K (1 - rho) / (K + 1)
+// RenderSettings::sky_samples: K sky samples at the first two vertices with the MIS count of K (1 - rho) / (K + 1)
 // must agree with one sample (both unbiased) and be quieter. In the model of the constructor's comment the
 // visibility part of the variance falls from (1 - rho)^2 / 2 to (1 - rho)^2 / 5 at K = 4; the seed-to-seed rms
 // measured here falls to 0.79x (the later vertices, the indirect light and the BSDF's own noise are unchanged).
-TEST(Integrator, CameraSkySamplesAgreeWithOneAndAreQuieter) {
+TEST(Integrator, SkySamplesNearTheCameraAgreeWithOneAndAreQuieter) {
   SceneGeometry g;
   add_object(g, make_floor(3.0f), diffuse(0.2f));
   add_object(g, make_sphere(0.3f), diffuse(0.2f), translate(0, 0.3, 0));
@@ -237,12 +237,12 @@ TEST(Integrator, CameraSkySamplesAgreeWithOneAndAreQuieter) {
   p.settings.max_depth = 4;
   double mean[2], rms_seed_diff[2];
   for (int mode = 0; mode < 2; ++mode) {
-    p.settings.camera_sky_samples = mode == 0 ? 4 : 1;
+    p.settings.sky_samples = mode == 0 ? 4 : 1;
     const SeedPairNoise n = seed_pair_noise(g, p, 31u);
     mean[mode] = n.mean;
     rms_seed_diff[mode] = n.rms;
   }
-  std::printf("4 camera sky samples: mean %.5f seed-to-seed rms %.5f; 1: mean %.5f rms %.5f\n", mean[0],
+  std::printf("4 sky samples near the camera: mean %.5f seed-to-seed rms %.5f; 1: mean %.5f rms %.5f\n", mean[0],
               rms_seed_diff[0], mean[1], rms_seed_diff[1]);
   EXPECT_NEAR(mean[0], mean[1], 0.01 * mean[1]);
   EXPECT_LT(rms_seed_diff[0], 0.87 * rms_seed_diff[1]);
