@@ -32,7 +32,9 @@ TEST(SkinMaterial, SceneOverrideMakesTheSkinnedMeshesSubsurfaceOnly) {
     if (skinned_meshes.count(static_cast<int>(i))) continue;
     ++rigid;
     const int mi = g.meshes[i].material;
-    if (mi >= 0) EXPECT_FALSE(g.materials[mi].subsurface.enabled) << g.meshes[i].name;
+    if (mi >= 0) {
+      EXPECT_FALSE(g.materials[mi].subsurface.enabled) << g.meshes[i].name;
+    }
   }
   EXPECT_GT(rigid, 10);  // hand-skin.glb carries the bone meshes too
 }

@@ -114,7 +114,9 @@ TEST(EdgeSamples, ARadiusAlsoTakesThePixelsNearAnEdgeAndNoOthers) {
   for (size_t i = 0; i < plain.samples.size(); ++i) {
     n_own += own.samples[i] == 64u;
     n_probed += probed.samples[i] == 64u;
-    if (own.samples[i] == 64u) EXPECT_EQ(probed.samples[i], 64u) << "pixel " << i;
+    if (own.samples[i] == 64u) {
+      EXPECT_EQ(probed.samples[i], 64u) << "pixel " << i;
+    }
     if (probed.samples[i] == 64u) {
       EXPECT_TRUE(near[i]) << "pixel " << i << " took edge samples far from any edge";
     } else {
@@ -220,7 +222,9 @@ TEST(HandSamples, EdgePixelsTakeTheLargerCountAndStaticObjectsNone) {
   // Edge count below the hand count: a silhouette pixel that saw the bone takes the hand's 32.
   const FrameBuffers low_edge = render_frame(g, edge_parts(8, 16, 1, 2, 0, 32));
   for (size_t i = 0; i < edges.samples.size(); ++i)
-    if (both.samples[i] == 64u && low_edge.bone_id[i] == 1u) EXPECT_EQ(low_edge.samples[i], 32u) << "pixel " << i;
+    if (both.samples[i] == 64u && low_edge.bone_id[i] == 1u) {
+      EXPECT_EQ(low_edge.samples[i], 32u) << "pixel " << i;
+    }
   // The same sphere as a static object is no hand: edge samples only.
   const FrameBuffers statics = render_frame(edge_scene(false), edge_parts(8, 0, 1, 2, 0, 32));
   for (size_t i = 0; i < statics.samples.size(); ++i) EXPECT_EQ(statics.samples[i], 8u) << "pixel " << i;
