@@ -190,14 +190,13 @@ TEST(Integrator, SampleAllLightsAgreesWithPickingOneAndIsQuieter) {
   EXPECT_LT(rms_seed_diff[0], 0.5 * rms_seed_diff[1]);
 }
 
-// A constant sky alone over dark surfaces (albedo 0.2: a floor and a sphere on it) is sampled twice per vertex
-// under MIS, once by the BSDF and once cosine-distributed toward the sky (PathIntegrator::environment_nee). The
-// image must agree with BSDF sampling alone (the estimator before, and still SamplingStrategy::BsdfOnly) and be
-// quieter: with a hidden direction returning rho = 0.2 of the sky, the variance over visibility falls from
-// (1 - rho)^2 = 0.64 to c^2 + (1 - c - rho)^2 = 0.32 (c = 0.4); measured seed-to-seed rms ratio 0.62 here with
-// the first two vertices' 4 samples (RenderSettings::sky_samples; ~0.75 with one; the BSDF's own weight noise
-// and the indirect part are unchanged). Without the sky sample the ratio is 1.
-TEST(Integrator, ConstantSkySampleAgreesWithBsdfSamplingAndIsQuieter) {
+// A constant sky alone over dark surfaces (albedo 0.2: a floor and a sphere on it), 24x24 at 16 spp: the mean and
+// seed-to-seed rms of two renders in each of two settings (mode 0 and 1, set by `set`).
+struct DarkSkyNoise {
+  double mean[2], rms[2];
+};
+template <typename Set>
+DarkSkyNoise dark_sky_noise(uint32_t seed, Set set) {
   SceneGeometry g;
   add_object(g, make_floor(3.0f), diffuse(0.2f));
   add_object(g, make_sphere(0.3f), diffuse(0.2f), translate(0, 0.3, 0));
@@ -208,17 +207,31 @@ TEST(Integrator, ConstantSkySampleAgreesWithBsdfSamplingAndIsQuieter) {
   p.camera.look_at = {0, 0.15, 0};
   p.camera.fov_deg = 40;
   p.settings.max_depth = 4;
-  double mean[2], rms_seed_diff[2];
+  DarkSkyNoise out;
   for (int mode = 0; mode < 2; ++mode) {
-    p.settings.strategy = mode == 0 ? SamplingStrategy::Mis : SamplingStrategy::BsdfOnly;
-    const SeedPairNoise n = seed_pair_noise(g, p, 21u);
-    mean[mode] = n.mean;
-    rms_seed_diff[mode] = n.rms;
+    set(mode, p.settings);
+    const SeedPairNoise n = seed_pair_noise(g, p, seed);
+    out.mean[mode] = n.mean;
+    out.rms[mode] = n.rms;
   }
-  std::printf("sky sample + BSDF: mean %.5f seed-to-seed rms %.5f; BSDF alone: mean %.5f rms %.5f\n", mean[0],
-              rms_seed_diff[0], mean[1], rms_seed_diff[1]);
-  EXPECT_NEAR(mean[0], mean[1], 0.01 * mean[1]);
-  EXPECT_LT(rms_seed_diff[0], 0.85 * rms_seed_diff[1]);
+  return out;
+}
+
+// The dark scene is sampled twice per vertex under MIS, once by the BSDF and once cosine-distributed toward the
+// sky (PathIntegrator::environment_nee). The image must agree with BSDF sampling alone (the estimator before, and
+// still SamplingStrategy::BsdfOnly) and be quieter: with a hidden direction returning rho = 0.2 of the sky, the
+// variance over visibility falls from (1 - rho)^2 = 0.64 to c^2 + (1 - c - rho)^2 = 0.32 (c = 0.4); measured
+// seed-to-seed rms ratio 0.62 here with the first two vertices' 4 samples (RenderSettings::sky_samples; ~0.75
+// with one; the BSDF's own weight noise and the indirect part are unchanged). Without the sky sample the ratio
+// is 1.
+TEST(Integrator, ConstantSkySampleAgreesWithBsdfSamplingAndIsQuieter) {
+  const DarkSkyNoise n = dark_sky_noise(21u, [](int mode, RenderSettings& s) {
+    s.strategy = mode == 0 ? SamplingStrategy::Mis : SamplingStrategy::BsdfOnly;
+  });
+  std::printf("sky sample + BSDF: mean %.5f seed-to-seed rms %.5f; BSDF alone: mean %.5f rms %.5f\n", n.mean[0],
+              n.rms[0], n.mean[1], n.rms[1]);
+  EXPECT_NEAR(n.mean[0], n.mean[1], 0.01 * n.mean[1]);
+  EXPECT_LT(n.rms[0], 0.85 * n.rms[1]);
 }
 
 // RenderSettings::sky_samples: K sky samples at the first two vertices with the MIS count of K (1 - rho) / (K + 1)
@@ -226,26 +239,11 @@ TEST(Integrator, ConstantSkySampleAgreesWithBsdfSamplingAndIsQuieter) {
 // visibility part of the variance falls from (1 - rho)^2 / 2 to (1 - rho)^2 / 5 at K = 4; the seed-to-seed rms
 // measured here falls to 0.79x (the later vertices, the indirect light and the BSDF's own noise are unchanged).
 TEST(Integrator, SkySamplesNearTheCameraAgreeWithOneAndAreQuieter) {
-  SceneGeometry g;
-  add_object(g, make_floor(3.0f), diffuse(0.2f));
-  add_object(g, make_sphere(0.3f), diffuse(0.2f), translate(0, 0.3, 0));
-  RenderParts p = basic_parts(24, 24, 16);
-  set_constant_environment(p, 1.0f);
-  p.camera.position = {0, 0.9, 1.6};
-  p.camera.look_at = {0, 0.15, 0};
-  p.camera.fov_deg = 40;
-  p.settings.max_depth = 4;
-  double mean[2], rms_seed_diff[2];
-  for (int mode = 0; mode < 2; ++mode) {
-    p.settings.sky_samples = mode == 0 ? 4 : 1;
-    const SeedPairNoise n = seed_pair_noise(g, p, 31u);
-    mean[mode] = n.mean;
-    rms_seed_diff[mode] = n.rms;
-  }
-  std::printf("4 sky samples near the camera: mean %.5f seed-to-seed rms %.5f; 1: mean %.5f rms %.5f\n", mean[0],
-              rms_seed_diff[0], mean[1], rms_seed_diff[1]);
-  EXPECT_NEAR(mean[0], mean[1], 0.01 * mean[1]);
-  EXPECT_LT(rms_seed_diff[0], 0.87 * rms_seed_diff[1]);
+  const DarkSkyNoise n = dark_sky_noise(31u, [](int mode, RenderSettings& s) { s.sky_samples = mode == 0 ? 4 : 1; });
+  std::printf("4 sky samples near the camera: mean %.5f seed-to-seed rms %.5f; 1: mean %.5f rms %.5f\n", n.mean[0],
+              n.rms[0], n.mean[1], n.rms[1]);
+  EXPECT_NEAR(n.mean[0], n.mean[1], 0.01 * n.mean[1]);
+  EXPECT_LT(n.rms[0], 0.87 * n.rms[1]);
 }
 
 // The sky sample's weight comes from the area-weighted mean base colour of the non-emitting surfaces.
