@@ -80,8 +80,8 @@ class PathIntegrator {
   const Environment& environment_;
   const std::vector<InstanceFlags>& flags_;
   const RenderSettings& settings_;
-  // The sample count a of environment_nee() against the BSDF sample's one (0: off), and at the camera vertex the
-  // total count of the sky_samples_ sky samples at each of the first two vertices. See the constructor.
+  // The sample count a of environment_nee() against the BSDF sample's one (0: off); sky_count_: the total count
+  // of the sky_samples_ sky samples at each of the first two vertices. See the constructor.
   float environment_nee_weight_ = 0.0f;
   float sky_count_ = 0.0f;
   int sky_samples_ = 1;
