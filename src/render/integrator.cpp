@@ -111,7 +111,7 @@ float PathIntegrator::environment_nee_pdf(const Imath::V3f& ng, const Imath::V3f
 
 void PathIntegrator::environment_nee(const Bsdf& bsdf, const SurfacePoint& sp, const Imath::V3f& ng,
                                      const Imath::V3f& weight, float scale, bool clamp, const Imath::V2f& u, float time,
-                                     float count, Imath::V3f& L, uint32_t& rays) const {
+                                     float count, float share, Imath::V3f& L, uint32_t& rays) const {
   // Cosine-weighted about ng.
   Imath::V3f t, bt;
   orthonormal_basis(ng, t, bt);
@@ -130,7 +130,7 @@ void PathIntegrator::environment_nee(const Bsdf& bsdf, const SurfacePoint& sp, c
   const float pdf = cos_i / kPiF, light_pdf = count * pdf;
   const float w = light_pdf / (light_pdf + bsdf_pdf);  // balance heuristic, counts a : 1
   const Imath::V3f c = weight * f * environment_.eval(wi) * (w * scale / pdf);
-  L += clamp ? clamped(c, settings_.clamp) : c;
+  L += share * (clamp ? clamped(c, settings_.clamp) : c);
 }
 
 Imath::V3f PathIntegrator::escaped_emission(const Imath::V3f& dir, const Imath::V3f& beta, float bsdf_pdf, float scale,
@@ -356,13 +356,13 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
       if (near_camera && sky_samples_ > 1) {
         const uint32_t k_n = static_cast<uint32_t>(sky_samples_), first = k_n * sampler.sample_index();
         const uint32_t pair = dim0 + 3 * static_cast<uint32_t>(depth);
-        const float scale = exit_direct_scale / static_cast<float>(k_n);
+        const float share = 1.0f / static_cast<float>(k_n);
         for (uint32_t k = 0; k < k_n; ++k)
-          environment_nee(bsdf, sp, s.geometric_normal, beta, scale, depth > 0, sampler.pair_at(pair, first + k), time,
-                          nee_count, L, result.rays);
+          environment_nee(bsdf, sp, s.geometric_normal, beta, exit_direct_scale, depth > 0,
+                          sampler.pair_at(pair, first + k), time, nee_count, share, L, result.rays);
       } else {
-        environment_nee(bsdf, sp, s.geometric_normal, beta, exit_direct_scale, depth > 0, u_light, time, nee_count, L,
-                        result.rays);
+        environment_nee(bsdf, sp, s.geometric_normal, beta, exit_direct_scale, depth > 0, u_light, time, nee_count,
+                        1.0f, L, result.rays);
       }
     }
 

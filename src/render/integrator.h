@@ -54,17 +54,22 @@ class PathIntegrator {
   // The emission a BSDF sample (pdf bsdf_pdf) finds, MIS-weighted against light sampling, times
   // beta * scale, clamped: from the environment (the ray escaped along dir) or from emitter inst at p,
   // seen from `from`.
-  // env_nee_pdf: the density (times environment_nee_weight_) with which environment_nee() at the vertex the ray
-  // left could have drawn dir; 0 where it ran not.
+  // env_nee_pdf: the density (times the count environment_nee() used there: environment_nee_weight_, or sky_count_
+  // at the first two vertices) with which environment_nee() at the vertex the ray left could have drawn dir; 0
+  // where it ran not.
   Imath::V3f escaped_emission(const Imath::V3f& dir, const Imath::V3f& beta, float bsdf_pdf, float scale, bool split,
                               float env_nee_pdf = 0.0f) const;
   // A constant environment with no other light (environment_nee_weight_ > 0): one cosine-distributed sample of the
   // sky about the geometric normal ng per vertex, from the vertex's light pair (unused: there is no light to pick),
   // combined with the BSDF sample's escapes by the balance heuristic with counts `count` : 1 (count =
-  // environment_nee_weight_; at the first two vertices sky_count_ over their RenderSettings::sky_samples samples,
-  // each scaled 1 / K by the caller). Adds to L as next_event does.
+  // environment_nee_weight_; at the first two vertices sky_count_ over their RenderSettings::sky_samples samples).
+  // Adds share * weight * f * Le * (mis * scale / pdf) to L, the part before `share` clamped (RenderSettings::clamp)
+  // if clamp: each of K samples (share 1 / K) is bounded as the one sample of K = 1 is, so their sum per path sample
+  // stays below the limit (clamping the 1 / K shares would let it reach K times the limit). A clamp's bias depends on
+  // the estimator's weights, so K = 4 and K = 1 still converge to different clamped images (dark-sky test scene,
+  // clamp 0.1: 0.313 and 0.290; unclamped both 0.314).
   void environment_nee(const Bsdf& bsdf, const SurfacePoint& sp, const Imath::V3f& ng, const Imath::V3f& weight,
-                       float scale, bool clamp, const Imath::V2f& u, float time, float count, Imath::V3f& L,
+                       float scale, bool clamp, const Imath::V2f& u, float time, float count, float share, Imath::V3f& L,
                        uint32_t& rays) const;
   // The MIS partner's density count * cos / pi of wi for escaped_emission (0 below the surface).
   static float environment_nee_pdf(const Imath::V3f& ng, const Imath::V3f& wi, float count);

@@ -77,20 +77,19 @@ TEST(Sampler, PairAtIsAnotherSamplesPairAndNSamplesOfEachAreOneStratifiedSet) {
       EXPECT_EQ(s.next_2d().x, PixelSampler(seeds, 3).pair_at(7, 3).x);  // the dimension is untouched
       EXPECT_EQ(PixelSampler(seeds, j).sample_index(), j);
     }
-    const int n = 4, spp = 16;  // 64 points: one per elementary interval of every shape of area 1/64
-    std::set<int> rows, cols, cells;
+    // 64 points: one in each elementary interval of every shape 2^a x 2^(6 - a), a = 0..6: a (0, 6, 2)-net.
+    const int n = 4, spp = 16;
+    std::vector<Imath::V2f> points;
     for (int i = 0; i < spp; ++i) {
       const PixelSampler s(seeds, static_cast<uint32_t>(i));
-      for (int k = 0; k < n; ++k) {
-        const Imath::V2f u = s.pair_at(pair, static_cast<uint32_t>(n * i + k));
-        rows.insert(static_cast<int>(u.y * n * spp));
-        cols.insert(static_cast<int>(u.x * n * spp));
-        cells.insert(static_cast<int>(u.x * 8) * 8 + static_cast<int>(u.y * 8));
-      }
+      for (int k = 0; k < n; ++k) points.push_back(s.pair_at(pair, static_cast<uint32_t>(n * i + k)));
     }
-    EXPECT_EQ(rows.size(), size_t(n * spp)) << pair;
-    EXPECT_EQ(cols.size(), size_t(n * spp)) << pair;
-    EXPECT_EQ(cells.size(), size_t(n * spp)) << pair;
+    for (int a = 0; a <= 6; ++a) {
+      const int nx = 1 << a, ny = 1 << (6 - a);
+      std::set<int> cells;
+      for (const Imath::V2f& u : points) cells.insert(static_cast<int>(u.x * nx) * ny + static_cast<int>(u.y * ny));
+      EXPECT_EQ(cells.size(), size_t(n * spp)) << "pair " << pair << ", intervals " << nx << " x " << ny;
+    }
   }
 }
 
