@@ -336,11 +336,12 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
     // their pair, which is then rescaled and reused (LightSet::sample, Bsdf::sample with one 2-D point).
     // A walk's exit vertex takes the pairs of its depth from a range of its own (exit_dimension).
     const uint32_t dim0 = at_exit ? kExitDimension : 3u;
-    sampler.set_dimension(dim0 + 3 * static_cast<uint32_t>(depth));
+    const uint32_t light_pair = dim0 + 3 * static_cast<uint32_t>(depth);
+    sampler.set_dimension(light_pair);
     const Imath::V2f u_light = sampler.next_2d();
     const Imath::V2f u_bsdf = sampler.next_2d();
     // The third pair (Russian roulette) only where roulette can run: the same value, drawn later.
-    const uint32_t rr_dimension = dim0 + 3 * static_cast<uint32_t>(depth) + 2;
+    const uint32_t rr_dimension = light_pair + 2;
 
     // Next-event estimation: one light picked by power, or one sample of every light group (split):
     // group 0 uses this vertex's light pair, the others pairs of their own past every vertex's three.
@@ -348,22 +349,17 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
                                 static_cast<uint32_t>(depth) * (LightSet::kMaxSplitGroups - 1) - 1;
     next_event(bsdf, sp, beta, exit_direct_scale, depth > 0, u_light, group_base, split_groups, time, sampler, L,
                result.rays);
-    // The sky samples' count: sky_count_ at the first two vertices (not a walk's exit), for their K samples
-    // (indices K i + k of the vertex's light pair).
+    // The sky samples: sky_samples_ of them with the count sky_count_ at the first two vertices (not a walk's
+    // exit), indices K i + k of the vertex's light pair; elsewhere one, the light pair itself.
     const bool near_camera = depth <= 1 && !at_exit;
     const float nee_count = near_camera ? sky_count_ : environment_nee_weight_;
     if (environment_nee_weight_ > 0.0f) {
-      if (near_camera && sky_samples_ > 1) {
-        const uint32_t k_n = static_cast<uint32_t>(sky_samples_), first = k_n * sampler.sample_index();
-        const uint32_t pair = dim0 + 3 * static_cast<uint32_t>(depth);
-        const float share = 1.0f / static_cast<float>(k_n);
-        for (uint32_t k = 0; k < k_n; ++k)
-          environment_nee(bsdf, sp, s.geometric_normal, beta, exit_direct_scale, depth > 0,
-                          sampler.pair_at(pair, first + k), time, nee_count, share, L, result.rays);
-      } else {
-        environment_nee(bsdf, sp, s.geometric_normal, beta, exit_direct_scale, depth > 0, u_light, time, nee_count,
-                        1.0f, L, result.rays);
-      }
+      const uint32_t k_n = near_camera ? static_cast<uint32_t>(sky_samples_) : 1u, first = k_n * sampler.sample_index();
+      const float share = 1.0f / static_cast<float>(k_n);
+      for (uint32_t k = 0; k < k_n; ++k)
+        environment_nee(bsdf, sp, s.geometric_normal, beta, exit_direct_scale, depth > 0,
+                        k_n == 1 ? u_light : sampler.pair_at(light_pair, first + k), time, nee_count, share, L,
+                        result.rays);
     }
 
     // BSDF sampling for the next vertex.
@@ -405,7 +401,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
       continue;
     }
     prev_bsdf_pdf = bs.pdf;
-    prev_env_nee_pdf = environment_nee_weight_ > 0.0f ? environment_nee_pdf(s.geometric_normal, bs.wi, nee_count) : 0.0f;
+    prev_env_nee_pdf = environment_nee_pdf(s.geometric_normal, bs.wi, nee_count);  // 0 when the sky sample is off
     prev_p = sp.p;
     ++depth;
     if (depth >= settings_.rr_start_depth) {
