@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace gt::render {
 
@@ -29,34 +30,54 @@ SphericalRectangle spherical_rectangle(const Imath::V3f& p, const Imath::V3f& co
   r.y0 = d.dot(r.y);
   r.x1 = r.x0 + exl;
   r.y1 = r.y0 + eyl;
-  const Imath::V3f v00(r.x0, r.y0, r.z0), v01(r.x0, r.y1, r.z0), v10(r.x1, r.y0, r.z0), v11(r.x1, r.y1, r.z0);
-  const Imath::V3f n0 = v00.cross(v10).normalized(), n1 = v10.cross(v11).normalized();
-  const Imath::V3f n2 = v11.cross(v01).normalized(), n3 = v01.cross(v00).normalized();
-  const auto angle = [](const Imath::V3f& a, const Imath::V3f& b) {
-    return std::acos(std::clamp(-a.dot(b), -1.0f, 1.0f));
-  };
-  const float g0 = angle(n0, n1), g1 = angle(n1, n2), g2 = angle(n2, n3), g3 = angle(n3, n0);
-  r.b0 = n0.z;
-  r.b1 = n2.z;
-  r.k = 2 * kPiF - g2 - g3;
-  r.solid_angle = g0 + g1 - r.k;
-  r.usable = r.solid_angle >= kMinSphericalRectangle && std::isfinite(r.solid_angle);
+  // The four edge planes' normals through the point have two non-zero components each, so each corner angle
+  // g comes in closed form: cos g from the corner's x and y, sin g = |z0| times the corner's distance, both
+  // over the same positive factor. The solid angle is the sum of the four less 2 pi: the argument of the
+  // product of the four (cos g, sin g) as complex numbers, one atan2. That has no cross product, normalisation
+  // or acos (whose round-off near 0 and pi gave 22% error at 1 mm from the light's plane) and no cancellation
+  // of 2 pi against the sum (2e-3 error at 30x the light's size): float error below 3e-4 everywhere usable.
+  const float az = std::abs(r.z0), z2 = r.z0 * r.z0;
+  const float d00 = std::sqrt(r.x0 * r.x0 + r.y0 * r.y0 + z2), d10 = std::sqrt(r.x1 * r.x1 + r.y0 * r.y0 + z2);
+  const float d11 = std::sqrt(r.x1 * r.x1 + r.y1 * r.y1 + z2), d01 = std::sqrt(r.x0 * r.x0 + r.y1 * r.y1 + z2);
+  const float c0 = r.x1 * r.y0, s0 = az * d10;   // the corner (x1, y0)
+  const float c1 = -r.x1 * r.y1, s1 = az * d11;  // (x1, y1)
+  const float c2 = r.x0 * r.y1, s2 = az * d01;   // (x0, y1)
+  const float c3 = -r.x0 * r.y0, s3 = az * d00;  // (x0, y0)
+  const float ar = c0 * c1 - s0 * s1, ai = c0 * s1 + c1 * s0;  // g0 + g1
+  const float br = c2 * c3 - s2 * s3, bi = c2 * s3 + c3 * s2;  // g2 + g3
+  // g0 + g1 + g2 + g3 = 2 pi + S with S in (0, 2 pi): the argument, taken in [0, 2 pi).
+  const float sa = std::atan2(ar * bi + ai * br, ar * br - ai * bi);
+  r.solid_angle = sa < 0.0f ? sa + 2 * kPiF : sa;
+  const float bl = std::sqrt(br * br + bi * bi);  // k = 2 pi - (g2 + g3)
+  r.cos_k = br / bl;
+  r.sin_k = -bi / bl;
+  const float ly0 = r.y0 * r.y0 + z2;
+  r.b0 = -r.y0 / std::sqrt(ly0);
+  r.b1 = r.y1 / std::sqrt(r.y1 * r.y1 + z2);
+  r.q = z2 / ly0;
+  // Seen nearly edge-on from outside its footprint, the parametrisation's x step loses float precision (chi-square
+  // 200+ at 0.3% of the distance from the plane): there the light is sampled by area, which is exact and, at a
+  // cosine near 0 on the light, as quiet.
+  const bool outside = r.x0 > 0.0f || r.x1 < 0.0f || r.y0 > 0.0f || r.y1 < 0.0f;
+  const bool edge_on = outside && az < kEdgeOnSphericalRectangle * std::min(std::min(d00, d01), std::min(d10, d11));
+  r.usable = r.solid_angle >= kMinSphericalRectangle && std::isfinite(r.solid_angle) && bl > 0.0f && !edge_on;
   return r;
 }
 
 Imath::V3f sample_spherical_rectangle(const SphericalRectangle& r, const Imath::V2f& u) {
-  // 1. A sub-rectangle of solid angle u.x * S fixes the x coordinate.
-  const float au = u.x * r.solid_angle + r.k;
-  const float fu = (std::cos(au) * r.b0 - r.b1) / std::sin(au);
-  float cu = std::copysign(1.0f, fu) / std::sqrt(fu * fu + r.b0 * r.b0);
-  cu = std::clamp(cu, -1.0f, 1.0f);
-  float xu = -(cu * r.z0) / std::max(std::sqrt(1.0f - cu * cu), 1e-9f);
-  xu = std::clamp(xu, r.x0, r.x1);
+  // 1. A sub-rectangle of solid angle u.x * S fixes the x coordinate: its corner angle au = u.x S + k, and
+  //    xu = -sign(f) z0 / sqrt(f^2 + b0^2 - 1) with f = (cos au b0 - b1) / sin au (Urena et al.'s cu and xu
+  //    in one step, multiplied through by sin au).
+  const float su = std::sin(u.x * r.solid_angle), cu0 = std::cos(u.x * r.solid_angle);
+  const float cos_au = cu0 * r.cos_k - su * r.sin_k, sin_au = su * r.cos_k + cu0 * r.sin_k;
+  const float n = cos_au * r.b0 - r.b1;
+  const float num = -std::copysign(1.0f, n) * sin_au * r.z0, den = n * n - r.q * sin_au * sin_au;
+  const float xu = std::clamp(den > 0.0f ? num / std::sqrt(den) : std::copysign(std::numeric_limits<float>::infinity(), num), r.x0, r.x1);
   // 2. Along that column, uniform in the solid angle's height coordinate.
-  const float dd = std::sqrt(xu * xu + r.z0 * r.z0);
-  const float h0 = r.y0 / std::sqrt(dd * dd + r.y0 * r.y0), h1 = r.y1 / std::sqrt(dd * dd + r.y1 * r.y1);
+  const float dd2 = xu * xu + r.z0 * r.z0;
+  const float h0 = r.y0 / std::sqrt(dd2 + r.y0 * r.y0), h1 = r.y1 / std::sqrt(dd2 + r.y1 * r.y1);
   const float hv = h0 + u.y * (h1 - h0), hv2 = hv * hv;
-  const float yv = hv2 < 1.0f - 1e-6f ? std::clamp(hv * dd / std::sqrt(1.0f - hv2), r.y0, r.y1) : r.y1;
+  const float yv = hv2 < 1.0f - 1e-6f ? std::clamp(hv * std::sqrt(dd2 / (1.0f - hv2)), r.y0, r.y1) : r.y1;
   return r.o + r.x * xu + r.y * yv + r.z * r.z0;
 }
 

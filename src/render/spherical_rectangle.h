@@ -10,13 +10,18 @@ namespace gt::render {
 
 // Below this solid angle the construction loses float precision (a far or tiny light): sample by area.
 inline constexpr float kMinSphericalRectangle = 3.0e-4f;
+// A point outside the rectangle's footprint closer to its plane than this fraction of its distance to the nearest
+// corner is also sampled by area (the construction's x step is ill-conditioned there).
+inline constexpr float kEdgeOnSphericalRectangle = 0.01f;
 
 struct SphericalRectangle {
   Imath::V3f o, x, y, z;  // the point, and the local frame: x, y along the edges, z toward the point's side
   float x0 = 0, y0 = 0, z0 = 0, x1 = 0, y1 = 0;  // the rectangle in that frame (z0 < 0)
-  float b0 = 0, b1 = 0, k = 0;
+  float b0 = 0, b1 = 0;   // the z components of the normals of the edge planes y = y0 and y = y1
+  float q = 0;            // 1 - b0^2
+  float cos_k = 1, sin_k = 0;  // k = 2 pi - (the angles at the corners x0): the sub-rectangle at u.x = 0
   float solid_angle = 0;
-  bool usable = false;  // solid angle >= kMinSphericalRectangle and the point not in the plane
+  bool usable = false;  // solid angle >= kMinSphericalRectangle, the point not in the plane and not edge-on
 };
 
 // The rectangle corner + [0, 1] ex + [0, 1] ey (ex perpendicular to ey) seen from p.

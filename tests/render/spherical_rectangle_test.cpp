@@ -31,12 +31,48 @@ TEST(SphericalRectangle, SolidAngleIsTheTwoTrianglesSum) {
   }
   EXPECT_FALSE(spherical_rectangle(V3f(0, 0, 0), kCorner, kEx, kEy).usable);    // in the plane
   EXPECT_FALSE(spherical_rectangle(V3f(0, 0, 500), kCorner, kEx, kEy).usable);  // too far: area sampling
+  EXPECT_FALSE(spherical_rectangle(V3f(0.5f, 0.05f, 0.001f), kCorner, kEx, kEy).usable);  // edge-on: area sampling
+}
+
+// The solid angle of corner + [0, w] x [0, h] (in the plane z = corner.z) from p, in double precision:
+// two triangles by Van Oosterom and Strackee's formula.
+double reference_solid_angle(const V3f& p, const V3f& corner, double w, double h) {
+  const auto tri = [&](const Imath::V3d& a, const Imath::V3d& b, const Imath::V3d& c) {
+    const double la = a.length(), lb = b.length(), lc = c.length();
+    return 2 * std::atan2(std::abs(a.dot(b.cross(c))), la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la);
+  };
+  const Imath::V3d o = Imath::V3d(corner) - Imath::V3d(p);
+  const Imath::V3d a = o, b = o + Imath::V3d(w, 0, 0), c = o + Imath::V3d(w, h, 0), d = o + Imath::V3d(0, h, 0);
+  return tri(a, b, c) + tri(a, c, d);
+}
+
+TEST(SphericalRectangle, SolidAngleKeepsFloatPrecisionNearThePlaneAndFarAway) {
+  // Points from 0.5 mm to 15 m from a 0.4 m x 0.3 m light, over and beside it. The acos-of-normals construction
+  // this replaced was 22% off at 1 mm from the plane and 2e-3 off at 10-30 m.
+  std::mt19937 rng(3u);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  int usable = 0;
+  for (const float scale : {1e-3f, 1e-2f, 0.1f, 1.0f, 10.0f, 30.0f}) {
+    double worst = 0;
+    for (int i = 0; i < 4000; ++i) {
+      const V3f p(0.6f * u(rng), 0.5f * u(rng), scale * (0.5f + 0.5f * std::abs(u(rng))));
+      const SphericalRectangle r = spherical_rectangle(p, kCorner, kEx, kEy);
+      if (!r.usable) continue;
+      ++usable;
+      const double ref = reference_solid_angle(p, kCorner, kEx.x, kEy.y);
+      worst = std::max(worst, std::abs(r.solid_angle - ref) / ref);
+    }
+    EXPECT_LT(worst, 1e-4) << "points about " << scale << " m from the plane";
+  }
+  EXPECT_GT(usable, 4 * 4000);  // most of the near and middle points, part of the far ones
 }
 
 TEST(SphericalRectangle, SamplesAreUniformInSolidAngle) {
-  for (const V3f& p : {V3f(0.05f, 0.02f, 0.3f), V3f(0.9f, -0.4f, 0.15f)}) {
+  // Over the light, beside it, and beside it nearly edge-on (1.5% and 1.4% of the distance from the plane).
+  for (const V3f& p : {V3f(0.05f, 0.02f, 0.3f), V3f(0.9f, -0.4f, 0.15f), V3f(0.5f, 0.05f, 0.005f),
+                       V3f(0.0f, 0.5f, 0.005f), V3f(0.05f, 0.02f, 0.001f)}) {
     const SphericalRectangle r = spherical_rectangle(p, kCorner, kEx, kEy);
-    ASSERT_TRUE(r.usable);
+    ASSERT_TRUE(r.usable) << p;
     // Count samples in a 4x3 grid of sub-rectangles; each cell should get its solid angle's share.
     constexpr int kNx = 4, kNy = 3, kN = 200000;
     int count[kNx][kNy] = {};
