@@ -147,6 +147,7 @@ void TriangleLight::update(const TracingScene& scene) {
   world_ng_ = c / len;
   world_area_ = 0.5f * len;
   world_valid_ = true;
+  one_sided_ = !material_of(scene.geometry(), instance_).double_sided;
 }
 
 float TriangleLight::power(const TracingScene& scene) const {
@@ -169,6 +170,8 @@ std::optional<LightSample> TriangleLight::sample(const TracingScene& scene, cons
                                                  float time, float pmf) const {
   Imath::V3f v[3];
   vertices(scene, time, v);
+  // A one-sided emitter lights only its front (emitted() is 0 behind it): skip the set-up behind it.
+  if (world_valid_ && one_sided_ && !((p - v[0]).dot(world_ng_) > 0.0f)) return std::nullopt;
   const SphericalTriangle st = spherical_triangle(p, v[0], v[1], v[2]);
   float b1, b2;
   if (st.usable) {
@@ -242,6 +245,7 @@ void RectangleLight::update(const TracingScene& scene) {
   area_ = c.length();
   ng_ = area_ > 0 ? c / area_ : Imath::V3f(0, 0, 1);
   rectangular_ = std::abs(ex_.dot(ey_)) <= 1e-4f * ex_.length() * ey_.length();
+  one_sided_ = !material_of(scene.geometry(), instance_).double_sided;
 }
 
 float RectangleLight::power(const TracingScene& scene) const {
@@ -252,6 +256,8 @@ float RectangleLight::power(const TracingScene& scene) const {
 std::optional<LightSample> RectangleLight::sample(const TracingScene& scene, const Imath::V3f& p, const Imath::V2f& u,
                                                   float pmf) const {
   if (!(area_ > 0)) return std::nullopt;
+  // A one-sided emitter lights only its front (emitted() is 0 behind it): skip the set-up behind it.
+  if (one_sided_ && !((p - corner_).dot(ng_) > 0.0f)) return std::nullopt;
   const SphericalRectangle sr = rectangular_ ? spherical_rectangle(p, corner_, ex_, ey_) : SphericalRectangle{};
   SurfacePoint sp;
   sp.p = sr.usable ? sample_spherical_rectangle(sr, u) : corner_ + ex_ * u.x + ey_ * u.y;

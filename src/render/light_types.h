@@ -92,6 +92,7 @@ class TriangleLight {
   Imath::V3f world_ng_{0, 0, 1};  // unit, by winding
   float world_area_ = 0;
   bool world_valid_ = false;
+  bool one_sided_ = false;  // emits toward +world_ng_ only (set with world_valid_)
 };
 
 // An emissive quad (two triangles sharing a diagonal, forming a rectangle: area lights, the studio rig's
@@ -117,6 +118,7 @@ class RectangleLight {
   Imath::V3f ng_{0, 0, 1};  // unit, by the first triangle's winding
   float area_ = 0;
   bool rectangular_ = false;  // edges perpendicular in world space
+  bool one_sided_ = false;    // emits toward +ng_ only
 };
 
 // The environment (constant or a lat-long map) as a light: a map importance-sampled by its luminance, a
