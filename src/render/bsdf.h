@@ -59,6 +59,8 @@ class Bsdf {
 
   // Hemispherical albedo estimate used for the albedo AOV (base colour for dielectrics).
   Imath::V3f albedo() const;
+  // The geometric normal: eval() and pdf() are 0 for directions below its plane.
+  const Imath::V3f& geometric_normal() const { return ng_; }
 
   // Layers (SurfaceSample::layer): Surface is the glTF BSDF above. SubsurfaceEntry: the same coat, but
   // the energy its diffuse base would reflect, (1 - E_coat(wo)) per unit white base, is sampled as a

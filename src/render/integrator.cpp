@@ -77,6 +77,9 @@ float mis_bsdf_hit(SamplingStrategy strategy, float bsdf_pdf, float light_pdf) {
 void PathIntegrator::next_event(const Bsdf& bsdf, const SurfacePoint& sp, const Imath::V3f& weight, float scale,
                                 bool clamp, const Imath::V2f& u_light, uint32_t group_base, int split_groups, float time,
                                 PixelSampler& sampler, Imath::V3f& L, uint32_t& rays) const {
+  // The receiver's normal steers rectangle lights' samples (RectangleLight::sample); emitter_emission passes the
+  // same normal (prev_ng) for the MIS weight of a BSDF ray that hits the light.
+  const Imath::V3f& wn = bsdf.geometric_normal();
   auto add = [&](const LightSample& ls) {
     if (!ls.delta && settings_.strategy == SamplingStrategy::BsdfOnly) return;
     float bsdf_pdf;
@@ -98,9 +101,10 @@ void PathIntegrator::next_event(const Bsdf& bsdf, const SurfacePoint& sp, const 
         sampler.set_dimension(group_base + static_cast<uint32_t>(gi));
         u = sampler.next_2d();
       }
-      if (const std::optional<LightSample> ls = lights_.sample_group(gi, sp.p, u, time)) add(*ls);
+      if (const std::optional<LightSample> ls = lights_.sample_group(gi, sp.p, u, time, wn))
+        add(*ls);
     }
-  } else if (const std::optional<LightSample> ls = lights_.sample(sp.p, u_light, time)) {
+  } else if (const std::optional<LightSample> ls = lights_.sample(sp.p, u_light, time, wn)) {
     add(*ls);
   }
 }
@@ -146,11 +150,12 @@ Imath::V3f PathIntegrator::escaped_emission(const Imath::V3f& dir, const Imath::
 }
 
 Imath::V3f PathIntegrator::emitter_emission(int inst, unsigned prim, const SurfacePoint& p, const Imath::V3f& wo,
-                                            const Imath::V3f& from, const Imath::V3f& beta, float bsdf_pdf, float scale,
-                                            float time, bool split) const {
+                                            const Imath::V3f& from, const Imath::V3f& from_ng, const Imath::V3f& beta,
+                                            float bsdf_pdf, float scale, float time, bool split) const {
   const Imath::V3f Le = lights_.emitted(inst, p, wo);
   if (!(Le.x > 0 || Le.y > 0 || Le.z > 0)) return Imath::V3f(0, 0, 0);
-  const float w = mis_bsdf_hit(settings_.strategy, bsdf_pdf, lights_.pdf_emitter(inst, prim, from, p, time, split));
+  const float w =
+      mis_bsdf_hit(settings_.strategy, bsdf_pdf, lights_.pdf_emitter(inst, prim, from, p, time, split, from_ng));
   return clamped(beta * Le * (w * scale), settings_.clamp);
 }
 
@@ -179,7 +184,8 @@ void PathIntegrator::exit_direct(int inst, const SurfacePoint& xp, const Imath::
   }
   if (!lights_.is_emitter(hit->instance)) return;
   const SurfacePoint hp = scene_.surface_point(hit->instance, hit->prim, hit->u, hit->v, time);
-  L += emitter_emission(hit->instance, hit->prim, hp, -bs.wi, xp.p, wb, bs.pdf, 1.0f, time, split);
+  L += emitter_emission(hit->instance, hit->prim, hp, -bs.wi, xp.p, xb.geometric_normal(), wb, bs.pdf, 1.0f, time,
+                        split);
 }
 
 PathIntegrator::PathIntegrator(const TracingScene& scene, const LightSet& lights, const Environment& environment,
@@ -255,7 +261,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
   // Every vertex samples every light group (or every vertex picks one): this sets the light pdf that
   // MIS weighs emission found by BSDF sampling against.
   const bool split = split_groups > 0;
-  Imath::V3f prev_p = origin;
+  Imath::V3f prev_p = origin, prev_ng(0.0f);  // the previous vertex and its BSDF's geometric normal
   float tnear = 0.0f;
   int passes = 0;
 
@@ -312,7 +318,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
           const Imath::V3f Le = lights_.emitted(inst, sp, wo);
           if (Le.x > 0 || Le.y > 0 || Le.z > 0) L += Le;
         } else {
-          L += emitter_emission(inst, prim, sp, wo, prev_p, beta, prev_bsdf_pdf, emission_scale, time, split);
+          L += emitter_emission(inst, prim, sp, wo, prev_p, prev_ng, beta, prev_bsdf_pdf, emission_scale, time, split);
         }
       }
       emission_scale = 1.0f;
@@ -403,6 +409,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
     prev_bsdf_pdf = bs.pdf;
     prev_env_nee_pdf = environment_nee_pdf(s.geometric_normal, bs.wi, nee_count);  // 0 when the sky sample is off
     prev_p = sp.p;
+    prev_ng = bsdf.geometric_normal();
     ++depth;
     if (depth >= settings_.rr_start_depth) {
       const float q = std::min(1.0f, max_component(beta));

@@ -74,8 +74,8 @@ class PathIntegrator {
   // The MIS partner's density count * cos / pi of wi for escaped_emission (0 below the surface).
   static float environment_nee_pdf(const Imath::V3f& ng, const Imath::V3f& wi, float count);
   Imath::V3f emitter_emission(int inst, unsigned prim, const SurfacePoint& p, const Imath::V3f& wo,
-                              const Imath::V3f& from, const Imath::V3f& beta, float bsdf_pdf, float scale, float time,
-                              bool split) const;
+                              const Imath::V3f& from, const Imath::V3f& from_ng, const Imath::V3f& beta, float bsdf_pdf,
+                              float scale, float time, bool split) const;
   // Direct light (NEE and BSDF-sampled emission, MIS-weighted) at an extra walk's exit, weight w.
   void exit_direct(int inst, const SurfacePoint& exit, const Imath::V3f& w, uint32_t dim, int split_groups, float time,
                    PixelSampler& sampler, Imath::V3f& L, uint32_t& rays) const;

@@ -9,6 +9,7 @@
 #include "render/embree_scene.h"
 #include "render/environment.h"
 #include "render/scene_geometry.h"
+#include "render/spherical_rectangle.h"
 
 #include <Imath/ImathVec.h>
 
@@ -96,8 +97,9 @@ class TriangleLight {
 };
 
 // An emissive quad (two triangles sharing a diagonal, forming a rectangle: area lights, the studio rig's
-// lights, quads in glTF files) of a still, untextured emitter, sampled as one light: uniformly in solid
-// angle (render/spherical_rectangle.h) where usable, else uniformly by area.
+// lights, quads in glTF files) of a still, untextured emitter, sampled as one light: in solid angle
+// (render/spherical_rectangle.h), warped by the receiver's cosines toward the corners where a normal is given,
+// where usable, else uniformly by area.
 class RectangleLight {
  public:
   RectangleLight(int instance) : instance_(instance) {}
@@ -108,11 +110,20 @@ class RectangleLight {
   // then area sampling).
   void update(const TracingScene& scene);
   float power(const TracingScene& scene) const;
-  std::optional<LightSample> sample(const TracingScene& scene, const Imath::V3f& p, const Imath::V2f& u,
-                                    float pmf) const;
-  float pdf(const Imath::V3f& from, const SurfacePoint& sp, float pmf) const;
+  // n: the receiving surface's geometric normal, or 0 for none. With a normal, a point that sees the whole
+  // rectangle below its tangent plane gets no sample (pdf 0), and the solid-angle sample is warped toward the
+  // corners of larger cos theta by the bilinear density of the four corners' cosines (pbrt-v4's practice): the
+  // receiver's cosine, which uniform solid-angle sampling leaves in the estimate, mostly cancels.
+  std::optional<LightSample> sample(const TracingScene& scene, const Imath::V3f& p, const Imath::V3f& n,
+                                    const Imath::V2f& u, float pmf) const;
+  float pdf(const Imath::V3f& from, const Imath::V3f& n, const SurfacePoint& sp, float pmf) const;
 
  private:
+  // n . (c - p) for the corners c = corner, +ex, +ey, +ex+ey; false when none is above the tangent plane.
+  bool corner_heights(const Imath::V3f& p, const Imath::V3f& n, float h[4]) const;
+  // The warp's weights from those and the set-up's corner distances: max(kMinCornerWeight, cos theta).
+  static void corner_weights(const float h[4], const SphericalRectangle& r, float w[4]);
+  static constexpr float kMinCornerWeight = 0.01f;
   int instance_;
   Imath::V3f corner_{0, 0, 0}, ex_{1, 0, 0}, ey_{0, 1, 0};
   Imath::V3f ng_{0, 0, 1};  // unit, by the first triangle's winding

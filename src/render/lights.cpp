@@ -95,21 +95,23 @@ void LightSet::update() {
     gr.within = Distribution1D(std::vector<float>(powers.begin() + gr.first, powers.begin() + gr.end));
 }
 
-std::optional<LightSample> LightSet::sample_group(int gi, const Imath::V3f& p, const Imath::V2f& u, float time) const {
+std::optional<LightSample> LightSet::sample_group(int gi, const Imath::V3f& p, const Imath::V2f& u, float time,
+                                                  const Imath::V3f& n) const {
   const Group& gr = groups_[gi];
-  if (gr.end - gr.first == 1) return sample_chosen(gr.first, 1.0f, p, u, time);
+  if (gr.end - gr.first == 1) return sample_chosen(gr.first, 1.0f, p, u, time, n);
   const Distribution1D::Discrete d = gr.within.sample_discrete(u.x);
-  return sample_chosen(gr.first + d.index, d.pmf, p, Imath::V2f(d.remapped, u.y), time);
+  return sample_chosen(gr.first + d.index, d.pmf, p, Imath::V2f(d.remapped, u.y), time, n);
 }
 
-std::optional<LightSample> LightSet::sample(const Imath::V3f& p, const Imath::V2f& u, float time) const {
+std::optional<LightSample> LightSet::sample(const Imath::V3f& p, const Imath::V2f& u, float time,
+                                            const Imath::V3f& n) const {
   if (lights_.empty()) return std::nullopt;
   const Distribution1D::Discrete d = select_.sample_discrete(u.x);
-  return sample_chosen(d.index, d.pmf, p, Imath::V2f(d.remapped, u.y), time);
+  return sample_chosen(d.index, d.pmf, p, Imath::V2f(d.remapped, u.y), time, n);
 }
 
 std::optional<LightSample> LightSet::sample_chosen(int k, float pmf, const Imath::V3f& p, const Imath::V2f& u,
-                                                   float time) const {
+                                                   float time, const Imath::V3f& n) const {
   if (!(pmf > 0)) return std::nullopt;
   return std::visit(
       [&](const auto& l) -> std::optional<LightSample> {
@@ -121,7 +123,7 @@ std::optional<LightSample> LightSet::sample_chosen(int k, float pmf, const Imath
         else if constexpr (std::is_same_v<T, TriangleLight>)
           return l.sample(scene_, p, u, time, pmf);
         else if constexpr (std::is_same_v<T, RectangleLight>)
-          return l.sample(scene_, p, u, pmf);
+          return l.sample(scene_, p, n, u, pmf);
         else
           return l.sample(u, pmf);
       },
@@ -133,12 +135,12 @@ Imath::V3f LightSet::emitted(int inst, const SurfacePoint& sp, const Imath::V3f&
 }
 
 float LightSet::pdf_emitter(int inst, unsigned prim, const Imath::V3f& from, const SurfacePoint& sp, float time,
-                            bool split) const {
+                            bool split, const Imath::V3f& n) const {
   const int base = tri_base_[inst];
   if (base < 0) return 0.0f;
   if (rect_[inst]) {
     const float pmf = split ? 1.0f : select_.pmf(base);
-    return std::get<RectangleLight>(lights_[base]).pdf(from, sp, pmf);
+    return std::get<RectangleLight>(lights_[base]).pdf(from, n, sp, pmf);
   }
   const float pmf = split ? groups_[inst_group_[inst]].within.pmf(static_cast<int>(prim))
                           : select_.pmf(base + static_cast<int>(prim));

@@ -28,7 +28,10 @@ class LightSet {
   // One light picked by power from one 2-D point: u.x picks the light and, rescaled within the light's
   // share, becomes the first coordinate of the point on it (as Cycles does), keeping each light's samples
   // stratified.
-  std::optional<LightSample> sample(const Imath::V3f& p, const Imath::V2f& u, float time) const;
+  // n: the receiver's geometric normal (0: none), which rectangle lights use (RectangleLight::sample); pass the
+  // same to pdf_emitter() for the BSDF's MIS weights.
+  std::optional<LightSample> sample(const Imath::V3f& p, const Imath::V2f& u, float time,
+                                    const Imath::V3f& n = Imath::V3f(0.0f)) const;
 
   // Light splitting (Arnold's "sample every light"; Cycles 2.x branched path tracing): with few lights,
   // next-event estimation can take one sample of every light group -- each punctual light, each emissive
@@ -41,16 +44,17 @@ class LightSet {
     return static_cast<int>(groups_.size()) <= kMaxSplitGroups ? static_cast<int>(groups_.size()) : 0;
   }
   // One sample of light group g (its pdf without any selection between groups).
-  std::optional<LightSample> sample_group(int g, const Imath::V3f& p, const Imath::V2f& u, float time) const;
+  std::optional<LightSample> sample_group(int g, const Imath::V3f& p, const Imath::V2f& u, float time,
+                                          const Imath::V3f& n = Imath::V3f(0.0f)) const;
 
   // Is instance inst an emitter? (its mesh has an emissive material)
   bool is_emitter(int inst) const { return tri_base_[inst] >= 0; }
   // Radiance emitted toward wo (unit, away from the surface) from a surface point of an emitter instance.
   Imath::V3f emitted(int inst, const SurfacePoint& sp, const Imath::V3f& wo) const;
-  // Solid-angle pdf with which sample() (split: sample_group()) from point `from` at ray time `time`
-  // would have chosen this emitter point.
+  // Solid-angle pdf with which sample() (split: sample_group()) from point `from` (geometric normal n, as
+  // passed to sample()) at ray time `time` would have chosen this emitter point.
   float pdf_emitter(int inst, unsigned prim, const Imath::V3f& from, const SurfacePoint& sp, float time,
-                    bool split = false) const;
+                    bool split = false, const Imath::V3f& n = Imath::V3f(0.0f)) const;
   // Solid-angle pdf with which sample() (split: sample_group()) would have chosen direction dir toward
   // the environment (0 for a constant environment: BSDF sampling alone finds it).
   float pdf_environment(const Imath::V3f& dir, bool split = false) const;
@@ -63,7 +67,7 @@ class LightSet {
  private:
   // Light k, chosen with probability pmf, sampled at u from point p.
   std::optional<LightSample> sample_chosen(int k, float pmf, const Imath::V3f& p, const Imath::V2f& u,
-                                           float time) const;
+                                           float time, const Imath::V3f& n) const;
   float power(const Light& light) const;
 
   const TracingScene& scene_;

@@ -10,6 +10,33 @@
 
 namespace gt::render {
 
+namespace {
+
+// The corner angles' pairwise sums g0 + g1 (corners (x1, y0), (x1, y1)) and g2 + g3 ((x0, y1), (x0, y0)) as
+// complex numbers (cos, sin) up to positive factors; d: the corners' distances (x0, y0), (x1, y0), (x1, y1), (x0, y1).
+struct CornerSums {
+  float ar, ai, br, bi;
+};
+[[gnu::always_inline]] inline CornerSums corner_sums(float x0, float x1, float y0, float y1, float z0, float d[4]) {
+  const float az = std::abs(z0), z2 = z0 * z0;
+  d[0] = std::sqrt(x0 * x0 + y0 * y0 + z2);
+  d[1] = std::sqrt(x1 * x1 + y0 * y0 + z2);
+  d[2] = std::sqrt(x1 * x1 + y1 * y1 + z2);
+  d[3] = std::sqrt(x0 * x0 + y1 * y1 + z2);
+  const float c0 = x1 * y0, s0 = az * d[1];   // the corner (x1, y0)
+  const float c1 = -x1 * y1, s1 = az * d[2];  // (x1, y1)
+  const float c2 = x0 * y1, s2 = az * d[3];   // (x0, y1)
+  const float c3 = -x0 * y0, s3 = az * d[0];  // (x0, y0)
+  return {c0 * c1 - s0 * s1, c0 * s1 + c1 * s0, c2 * c3 - s2 * s3, c2 * s3 + c3 * s2};
+}
+// g0 + g1 + g2 + g3 = 2 pi + S with S in (0, 2 pi): the argument of the product, taken in [0, 2 pi).
+float solid_angle_of(const CornerSums& c) {
+  const float sa = std::atan2(c.ar * c.bi + c.ai * c.br, c.ar * c.br - c.ai * c.bi);
+  return sa < 0.0f ? sa + 2 * kPiF : sa;
+}
+
+}  // namespace
+
 SphericalRectangle spherical_rectangle(const Imath::V3f& p, const Imath::V3f& corner, const Imath::V3f& ex,
                                        const Imath::V3f& ey) {
   SphericalRectangle r;
@@ -37,17 +64,10 @@ SphericalRectangle spherical_rectangle(const Imath::V3f& p, const Imath::V3f& co
   // or acos (whose round-off near 0 and pi gave 22% error at 1 mm from the light's plane) and no cancellation
   // of 2 pi against the sum (2e-3 error at 30x the light's size): float error below 3e-4 everywhere usable.
   const float az = std::abs(r.z0), z2 = r.z0 * r.z0;
-  const float d00 = std::sqrt(r.x0 * r.x0 + r.y0 * r.y0 + z2), d10 = std::sqrt(r.x1 * r.x1 + r.y0 * r.y0 + z2);
-  const float d11 = std::sqrt(r.x1 * r.x1 + r.y1 * r.y1 + z2), d01 = std::sqrt(r.x0 * r.x0 + r.y1 * r.y1 + z2);
-  const float c0 = r.x1 * r.y0, s0 = az * d10;   // the corner (x1, y0)
-  const float c1 = -r.x1 * r.y1, s1 = az * d11;  // (x1, y1)
-  const float c2 = r.x0 * r.y1, s2 = az * d01;   // (x0, y1)
-  const float c3 = -r.x0 * r.y0, s3 = az * d00;  // (x0, y0)
-  const float ar = c0 * c1 - s0 * s1, ai = c0 * s1 + c1 * s0;  // g0 + g1
-  const float br = c2 * c3 - s2 * s3, bi = c2 * s3 + c3 * s2;  // g2 + g3
-  // g0 + g1 + g2 + g3 = 2 pi + S with S in (0, 2 pi): the argument, taken in [0, 2 pi).
-  const float sa = std::atan2(ar * bi + ai * br, ar * br - ai * bi);
-  r.solid_angle = sa < 0.0f ? sa + 2 * kPiF : sa;
+  float* dist = r.dist;
+  const CornerSums cs = corner_sums(r.x0, r.x1, r.y0, r.y1, r.z0, dist);
+  r.solid_angle = solid_angle_of(cs);
+  const float br = cs.br, bi = cs.bi;
   const float bl = std::sqrt(br * br + bi * bi);  // k = 2 pi - (g2 + g3)
   r.cos_k = br / bl;
   r.sin_k = -bi / bl;
@@ -59,7 +79,7 @@ SphericalRectangle spherical_rectangle(const Imath::V3f& p, const Imath::V3f& co
   // 200+ at 0.3% of the distance from the plane): there the light is sampled by area, which is exact and, at a
   // cosine near 0 on the light, as quiet.
   const bool outside = r.x0 > 0.0f || r.x1 < 0.0f || r.y0 > 0.0f || r.y1 < 0.0f;
-  const bool edge_on = outside && az < kEdgeOnSphericalRectangle * std::min(std::min(d00, d01), std::min(d10, d11));
+  const bool edge_on = outside && az < kEdgeOnSphericalRectangle * std::min(std::min(dist[0], dist[1]), std::min(dist[2], dist[3]));
   r.usable = r.solid_angle >= kMinSphericalRectangle && std::isfinite(r.solid_angle) && bl > 0.0f && !edge_on;
   return r;
 }
@@ -79,6 +99,19 @@ Imath::V3f sample_spherical_rectangle(const SphericalRectangle& r, const Imath::
   const float hv = h0 + u.y * (h1 - h0), hv2 = hv * hv;
   const float yv = hv2 < 1.0f - 1e-6f ? std::clamp(hv * std::sqrt(dd2 / (1.0f - hv2)), r.y0, r.y1) : r.y1;
   return r.o + r.x * xu + r.y * yv + r.z * r.z0;
+}
+
+Imath::V2f invert_spherical_rectangle(const SphericalRectangle& r, const Imath::V3f& q) {
+  const Imath::V3f d = q - r.o;
+  const float xq = std::clamp(d.dot(r.x), r.x0, r.x1), yq = std::clamp(d.dot(r.y), r.y0, r.y1);
+  // u.x: the share of the solid angle of the columns x0..xq.
+  float dist[4];
+  const float sub = xq > r.x0 ? solid_angle_of(corner_sums(r.x0, xq, r.y0, r.y1, r.z0, dist)) : 0.0f;
+  // u.y: where yq's height coordinate lies between the column's ends.
+  const float dd2 = xq * xq + r.z0 * r.z0;
+  const float h0 = r.y0 / std::sqrt(dd2 + r.y0 * r.y0), h1 = r.y1 / std::sqrt(dd2 + r.y1 * r.y1);
+  const float hq = yq / std::sqrt(dd2 + yq * yq);
+  return {std::clamp(sub / r.solid_angle, 0.0f, 1.0f), h1 > h0 ? std::clamp((hq - h0) / (h1 - h0), 0.0f, 1.0f) : 0.5f};
 }
 
 }  // namespace gt::render

@@ -6,6 +6,9 @@
 
 #include <Imath/ImathVec.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace gt::render {
 
 // Below this solid angle the construction loses float precision (a far or tiny light): sample by area.
@@ -21,6 +24,7 @@ struct SphericalRectangle {
   float q = 0;            // 1 - b0^2
   float cos_k = 1, sin_k = 0;  // k = 2 pi - (the angles at the corners x0): the sub-rectangle at u.x = 0
   float solid_angle = 0;
+  float dist[4] = {0, 0, 0, 0};  // the point's distances to corner, corner + ex, corner + ex + ey, corner + ey
   bool usable = false;  // solid angle >= kMinSphericalRectangle, the point not in the plane and not edge-on
 };
 
@@ -29,7 +33,32 @@ SphericalRectangle spherical_rectangle(const Imath::V3f& p, const Imath::V3f& co
                                        const Imath::V3f& ey);
 
 // The point of the rectangle seen along a direction uniformly distributed over its solid angle, u in
-// [0, 1)^2. Requires r.usable.
+// [0, 1)^2. Requires r.usable. u = (0, 0), (1, 0), (0, 1), (1, 1) map to corner, corner + ex, corner + ey,
+// corner + ex + ey.
 Imath::V3f sample_spherical_rectangle(const SphericalRectangle& r, const Imath::V2f& u);
+
+// The u with sample_spherical_rectangle(r, u) = q, for q on the rectangle (the map's inverse; clamped to
+// [0, 1]^2). Requires r.usable.
+Imath::V2f invert_spherical_rectangle(const SphericalRectangle& r, const Imath::V3f& q);
+
+// The bilinear density on [0, 1]^2 with corner values w = {w(0, 0), w(1, 0), w(0, 1), w(1, 1)}, all > 0,
+// and its inversion-method sample: y from its marginal, then x given y (pbrt-v4's SampleBilinear and
+// BilinearPDF, Hart et al. 2020). Monotone in each coordinate, so stratified u stay stratified.
+inline float sample_linear(float u, float a, float b) {  // x in [0, 1) with density proportional to (1 - x) a + x b
+  if (u == 0.0f && a == 0.0f) return 0.0f;
+  const float x = u * (a + b) / (a + std::sqrt(a * a + u * (b * b - a * a)));
+  return std::min(x, 0.99999994f);
+}
+inline Imath::V2f sample_bilinear(const Imath::V2f& u, const float w[4]) {
+  const float y = sample_linear(u.y, w[0] + w[1], w[2] + w[3]);
+  const float x = sample_linear(u.x, w[0] + (w[2] - w[0]) * y, w[1] + (w[3] - w[1]) * y);
+  return {x, y};
+}
+inline float bilinear_pdf(const Imath::V2f& p, const float w[4]) {
+  const float sum = w[0] + w[1] + w[2] + w[3];
+  if (!(sum > 0.0f)) return 1.0f;
+  return 4.0f *
+         ((1 - p.x) * (1 - p.y) * w[0] + p.x * (1 - p.y) * w[1] + (1 - p.x) * p.y * w[2] + p.x * p.y * w[3]) / sum;
+}
 
 }  // namespace gt::render

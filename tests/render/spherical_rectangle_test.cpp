@@ -1,6 +1,8 @@
-// Spherical rectangle sampling (Urena et al. 2013): the solid angle equals its two triangles', samples lie
-// on the rectangle and are uniform in solid angle (each sub-rectangle gets its share of samples), and the
-// rectangle light's sample pdf equals the pdf the integrator computes for a BSDF ray hitting the quad.
+// Spherical rectangle sampling (Urena et al. 2013): the solid angle equals its two triangles' and a double-precision
+// reference near the plane and far away, samples lie on the rectangle and are uniform in solid angle (each
+// sub-rectangle gets its share of samples), the inverse map recovers u, the bilinear warp follows its density, the
+// rectangle light's sample pdf equals the pdf the integrator computes for a BSDF ray hitting the quad, and with
+// the receiver's normal the warped estimate gives the irradiance with less variance.
 #include "render/spherical_rectangle.h"
 
 #include "render/embree_device.h"
@@ -136,6 +138,118 @@ TEST(SphericalRectangle, RectangleLightPdfMatchesPdfEmitter) {
     const double omega = r.usable ? r.solid_angle : 0.12 * from.z / std::pow(from.length(), 3);
     EXPECT_NEAR(sum / kN, 2.0 * omega, 0.01 * 2.0 * omega) << "from z " << from.z;
   }
+}
+
+TEST(SphericalRectangle, InverseRecoversTheSamplePoint) {
+  std::mt19937 rng(9u);
+  std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+  for (const V3f& p : {V3f(0.05f, 0.02f, 0.3f), V3f(0.9f, -0.4f, 0.15f), V3f(0.0f, 0.5f, 0.01f), V3f(0.1f, 0, 3.0f)}) {
+    const SphericalRectangle r = spherical_rectangle(p, kCorner, kEx, kEy);
+    ASSERT_TRUE(r.usable) << p;
+    for (int i = 0; i < 2000; ++i) {
+      const Imath::V2f u(u01(rng), u01(rng));
+      const Imath::V2f back = invert_spherical_rectangle(r, sample_spherical_rectangle(r, u));
+      ASSERT_NEAR(back.x, u.x, 2e-3f) << p << " u " << u;
+      ASSERT_NEAR(back.y, u.y, 2e-3f) << p << " u " << u;
+    }
+  }
+}
+
+TEST(SphericalRectangle, BilinearSamplesFollowTheirDensity) {
+  const float w[4] = {0.05f, 1.0f, 0.4f, 2.0f};
+  constexpr int kCells = 8, kN = 400000;
+  int count[kCells][kCells] = {};
+  std::mt19937 rng(4u);
+  std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+  for (int i = 0; i < kN; ++i) {
+    const Imath::V2f x = sample_bilinear(Imath::V2f(u01(rng), u01(rng)), w);
+    ASSERT_GE(x.x, 0.0f);
+    ASSERT_LT(x.x, 1.0f);
+    ASSERT_GE(x.y, 0.0f);
+    ASSERT_LT(x.y, 1.0f);
+    ++count[int(x.x * kCells)][int(x.y * kCells)];
+  }
+  double chi2 = 0, total = 0;
+  for (int i = 0; i < kCells; ++i)
+    for (int j = 0; j < kCells; ++j) {
+      // The bilinear density is exact at a cell's centre for its mean (it is linear in each coordinate).
+      const double expected =
+          kN * bilinear_pdf(Imath::V2f((i + 0.5f) / kCells, (j + 0.5f) / kCells), w) / (kCells * kCells);
+      total += expected;
+      chi2 += (count[i][j] - expected) * (count[i][j] - expected) / expected;
+    }
+  EXPECT_NEAR(total, kN, 1e-3 * kN);  // the pdf integrates to 1
+  EXPECT_LT(chi2, 103.4);            // 63 degrees of freedom: the 0.001 quantile
+}
+
+// Irradiance at p (normal n, the cosine clamped at 0) from the parallelogram corner + [0,1] ex + [0,1] ey of unit
+// radiance, emitting toward +-its normal: a 600 x 600 midpoint rule in double.
+double reference_irradiance(const V3f& p, const V3f& n, const V3f& corner, const V3f& ex, const V3f& ey) {
+  const Imath::V3d c(corner), a(ex), b(ey), pd(p), nd(n);
+  const Imath::V3d ng = a.cross(b).normalized();
+  const double cell = a.cross(b).length() / (600.0 * 600.0);
+  double e = 0;
+  for (int i = 0; i < 600; ++i)
+    for (int j = 0; j < 600; ++j) {
+      const Imath::V3d q = c + a * ((i + 0.5) / 600) + b * ((j + 0.5) / 600), d = q - pd;
+      const double r2 = d.length2(), r = std::sqrt(r2);
+      e += std::max(0.0, nd.dot(d) / r) * std::abs(ng.dot(d) / r) / r2 * cell;
+    }
+  return e;
+}
+
+TEST(SphericalRectangle, CosineWarpGivesTheIrradianceWithLessVariance) {
+  // A 0.4 m x 0.3 m light in the z = 0 plane facing +z; receivers over it, beside it and tilted, and one that
+  // sees it half below its horizon. With the receiver's normal the sample is warped by the corners' cosines: the mean of
+  // L cos / pdf is the irradiance either way, and with the warp its variance is lower.
+  SceneGeometry g;
+  const int inst = append_area_light(g, testing::area_light({0, 0, 0}, {0, 0, 1}, {0.4f, 0.3f}, 1.0f));
+  EmbreeDevice device;
+  TracingScene scene(device, g);
+  scene.set_instance_transforms({{g.instances[inst].offset}});
+  Environment black;
+  LightSet lights(scene, {}, black);
+  V3f t0[3], t1[3];
+  scene.triangle_vertices(inst, 0, 0.5f, t0);  // the quad as RectangleLight reads it: (a, b, c), (a, c, d)
+  scene.triangle_vertices(inst, 1, 0.5f, t1);
+  struct Case {
+    V3f p, n;
+    double max_variance_ratio;
+  };
+  // Measured variance ratios: 0.36, 0.83, 0.25.
+  for (const Case& c : {Case{V3f(0.3f, 0.1f, 0.15f), V3f(-1, 0, -1).normalized(), 0.5},     // beside it, tilted
+                        Case{V3f(0.05f, 0.0f, 0.2f), V3f(0, 0, -1), 0.92},                   // over it
+                        Case{V3f(0.0f, 0.0f, 0.25f), V3f(1, 0, -0.2f).normalized(), 0.4}}) {  // half below
+    const double e_ref = reference_irradiance(c.p, c.n, t0[0], t0[1] - t0[0], t1[2] - t0[0]);
+    double mean[2], var[2];
+    for (int warp = 0; warp < 2; ++warp) {
+      std::mt19937 rng(21u);
+      std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+      constexpr int kN = 200000;
+      double sum = 0, sum2 = 0;
+      for (int i = 0; i < kN; ++i) {
+        const std::optional<LightSample> ls =
+            lights.sample(c.p, Imath::V2f(u01(rng), u01(rng)), 0.5f, warp ? c.n : V3f(0.0f));
+        if (!ls) continue;
+        const double x = ls->radiance.x * std::max(0.0f, ls->wi.dot(c.n)) / ls->pdf;
+        sum += x;
+        sum2 += x * x;
+        if (warp && i % 50 == 0) {  // the pdf a BSDF ray hitting that point gets for its MIS weight
+          const std::optional<Hit> hit = scene.intersect(Ray{c.p, ls->wi, 0.0f, 1e30f, 0.5f});
+          if (!hit) continue;
+          const SurfacePoint sp = scene.surface_point(hit->instance, hit->prim, hit->u, hit->v, 0.5f);
+          EXPECT_NEAR(lights.pdf_emitter(hit->instance, hit->prim, c.p, sp, 0.5f, false, c.n), ls->pdf, 5e-3f * ls->pdf);
+        }
+      }
+      mean[warp] = sum / kN;
+      var[warp] = sum2 / kN - mean[warp] * mean[warp];
+      EXPECT_NEAR(mean[warp], e_ref, 0.005 * e_ref) << "warp " << warp << " at " << c.p;
+    }
+    EXPECT_LT(var[1], c.max_variance_ratio * var[0]) << "at " << c.p;
+  }
+  // Seen wholly below the tangent plane: no sample, and pdf 0.
+  EXPECT_FALSE(lights.sample(V3f(0.0f, 0.0f, 0.3f), Imath::V2f(0.5f, 0.5f), 0.5f, V3f(0, 0, 1)));
+  EXPECT_TRUE(lights.sample(V3f(0.0f, 0.0f, 0.3f), Imath::V2f(0.5f, 0.5f), 0.5f, V3f(0, 0, -1)));
 }
 
 }  // namespace
