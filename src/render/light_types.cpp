@@ -300,6 +300,7 @@ std::optional<LightSample> RectangleLight::sample(const TracingScene& scene, con
 }
 
 float RectangleLight::pdf(const Imath::V3f& from, const Imath::V3f& n, const SurfacePoint& sp, float pmf) const {
+  if (one_sided_ && !((from - corner_).dot(ng_) > 0.0f)) return 0.0f;  // as sample(): no sample from behind
   const bool warp = n != Imath::V3f(0.0f);
   float h[4];
   if (warp && !corner_heights(from, n, h)) return 0.0f;

@@ -14,25 +14,39 @@ namespace {
 
 // The corner angles' pairwise sums g0 + g1 (corners (x1, y0), (x1, y1)) and g2 + g3 ((x0, y1), (x0, y0)) as
 // complex numbers (cos, sin) up to positive factors; d: the corners' distances (x0, y0), (x1, y0), (x1, y1), (x0, y1).
+// The angles do not depend on scale, so outside 1e-3..1e3 scene units the products (of degree 8 in the coordinates)
+// are formed from coordinates divided by the largest: no overflow or underflow at any scene scale.
 struct CornerSums {
   float ar, ai, br, bi;
 };
 [[gnu::always_inline]] inline CornerSums corner_sums(float x0, float x1, float y0, float y1, float z0, float d[4]) {
+  float m = std::max(std::max(std::max(std::abs(x0), std::abs(x1)), std::max(std::abs(y0), std::abs(y1))),
+                     std::abs(z0));
+  if (m > 1e-3f && m < 1e3f) {
+    m = 1.0f;  // products of degree 8 stay within float range: no rescaling needed
+  } else {
+    const float inv = 1.0f / m;
+    x0 *= inv, x1 *= inv, y0 *= inv, y1 *= inv, z0 *= inv;
+  }
   const float az = std::abs(z0), z2 = z0 * z0;
-  d[0] = std::sqrt(x0 * x0 + y0 * y0 + z2);
-  d[1] = std::sqrt(x1 * x1 + y0 * y0 + z2);
-  d[2] = std::sqrt(x1 * x1 + y1 * y1 + z2);
-  d[3] = std::sqrt(x0 * x0 + y1 * y1 + z2);
-  const float c0 = x1 * y0, s0 = az * d[1];   // the corner (x1, y0)
-  const float c1 = -x1 * y1, s1 = az * d[2];  // (x1, y1)
-  const float c2 = x0 * y1, s2 = az * d[3];   // (x0, y1)
-  const float c3 = -x0 * y0, s3 = az * d[0];  // (x0, y0)
+  const float d0 = std::sqrt(x0 * x0 + y0 * y0 + z2), d1 = std::sqrt(x1 * x1 + y0 * y0 + z2);
+  const float d2 = std::sqrt(x1 * x1 + y1 * y1 + z2), d3 = std::sqrt(x0 * x0 + y1 * y1 + z2);
+  d[0] = d0 * m, d[1] = d1 * m, d[2] = d2 * m, d[3] = d3 * m;
+  const float c0 = x1 * y0, s0 = az * d1;   // the corner (x1, y0)
+  const float c1 = -x1 * y1, s1 = az * d2;  // (x1, y1)
+  const float c2 = x0 * y1, s2 = az * d3;   // (x0, y1)
+  const float c3 = -x0 * y0, s3 = az * d0;  // (x0, y0)
   return {c0 * c1 - s0 * s1, c0 * s1 + c1 * s0, c2 * c3 - s2 * s3, c2 * s3 + c3 * s2};
 }
-// g0 + g1 + g2 + g3 = 2 pi + S with S in (0, 2 pi): the argument of the product, taken in [0, 2 pi).
+// g0 + g1 + g2 + g3 = 2 pi + S with S in (0, 2 pi): the argument of the product of the two sums, which keeps
+// full float precision when S is small (no 2 pi cancels). It is S - 2 pi when S > pi, but round-off can also
+// make a tiny S slightly negative; the sum of the two pairs' arguments less pi each (no wrap, in (-2 pi, 2 pi),
+// error ~1e-6 absolute) tells the two apart. A tiny S comes out 0: the light is then sampled by area.
 float solid_angle_of(const CornerSums& c) {
   const float sa = std::atan2(c.ar * c.bi + c.ai * c.br, c.ar * c.br - c.ai * c.bi);
-  return sa < 0.0f ? sa + 2 * kPiF : sa;
+  if (sa >= 0.0f) return sa;
+  const float unwrapped = std::atan2(-c.ai, -c.ar) + std::atan2(-c.bi, -c.br);
+  return unwrapped > 1.0f ? sa + 2 * kPiF : 0.0f;
 }
 
 }  // namespace
@@ -60,9 +74,10 @@ SphericalRectangle spherical_rectangle(const Imath::V3f& p, const Imath::V3f& co
   // The four edge planes' normals through the point have two non-zero components each, so each corner angle
   // g comes in closed form: cos g from the corner's x and y, sin g = |z0| times the corner's distance, both
   // over the same positive factor. The solid angle is the sum of the four less 2 pi: the argument of the
-  // product of the four (cos g, sin g) as complex numbers, one atan2. That has no cross product, normalisation
-  // or acos (whose round-off near 0 and pi gave 22% error at 1 mm from the light's plane) and no cancellation
-  // of 2 pi against the sum (2e-3 error at 30x the light's size): float error below 3e-4 everywhere usable.
+  // product of the four (cos g, sin g) as complex numbers, one atan2 (solid_angle_of). That has no cross product,
+  // normalisation or acos (whose round-off near 0 and pi gave 22% error at 1 mm from the light's plane) and no
+  // cancellation of 2 pi against the sum (2e-3 error at 30x the light's size): relative error within 3e-5 from
+  // 1 mm to 30 m of a 0.4 m light, and within 1e-3 wherever usable.
   const float az = std::abs(r.z0), z2 = r.z0 * r.z0;
   float* dist = r.dist;
   const CornerSums cs = corner_sums(r.x0, r.x1, r.y0, r.y1, r.z0, dist);
@@ -76,8 +91,8 @@ SphericalRectangle spherical_rectangle(const Imath::V3f& p, const Imath::V3f& co
   r.b1 = r.y1 / std::sqrt(r.y1 * r.y1 + z2);
   r.q = z2 / ly0;
   // Seen nearly edge-on from outside its footprint, the parametrisation's x step loses float precision (chi-square
-  // 200+ at 0.3% of the distance from the plane): there the light is sampled by area, which is exact and, at a
-  // cosine near 0 on the light, as quiet.
+  // 200+ at 0.3% of the distance from the plane, the inverse off by 0.015 in u at 1.1%): there the light is
+  // sampled by area, which is exact and, at a cosine near 0 on the light, as quiet.
   const bool outside = r.x0 > 0.0f || r.x1 < 0.0f || r.y0 > 0.0f || r.y1 < 0.0f;
   const bool edge_on = outside && az < kEdgeOnSphericalRectangle * std::min(std::min(dist[0], dist[1]), std::min(dist[2], dist[3]));
   r.usable = r.solid_angle >= kMinSphericalRectangle && std::isfinite(r.solid_angle) && bl > 0.0f && !edge_on;

@@ -14,8 +14,9 @@ namespace gt::render {
 // Below this solid angle the construction loses float precision (a far or tiny light): sample by area.
 inline constexpr float kMinSphericalRectangle = 3.0e-4f;
 // A point outside the rectangle's footprint closer to its plane than this fraction of its distance to the nearest
-// corner is also sampled by area (the construction's x step is ill-conditioned there).
-inline constexpr float kEdgeOnSphericalRectangle = 0.01f;
+// corner is also sampled by area: the construction's x step is ill-conditioned there, and the inverse map (the
+// MIS weight's pdf) recovers u only to 0.015 at 1.1% and 0.002 at 3%.
+inline constexpr float kEdgeOnSphericalRectangle = 0.03f;
 
 struct SphericalRectangle {
   Imath::V3f o, x, y, z;  // the point, and the local frame: x, y along the edges, z toward the point's side

@@ -5,6 +5,7 @@
 // the receiver's normal the warped estimate gives the irradiance with less variance.
 #include "render/spherical_rectangle.h"
 
+#include "render/bsdf.h"
 #include "render/embree_device.h"
 #include "render/lights.h"
 #include "render/spherical_triangle.h"
@@ -66,13 +67,41 @@ TEST(SphericalRectangle, SolidAngleKeepsFloatPrecisionNearThePlaneAndFarAway) {
     }
     EXPECT_LT(worst, 1e-4) << "points about " << scale << " m from the plane";
   }
-  EXPECT_GT(usable, 4 * 4000);  // most of the near and middle points, part of the far ones
+  EXPECT_GT(usable, 3 * 4000);  // most of the near and middle points, part of the far ones
+}
+
+TEST(SphericalRectangle, FarOrTinyLightsAreNeverGivenAWrongSolidAngle) {
+  // Far from the light (and a light 1 cm wide seen from 10 m), the true solid angle falls through the usable
+  // threshold. Round-off once made the product's argument slightly negative there, and the wrap to [0, 2 pi)
+  // gave 2 pi: usable, and a million times too bright. Whatever is usable must be right, and huge coordinates
+  // (a light 10 km from the origin) must not overflow the degree-8 products.
+  std::mt19937 rng(17u);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  struct Light {
+    V3f corner, ex, ey;
+  };
+  for (const Light& l : {Light{kCorner, kEx, kEy}, Light{V3f(0, 0, 0), V3f(0.01f, 0, 0), V3f(0, 0.01f, 0)},
+                         Light{V3f(1e4f, 2e4f, 0), V3f(0.4f, 0, 0), V3f(0, 0.3f, 0)}}) {
+    int usable = 0;
+    for (const float scale : {3.0f, 10.0f, 30.0f, 200.0f, 500.0f, 1e4f}) {
+      for (int i = 0; i < 20000; ++i) {
+        const V3f p = l.corner + V3f(scale * u(rng), scale * u(rng), scale * (0.05f + std::abs(u(rng))));
+        const SphericalRectangle r = spherical_rectangle(p, l.corner, l.ex, l.ey);
+        if (!r.usable) continue;
+        ++usable;
+        const double ref = reference_solid_angle(p, l.corner, l.ex.x, l.ey.y);
+        ASSERT_NEAR(r.solid_angle, ref, 1e-3 * ref) << "light at " << l.corner << " size " << l.ex.x << ", from " << p;
+      }
+    }
+    EXPECT_GT(usable, 0) << "light at " << l.corner << " size " << l.ex.x;
+  }
 }
 
 TEST(SphericalRectangle, SamplesAreUniformInSolidAngle) {
-  // Over the light, beside it, and beside it nearly edge-on (1.5% and 1.4% of the distance from the plane).
-  for (const V3f& p : {V3f(0.05f, 0.02f, 0.3f), V3f(0.9f, -0.4f, 0.15f), V3f(0.5f, 0.05f, 0.005f),
-                       V3f(0.0f, 0.5f, 0.005f), V3f(0.05f, 0.02f, 0.001f)}) {
+  // Over the light, beside it, beside it nearly edge-on (3.6% of the distance to the nearest corner from
+  // the plane) and 1 mm over it.
+  for (const V3f& p : {V3f(0.05f, 0.02f, 0.3f), V3f(0.9f, -0.4f, 0.15f), V3f(0.5f, 0.05f, 0.012f),
+                       V3f(0.0f, 0.5f, 0.013f), V3f(0.05f, 0.02f, 0.001f)}) {
     const SphericalRectangle r = spherical_rectangle(p, kCorner, kEx, kEy);
     ASSERT_TRUE(r.usable) << p;
     // Count samples in a 4x3 grid of sub-rectangles; each cell should get its solid angle's share.
@@ -143,11 +172,13 @@ TEST(SphericalRectangle, RectangleLightPdfMatchesPdfEmitter) {
 TEST(SphericalRectangle, InverseRecoversTheSamplePoint) {
   std::mt19937 rng(9u);
   std::uniform_real_distribution<float> u01(0.0f, 1.0f);
-  for (const V3f& p : {V3f(0.05f, 0.02f, 0.3f), V3f(0.9f, -0.4f, 0.15f), V3f(0.0f, 0.5f, 0.01f), V3f(0.1f, 0, 3.0f)}) {
+  // Over, beside, just inside the edge-on limit (3.6%), far; u.x from 0 up (a wrapped sub-rectangle angle
+  // once sent u.x near 0 to 1).
+  for (const V3f& p : {V3f(0.05f, 0.02f, 0.3f), V3f(0.9f, -0.4f, 0.15f), V3f(0.0f, 0.5f, 0.013f), V3f(0.1f, 0, 3.0f)}) {
     const SphericalRectangle r = spherical_rectangle(p, kCorner, kEx, kEy);
     ASSERT_TRUE(r.usable) << p;
     for (int i = 0; i < 2000; ++i) {
-      const Imath::V2f u(u01(rng), u01(rng));
+      const Imath::V2f u(i < 100 ? 1e-5f * i : u01(rng), u01(rng));
       const Imath::V2f back = invert_spherical_rectangle(r, sample_spherical_rectangle(r, u));
       ASSERT_NEAR(back.x, u.x, 2e-3f) << p << " u " << u;
       ASSERT_NEAR(back.y, u.y, 2e-3f) << p << " u " << u;
@@ -249,7 +280,57 @@ TEST(SphericalRectangle, CosineWarpGivesTheIrradianceWithLessVariance) {
   }
   // Seen wholly below the tangent plane: no sample, and pdf 0.
   EXPECT_FALSE(lights.sample(V3f(0.0f, 0.0f, 0.3f), Imath::V2f(0.5f, 0.5f), 0.5f, V3f(0, 0, 1)));
+  {
+    SurfacePoint on_light;
+    on_light.p = V3f(0.05f, 0.02f, 0.0f);
+    on_light.ng = V3f(0, 0, 1);
+    EXPECT_EQ(lights.pdf_emitter(inst, 0, V3f(0.0f, 0.0f, 0.3f), on_light, 0.5f, false, V3f(0, 0, 1)), 0.0f);
+    EXPECT_GT(lights.pdf_emitter(inst, 0, V3f(0.0f, 0.0f, 0.3f), on_light, 0.5f, false, V3f(0, 0, -1)), 0.0f);
+  }
   EXPECT_TRUE(lights.sample(V3f(0.0f, 0.0f, 0.3f), Imath::V2f(0.5f, 0.5f), 0.5f, V3f(0, 0, -1)));
+}
+
+double power_heuristic(double a, double b) { return a * a / (a * a + b * b); }
+
+TEST(SphericalRectangle, WarpedLightSamplesAndBsdfHitsSumToTheIrradianceUnderMis) {
+  // Next-event estimation with the warp and cosine-sampled rays that hit the light, weighted by the power
+  // heuristic, must sum to the irradiance: the BSDF hit's weight needs the light pdf of the same warp (the
+  // receiver's normal in pdf_emitter). With a zero normal there the sum is off by several percent.
+  SceneGeometry g;
+  const int inst = append_area_light(g, testing::area_light({0, 0, 0}, {0, 0, 1}, {0.4f, 0.3f}, 1.0f));
+  EmbreeDevice device;
+  TracingScene scene(device, g);
+  scene.set_instance_transforms({{g.instances[inst].offset}});
+  Environment black;
+  LightSet lights(scene, {}, black);
+  V3f t0[3], t1[3];
+  scene.triangle_vertices(inst, 0, 0.5f, t0);
+  scene.triangle_vertices(inst, 1, 0.5f, t1);
+  for (const auto& [p, n] : {std::pair{V3f(0.3f, 0.1f, 0.15f), V3f(-1, 0, -1).normalized()},
+                             std::pair{V3f(0.0f, 0.0f, 0.25f), V3f(1, 0, -0.2f).normalized()}}) {
+    const double e_ref = reference_irradiance(p, n, t0[0], t0[1] - t0[0], t1[2] - t0[0]);
+    V3f t, b;
+    orthonormal_basis(n, t, b);
+    std::mt19937 rng(8u);
+    std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+    constexpr int kN = 400000;
+    double sum = 0;
+    for (int i = 0; i < kN; ++i) {
+      if (const std::optional<LightSample> ls = lights.sample(p, Imath::V2f(u01(rng), u01(rng)), 0.5f, n)) {
+        const float c = std::max(0.0f, ls->wi.dot(n)), pdf_b = c / kPiF;
+        sum += ls->radiance.x * c / ls->pdf * power_heuristic(ls->pdf, pdf_b);
+      }
+      const V3f l = cosine_local(Imath::V2f(u01(rng), u01(rng)));
+      const V3f wi = (l.x * t + l.y * b + l.z * n).normalized();
+      const std::optional<Hit> hit = scene.intersect(Ray{p, wi, 0.0f, 1e30f, 0.5f});
+      if (!hit) continue;
+      const SurfacePoint sp = scene.surface_point(hit->instance, hit->prim, hit->u, hit->v, 0.5f);
+      const float pdf_b = std::max(0.0f, wi.dot(n)) / kPiF;
+      const float pdf_l = lights.pdf_emitter(hit->instance, hit->prim, p, sp, 0.5f, false, n);
+      sum += lights.emitted(hit->instance, sp, -wi).x * kPi * power_heuristic(pdf_b, pdf_l);  // L cos / pdf_b
+    }
+    EXPECT_NEAR(sum / kN, e_ref, 0.004 * e_ref) << "at " << p;
+  }
 }
 
 }  // namespace
