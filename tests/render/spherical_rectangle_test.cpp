@@ -229,20 +229,35 @@ double reference_irradiance(const V3f& p, const V3f& n, const V3f& corner, const
   return e;
 }
 
+// A 0.4 m x 0.3 m light of unit radiance in the z = 0 plane facing +z, alone in a scene, with its corner and edges
+// as RectangleLight reads them (triangles (a, b, c), (a, c, d)).
+struct QuadLightScene {
+  SceneGeometry g;
+  int inst = append_area_light(g, testing::area_light({0, 0, 0}, {0, 0, 1}, {0.4f, 0.3f}, 1.0f));
+  EmbreeDevice device;
+  TracingScene scene{device, g};
+  Environment black;
+  LightSet lights{placed(scene, g, inst), {}, black};
+  V3f corner, ex, ey;
+  QuadLightScene() {
+    V3f t0[3], t1[3];
+    scene.triangle_vertices(inst, 0, 0.5f, t0);
+    scene.triangle_vertices(inst, 1, 0.5f, t1);
+    corner = t0[0], ex = t0[1] - t0[0], ey = t1[2] - t0[0];
+  }
+  static TracingScene& placed(TracingScene& s, const SceneGeometry& g, int inst) {
+    s.set_instance_transforms({{g.instances[inst].offset}});
+    return s;
+  }
+};
+
 TEST(SphericalRectangle, CosineWarpGivesTheIrradianceWithLessVariance) {
   // A 0.4 m x 0.3 m light in the z = 0 plane facing +z; receivers over it, beside it and tilted, and one that
   // sees it half below its horizon. With the receiver's normal the sample is warped by the corners' cosines: the mean of
   // L cos / pdf is the irradiance either way, and with the warp its variance is lower.
-  SceneGeometry g;
-  const int inst = append_area_light(g, testing::area_light({0, 0, 0}, {0, 0, 1}, {0.4f, 0.3f}, 1.0f));
-  EmbreeDevice device;
-  TracingScene scene(device, g);
-  scene.set_instance_transforms({{g.instances[inst].offset}});
-  Environment black;
-  LightSet lights(scene, {}, black);
-  V3f t0[3], t1[3];
-  scene.triangle_vertices(inst, 0, 0.5f, t0);  // the quad as RectangleLight reads it: (a, b, c), (a, c, d)
-  scene.triangle_vertices(inst, 1, 0.5f, t1);
+  QuadLightScene q;
+  const LightSet& lights = q.lights;
+  const TracingScene& scene = q.scene;
   struct Case {
     V3f p, n;
     double max_variance_ratio;
@@ -251,7 +266,7 @@ TEST(SphericalRectangle, CosineWarpGivesTheIrradianceWithLessVariance) {
   for (const Case& c : {Case{V3f(0.3f, 0.1f, 0.15f), V3f(-1, 0, -1).normalized(), 0.5},     // beside it, tilted
                         Case{V3f(0.05f, 0.0f, 0.2f), V3f(0, 0, -1), 0.92},                   // over it
                         Case{V3f(0.0f, 0.0f, 0.25f), V3f(1, 0, -0.2f).normalized(), 0.4}}) {  // half below
-    const double e_ref = reference_irradiance(c.p, c.n, t0[0], t0[1] - t0[0], t1[2] - t0[0]);
+    const double e_ref = reference_irradiance(c.p, c.n, q.corner, q.ex, q.ey);
     double mean[2], var[2];
     for (int warp = 0; warp < 2; ++warp) {
       std::mt19937 rng(21u);
@@ -284,8 +299,8 @@ TEST(SphericalRectangle, CosineWarpGivesTheIrradianceWithLessVariance) {
     SurfacePoint on_light;
     on_light.p = V3f(0.05f, 0.02f, 0.0f);
     on_light.ng = V3f(0, 0, 1);
-    EXPECT_EQ(lights.pdf_emitter(inst, 0, V3f(0.0f, 0.0f, 0.3f), on_light, 0.5f, false, V3f(0, 0, 1)), 0.0f);
-    EXPECT_GT(lights.pdf_emitter(inst, 0, V3f(0.0f, 0.0f, 0.3f), on_light, 0.5f, false, V3f(0, 0, -1)), 0.0f);
+    EXPECT_EQ(lights.pdf_emitter(q.inst, 0, V3f(0.0f, 0.0f, 0.3f), on_light, 0.5f, false, V3f(0, 0, 1)), 0.0f);
+    EXPECT_GT(lights.pdf_emitter(q.inst, 0, V3f(0.0f, 0.0f, 0.3f), on_light, 0.5f, false, V3f(0, 0, -1)), 0.0f);
   }
   EXPECT_TRUE(lights.sample(V3f(0.0f, 0.0f, 0.3f), Imath::V2f(0.5f, 0.5f), 0.5f, V3f(0, 0, -1)));
 }
@@ -296,19 +311,12 @@ TEST(SphericalRectangle, WarpedLightSamplesAndBsdfHitsSumToTheIrradianceUnderMis
   // Next-event estimation with the warp and cosine-sampled rays that hit the light, weighted by the power
   // heuristic, must sum to the irradiance: the BSDF hit's weight needs the light pdf of the same warp (the
   // receiver's normal in pdf_emitter). With a zero normal there the sum is off by several percent.
-  SceneGeometry g;
-  const int inst = append_area_light(g, testing::area_light({0, 0, 0}, {0, 0, 1}, {0.4f, 0.3f}, 1.0f));
-  EmbreeDevice device;
-  TracingScene scene(device, g);
-  scene.set_instance_transforms({{g.instances[inst].offset}});
-  Environment black;
-  LightSet lights(scene, {}, black);
-  V3f t0[3], t1[3];
-  scene.triangle_vertices(inst, 0, 0.5f, t0);
-  scene.triangle_vertices(inst, 1, 0.5f, t1);
+  QuadLightScene q;
+  const LightSet& lights = q.lights;
+  const TracingScene& scene = q.scene;
   for (const auto& [p, n] : {std::pair{V3f(0.3f, 0.1f, 0.15f), V3f(-1, 0, -1).normalized()},
                              std::pair{V3f(0.0f, 0.0f, 0.25f), V3f(1, 0, -0.2f).normalized()}}) {
-    const double e_ref = reference_irradiance(p, n, t0[0], t0[1] - t0[0], t1[2] - t0[0]);
+    const double e_ref = reference_irradiance(p, n, q.corner, q.ex, q.ey);
     V3f t, b;
     orthonormal_basis(n, t, b);
     std::mt19937 rng(8u);
