@@ -253,66 +253,60 @@ float RectangleLight::power(const TracingScene& scene) const {
   return kPi * luminance(m.emissive_factor) * m.emissive_strength * area_ * (m.double_sided ? 2.0f : 1.0f);
 }
 
-bool RectangleLight::corner_heights(const Imath::V3f& p, const Imath::V3f& n, float h[4]) const {
-  const float nx = n.dot(ex_), ny = n.dot(ey_);
-  h[0] = n.dot(corner_ - p);
-  h[1] = h[0] + nx;
-  h[2] = h[0] + ny;
-  h[3] = h[1] + ny;
-  return h[0] > 0.0f || h[1] > 0.0f || h[2] > 0.0f || h[3] > 0.0f;
-}
-
-void RectangleLight::corner_weights(const float h[4], const SphericalRectangle& r, float w[4]) {
-  // r.dist runs corner, +ex, +ex+ey, +ey; the warp's corners (u = (0,0), (1,0), (0,1), (1,1)) corner, +ex, +ey, +ex+ey.
-  w[0] = std::max(kMinCornerWeight, h[0] / r.dist[0]);
-  w[1] = std::max(kMinCornerWeight, h[1] / r.dist[1]);
-  w[2] = std::max(kMinCornerWeight, h[2] / r.dist[3]);
-  w[3] = std::max(kMinCornerWeight, h[3] / r.dist[2]);
+bool RectangleLight::view(const Imath::V3f& p, const Imath::V3f& n, View& v) const {
+  if (!(area_ > 0)) return false;
+  // A one-sided emitter lights only its front (emitted() is 0 behind it).
+  if (one_sided_ && !((p - corner_).dot(ng_) > 0.0f)) return false;
+  // n . (c - p) for the corners c = corner, +ex, +ey, +ex+ey. Every point of the rectangle is a convex combination
+  // of its corners: with all of them below the tangent plane, the BSDF is 0 toward all of it.
+  v.warp = n != Imath::V3f(0.0f);
+  float h[4] = {0, 0, 0, 0};
+  if (v.warp) {
+    const float nx = n.dot(ex_), ny = n.dot(ey_);
+    h[0] = n.dot(corner_ - p);
+    h[1] = h[0] + nx;
+    h[2] = h[0] + ny;
+    h[3] = h[1] + ny;
+    if (!(h[0] > 0.0f || h[1] > 0.0f || h[2] > 0.0f || h[3] > 0.0f)) return false;
+  }
+  v.sr = rectangular_ ? spherical_rectangle(p, corner_, ex_, ey_) : SphericalRectangle{};
+  if (v.warp && v.sr.usable) {
+    // The warp's weights max(kMinCornerWeight, cos theta), at u = (0,0), (1,0), (0,1), (1,1): corner, +ex, +ey,
+    // +ex+ey (sr.dist runs corner, +ex, +ex+ey, +ey).
+    v.w[0] = std::max(kMinCornerWeight, h[0] / v.sr.dist[0]);
+    v.w[1] = std::max(kMinCornerWeight, h[1] / v.sr.dist[1]);
+    v.w[2] = std::max(kMinCornerWeight, h[2] / v.sr.dist[3]);
+    v.w[3] = std::max(kMinCornerWeight, h[3] / v.sr.dist[2]);
+  }
+  return true;
 }
 
 std::optional<LightSample> RectangleLight::sample(const TracingScene& scene, const Imath::V3f& p, const Imath::V3f& n,
                                                   const Imath::V2f& u, float pmf) const {
-  if (!(area_ > 0)) return std::nullopt;
-  // A one-sided emitter lights only its front (emitted() is 0 behind it): skip the set-up behind it.
-  if (one_sided_ && !((p - corner_).dot(ng_) > 0.0f)) return std::nullopt;
-  // Every point of the rectangle is a convex combination of its corners: all below the tangent plane, the BSDF
-  // is 0 toward all of it.
-  const bool warp = n != Imath::V3f(0.0f);
-  float h[4];
-  if (warp && !corner_heights(p, n, h)) return std::nullopt;
-  const SphericalRectangle sr = rectangular_ ? spherical_rectangle(p, corner_, ex_, ey_) : SphericalRectangle{};
+  View v;
+  if (!view(p, n, v)) return std::nullopt;
   SurfacePoint sp;
-  float solid_angle = sr.solid_angle;
-  if (sr.usable) {
+  float solid_angle = v.sr.solid_angle;
+  if (v.sr.usable) {
     Imath::V2f uw = u;
-    if (warp) {
-      float w[4];
-      corner_weights(h, sr, w);
-      uw = sample_bilinear(u, w);
-      solid_angle /= bilinear_pdf(uw, w);  // toward_emitter's pmf / solid_angle is then the warped pdf
+    if (v.warp) {
+      uw = sample_bilinear(u, v.w);
+      solid_angle /= bilinear_pdf(uw, v.w);  // toward_emitter's pmf / solid_angle is then the warped pdf
     }
-    sp.p = sample_spherical_rectangle(sr, uw);
+    sp.p = sample_spherical_rectangle(v.sr, uw);
   } else {
     sp.p = corner_ + ex_ * u.x + ey_ * u.y;
   }
   sp.ng = ng_;
-  return toward_emitter(scene, instance_, p, sp, area_, sr.usable, solid_angle, pmf);
+  return toward_emitter(scene, instance_, p, sp, area_, v.sr.usable, solid_angle, pmf);
 }
 
 float RectangleLight::pdf(const Imath::V3f& from, const Imath::V3f& n, const SurfacePoint& sp, float pmf) const {
-  if (one_sided_ && !((from - corner_).dot(ng_) > 0.0f)) return 0.0f;  // as sample(): no sample from behind
-  const bool warp = n != Imath::V3f(0.0f);
-  float h[4];
-  if (warp && !corner_heights(from, n, h)) return 0.0f;
-  const SphericalRectangle sr = rectangular_ ? spherical_rectangle(from, corner_, ex_, ey_) : SphericalRectangle{};
-  if (sr.usable) {
-    float scale = 1.0f;
-    if (warp) {
-      float w[4];
-      corner_weights(h, sr, w);
-      scale = bilinear_pdf(invert_spherical_rectangle(sr, sp.p), w);
-    }
-    return pmf * scale / sr.solid_angle;
+  View v;
+  if (!view(from, n, v)) return 0.0f;  // sample() gives no sample from there
+  if (v.sr.usable) {
+    const float scale = v.warp ? bilinear_pdf(invert_spherical_rectangle(v.sr, sp.p), v.w) : 1.0f;
+    return pmf * scale / v.sr.solid_angle;
   }
   return area_pdf_as_solid_angle(from, sp.p, ng_, area_, pmf);
 }

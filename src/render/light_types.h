@@ -119,10 +119,15 @@ class RectangleLight {
   float pdf(const Imath::V3f& from, const Imath::V3f& n, const SurfacePoint& sp, float pmf) const;
 
  private:
-  // n . (c - p) for the corners c = corner, +ex, +ey, +ex+ey; false when none is above the tangent plane.
-  bool corner_heights(const Imath::V3f& p, const Imath::V3f& n, float h[4]) const;
-  // The warp's weights from those and the set-up's corner distances: max(kMinCornerWeight, cos theta).
-  static void corner_weights(const float h[4], const SphericalRectangle& r, float w[4]);
+  // The rectangle seen from p (receiver normal n, or 0): its set-up and, with a normal and a usable set-up, the
+  // warp's corner weights. False where sample() gives no sample (behind a one-sided emitter, wholly below the
+  // tangent plane). sample() and pdf() both start here, so that they agree by construction.
+  struct View {
+    SphericalRectangle sr;
+    bool warp = false;
+    float w[4] = {1, 1, 1, 1};
+  };
+  bool view(const Imath::V3f& p, const Imath::V3f& n, View& v) const;
   static constexpr float kMinCornerWeight = 0.01f;
   int instance_;
   Imath::V3f corner_{0, 0, 0}, ex_{1, 0, 0}, ey_{0, 1, 0};

@@ -49,6 +49,14 @@ float solid_angle_of(const CornerSums& c) {
   return unwrapped > 1.0f ? sa + 2 * kPiF : 0.0f;
 }
 
+// The height coordinates h = y / sqrt(x^2 + y^2 + z0^2) of the column at x, at its ends y0 and y1: uniform in h is
+// uniform in solid angle along the column.
+void column_heights(const SphericalRectangle& r, float x, float& dd2, float& h0, float& h1) {
+  dd2 = x * x + r.z0 * r.z0;
+  h0 = r.y0 / std::sqrt(dd2 + r.y0 * r.y0);
+  h1 = r.y1 / std::sqrt(dd2 + r.y1 * r.y1);
+}
+
 }  // namespace
 
 SphericalRectangle spherical_rectangle(const Imath::V3f& p, const Imath::V3f& corner, const Imath::V3f& ex,
@@ -79,8 +87,7 @@ SphericalRectangle spherical_rectangle(const Imath::V3f& p, const Imath::V3f& co
   // cancellation of 2 pi against the sum (2e-3 error at 30x the light's size): relative error within 3e-5 from
   // 1 mm to 30 m of a 0.4 m light, and within 1e-3 wherever usable.
   const float az = std::abs(r.z0), z2 = r.z0 * r.z0;
-  float* dist = r.dist;
-  const CornerSums cs = corner_sums(r.x0, r.x1, r.y0, r.y1, r.z0, dist);
+  const CornerSums cs = corner_sums(r.x0, r.x1, r.y0, r.y1, r.z0, r.dist);
   r.solid_angle = solid_angle_of(cs);
   const float br = cs.br, bi = cs.bi;
   const float bl = std::sqrt(br * br + bi * bi);  // k = 2 pi - (g2 + g3)
@@ -94,7 +101,8 @@ SphericalRectangle spherical_rectangle(const Imath::V3f& p, const Imath::V3f& co
   // 200+ at 0.3% of the distance from the plane, the inverse off by 0.015 in u at 1.1%): there the light is
   // sampled by area, which is exact and, at a cosine near 0 on the light, as quiet.
   const bool outside = r.x0 > 0.0f || r.x1 < 0.0f || r.y0 > 0.0f || r.y1 < 0.0f;
-  const bool edge_on = outside && az < kEdgeOnSphericalRectangle * std::min(std::min(dist[0], dist[1]), std::min(dist[2], dist[3]));
+  const float nearest = std::min(std::min(r.dist[0], r.dist[1]), std::min(r.dist[2], r.dist[3]));
+  const bool edge_on = outside && az < kEdgeOnSphericalRectangle * nearest;
   r.usable = r.solid_angle >= kMinSphericalRectangle && std::isfinite(r.solid_angle) && bl > 0.0f && !edge_on;
   return r;
 }
@@ -107,10 +115,11 @@ Imath::V3f sample_spherical_rectangle(const SphericalRectangle& r, const Imath::
   const float cos_au = cu0 * r.cos_k - su * r.sin_k, sin_au = su * r.cos_k + cu0 * r.sin_k;
   const float n = cos_au * r.b0 - r.b1;
   const float num = -std::copysign(1.0f, n) * sin_au * r.z0, den = n * n - r.q * sin_au * sin_au;
-  const float xu = std::clamp(den > 0.0f ? num / std::sqrt(den) : std::copysign(std::numeric_limits<float>::infinity(), num), r.x0, r.x1);
+  const float x_inf = std::copysign(std::numeric_limits<float>::infinity(), num);
+  const float xu = std::clamp(den > 0.0f ? num / std::sqrt(den) : x_inf, r.x0, r.x1);
   // 2. Along that column, uniform in the solid angle's height coordinate.
-  const float dd2 = xu * xu + r.z0 * r.z0;
-  const float h0 = r.y0 / std::sqrt(dd2 + r.y0 * r.y0), h1 = r.y1 / std::sqrt(dd2 + r.y1 * r.y1);
+  float dd2, h0, h1;
+  column_heights(r, xu, dd2, h0, h1);
   const float hv = h0 + u.y * (h1 - h0), hv2 = hv * hv;
   const float yv = hv2 < 1.0f - 1e-6f ? std::clamp(hv * std::sqrt(dd2 / (1.0f - hv2)), r.y0, r.y1) : r.y1;
   return r.o + r.x * xu + r.y * yv + r.z * r.z0;
@@ -123,8 +132,8 @@ Imath::V2f invert_spherical_rectangle(const SphericalRectangle& r, const Imath::
   float dist[4];
   const float sub = xq > r.x0 ? solid_angle_of(corner_sums(r.x0, xq, r.y0, r.y1, r.z0, dist)) : 0.0f;
   // u.y: where yq's height coordinate lies between the column's ends.
-  const float dd2 = xq * xq + r.z0 * r.z0;
-  const float h0 = r.y0 / std::sqrt(dd2 + r.y0 * r.y0), h1 = r.y1 / std::sqrt(dd2 + r.y1 * r.y1);
+  float dd2, h0, h1;
+  column_heights(r, xq, dd2, h0, h1);
   const float hq = yq / std::sqrt(dd2 + yq * yq);
   return {std::clamp(sub / r.solid_angle, 0.0f, 1.0f), h1 > h0 ? std::clamp((hq - h0) / (h1 - h0), 0.0f, 1.0f) : 0.5f};
 }

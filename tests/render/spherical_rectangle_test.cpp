@@ -253,8 +253,8 @@ struct QuadLightScene {
 
 TEST(SphericalRectangle, CosineWarpGivesTheIrradianceWithLessVariance) {
   // A 0.4 m x 0.3 m light in the z = 0 plane facing +z; receivers over it, beside it and tilted, and one that
-  // sees it half below its horizon. With the receiver's normal the sample is warped by the corners' cosines: the mean of
-  // L cos / pdf is the irradiance either way, and with the warp its variance is lower.
+  // sees it half below its horizon. With the receiver's normal the sample is warped by the corners' cosines: the
+  // mean of L cos / pdf is the irradiance either way, and with the warp its variance is lower.
   QuadLightScene q;
   const LightSet& lights = q.lights;
   const TracingScene& scene = q.scene;
@@ -284,7 +284,8 @@ TEST(SphericalRectangle, CosineWarpGivesTheIrradianceWithLessVariance) {
           const std::optional<Hit> hit = scene.intersect(Ray{c.p, ls->wi, 0.0f, 1e30f, 0.5f});
           if (!hit) continue;
           const SurfacePoint sp = scene.surface_point(hit->instance, hit->prim, hit->u, hit->v, 0.5f);
-          EXPECT_NEAR(lights.pdf_emitter(hit->instance, hit->prim, c.p, sp, 0.5f, false, c.n), ls->pdf, 5e-3f * ls->pdf);
+          const float pdf_hit = lights.pdf_emitter(hit->instance, hit->prim, c.p, sp, 0.5f, false, c.n);
+          EXPECT_NEAR(pdf_hit, ls->pdf, 5e-3f * ls->pdf);
         }
       }
       mean[warp] = sum / kN;
