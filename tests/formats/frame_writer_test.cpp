@@ -367,6 +367,7 @@ TEST(FrameWriter, HashDitherIsDeterministicAndUnbiased) {
   }
   PngOptions o;
   o.burn_label = false;
+  o.deterministic_metadata = true;  // else the tIME chunk differs when the two writes straddle a second
   write_png(f, test_meta(), o, d / "a.png");
   write_png(f, test_meta(), o, d / "b.png");
   EXPECT_EQ(read_all(d / "a.png"), read_all(d / "b.png"));
