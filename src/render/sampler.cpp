@@ -56,13 +56,14 @@ static uint32_t sobol_dim1_reversed(uint32_t index) {
 }
 
 PixelSeeds::PixelSeeds(uint32_t seed, uint32_t frame, uint32_t pixel_x, uint32_t pixel_y, uint32_t pairs)
-    : pixel_(pixel_seed(seed, frame, pixel_x, pixel_y)), count_(pairs < kMaxPairs ? pairs : kMaxPairs) {
-  for (uint32_t k = 0; k < count_; ++k) {
-    const uint32_t s = hash_combine(pixel_, k);
-    s_[k][0] = s;
-    s_[k][1] = hash_combine(s, 1);
-    s_[k][2] = hash_combine(s, 2);
-  }
+    : pixel_(pixel_seed(seed, frame, pixel_x, pixel_y)), count_(pairs < kMaxPairs ? pairs : kMaxPairs) {}
+
+void PixelSeeds::fill(uint32_t k) const {
+  const uint32_t s = hash_combine(pixel_, k);
+  s_[k][0] = s;
+  s_[k][1] = hash_combine(s, 1);
+  s_[k][2] = hash_combine(s, 2);
+  ready_ |= 1u << k;
 }
 
 Imath::V2f PixelSampler::next_2d() {

@@ -38,21 +38,30 @@ inline uint32_t pixel_seed(uint32_t seed, uint32_t frame, uint32_t pixel_x, uint
 }
 
 // The per-pair scramble seeds of one pixel: they do not depend on the sample index, so the renderer
-// computes them once per pixel instead of once per sample (3 hashes per pair). Pairs past `pairs` are
-// hashed on the fly; the values are the same either way.
+// computes them once per pixel instead of once per sample (3 hashes per pair). Each pair's seeds are hashed
+// on its first use: a path that ends at its second vertex touches about a third of the pixel's pairs, and
+// hashing all of them up front was 4-5% of a 1-spp frame. Pairs past `pairs` are hashed on every use. The
+// values are the same either way. Not thread-safe: one pixel's seeds belong to the thread rendering it.
 class PixelSeeds {
  public:
   static constexpr uint32_t kMaxPairs = 32;
   PixelSeeds(uint32_t seed, uint32_t frame, uint32_t pixel_x, uint32_t pixel_y, uint32_t pairs);
   uint32_t pixel() const { return pixel_; }
   uint32_t count() const { return count_; }
-  const uint32_t* pair(uint32_t k) const { return s_[k]; }  // shuffle, x and y scramble seeds; k < count()
+  // Shuffle, x and y scramble seeds of pair k < count().
+  const uint32_t* pair(uint32_t k) const {
+    if (!(ready_ & (1u << k))) fill(k);
+    return s_[k];
+  }
 
  private:
+  void fill(uint32_t k) const;
   uint32_t pixel_;
   uint32_t count_;
-  uint32_t s_[kMaxPairs][3];
+  mutable uint32_t ready_ = 0;  // bit k: s_[k] is hashed
+  mutable uint32_t s_[kMaxPairs][3];
 };
+static_assert(PixelSeeds::kMaxPairs <= 32, "PixelSeeds::ready_ has one bit per pair");
 
 // One path's sample stream. Dimensions are consumed in pairs; each pair has its own shuffle and scramble.
 class PixelSampler {

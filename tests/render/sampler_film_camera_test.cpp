@@ -37,6 +37,15 @@ TEST(Sampler, PrecomputedPixelSeedsGiveTheSameValues) {
     EXPECT_EQ(hashed.next_2d(), cached.next_2d());
   }
   EXPECT_EQ(PixelSeeds(1, 0, 0, 0, 1000).count(), PixelSeeds::kMaxPairs);
+  // The seeds are hashed on first use: the order in which pairs are first touched must not matter.
+  const PixelSeeds backwards(9, 4, 123, 77, 5);
+  for (uint32_t i = 0; i < 4; ++i)
+    for (int k = 4; k >= 0; --k) {
+      PixelSampler hashed(9, 4, 123, 77, i), cached(backwards, i);
+      hashed.set_dimension(static_cast<uint32_t>(k));
+      cached.set_dimension(static_cast<uint32_t>(k));
+      EXPECT_EQ(hashed.next_2d(), cached.next_2d()) << "sample " << i << " pair " << k;
+    }
 }
 
 // Owen-scrambled Sobol (0,2)-sequence: the first 2^m points of every dimension pair put exactly one
