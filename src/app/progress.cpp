@@ -52,7 +52,7 @@ void Progress::frame_done(int frame, double seconds) {
   if (tty_)
     draw_bar_locked();
   else
-    std::fprintf(out_, "frame %d done %.1f s\n", frame, seconds);
+    std::fprintf(out_, "frame %d done %.3f s\n", frame, seconds);  // ms: logs time frames of a fraction of a second
 }
 
 void Progress::frame_skipped(int frame) {

@@ -31,7 +31,7 @@ TEST(Progress, OneLinePerFrameOffTerminal) {
     p.frame_skipped(18);
     p.message("warning: x");
   }
-  EXPECT_EQ(contents(f), "frame 17 done 3.2 s\nframe 18 skipped (exists)\nwarning: x\n");
+  EXPECT_EQ(contents(f), "frame 17 done 3.240 s\nframe 18 skipped (exists)\nwarning: x\n");
   std::fclose(f);
 }
 
@@ -80,7 +80,7 @@ TEST(Progress, ThreadSafeLines) {
   std::istringstream in(contents(f));
   std::string line;
   int lines = 0;
-  const std::regex ok(R"(frame \d+ done 0\.5 s)");
+  const std::regex ok(R"(frame \d+ done 0\.500 s)");
   while (std::getline(in, line)) {
     ++lines;
     EXPECT_TRUE(std::regex_match(line, ok)) << line;
