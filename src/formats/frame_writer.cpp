@@ -105,6 +105,8 @@ void add_common_metadata(OIIO::ImageSpec& spec, const FrameMetadata& meta, bool 
 
 // Writes spec + native data to `temp`, choosing the OIIO plugin by the final name's extension
 // (the temporary name ends in ".tmp.<pid>").
+void store16(unsigned char* p, uint16_t v) { std::memcpy(p, &v, 2); }
+
 void write_with_oiio(const fs::path& final_path, const fs::path& temp, const OIIO::ImageSpec& spec,
                      OIIO::TypeDesc data_type, const void* data) {
   auto out = OIIO::ImageOutput::create(final_path.string());
@@ -120,7 +122,8 @@ void write_with_oiio(const fs::path& final_path, const fs::path& temp, const OII
 
 }  // namespace
 
-void write_exr(const render::FrameBuffers& f, const FrameMetadata& meta, const ExrOptions& opt, const fs::path& path) {
+EncodedFrame encode_exr(const render::FrameBuffers& f, const FrameMetadata& meta, const ExrOptions& opt,
+                        const fs::path& path) {
   check_film(f, path);
   validate_exr_compression(opt.compression);
   using OIIO::TypeDesc;
@@ -169,7 +172,11 @@ void write_exr(const render::FrameBuffers& f, const FrameMetadata& meta, const E
   const size_t kPixelBytes = 4 * 2 + 4 + 6 * 2 + 4 + (opt.noise_aovs ? 3 * 4 + 4 : 0) + (noisy ? 3 * 2 : 0) +
                              (halves ? kDenoiseLayers.size() * 3 * 2 : 0) + (motion ? 4 * 4 : 0);
   const size_t n = static_cast<size_t>(f.width) * static_cast<size_t>(f.height);
-  std::vector<unsigned char> packed(n * kPixelBytes);
+  EncodedFrame e;
+  e.path = path;
+  e.type = TypeDesc::UNKNOWN;
+  std::vector<unsigned char>& packed = e.data;
+  packed.resize(n * kPixelBytes);
   for (size_t i = 0; i < n; ++i) {
     unsigned char* p = packed.data() + i * kPixelBytes;
     const auto put_half = [&p](float v) {
@@ -216,8 +223,12 @@ void write_exr(const render::FrameBuffers& f, const FrameMetadata& meta, const E
         p += 4;
       }
   }
-  write_file_atomically(
-      path, [&](const fs::path& temp) { write_with_oiio(path, temp, spec, TypeDesc::UNKNOWN, packed.data()); });
+  e.spec = std::move(spec);
+  return e;
+}
+
+void write_exr(const render::FrameBuffers& f, const FrameMetadata& meta, const ExrOptions& opt, const fs::path& path) {
+  encode_exr(f, meta, opt, path).write();
 }
 
 OIIO::ImageBuf png_display_image(const render::FrameBuffers& f, const FrameMetadata& meta, const PngOptions& opt) {
@@ -249,7 +260,8 @@ OIIO::ImageBuf png_display_image(const render::FrameBuffers& f, const FrameMetad
   return img;
 }
 
-void write_png(const render::FrameBuffers& f, const FrameMetadata& meta, const PngOptions& opt, const fs::path& path) {
+EncodedFrame encode_png(const render::FrameBuffers& f, const FrameMetadata& meta, const PngOptions& opt,
+                        const fs::path& path) {
   check_film(f, path);
   if (opt.bits != 8 && opt.bits != 16)
     throw std::runtime_error(path.string() + ": cannot write: PNG bit depth must be 8 or 16, not " +
@@ -271,12 +283,11 @@ void write_png(const render::FrameBuffers& f, const FrameMetadata& meta, const P
   spec.attribute("gt:exposure_stops", opt.exposure_stops);
   add_common_metadata(spec, meta, opt.deterministic_metadata);
 
-  std::vector<uint8_t> data8;
-  std::vector<uint16_t> data16;
-  if (opt.bits == 8)
-    data8.resize(n * nch);
-  else
-    data16.resize(n * nch);
+  EncodedFrame e;
+  e.path = path;
+  e.type = opt.bits == 8 ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::UINT16;
+  e.data.resize(n * nch * (opt.bits == 8 ? 1 : 2));
+  uint8_t* data8 = e.data.data();
   OIIO::parallel_for(0, f.height, [&](int y) {
     for (int x = 0; x < f.width; ++x) {
       const size_t i = static_cast<size_t>(y) * f.width + x;
@@ -286,7 +297,7 @@ void write_png(const render::FrameBuffers& f, const FrameMetadata& meta, const P
         float v = p[c];
         if (c < 3 && nch == 4) v = a > 0.0f ? std::min(v / a, 1.0f) : 0.0f;  // straight alpha in the file
         if (opt.bits == 16)
-          data16[i * nch + c] = quantize16(v);
+          store16(data8 + 2 * (i * nch + c), quantize16(v));  // native byte order, as a uint16_t array
         else if (opt.dither == Dither::kHash && c < 3)
           data8[i * nch + c] = quantize8_dithered(v, x, y, c);
         else
@@ -294,12 +305,16 @@ void write_png(const render::FrameBuffers& f, const FrameMetadata& meta, const P
       }
     }
   });
-  write_file_atomically(path, [&](const fs::path& temp) {
-    if (opt.bits == 8)
-      write_with_oiio(path, temp, spec, OIIO::TypeDesc::UINT8, data8.data());
-    else
-      write_with_oiio(path, temp, spec, OIIO::TypeDesc::UINT16, data16.data());
-  });
+  e.spec = std::move(spec);
+  return e;
+}
+
+void write_png(const render::FrameBuffers& f, const FrameMetadata& meta, const PngOptions& opt, const fs::path& path) {
+  encode_png(f, meta, opt, path).write();
+}
+
+void EncodedFrame::write() const {
+  write_file_atomically(path, [&](const fs::path& temp) { write_with_oiio(path, temp, spec, type, data.data()); });
 }
 
 FrameWriter::FrameWriter(fs::path folder, const std::string& name_pattern, OutputOptions options)
@@ -337,13 +352,16 @@ bool FrameWriter::exists(int frame) const {
   return fs::is_regular_file(p, ec) && fs::file_size(p, ec) > 0;
 }
 
-fs::path FrameWriter::write(const render::FrameBuffers& film, const FrameMetadata& meta) const {
+EncodedFrame FrameWriter::encode(const render::FrameBuffers& film, const FrameMetadata& meta) const {
   const fs::path p = path_for(meta.frame);
-  if (options_.format == ImageFormat::kExr)
-    write_exr(film, meta, options_.exr, p);
-  else
-    write_png(film, meta, options_.png, p);
-  return p;
+  return options_.format == ImageFormat::kExr ? encode_exr(film, meta, options_.exr, p)
+                                              : encode_png(film, meta, options_.png, p);
+}
+
+fs::path FrameWriter::write(const render::FrameBuffers& film, const FrameMetadata& meta) const {
+  const EncodedFrame e = encode(film, meta);
+  e.write();
+  return e.path;
 }
 
 }  // namespace gt::formats

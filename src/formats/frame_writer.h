@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <Imath/ImathMatrix.h>
 
@@ -100,6 +101,26 @@ struct PngOptions {
   int compression_level = 1;
 };
 
+// A frame ready to be written: its pixels packed in the file's own layout (EXR channels in their half, float
+// and uint formats; PNG quantised and dithered) and its header. What is left, the file format's own encoding
+// (zip, PNG deflate) and the atomic write, is write(): the render job runs it on a thread of its own, beside
+// the next frame's render. The packed pixels are 28 bytes a pixel for the default EXR (4 for an 8-bit PNG),
+// a fraction of the FrameBuffers they come from.
+struct EncodedFrame {
+  std::filesystem::path path;
+  OIIO::ImageSpec spec;
+  OIIO::TypeDesc type;  // of data (UNKNOWN: data is already in each channel's own format)
+  std::vector<unsigned char> data;
+  // Writes path atomically (temp name, fsync, rename); throws std::runtime_error with the path on failure.
+  void write() const;
+};
+
+// encode_* check the film and pack it; write_* = encode_*(...).write().
+EncodedFrame encode_exr(const render::FrameBuffers& film, const FrameMetadata& meta, const ExrOptions& options,
+                        const std::filesystem::path& path);
+EncodedFrame encode_png(const render::FrameBuffers& film, const FrameMetadata& meta, const PngOptions& options,
+                        const std::filesystem::path& path);
+
 // Free functions: write exactly `path` (atomically). Throw std::runtime_error with the path on failure.
 void write_exr(const render::FrameBuffers& film, const FrameMetadata& meta, const ExrOptions& options,
                const std::filesystem::path& path);
@@ -131,7 +152,9 @@ class FrameWriter {
   const std::filesystem::path& folder() const { return folder_; }
   const OutputOptions& options() const { return options_; }
 
-  // Writes the frame to path_for(meta.frame) and returns that path.
+  // The frame packed for path_for(meta.frame), to be written by EncodedFrame::write().
+  EncodedFrame encode(const render::FrameBuffers& film, const FrameMetadata& meta) const;
+  // Writes the frame to path_for(meta.frame) and returns that path: encode(film, meta).write().
   std::filesystem::path write(const render::FrameBuffers& film, const FrameMetadata& meta) const;
 
  private:
