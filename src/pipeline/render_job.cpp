@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <future>
 #include <optional>
 #include <vector>
 
@@ -186,6 +187,31 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
     }
     last_merge = Clock::now();
   };
+  // A frame's file is written on a thread of its own while the next frame renders: the format's encoding
+  // (zip, deflate) and the atomic write were a tenth of a 320x240 frame's wall time, with the render
+  // threads idle. At most one frame is in flight, packed (formats::EncodedFrame). Its label and annotation
+  // rows are recorded after its file, as before, and frame_done follows them (RenderObserver: from that
+  // thread). The main thread touches the sidecars (merges) only while no write is in flight.
+  struct Written {
+    int frame = 0;
+    bool ok = false;
+    double annotation_seconds = 0;
+  };
+  std::future<Written> in_flight;
+  Clock::time_point last_done = loop_start;  // only the writer of the frame in flight touches it
+  const auto finish_in_flight = [&] {
+    if (!in_flight.valid()) return;
+    const Written w = in_flight.get();
+    if (!w.ok) {
+      ++outcome.frames_failed;
+      return;
+    }
+    merge_pending = true;
+    if (annotate) {
+      annotated_any = true;
+      outcome.annotation_seconds += w.annotation_seconds;
+    }
+  };
   for (int f : todo) {
     if (cancelled()) break;
     const auto t0 = Clock::now();
@@ -234,7 +260,7 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
       meta.seed = settings.seed;
       meta.denoised = denoise;
       meta.render_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-      writer.write(fb, meta);
+      formats::EncodedFrame encoded = writer.encode(fb, meta);
       formats::LabelRow row;
       row.frame = f;
       row.file = writer.file_name(f);
@@ -242,21 +268,49 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
       row.decoded_label = labels[f].label;
       row.snapshot = labels[f].snapshot;
       row.fingers_matched = labels[f].fingers_matched;
-      sidecar.record(row, /*rebuild_merged=*/false);
+      // The annotation reads this frame's renderer (camera, transforms) and buffers: computed here, recorded
+      // by the writer after the frame's file.
+      std::optional<formats::AnnotationRow> annotation;
+      double annotation_seconds = 0;
       if (annotate) {
         const auto ta = Clock::now();
-        annotation_sidecar.record(annotate_frame(scene, renderer, f, row.file, labels[f], fb));
-        annotated_any = true;
-        outcome.annotation_seconds += seconds_since(ta);
+        annotation = annotate_frame(scene, renderer, f, row.file, labels[f], fb);
+        annotation_seconds = seconds_since(ta);
       }
-      merge_pending = true;
-      if (Clock::now() - last_merge > std::chrono::seconds(5)) merge_labels();
-      observer.frame_done(f, std::chrono::duration<double>(Clock::now() - t0).count());
+      finish_in_flight();  // the previous frame's file and rows come first
+      if (merge_pending && Clock::now() - last_merge > std::chrono::seconds(5)) merge_labels();
+      in_flight = std::async(
+          std::launch::async,
+          [&writer, &sidecar, &annotation_sidecar, &observer, &last_done, &seconds_since, encoded = std::move(encoded),
+           row = std::move(row), annotation = std::move(annotation), annotation_seconds, f]() -> Written {
+            Written w;
+            w.frame = f;
+            w.annotation_seconds = annotation_seconds;
+            try {
+              encoded.write();
+              sidecar.record(row, /*rebuild_merged=*/false);
+              if (annotation) {
+                const auto ta = Clock::now();
+                annotation_sidecar.record(*annotation);
+                w.annotation_seconds += seconds_since(ta);
+              }
+              w.ok = true;
+              // The frame's share of the loop's wall time: since the previous frame was done (its own span
+              // from set-up to written file is longer, by the write that overlapped the next render).
+              const Clock::time_point now = Clock::now();
+              observer.frame_done(f, std::chrono::duration<double>(now - last_done).count());
+              last_done = now;
+            } catch (const std::exception& e) {
+              observer.message("frame " + std::to_string(f) + " failed: " + e.what());
+            }
+            return w;
+          });
     } catch (const std::exception& e) {
       ++outcome.frames_failed;
       observer.message("frame " + std::to_string(f) + " failed: " + e.what());
     }
   }
+  finish_in_flight();  // a stop keeps the frame already rendered: its write completes
   merge_labels();
   // The annotation files are merged once, at the end: a merge reads every row (kilobytes each), which
   // for a large data set folder would cost more than the frames. The rows are the truth; whichever farm

@@ -43,13 +43,17 @@ struct RenderRequest {
   bool annotations = false;       // --annotations (or the scene's output.annotations): docs/training-data.md
 };
 
-// Progress of a job, reported from the thread that runs it (the command's progress bar).
+// Progress of a job (the command's progress bar). The render job reports a frame's frame_done, and a failed
+// write's message, from the thread that writes its file; other calls come from the thread that runs the job.
+// The two can overlap, so implementations must be thread-safe (app::Progress locks).
 class RenderObserver {
  public:
   virtual ~RenderObserver() = default;
   virtual void start(int /*frames*/) {}                          // frames this run handles (rendered + kept)
   virtual void frame_skipped(int /*frame*/) {}                   // --skip-existing kept it
-  virtual void frame_done(int /*frame*/, double /*seconds*/) {}  // rendered and written
+  // Rendered and written. seconds: wall time since the previous frame was done (the first: since the frame loop
+  // began), the frame's share of the loop; its own span is longer by the write that overlapped the next render.
+  virtual void frame_done(int /*frame*/, double /*seconds*/) {}
   virtual void message(const std::string& /*line*/) {}           // a frame or the sidecar failed
 };
 

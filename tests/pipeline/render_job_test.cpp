@@ -13,6 +13,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <string>
+#include <vector>
 #include <unistd.h>
 
 namespace gt::pipeline {
@@ -99,6 +102,65 @@ TEST(RenderJob, ExrCameraMatricesAreTheSceneCameras) {
   Imath::M44d w2c;
   w2c.setTranslation(Imath::V3d(0, 0, -2));  // camera at +2 looking down -Z: a pure translation
   expect_near(exr_matrix(dir.file("frames/f.0001.exr"), "worldToCamera"), w2c, 1e-6);
+}
+
+// Progress events in the order they arrived (the writer thread reports frame_done; RenderObserver).
+class Recorder : public RenderObserver {
+ public:
+  void frame_done(int frame, double seconds) override {
+    std::lock_guard<std::mutex> lock(m_);
+    events_.push_back("done " + std::to_string(frame));
+    seconds_ += seconds;
+  }
+  void message(const std::string& line) override {
+    std::lock_guard<std::mutex> lock(m_);
+    events_.push_back(line);
+  }
+  std::vector<std::string> events_;
+  double seconds_ = 0;
+
+ private:
+  std::mutex m_;
+};
+
+// A frame's file is written beside the next frame's render (render_job.cpp): a write that fails there still
+// fails that frame alone, with one message, no label row and no file, and the frames around it complete.
+TEST(RenderJob, AFrameWhoseWriteFailsFailsAloneAndTheOthersComplete) {
+  const TempDir dir("render-job-test");
+  std::ofstream(dir.file("scene.json")) << R"({"hand": ")" << kHand << R"(", "gestures": ")" << kGestures << R"(",
+    "sequence": {"gestures": ["fist", "one"], "minor_frames": 4},
+    "camera": {"position": [0, 0, 2], "look_at": [0, 0, 0], "fov_deg": 40},
+    "render": {"resolution": [8, 8], "spp": 1}, "output": {"name": "f.####", "format": "exr"}})";
+  // Frame 2's name is taken by a folder that is not empty: the rename onto it fails.
+  fs::create_directories(dir.file("frames/f.0002.exr"));
+  std::ofstream(dir.file("frames/f.0002.exr/keep")) << "x";
+  const auto scene = load_scene(dir.file("scene.json"));
+  RenderRequest request;
+  request.output_folder = dir.file("frames");
+  request.frames = "1-4";
+  request.reproducible = true;
+  Recorder rec;
+  const RenderOutcome out = run_render_job(*scene, request, rec);
+  EXPECT_EQ(out.frames_failed, 1);
+  EXPECT_FALSE(out.interrupted);
+  for (int f : {1, 3, 4}) {
+    const std::string name = "frames/f.000" + std::to_string(f) + ".exr";
+    EXPECT_TRUE(fs::is_regular_file(dir.file(name))) << name;
+    EXPECT_TRUE(fs::exists(dir.file("frames/.labels/0000000" + std::to_string(f) + ".json"))) << f;
+  }
+  EXPECT_TRUE(fs::is_directory(dir.file("frames/f.0002.exr")));
+  EXPECT_FALSE(fs::exists(dir.file("frames/.labels/00000002.json")));
+  ASSERT_EQ(rec.events_.size(), 4u);
+  EXPECT_EQ(rec.events_[0], "done 1");
+  EXPECT_EQ(rec.events_[1].rfind("frame 2 failed: ", 0), 0u) << rec.events_[1];
+  EXPECT_EQ(rec.events_[2], "done 3");
+  EXPECT_EQ(rec.events_[3], "done 4");
+  // Each done frame's seconds run from the previous one done: their sum is within the loop's wall time.
+  EXPECT_GT(rec.seconds_, 0.0);
+  EXPECT_LE(rec.seconds_, out.frame_seconds + 1e-9);
+  // No temporary file is left behind.
+  for (const auto& e : fs::directory_iterator(dir.file("frames")))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
 }
 
 }  // namespace
