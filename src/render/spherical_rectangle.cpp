@@ -2,6 +2,7 @@
 // float round-off from leaving the rectangle).
 #include "render/spherical_rectangle.h"
 
+#include "common/fast_math.h"
 #include "common/math.h"
 
 #include <algorithm>
@@ -43,7 +44,7 @@ struct CornerSums {
 // make a tiny S slightly negative; the sum of the two pairs' arguments less pi each (no wrap, in (-2 pi, 2 pi),
 // error ~1e-6 absolute) tells the two apart. A tiny S comes out 0: the light is then sampled by area.
 float solid_angle_of(const CornerSums& c) {
-  const float sa = std::atan2(c.ar * c.bi + c.ai * c.br, c.ar * c.br - c.ai * c.bi);
+  const float sa = atan2_fast(c.ar * c.bi + c.ai * c.br, c.ar * c.br - c.ai * c.bi);  // rel. error < 2e-7
   if (sa >= 0.0f) return sa;
   const float unwrapped = std::atan2(-c.ai, -c.ar) + std::atan2(-c.bi, -c.br);
   return unwrapped > 1.0f ? sa + 2 * kPiF : 0.0f;

@@ -3,6 +3,8 @@
 // atan2 and one sincos instead of three asin and two sincos.
 #include "render/spherical_triangle.h"
 
+#include "common/fast_math.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -36,7 +38,7 @@ SphericalTriangle spherical_triangle(const V3f& p, const V3f& v0, const V3f& v1,
   t.cos_alpha = std::clamp(n_ab.dot(n_ac), -1.0f, 1.0f);
   t.sin_alpha = std::min(1.0f, n_ab.cross(n_ac).length());
   const float triple = std::abs(t.a.dot(t.b.cross(t.c)));
-  t.solid_angle = 2.0f * std::atan2(triple, 1.0f + t.a.dot(t.b) + t.b.dot(t.c) + t.c.dot(t.a));
+  t.solid_angle = 2.0f * atan2_fast(triple, 1.0f + t.a.dot(t.b) + t.b.dot(t.c) + t.c.dot(t.a));  // rel. < 2e-7
   t.usable = t.solid_angle >= kMinSphericalTriangle && t.solid_angle <= kMaxSphericalTriangle && t.sin_alpha > 0;
   return t;
 }
