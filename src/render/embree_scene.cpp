@@ -95,9 +95,8 @@ TracingScene::TracingScene(const EmbreeDevice& device, const SceneGeometry& geom
     std::copy(mesh.indices.begin(), mesh.indices.end(), ix);
     rtcCommitGeometry(tri.get());
     rtcAttachGeometryByID(scene.get(), tri.get(), 0);
-    rtcCommitScene(scene.get());
-    device.check(("building BVH of mesh '" + mesh.name + "'").c_str());
-    mesh_scenes_.push_back(std::move(scene));
+    device.check(("uploading mesh '" + mesh.name + "'").c_str());
+    mesh_scenes_.push_back(std::move(scene));  // committed by build_mesh_scene when an instance needs it
 
     ShadingMesh sm;
     sm.normals = mesh.normals.size() == mesh.positions.size();
@@ -143,8 +142,19 @@ TracingScene::TracingScene(const EmbreeDevice& device, const SceneGeometry& geom
     rtcAttachGeometryByID(top_.get(), g.get(), static_cast<unsigned>(i));
     instances_.push_back(std::move(g));
   }
+  mesh_built_.assign(mesh_scenes_.size(), 0);
+  // Until the caller sets transforms, every instance holds still at the identity: flattened, like any
+  // instance without motion blur, so no mesh BVH is needed yet.
+  for (size_t i = 0; i < n; ++i) set_flat(i, Imath::M44d());
   rtcCommitScene(top_.get());
   device.check("building the instance level");
+}
+
+void TracingScene::build_mesh_scene(int mesh) {
+  if (mesh_built_[mesh]) return;
+  rtcCommitScene(mesh_scenes_[mesh].get());
+  device_.check(("building BVH of mesh '" + geometry_.meshes[mesh].name + "'").c_str());
+  mesh_built_[mesh] = 1;
 }
 
 void TracingScene::set_instance_transforms(const std::vector<std::vector<Imath::M44d>>& per_instance_steps) {
@@ -162,6 +172,7 @@ void TracingScene::set_instance_transforms(const std::vector<std::vector<Imath::
       set_flat(i, steps[0]);
       continue;
     }
+    build_mesh_scene(geometry_.instances[i].mesh);  // motion-blurred: traced through the instance
     if (attached_flat_[i]) {
       rtcDetachGeometry(top_.get(), static_cast<unsigned>(i));
       rtcAttachGeometryByID(top_.get(), instances_[i].get(), static_cast<unsigned>(i));

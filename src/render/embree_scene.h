@@ -130,10 +130,15 @@ class TracingScene {
 
  private:
   void set_flat(size_t i, const Imath::M44d& world);  // instance i holds still: world-space triangles
+  void build_mesh_scene(int mesh);                    // commits mesh_scenes_[mesh] (its BVH) once
 
   const EmbreeDevice& device_;
   const SceneGeometry& geometry_;
+  // Per mesh, its object-space BVH for instances. Built on first use: an instance that holds still is
+  // flattened (set_flat), so only motion-blurred rigid instances need it (the HIGH-quality builds of every
+  // mesh were 70 ms of a process's start-up, for scenes without motion blur never traversed).
   std::vector<EmbreeScene> mesh_scenes_;
+  std::vector<char> mesh_built_;
   std::vector<EmbreeGeometry> instances_;
   std::vector<EmbreeGeometry> flat_;  // world-space copy of an instance's triangles, made on first use
   std::vector<char> attached_flat_;   // per instance: 1 = flat geometry attached as ID i, 0 = instance
