@@ -67,8 +67,12 @@ RTCQuaternionDecomposition decompose_transform(const Imath::M44d& M) {
   return q;
 }
 
-TracingScene::TracingScene(const EmbreeDevice& device, const SceneGeometry& geometry)
+TracingScene::TracingScene(const EmbreeDevice& device, const SceneGeometry& geometry,
+                           const std::vector<Imath::M44d>& initial)
     : device_(device), geometry_(geometry) {
+  if (!initial.empty() && initial.size() != geometry.instances.size())
+    throw std::invalid_argument("TracingScene: " + std::to_string(initial.size()) + " initial transforms given, " +
+                                std::to_string(geometry.instances.size()) + " instances");
   RTCDevice dev = device.get();
   mesh_scenes_.reserve(geometry.meshes.size());
   for (size_t mi = 0; mi < geometry.meshes.size(); ++mi) {
@@ -143,9 +147,9 @@ TracingScene::TracingScene(const EmbreeDevice& device, const SceneGeometry& geom
     instances_.push_back(std::move(g));
   }
   mesh_built_.assign(mesh_scenes_.size(), 0);
-  // Until the caller sets transforms, every instance holds still at the identity: flattened, like any
-  // instance without motion blur, so no mesh BVH is needed yet.
-  for (size_t i = 0; i < n; ++i) set_flat(i, Imath::M44d());
+  // Until the caller sets transforms, every instance holds still at `initial` (or the identity): flattened,
+  // like any instance without motion blur, so no mesh BVH is needed yet.
+  for (size_t i = 0; i < n; ++i) set_flat(i, initial.empty() ? Imath::M44d() : initial[i]);
   rtcCommitScene(top_.get());
   device.check("building the instance level");
 }

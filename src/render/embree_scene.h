@@ -79,9 +79,10 @@ struct SurfacePoint {
 
 class TracingScene {
  public:
-  // Builds every mesh's BVH once and the instance level with identity transforms (call
-  // set_instance_transforms before tracing). The geometry must outlive the TracingScene.
-  TracingScene(const EmbreeDevice& device, const SceneGeometry& geometry);
+  // Builds the instance level with every instance held still at `initial` (one world transform per instance;
+  // empty: the identity), as set_instance_transforms with one step each would; meshes' own BVHs are built
+  // when a motion-blurred instance first needs them. The geometry must outlive the TracingScene.
+  TracingScene(const EmbreeDevice& device, const SceneGeometry& geometry, const std::vector<Imath::M44d>& initial = {});
 
   // World transforms per instance, per motion step (steps evenly spaced over the shutter; 1 step =
   // static). Commits the top scene. Throws std::invalid_argument on size mismatch or 0 / >129 steps.

@@ -136,10 +136,13 @@ Renderer::Renderer(const SceneGeometry& geometry, const RenderParts& parts)
   std::vector<PunctualLight> punctual = m.geometry.lights;  // lights from glTF files
   punctual.insert(punctual.end(), parts.lights.punctual.begin(), parts.lights.punctual.end());
 
-  m.scene = std::make_unique<TracingScene>(m.device, m.geometry);
   m.transforms.resize(m.geometry.instances.size());
-  for (size_t i = 0; i < m.geometry.instances.size(); ++i) m.transforms[i] = {m.geometry.instances[i].offset};
-  m.scene->set_instance_transforms(m.transforms);
+  std::vector<Imath::M44d> offsets(m.geometry.instances.size());
+  for (size_t i = 0; i < m.geometry.instances.size(); ++i) {
+    m.transforms[i] = {m.geometry.instances[i].offset};
+    offsets[i] = m.geometry.instances[i].offset;
+  }
+  m.scene = std::make_unique<TracingScene>(m.device, m.geometry, offsets);  // one instance-level build, not two
   m.lights = std::make_unique<LightSet>(*m.scene, punctual, m.environment);
   m.filter = std::make_unique<FilterSampler>(s.filter, s.filter_radius_px);
 }
