@@ -197,8 +197,10 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
     bool ok = false;
     double annotation_seconds = 0;
   };
-  std::future<Written> in_flight;
   Clock::time_point last_done = loop_start;  // only the writer of the frame in flight touches it
+  // Declared after everything its task refers to, so that on any way out of this function the future's
+  // destructor waits for the task before they go.
+  std::future<Written> in_flight;
   const auto finish_in_flight = [&] {
     if (!in_flight.valid()) return;
     const Written w = in_flight.get();
@@ -302,6 +304,8 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
               last_done = now;
             } catch (const std::exception& e) {
               observer.message("frame " + std::to_string(f) + " failed: " + e.what());
+            } catch (...) {
+              observer.message("frame " + std::to_string(f) + " failed: unknown error");
             }
             return w;
           });
