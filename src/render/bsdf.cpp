@@ -7,6 +7,7 @@
 #include "common/math.h"
 
 #include "render/albedo_tables.h"
+#include "render/lobe_selection.h"
 #include "render/microfacet.h"
 
 #include <algorithm>
@@ -139,16 +140,27 @@ Bsdf::Bsdf(const SurfaceSample& s, const V3f& wo, bool multiple_scattering) : s_
     diffuse_color_ = V3f(0.0f);
   }
 
-  // Lobe selection in proportion to each lobe's albedo at wo, so eval / pdf stays near the albedo.
+  // Lobe selection: the albedo rule (each lobe in proportion to its albedo at wo) gives w, and the surface's
+  // probability is the one that minimises the variance of f cos / pdf for lobes of those shares
+  // (render/lobe_selection.h): rough specular lobes are sampled less, grazing and glossy ones more. The
+  // subsurface entry keeps the albedo rule (its cosine lobe is the coat's multiple scattering alone).
   const V3f spec_ss = f0_ * e_o_ + f90w_ * eb_o;
   const float w_spec = luminance(spec_ss);
   const float w_cos = luminance(ms_color_) * (1.0f - e_o_) + luminance(diffuse_color_) * (1.0f - ed_o_);
+  w_spec_ = w_spec;
+  w_cos_ = w_cos;
   if (w_cos <= 0.0f) {
     spec_weight_ = 1.0f;
   } else if (w_spec <= 0.0f) {
     spec_weight_ = 0.0f;
   } else {
     spec_weight_ = w_spec / (w_spec + w_cos);
+    // The table's lobes are a dielectric's (render/lobe_selection.h): a metal's cosine lobe is its multiple
+    // scattering, of another shape, for which the table's grazing-angle answers raised the variance (rough
+    // metal at 70 degrees: 0.214 against the rule's 0.136). Metals keep the rule; a partly metallic surface
+    // moves between the two.
+    if (s.layer == SurfaceSample::Layer::Surface && metallic < 1.0f)
+      spec_weight_ += (1.0f - metallic) * (specular_selection(lobe_table(), mu_o, table_r_, spec_weight_) - spec_weight_);
   }
   if (s.layer == SurfaceSample::Layer::SubsurfaceEntry) {
     const float w_sss = luminance(sss_weight_);

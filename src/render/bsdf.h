@@ -57,6 +57,16 @@ class Bsdf {
   // same way), so a stratified point set stays stratified within each lobe.
   bool sample(const Imath::V2f& u, BsdfSample& out) const;
 
+  // The albedo rule's weights of the specular and the cosine lobe at wo (estimated lobe albedos), from
+  // which the specular selection probability is looked up (render/lobe_selection.h; its generator reads
+  // them).
+  void lobe_weights(float& spec, float& cosine) const {
+    spec = w_spec_;
+    cosine = w_cos_;
+  }
+  // The probability with which sample() picks the specular lobe (the reflection lobes' share of it).
+  float specular_probability() const { return spec_weight_; }
+
   // Hemispherical albedo estimate used for the albedo AOV (base colour for dielectrics).
   Imath::V3f albedo() const;
   // The geometric normal: eval() and pdf() are 0 for directions below its plane.
@@ -76,6 +86,7 @@ class Bsdf {
   Imath::V3f t_, b_, n_;  // shading frame
   float alpha_;           // GGX roughness alpha = roughness^2 (clamped)
   float spec_weight_;     // lobe selection probability for the specular lobe
+  float w_spec_ = 0.0f, w_cos_ = 0.0f;  // the albedo rule's lobe weights (lobe_weights)
   // Cached at construction (see bsdf.cpp): geometric normal, wo in the local frame, Fresnel F0,
   // multiple-scattering colour factor, GGX albedo (F = 1) at wo and the diffuse layer's terms.
   Imath::V3f ng_{0, 0, 1};
