@@ -2,7 +2,8 @@
 // and Schlick Fresnel, Kulla-Conty (2017) multiple-scattering compensation, and a Lambertian base layered
 // under the dielectric specular with albedo scaling (1 - E(mu_o)) (1 - E(mu_i)) / (1 - E_avg), which is
 // reciprocal and sums with the specular to exactly the base colour's energy. Sampling: GGX visible normals
-// (Heitz 2018) or cosine-weighted, picked by estimated lobe albedo; pdf() is the exact mixture density.
+// (Heitz 2018) or cosine-weighted, picked with the least-variance probability (render/lobe_selection.h, from
+// the lobes' estimated albedos); pdf() is the exact mixture density.
 #include "render/bsdf.h"
 #include "common/math.h"
 
