@@ -44,7 +44,10 @@ LobeTable compute_lobe_table() {
   std::vector<double> fs(kSamples), fd(kSamples), ps(kSamples), pd(kSamples);
   for (int mi = 0; mi < kLobeMuRes; ++mi) {
     const float x = static_cast<float>(mi) / (kLobeMuRes - 1);
-    const float mu = std::max(1.0e-3f, x * x);
+    // Not below 0.0101: under mu_o = 0.01 the Bsdf bends its shading normal toward wo (bsdf.cpp), so it sees
+    // mu_o ~ 0.01 in a frame the samples below would not be drawn in. Rows 0 and 1 (mu 0.001, 0.0044 before)
+    // had come out of that mismatch: 0.7 instead of the rule's 0.5 for a glossy lobe at grazing angles.
+    const float mu = std::max(0.0101f, x * x);
     const V3f wo(std::sqrt(1.0f - mu * mu), 0.0f, mu);
     for (int ri = 0; ri < kLobeRRes; ++ri) {
       const float r = static_cast<float>(ri) / (kLobeRRes - 1);

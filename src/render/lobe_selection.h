@@ -34,7 +34,10 @@ const LobeTable& lobe_table();
 std::string lobe_table_source(const LobeTable& t);  // the C++ source of lobe_selection_data.inc
 
 // The specular lobe's selection probability at mu_o = cos theta_o, r = sqrt(alpha) and the albedo rule's w,
-// interpolated; 0 at w = 0 and 1 at w = 1.
+// interpolated; 0 at w = 0. (Not 1 at w = 1: a rough lobe seen head-on is sampled better by the cosine lobe
+// even alone; Bsdf does not look up w = 1, where it has no cosine lobe.) The table's specular lobe includes
+// its multiple scattering, which the albedo rule counts on the cosine side: for a black rough dielectric the
+// rule's w is ~4% below the table's, well inside a cell.
 float specular_selection(const LobeTable& t, float mu_o, float r, float w);
 
 }  // namespace gt::render

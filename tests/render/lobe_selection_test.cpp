@@ -44,8 +44,9 @@ TEST(LobeSelection, TheTablesProbabilityLowersTheVarianceOfTheAlbedoEstimate) {
   struct Case {
     float base, roughness, metallic;
   };
-  for (const Case c : {Case{0.22f, 0.9f, 0}, Case{0.8f, 0.5f, 0}, Case{0.5f, 0.3f, 0}, Case{0.9f, 0.8f, 1}})
-    for (float mu : {1.0f, 0.6f, 0.3f, 0.12f}) {
+  for (const Case c :
+       {Case{0.22f, 0.9f, 0}, Case{0.8f, 0.5f, 0}, Case{0.5f, 0.3f, 0}, Case{0.5f, 0.1f, 0}, Case{0.9f, 0.8f, 1}})
+    for (float mu : {1.0f, 0.6f, 0.3f, 0.12f, 0.03f, 0.005f}) {  // 0.005: the Bsdf bends its normal to 0.01
       SurfaceSample s;
       s.base_color = Imath::V3f(c.base);
       s.roughness = c.roughness;
