@@ -103,10 +103,10 @@ void add_common_metadata(OIIO::ImageSpec& spec, const FrameMetadata& meta, bool 
   }
 }
 
-// Writes spec + native data to `temp`, choosing the OIIO plugin by the final name's extension
-// (the temporary name ends in ".tmp.<pid>").
 void store16(unsigned char* p, uint16_t v) { std::memcpy(p, &v, 2); }
 
+// Writes spec + native data to `temp`, choosing the OIIO plugin by the final name's extension
+// (the temporary name ends in ".tmp.<pid>").
 void write_with_oiio(const fs::path& final_path, const fs::path& temp, const OIIO::ImageSpec& spec,
                      OIIO::TypeDesc data_type, const void* data) {
   auto out = OIIO::ImageOutput::create(final_path.string());

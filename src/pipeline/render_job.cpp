@@ -193,7 +193,6 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
   // rows are recorded after its file, as before, and frame_done follows them (RenderObserver: from that
   // thread). The main thread touches the sidecars (merges) only while no write is in flight.
   struct Written {
-    int frame = 0;
     bool ok = false;
     double annotation_seconds = 0;
   };
@@ -283,10 +282,9 @@ RenderOutcome run_render_job(const Scene& scene, const RenderRequest& request, R
       if (merge_pending && Clock::now() - last_merge > std::chrono::seconds(5)) merge_labels();
       in_flight = std::async(
           std::launch::async,
-          [&writer, &sidecar, &annotation_sidecar, &observer, &last_done, &seconds_since, encoded = std::move(encoded),
+          [&sidecar, &annotation_sidecar, &observer, &last_done, &seconds_since, encoded = std::move(encoded),
            row = std::move(row), annotation = std::move(annotation), annotation_seconds, f]() -> Written {
             Written w;
-            w.frame = f;
             w.annotation_seconds = annotation_seconds;
             try {
               encoded.write();
