@@ -14,8 +14,9 @@ namespace gt {
 // and below 1.4e-7 where |y| <= |x| (a small angle keeps full relative precision: the polynomial is x (1 +
 // x^2 ...)). 11 ns a call against glibc atan2f's 26 (a loop over random points, -O2), which was 4.4% of a
 // rectangle-lit render (the spherical rectangle's solid angle). Not for the environment map's lookup: its
-// 2-ulp round-off moved samples at a texel's edge into the next texel (a pdf mismatch the sun's edge shows). atan2(+-0, +-0) is +-0 or +-pi by the signs, as std::atan2; NaN in, NaN out; both
-// infinite gives NaN (std::atan2: a multiple of pi / 4).
+// 2-ulp round-off moved samples at a texel's edge into the next texel (a pdf mismatch the sun's edge shows).
+// atan2(+-0, +-0) is +-0 or +-pi by the signs, as std::atan2; NaN in, NaN out; both infinite gives NaN
+// (std::atan2: a multiple of pi / 4).
 inline float atan2_fast(float y, float x) {
   const float ax = std::abs(x), ay = std::abs(y);
   const float mx = std::max(ax, ay), mn = std::min(ax, ay);

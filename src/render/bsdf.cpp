@@ -160,8 +160,10 @@ Bsdf::Bsdf(const SurfaceSample& s, const V3f& wo, bool multiple_scattering) : s_
     // scattering, of another shape, for which the table's grazing-angle answers raised the variance (rough
     // metal at 70 degrees: 0.214 against the rule's 0.136). Metals keep the rule; a partly metallic surface
     // moves between the two.
-    if (s.layer == SurfaceSample::Layer::Surface && metallic < 1.0f)
-      spec_weight_ += (1.0f - metallic) * (specular_selection(lobe_table(), mu_o, table_r_, spec_weight_) - spec_weight_);
+    if (s.layer == SurfaceSample::Layer::Surface && metallic < 1.0f) {
+      const float least_variance = specular_selection(lobe_table(), mu_o, table_r_, spec_weight_);
+      spec_weight_ += (1.0f - metallic) * (least_variance - spec_weight_);
+    }
   }
   if (s.layer == SurfaceSample::Layer::SubsurfaceEntry) {
     const float w_sss = luminance(sss_weight_);

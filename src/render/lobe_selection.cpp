@@ -3,6 +3,7 @@
 #include "render/lobe_selection.h"
 
 #include "render/bsdf.h"
+#include "render/environment.h"  // luminance
 #include "render/microfacet.h"
 #include "render/sampler.h"
 
@@ -24,8 +25,6 @@ constexpr int kSamples = 2048;  // per (mu_o, r): even indices from the GGX lobe
 constexpr int kSteps = 64;      // the grid of a
 
 float radical_inverse2(uint32_t i) { return static_cast<float>(reverse_bits_inline(i)) * 2.3283064365386963e-10f; }
-
-float lum(const V3f& c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
 
 SurfaceSample unit_material(float base, float roughness) {
   SurfaceSample s;
@@ -73,9 +72,9 @@ LobeTable compute_lobe_table() {
         fs[k] = fd[k] = ps[k] = pd[k] = 0.0;
         if (!(l.z > 0.0f)) continue;
         l.normalize();
-        const float s = lum(spec.eval(l));
+        const float s = luminance(spec.eval(l));
         fs[k] = ws > 0.0f ? s / ws : 0.0;
-        fd[k] = wd > 0.0f ? (lum(both.eval(l)) - s) / wd : 0.0;
+        fd[k] = wd > 0.0f ? (luminance(both.eval(l)) - s) / wd : 0.0;
         ps[k] = ggx::reflected_pdf(wo_local, l, alpha);
         pd[k] = l.z / kPiF;
       }
@@ -118,7 +117,8 @@ const LobeTable& lobe_table() {
 }
 
 std::string lobe_table_source(const LobeTable& t) {
-  std::string s = "// Generated: render/lobe_selection.h (compute_lobe_table, checked by LobeSelection.*). a[mu][r][w].\n";
+  std::string s =
+      "// Generated: render/lobe_selection.h (compute_lobe_table, checked by LobeSelection.*). a[mu][r][w].\n";
   char buf[32];
   for (size_t i = 0; i < t.a.size(); ++i) {
     std::snprintf(buf, sizeof buf, "%a,%s", static_cast<double>(t.a[i]), (i % kLobeWRes == kLobeWRes - 1) ? "\n" : " ");

@@ -59,10 +59,7 @@ PixelSeeds::PixelSeeds(uint32_t seed, uint32_t frame, uint32_t pixel_x, uint32_t
     : pixel_(pixel_seed(seed, frame, pixel_x, pixel_y)), count_(pairs < kMaxPairs ? pairs : kMaxPairs) {}
 
 void PixelSeeds::fill(uint32_t k) const {
-  const uint32_t s = hash_combine(pixel_, k);
-  s_[k][0] = s;
-  s_[k][1] = hash_combine(s, 1);
-  s_[k][2] = hash_combine(s, 2);
+  pair_seeds(pixel_, k, s_[k]);
   ready_ |= 1u << k;
 }
 
@@ -70,15 +67,13 @@ Imath::V2f PixelSampler::next_2d() {
   // Same values as nested_uniform_scramble(index_, seed), nested_uniform_scramble(reverse_bits(shuffled),
   // seed_1), nested_uniform_scramble(sobol_dim1(shuffled), seed_2) (Burley listing 4) with the
   // reversals that cancel removed: reversed_index_ is reverse_bits(index_), fixed per sample.
-  uint32_t seed, seed_x, seed_y;
-  if (seeds_ && pair_ < seeds_->count()) {
-    const uint32_t* k = seeds_->pair(pair_);
-    seed = k[0], seed_x = k[1], seed_y = k[2];
-  } else {
-    seed = hash_combine(pixel_seed_, pair_);
-    seed_x = hash_combine(seed, 1);
-    seed_y = hash_combine(seed, 2);
-  }
+  uint32_t hashed[3];
+  const uint32_t* ks = hashed;
+  if (seeds_ && pair_ < seeds_->count())
+    ks = seeds_->pair(pair_);
+  else
+    pair_seeds(pixel_seed_, pair_, hashed);
+  const uint32_t seed = ks[0], seed_x = ks[1], seed_y = ks[2];
   ++pair_;
   const uint32_t shuffled = reverse_bits_inline(laine_karras_permutation(reversed_index_, seed));
   const uint32_t x = reverse_bits_inline(laine_karras_permutation(shuffled, seed_x));

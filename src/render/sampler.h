@@ -36,6 +36,13 @@ uint32_t sobol_dim1(uint32_t index);                          // second Sobol di
 inline uint32_t pixel_seed(uint32_t seed, uint32_t frame, uint32_t pixel_x, uint32_t pixel_y) {
   return hash_combine(hash_combine(hash_combine(hash_u32(seed), frame), pixel_x), pixel_y);
 }
+// Pair k's shuffle, x and y scramble seeds in a pixel's stream: PixelSeeds caches them, PixelSampler hashes
+// the pairs past the cache; both call this, so the values are the same either way.
+inline void pair_seeds(uint32_t pixel, uint32_t k, uint32_t out[3]) {
+  out[0] = hash_combine(pixel, k);
+  out[1] = hash_combine(out[0], 1);
+  out[2] = hash_combine(out[0], 2);
+}
 
 // The per-pair scramble seeds of one pixel: they do not depend on the sample index, so the renderer
 // computes them once per pixel instead of once per sample (3 hashes per pair). Each pair's seeds are hashed
