@@ -293,17 +293,20 @@ struct TracingScene::ConfinedContext {
   unsigned skip_geom;          // RTC_INVALID_GEOMETRY_ID: any
   const SkinQuad* skip_quad;   // a skin quad (part 1) and the half of it to skip; nullptr: not a quad
   int skip_half;
+  bool own_scene;  // traced in the instance's own scene: every hit is on it
 };
 
 void TracingScene::confine_to_instance(const RTCFilterFunctionNArguments* args) {
   const auto* c = reinterpret_cast<const ConfinedContext*>(args->context);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
-    const unsigned iid = RTCHitN_instID(args->hit, args->N, i, 0);
-    const unsigned id = iid != RTC_INVALID_GEOMETRY_ID ? iid : RTCHitN_geomID(args->hit, args->N, i);
-    if (id != c->instance) {
-      args->valid[i] = 0;
-      continue;
+    if (!c->own_scene) {
+      const unsigned iid = RTCHitN_instID(args->hit, args->N, i, 0);
+      const unsigned id = iid != RTC_INVALID_GEOMETRY_ID ? iid : RTCHitN_geomID(args->hit, args->N, i);
+      if (id != c->instance) {
+        args->valid[i] = 0;
+        continue;
+      }
     }
     if (RTCHitN_primID(args->hit, args->N, i) != c->skip_prim) continue;
     if (c->skip_geom != RTC_INVALID_GEOMETRY_ID && RTCHitN_geomID(args->hit, args->N, i) != c->skip_geom) continue;
@@ -324,7 +327,12 @@ std::optional<Hit> TracingScene::intersect_instance(const Ray& ray, int inst, in
   c.skip_geom = RTC_INVALID_GEOMETRY_ID;
   c.skip_quad = nullptr;
   c.skip_half = 0;
-  if (skip_prim >= 0 && deformed_set(inst)) {  // the skin's parts: Embree's IDs of mesh triangle skip_prim
+  // A skinned instance's walk rays go to its own scene (instanced into the top one with the identity, so the
+  // hits are the same): no top-level traversal, and no filter call per candidate hit unless a triangle is skipped.
+  const bool own = deformed_set(inst);
+  c.own_scene = own;
+  if (own && skip_prim < 0) c.ctx.filter = nullptr;
+  if (skip_prim >= 0 && own) {  // the skin's parts: Embree's IDs of mesh triangle skip_prim
     const Deformed& d = deformed_[inst];
     const size_t t = static_cast<size_t>(skip_prim);
     c.skip_geom = static_cast<unsigned>(d.part_of[t]);
@@ -339,7 +347,7 @@ std::optional<Hit> TracingScene::intersect_instance(const Ray& ray, int inst, in
   init_ray(rh.ray, ray);
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(top_.get(), &c.ctx, &rh);
+  rtcIntersect1(own ? deformed_[inst].scene.get() : top_.get(), &c.ctx, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
   Hit h{inst, rh.hit.primID, rh.hit.u, rh.hit.v, rh.ray.tfar};
   to_mesh_hit(inst, rh.hit.geomID, h);

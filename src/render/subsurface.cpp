@@ -48,10 +48,10 @@ std::optional<WalkExit> random_walk(const TracingScene& scene, int inst, unsigne
   const V3f alpha(medium.sigma_s.x / medium.sigma_t.x, medium.sigma_s.y / medium.sigma_t.y,
                   medium.sigma_s.z / medium.sigma_t.z);
   for (int step = 0; step < WalkLimits::kMaxSteps; ++step) {
-    sampler.set_dimension(dim_base + WalkLimits::kPairsPerStep * static_cast<uint32_t>(step));
+    const uint32_t step_pair = dim_base + WalkLimits::kPairsPerStep * static_cast<uint32_t>(step);
+    sampler.set_dimension(step_pair);
     const Imath::V2f u_dist = sampler.next_2d();
     const Imath::V2f u_dir = sampler.next_2d();
-    const Imath::V2f u_rr = sampler.next_2d();
 
     // Channel by throughput times single-scattering albedo (spectral MIS, as Cycles' volume_sample_channel:
     // 2-3% less noise on the skin benchmark than by throughput alone), by throughput alone where every
@@ -96,8 +96,10 @@ std::optional<WalkExit> random_walk(const TracingScene& scene, int inst, unsigne
     const float phi = 2.0f * kPiF * u_dir.y;
     dir = V3f(r * std::cos(phi), r * std::sin(phi), z);
     if (step + 1 >= WalkLimits::kRouletteFrom) {
+      // The step's third pair, drawn only here: most walks end before roulette starts (~10 events on the skin).
       const float q = std::min(1.0f, max_component(beta));
-      if (!(u_rr.x < q)) return std::nullopt;
+      sampler.set_dimension(step_pair + 2);
+      if (!(sampler.next_1d() < q)) return std::nullopt;
       beta /= q;
     }
   }
