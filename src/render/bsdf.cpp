@@ -122,7 +122,7 @@ Bsdf::Bsdf(const SurfaceSample& s, const V3f& wo, bool multiple_scattering) : s_
   ed_o_ = spec_albedo_dielectric(e_o_, eb_o);
   {
     const float f_avg = dielectric_f0_ + dielectric_f90w_ / 21.0f;
-    float e = dielectric_f0_ * lookup1(t.ea_avg, table_r_) + dielectric_f90w_ * lookup1(t.eb_avg, table_r_);
+    float e = dielectric_f0_ * e_avg_ + dielectric_f90w_ * lookup1(t.eb_avg, table_r_);
     if (ms_) e += f_avg * f_avg * e_avg_ / (1.0f - f_avg * (1.0f - e_avg_)) * (1.0f - e_avg_);
     ed_avg_ = std::clamp(e, 0.0f, 1.0f - 1.0e-4f);
   }

@@ -53,10 +53,11 @@ std::optional<LightSample> toward(const PunctualLight& l, const Imath::V3f& p, f
 
 // The sample toward the emitter point sp (normal sp.ng) chosen from p on an area light of `area`: direction,
 // distance, emitted radiance and pdf. by_solid_angle: the point was sampled uniformly in `solid_angle`;
-// otherwise uniformly by area, and the area pdf is converted to solid angle.
+// otherwise uniformly by area, and the area pdf is converted to solid angle. constant: the emitter's radiance
+// where it is constant and known (a rectangle light's), emitted from the front only if one_sided; null: emitted().
 std::optional<LightSample> toward_emitter(const TracingScene& scene, int instance, const Imath::V3f& p,
                                           const SurfacePoint& sp, float area, bool by_solid_angle, float solid_angle,
-                                          float pmf) {
+                                          float pmf, const Imath::V3f* constant = nullptr, bool one_sided = false) {
   const Imath::V3f d = sp.p - p;
   const float d2 = d.length2();
   if (!(d2 > 0)) return std::nullopt;
@@ -66,7 +67,10 @@ std::optional<LightSample> toward_emitter(const TracingScene& scene, int instanc
   s.distance = dist;
   const float cos_l = std::abs(sp.ng.dot(s.wi));
   if (!(cos_l > 0) || !(area > 0)) return std::nullopt;
-  s.radiance = TriangleLight::emitted(scene, instance, sp, -s.wi);
+  if (constant)  // as emitted() for constant emission, without the material's look-up
+    s.radiance = one_sided && sp.ng.dot(-s.wi) <= 0 ? Imath::V3f(0.0f) : *constant;
+  else
+    s.radiance = TriangleLight::emitted(scene, instance, sp, -s.wi);
   s.pdf = by_solid_angle ? pmf / solid_angle : pmf * d2 / (area * cos_l);
   if (!(s.radiance.x > 0 || s.radiance.y > 0 || s.radiance.z > 0)) return std::nullopt;
   return s;
@@ -147,7 +151,9 @@ void TriangleLight::update(const TracingScene& scene) {
   world_ng_ = c / len;
   world_area_ = 0.5f * len;
   world_valid_ = true;
-  one_sided_ = !material_of(scene.geometry(), instance_).double_sided;
+  const Material& m = material_of(scene.geometry(), instance_);
+  one_sided_ = !m.double_sided;
+  radiance_ = m.emissive_factor * m.emissive_strength;  // untextured: constant
 }
 
 float TriangleLight::power(const TracingScene& scene) const {
@@ -195,10 +201,10 @@ std::optional<LightSample> TriangleLight::sample(const TracingScene& scene, cons
     sp.p = v[0] * (1.0f - b1 - b2) + v[1] * b1 + v[2] * b2;
     sp.ng = world_ng_;
     area = world_area_;
-  } else {
-    sp = scene.surface_point(instance_, prim_, b1, b2, time);
-    area = scene.object_area(scene.geometry().instances[instance_].mesh, prim_) * sp.area_scale;
+    return toward_emitter(scene, instance_, p, sp, area, st.usable, st.solid_angle, pmf, &radiance_, one_sided_);
   }
+  sp = scene.surface_point(instance_, prim_, b1, b2, time);
+  area = scene.object_area(scene.geometry().instances[instance_].mesh, prim_) * sp.area_scale;
   return toward_emitter(scene, instance_, p, sp, area, st.usable, st.solid_angle, pmf);
 }
 
@@ -245,7 +251,9 @@ void RectangleLight::update(const TracingScene& scene) {
   area_ = c.length();
   ng_ = area_ > 0 ? c / area_ : Imath::V3f(0, 0, 1);
   rectangular_ = std::abs(ex_.dot(ey_)) <= 1e-4f * ex_.length() * ey_.length();
-  one_sided_ = !material_of(scene.geometry(), instance_).double_sided;
+  const Material& m = material_of(scene.geometry(), instance_);
+  one_sided_ = !m.double_sided;
+  radiance_ = m.emissive_factor * m.emissive_strength;  // untextured (is_rectangle's callers): constant
 }
 
 float RectangleLight::power(const TracingScene& scene) const {
@@ -298,7 +306,7 @@ std::optional<LightSample> RectangleLight::sample(const TracingScene& scene, con
     sp.p = corner_ + ex_ * u.x + ey_ * u.y;
   }
   sp.ng = ng_;
-  return toward_emitter(scene, instance_, p, sp, area_, v.sr.usable, solid_angle, pmf);
+  return toward_emitter(scene, instance_, p, sp, area_, v.sr.usable, solid_angle, pmf, &radiance_, one_sided_);
 }
 
 float RectangleLight::pdf(const Imath::V3f& from, const Imath::V3f& n, const SurfacePoint& sp, float pmf) const {

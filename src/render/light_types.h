@@ -94,6 +94,7 @@ class TriangleLight {
   float world_area_ = 0;
   bool world_valid_ = false;
   bool one_sided_ = false;  // emits toward +world_ng_ only (set with world_valid_)
+  Imath::V3f radiance_{0, 0, 0};  // emissive factor times strength (set with world_valid_)
 };
 
 // An emissive quad (two triangles sharing a diagonal, forming a rectangle: area lights, the studio rig's
@@ -135,6 +136,7 @@ class RectangleLight {
   float area_ = 0;
   bool rectangular_ = false;  // edges perpendicular in world space
   bool one_sided_ = false;    // emits toward +ng_ only
+  Imath::V3f radiance_{0, 0, 0};  // the material's emissive factor times strength (never textured)
 };
 
 // The environment (constant or a lat-long map) as a light: a map importance-sampled by its luminance, a
