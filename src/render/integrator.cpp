@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace gt::render {
 
@@ -206,6 +207,7 @@ PathIntegrator::PathIntegrator(const TracingScene& scene, const LightSet& lights
   // more CPU (fewer paths reach it; its light reaches the pixel through one bounce).
   // Computed once a frame (a skinned surface's area changes with the pose), and not for paths that end at
   // the first hit (max_depth 0: the denoiser's feature samples sample no light).
+  indirect_samples_ = std::clamp(settings_.indirect_samples, 1, 16);
   if (settings_.max_depth > 0 && settings_.strategy == SamplingStrategy::Mis && lights_.empty() &&
       environment_.is_constant() && !environment_.is_black()) {
     const float rho = std::clamp(scene_mean_albedo(scene_.geometry()), 0.0f, 1.0f);
@@ -249,79 +251,135 @@ float scene_mean_albedo(const SceneGeometry& g) {
   return area_sum > 0.0 ? static_cast<float>(weighted / area_sum) : 0.0f;
 }
 
-PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir0, float time, PixelSampler& sampler,
-                                 const Imath::V3f& forward) const {
-  PathResult result;
-  const SceneGeometry& g = scene_.geometry();
-
-  Imath::V3f L(0, 0, 0), beta(1, 1, 1);
-  Imath::V3f org = origin, dir = dir0;
+// The state a path carries from vertex to vertex (PathIntegrator::extend).
+struct PathIntegrator::PathState {
+  Imath::V3f L{0, 0, 0}, beta{1, 1, 1};
+  Imath::V3f org, dir;
   float prev_bsdf_pdf = 0.0f, prev_env_nee_pdf = 0.0f;
-  const int split_groups = settings_.sample_all_lights ? lights_.split_groups() : 0;
-  // Every vertex samples every light group (or every vertex picks one): this sets the light pdf that
-  // MIS weighs emission found by BSDF sampling against.
-  const bool split = split_groups > 0;
-  Imath::V3f prev_p = origin, prev_ng(0.0f);  // the previous vertex and its BSDF's geometric normal
+  Imath::V3f prev_p, prev_ng{0, 0, 0};  // the previous vertex and its BSDF's geometric normal
   float tnear = 0.0f;
   int passes = 0;
-
+  int depth = 0;
   // A subsurface walk's exit: the next vertex, reached through the object instead of by a ray.
   std::optional<SurfacePoint> walk_exit;
   int walk_inst = -1;
   // Split walks (WalkLimits::kCameraWalks): the first exit's direct light (its NEE and the emission its BSDF sample
   // finds at the next vertex) counts 1 / n, the other exits' direct light the rest.
   float exit_direct_scale = 1.0f, emission_scale = 1.0f;
+  // Added to every sampler dimension past the camera vertex: a split-off path's own stream (split_dimension).
+  uint32_t dim_offset = 0;
+  // A split camera vertex (RenderSettings::indirect_samples = n > 1): L_vertex is what the path gathered up to and
+  // at that vertex; L_first its light from there to the next vertex's direct light (marked: the path got that far),
+  // L_split the n - 1 split-off paths' light, which ends there (one_bounce). The path's radiance is
+  // L_vertex + (L_first + L_split) / n + L (L: the main path's light after that point), or L_vertex + (L + L_split)
+  // / n if it ended before.
+  Imath::V3f L_vertex{0, 0, 0}, L_split{0, 0, 0}, L_first{0, 0, 0};
+  int split_n = 1;
+  bool one_bounce = false;
+  bool marked = false;
+};
 
-  for (int depth = 0;;) {
+namespace {
+// The sampler dimensions of split-off path k >= 1 (RenderSettings::indirect_samples): every dimension of a path
+// (all below 1 << 22) moved past all of them, one block of 1 << 22 per path.
+inline uint32_t split_dimension(int k) { return static_cast<uint32_t>(k) << 22; }
+}  // namespace
+
+PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir0, float time, PixelSampler& sampler,
+                                 const Imath::V3f& forward) const {
+  PathResult result;
+  PathState st;
+  st.org = origin;
+  st.dir = dir0;
+  st.prev_p = origin;
+  extend(st, origin, time, sampler, forward, result);
+  result.radiance = st.L;
+  return result;
+}
+
+void PathIntegrator::advance(PathState& st, const SurfacePoint& sp, const Bsdf& bsdf, const Imath::V3f& ng,
+                             const BsdfSample& bs, float nee_count, uint32_t rr_dimension, PixelSampler& sampler,
+                             bool& alive) const {
+  st.prev_bsdf_pdf = bs.pdf;
+  st.prev_env_nee_pdf = environment_nee_pdf(ng, bs.wi, nee_count);  // 0 when the sky sample is off
+  st.prev_p = sp.p;
+  st.prev_ng = bsdf.geometric_normal();
+  ++st.depth;
+  alive = true;
+  if (st.depth >= settings_.rr_start_depth) {
+    const float q = std::min(1.0f, max_component(st.beta));
+    sampler.set_dimension(rr_dimension);
+    if (sampler.next_1d() >= q) {
+      alive = false;
+      return;
+    }
+    st.beta /= q;
+  }
+  st.org = offset_origin(sp.p, sp.ng, bs.wi);
+  st.dir = bs.wi;
+}
+
+void PathIntegrator::extend(PathState& st, const Imath::V3f& origin, float time, PixelSampler& sampler,
+                            const Imath::V3f& forward, PathResult& result) const {
+  const SceneGeometry& g = scene_.geometry();
+  Imath::V3f& L = st.L;
+  Imath::V3f& beta = st.beta;
+  const int split_groups = settings_.sample_all_lights ? lights_.split_groups() : 0;
+  // Every vertex samples every light group (or every vertex picks one): this sets the light pdf that
+  // MIS weighs emission found by BSDF sampling against.
+  const bool split = split_groups > 0;
+  const uint32_t off = st.dim_offset;
+
+  for (int& depth = st.depth;;) {
     int inst;
     unsigned prim = 0;
     SurfacePoint sp;
     SurfaceSample s;
     Imath::V3f wo;
-    const bool at_exit = walk_exit.has_value();
+    const bool at_exit = st.walk_exit.has_value();
     if (at_exit) {
       // The walk's exit vertex: the coat's transmission out of the object (white: the walk's weight
       // carries the colour); it sees no emission (the walk is inside) and is never a camera hit.
-      inst = walk_inst;
-      sp = *walk_exit;
-      walk_exit.reset();
+      inst = st.walk_inst;
+      sp = *st.walk_exit;
+      st.walk_exit.reset();
       wo = sp.ng;
       s = evaluate_material(material_of(g, inst), g.textures, sp.uv, sp.n, sp.tangent, sp.ng, wo);
       s.layer = SurfaceSample::Layer::SubsurfaceExit;
     } else {
       // Camera rays (depth 0, also past camera-invisible lights) are coherent, the rest are not.
-      const std::optional<Hit> hit = scene_.intersect(Ray{org, dir, tnear, kInf, time}, depth == 0);
+      const std::optional<Hit> hit = scene_.intersect(Ray{st.org, st.dir, st.tnear, kInf, time}, depth == 0);
       ++result.rays;
 
       if (!hit) {
         if (depth == 0) {
-          if (!settings_.transparent) L += environment_.eval(dir);
+          if (!settings_.transparent) L += environment_.eval(st.dir);
         } else {
-          L += escaped_emission(dir, beta, prev_bsdf_pdf, emission_scale, split, prev_env_nee_pdf);
+          L += escaped_emission(st.dir, beta, st.prev_bsdf_pdf, st.emission_scale, split, st.prev_env_nee_pdf);
         }
         break;
       }
       inst = hit->instance;
-      if (depth == 0 && !flags_[inst].camera_visible && passes < 8) {
+      if (depth == 0 && !flags_[inst].camera_visible && st.passes < 8) {
         // Camera rays pass through studio lights: continue from the same origin past this hit.
-        tnear = std::nextafter(hit->t, kInf) * 1.0001f;
-        ++passes;
+        st.tnear = std::nextafter(hit->t, kInf) * 1.0001f;
+        ++st.passes;
         continue;
       }
-      tnear = 0.0f;
+      st.tnear = 0.0f;
       prim = hit->prim;
       sp = scene_.surface_point(inst, prim, hit->u, hit->v, time);
-      wo = -dir;
+      wo = -st.dir;
 
       if (lights_.is_emitter(inst)) {
         if (depth == 0) {
           const Imath::V3f Le = lights_.emitted(inst, sp, wo);
           if (Le.x > 0 || Le.y > 0 || Le.z > 0) L += Le;
         } else {
-          L += emitter_emission(inst, prim, sp, wo, prev_p, prev_ng, beta, prev_bsdf_pdf, emission_scale, time, split);
+          L += emitter_emission(inst, prim, sp, wo, st.prev_p, st.prev_ng, beta, st.prev_bsdf_pdf, st.emission_scale, time, split);
         }
       }
-      emission_scale = 1.0f;
+      st.emission_scale = 1.0f;
       s = evaluate_material(material_of(g, inst), g.textures, sp.uv, sp.n, sp.tangent, sp.ng, wo);
       if (depth == 0) {
         result.hit = true;
@@ -341,11 +399,11 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
     // Three pairs per vertex. The light and the BSDF lobe are each picked by the first coordinate of
     // their pair, which is then rescaled and reused (LightSet::sample, Bsdf::sample with one 2-D point).
     // A walk's exit vertex takes the pairs of its depth from a range of its own (exit_dimension).
-    const uint32_t dim0 = at_exit ? kExitDimension : 3u;
+    const uint32_t dim0 = (at_exit ? kExitDimension : 3u) + off;
     const uint32_t light_pair = dim0 + 3 * static_cast<uint32_t>(depth);
     sampler.set_dimension(light_pair);
     const Imath::V2f u_light = sampler.next_2d();
-    const Imath::V2f u_bsdf = sampler.next_2d();
+    Imath::V2f u_bsdf = sampler.next_2d();
     // The third pair (Russian roulette) only where roulette can run: the same value, drawn later.
     const uint32_t rr_dimension = light_pair + 2;
 
@@ -353,7 +411,7 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
     // group 0 uses this vertex's light pair, the others pairs of their own past every vertex's three.
     const uint32_t group_base = dim0 + 3 * static_cast<uint32_t>(settings_.max_depth + 1) +
                                 static_cast<uint32_t>(depth) * (LightSet::kMaxSplitGroups - 1) - 1;
-    next_event(bsdf, sp, beta, exit_direct_scale, depth > 0, u_light, group_base, split_groups, time, sampler, L,
+    next_event(bsdf, sp, beta, st.exit_direct_scale, depth > 0, u_light, group_base, split_groups, time, sampler, L,
                result.rays);
     // The sky samples: sky_samples_ of them with the count sky_count_ at the first two vertices (not a walk's
     // exit), indices K i + k of the vertex's light pair; elsewhere one, the light pair itself.
@@ -363,14 +421,55 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
       const uint32_t k_n = near_camera ? static_cast<uint32_t>(sky_samples_) : 1u, first = k_n * sampler.sample_index();
       const float share = 1.0f / static_cast<float>(k_n);
       for (uint32_t k = 0; k < k_n; ++k)
-        environment_nee(bsdf, sp, s.geometric_normal, beta, exit_direct_scale, depth > 0,
+        environment_nee(bsdf, sp, s.geometric_normal, beta, st.exit_direct_scale, depth > 0,
                         k_n == 1 ? u_light : sampler.pair_at(light_pair, first + k), time, nee_count, share, L,
                         result.rays);
     }
 
+    // After the direct light of the vertex after a split camera vertex: a split-off path ends here, and the main
+    // path's light so far (that vertex's emission and direct light) is the part the paths average.
+    if (depth == 1 && !at_exit) {
+      if (st.one_bounce) break;
+      if (st.split_n > 1 && !st.marked) {
+        st.marked = true;
+        st.L_first = L;
+        L = Imath::V3f(0, 0, 0);
+      }
+    }
     // BSDF sampling for the next vertex.
-    emission_scale = exit_direct_scale;
-    exit_direct_scale = 1.0f;
+    st.emission_scale = st.exit_direct_scale;
+    st.exit_direct_scale = 1.0f;
+    // A camera vertex on a surface (not a subsurface entry) splits (RenderSettings::indirect_samples = n): n BSDF
+    // samples at indices n i + k of the vertex's BSDF pair (one stratified set over the pixel's samples). Each finds
+    // the next vertex, its emission and its direct light (NEE, sky samples), as a path of full weight would (so
+    // clamps see each as one path), and the n results are averaged; the light from further on comes from the
+    // main path (k = 0) alone, at full weight. Each part is estimated without bias, so the sum is. Under lamps
+    // the next vertex's direct light is the noise of the first bounce, while the deeper light is ~15% of the
+    // indirect (docs/cycles-benchmark.md): the split-off paths cost about a third of a sample each.
+    if (depth == 0 && !at_exit && indirect_samples_ > 1 && s.layer == SurfaceSample::Layer::Surface) {
+      const int n = indirect_samples_;
+      const uint32_t first = static_cast<uint32_t>(n) * sampler.sample_index();
+      for (int k = 1; k < n; ++k) {
+        BsdfSample bk;
+        if (!bsdf.sample(sampler.pair_at(light_pair + 1, first + static_cast<uint32_t>(k)), bk) || !(bk.pdf > 0))
+          continue;
+        PathState child;
+        child.beta = beta * bk.weight;
+        if (!(max_component(child.beta) > 0) || !std::isfinite(child.beta.x + child.beta.y + child.beta.z)) continue;
+        child.emission_scale = st.emission_scale;
+        child.dim_offset = off + split_dimension(k);
+        child.one_bounce = true;
+        bool alive;
+        advance(child, sp, bsdf, s.geometric_normal, bk, nee_count, rr_dimension + split_dimension(k), sampler, alive);
+        if (!alive) continue;
+        extend(child, origin, time, sampler, forward, result);
+        st.L_split += child.L;
+      }
+      u_bsdf = sampler.pair_at(light_pair + 1, first);
+      st.L_vertex = L;
+      L = Imath::V3f(0, 0, 0);
+      st.split_n = n;
+    }
     BsdfSample bs;
     if (!bsdf.sample(u_bsdf, bs) || !(bs.pdf > 0)) break;
     beta *= bs.weight;
@@ -389,39 +488,31 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
         const uint32_t wd =
             kSplitWalkDimension + static_cast<uint32_t>(j - 1) * WalkLimits::kPairsPerStep * WalkLimits::kMaxSteps;
         const std::optional<WalkExit> x =
-            random_walk(scene_, inst, prim, sp.p, bs.wi, time, medium, sampler, wd, result.rays);
+            random_walk(scene_, inst, prim, sp.p, bs.wi, time, medium, sampler, wd + off, result.rays);
         if (!x) continue;
         const Imath::V3f wx = beta * x->weight * (1.0f / static_cast<float>(n_walks));
         if (!(max_component(wx) > 0) || !std::isfinite(wx.x + wx.y + wx.z)) continue;
-        exit_direct(inst, x->point, wx, kSplitExitDimension + static_cast<uint32_t>(j - 1) * kSplitExitPairs, split_groups,
+        exit_direct(inst, x->point, wx, kSplitExitDimension + static_cast<uint32_t>(j - 1) * kSplitExitPairs + off, split_groups,
                     time, sampler, L, result.rays);
       }
       const std::optional<WalkExit> exit =
-          random_walk(scene_, inst, prim, sp.p, bs.wi, time, medium, sampler, walk_dimension(depth), result.rays);
+          random_walk(scene_, inst, prim, sp.p, bs.wi, time, medium, sampler, walk_dimension(depth) + off, result.rays);
       if (!exit) break;
-      exit_direct_scale = 1.0f / static_cast<float>(n_walks);
+      st.exit_direct_scale = 1.0f / static_cast<float>(n_walks);
       beta *= exit->weight;
       if (!(max_component(beta) > 0) || !std::isfinite(beta.x + beta.y + beta.z)) break;
-      walk_exit = exit->point;
-      walk_inst = inst;
+      st.walk_exit = exit->point;
+      st.walk_inst = inst;
       continue;
     }
-    prev_bsdf_pdf = bs.pdf;
-    prev_env_nee_pdf = environment_nee_pdf(s.geometric_normal, bs.wi, nee_count);  // 0 when the sky sample is off
-    prev_p = sp.p;
-    prev_ng = bsdf.geometric_normal();
-    ++depth;
-    if (depth >= settings_.rr_start_depth) {
-      const float q = std::min(1.0f, max_component(beta));
-      sampler.set_dimension(rr_dimension);
-      if (sampler.next_1d() >= q) break;
-      beta /= q;
-    }
-    org = offset_origin(sp.p, sp.ng, bs.wi);
-    dir = bs.wi;
+    bool alive;
+    advance(st, sp, bsdf, s.geometric_normal, bs, nee_count, rr_dimension, sampler, alive);
+    if (!alive) break;
   }
-  result.radiance = L;
-  return result;
+  if (st.split_n > 1) {
+    const float inv = 1.0f / static_cast<float>(st.split_n);
+    L = st.marked ? st.L_vertex + (st.L_first + st.L_split) * inv + L : st.L_vertex + (L + st.L_split) * inv;
+  }
 }
 
 }  // namespace gt::render

@@ -80,6 +80,16 @@ class PathIntegrator {
   void exit_direct(int inst, const SurfacePoint& exit, const Imath::V3f& w, uint32_t dim, int split_groups, float time,
                    PixelSampler& sampler, Imath::V3f& L, uint32_t& rays) const;
 
+  struct PathState;
+  // Follows the path in st from its next ray (or walk exit) to its end, adding its light to st.L; a camera
+  // vertex may split (RenderSettings::indirect_samples), the split-off paths followed by recursion.
+  void extend(PathState& st, const Imath::V3f& origin, float time, PixelSampler& sampler, const Imath::V3f& forward,
+              PathResult& result) const;
+  // From vertex sp along BSDF sample bs (beta already multiplied by its weight): the MIS state for the emission
+  // the next ray finds, the next depth, Russian roulette (alive = false: the path ends) and the next ray.
+  void advance(PathState& st, const SurfacePoint& sp, const Bsdf& bsdf, const Imath::V3f& ng, const BsdfSample& bs,
+               float nee_count, uint32_t rr_dimension, PixelSampler& sampler, bool& alive) const;
+
   const TracingScene& scene_;
   const LightSet& lights_;
   const Environment& environment_;
@@ -90,6 +100,7 @@ class PathIntegrator {
   float environment_nee_weight_ = 0.0f;
   float sky_count_ = 0.0f;
   int sky_samples_ = 1;
+  int indirect_samples_ = 1;  // RenderSettings::indirect_samples, 1..16
 };
 
 // The area-weighted mean luminance of the base colour factors of the scene's non-emitting surfaces (textures not

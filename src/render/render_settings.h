@@ -57,6 +57,12 @@ struct RenderSettings {
   // albedo (PathIntegrator's constructor). On the environment preset 4 cuts the error squared at equal spp to
   // 0.34x for ~1.7x the render's CPU (docs/cycles-benchmark.md). 1: one sample, as at every later vertex.
   int sky_samples = 4;
+  // Samples of the first bounce per camera sample, at its first surface (not a subsurface entry): n BSDF
+  // directions there, each one's next vertex's emission and direct light averaged; the light from deeper on from
+  // the first direction alone (PathIntegrator). Like Arnold's diffuse and specular samples or Cycles'
+  // (2.x) branched path tracing, for scenes whose noise is the first bounce's. 1 (default): one direction.
+  // 1..16 (scene render.indirect_samples, --indirect-samples).
+  int indirect_samples = 1;
   int threads = 0;  // 0 = all cores (TBB default)
   int tile_size = 16;
   SamplingStrategy strategy = SamplingStrategy::Mis;

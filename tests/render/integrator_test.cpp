@@ -246,6 +246,51 @@ TEST(Integrator, SkySamplesNearTheCameraAgreeWithOneAndAreQuieter) {
   EXPECT_LT(n.rms[0], 0.87 * n.rms[1]);
 }
 
+// RenderSettings::indirect_samples: a split camera vertex averages its n directions' next-vertex direct light and
+// takes the deeper light from one direction at full weight. Weighted wrongly (the deeper light also divided by n, or
+// the split-off paths' light not divided), the white furnace would read darker or brighter than L; it reads L
+// within the furnace's 1.5% for n = 2 and 4.
+TEST(Integrator, IndirectSamplesKeepTheWhiteFurnace) {
+  const SceneGeometry g = furnace_scene();
+  for (int n : {2, 4}) {
+    RenderParts p = furnace_parts(64);
+    p.settings.indirect_samples = n;
+    Renderer r(g, p);
+    FrameBuffers fb;
+    r.render(0, fb);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(mean_channel(fb, c, 0, 0, 32, 32), 0.5, 0.0075) << n;
+  }
+}
+
+// Under a lamp the first bounce's noise is which surface point the bounce finds: a floor lit by an area light
+// through the gap beside a wall that shades part of it and bounces light onto it (a rough, grey scene like the
+// benchmark's backdrop). n = 4 directions agree with one (1%; measured 0.06%) and cut the seed-to-seed rms to 0.75x
+// or less (measured 0.68x: the camera vertex's own light sample, its AA and the deeper light are not split).
+TEST(Integrator, IndirectSamplesAgreeWithOneAndAreQuieterUnderALamp) {
+  SceneGeometry g;
+  add_object(g, make_floor(2.0f), diffuse(0.6f));
+  Imath::M44d upright;
+  upright.setAxisAngle(Imath::V3d(0, 0, 1), kPi / 2);
+  add_object(g, make_floor(0.3f), diffuse(0.8f), upright * translate(0.3, 0.3, 0));  // the wall: x = 0.3, y 0..0.6
+  RenderParts p = basic_parts(24, 24, 32);
+  p.lights.areas.push_back(area_light({-0.2f, 0.8f, 0.2f}, {0.2f, 0, 0}, {0.3f, 0.3f}, 6.0f));
+  p.camera.position = {-0.4, 0.7, 1.0};
+  p.camera.look_at = {0.1, 0, 0};
+  p.camera.fov_deg = 40;
+  p.settings.max_depth = 4;
+  double mean[2], rms[2];
+  for (int mode = 0; mode < 2; ++mode) {
+    p.settings.indirect_samples = mode == 0 ? 4 : 1;
+    const SeedPairNoise n = seed_pair_noise(g, p, 41u);
+    mean[mode] = n.mean;
+    rms[mode] = n.rms;
+  }
+  std::printf("4 first-bounce directions: mean %.5f seed-to-seed rms %.5f; 1: mean %.5f rms %.5f\n", mean[0], rms[0],
+              mean[1], rms[1]);
+  EXPECT_NEAR(mean[0], mean[1], 0.01 * mean[1]);
+  EXPECT_LT(rms[0], 0.75 * rms[1]);
+}
+
 // The sky sample's weight comes from the area-weighted mean base colour of the non-emitting surfaces.
 TEST(Integrator, SceneMeanAlbedoIsAreaWeighted) {
   SceneGeometry g;

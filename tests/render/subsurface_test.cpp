@@ -257,6 +257,33 @@ TEST(Subsurface, EntryAndExitLayersConserveEnergy) {
 namespace gt::render {
 namespace {
 
+// A split camera vertex (RenderSettings::indirect_samples) whose directions reach a skinned object: each direction's
+// next-vertex direct light there is the coat's alone, the walk's light comes from the main direction at full weight.
+// Albedo-1 skin on an albedo-1 floor in a white furnace (the floor's camera vertices split 3 ways, most of their
+// directions find the sky or the sphere): every part weighted right, the image reads the sky's 0.5 (1.5%); and the
+// image is the same for any thread count.
+TEST(Subsurface, SplitCameraVerticesBesideSkinKeepTheFurnace) {
+  SceneGeometry g;
+  testing::add_object(g, testing::make_floor(0.05f), testing::diffuse(1.0f));
+  testing::add_object(g, testing::make_sphere(0.01f), skin(1.0f, V3f(2e-3f, 1e-3f, 0.5e-3f)),
+                      testing::translate(0, 0.01, 0));
+  RenderParts p = furnace(32);
+  p.camera.position = {0.0, 0.03, 0.05};
+  p.camera.look_at = {0, 0.005, 0};
+  p.camera.fov_deg = 40;
+  p.settings.indirect_samples = 3;
+  FrameBuffers fb;
+  Renderer(g, p).render(0, fb);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(testing::mean_channel(fb, c, 0, 0, 32, 32), 0.5, 0.0075) << c;
+  FrameBuffers a, b;
+  p.settings.spp = 4;
+  p.settings.threads = 1;
+  Renderer(g, p).render(2, a);
+  p.settings.threads = 2;
+  Renderer(g, p).render(2, b);
+  EXPECT_EQ(a.rgba, b.rgba);
+}
+
 // Walks draw every number from the pixel's sample stream: the image is the same for any thread count.
 TEST(Subsurface, SameImageForAnyThreadCount) {
   SceneGeometry g;
