@@ -40,6 +40,7 @@ struct RenderOptions {
   int adaptive_min_spp = 0;
   int feature_spp = 0;
   int edge_spp = 0;
+  int indirect_samples = 1;
   int hand_spp = 0;
   double edge_radius = 0;
   std::string light_sampling, resolution, format, view, material_override;
@@ -128,6 +129,10 @@ void add_render_command(CLI::App& app, int& exit_code) {
                   "samples in all for pixels whose first --spp samples see more than one object (an object "
                   "edge: another bone, or the background); 0 = none extra; overrides render.edge_spp")
       ->check(CLI::Range(0, 1 << 20));
+  cmd->add_option("--indirect-samples", opt->indirect_samples,
+                  "first-bounce directions per camera sample at its first surface: their next vertex's direct "
+                  "light averaged, deeper light from one (1 = one; overrides render.indirect_samples)")
+      ->check(CLI::Range(1, 16));
   cmd->add_option("--hand-spp", opt->hand_spp,
                   "samples in all for pixels whose first --spp samples see the hand (with --edge-spp: edge "
                   "pixels take the larger count); 0 = none extra; overrides render.hand_spp")
@@ -173,6 +178,7 @@ void add_render_command(CLI::App& app, int& exit_code) {
     if (given("--adaptive-min-spp")) r.adaptive_min_spp = opt->adaptive_min_spp;
     if (given("--feature-spp")) r.feature_spp = opt->feature_spp;
     if (given("--edge-spp")) r.edge_spp = opt->edge_spp;
+    if (given("--indirect-samples")) r.indirect_samples = opt->indirect_samples;
     if (given("--hand-spp")) r.hand_spp = opt->hand_spp;
     if (given("--edge-radius")) r.edge_radius_px = static_cast<float>(opt->edge_radius);
     if (given("--light-sampling")) r.sample_all_lights = parse_name(render::kLightSamplingNames, opt->light_sampling);

@@ -44,6 +44,7 @@ scene bad_spp_scene "{$ok_hand, $base_seq, \"render\": {\"spp\": 0}}"
 scene bad_resolution_scene "{$ok_hand, $base_seq, \"render\": {\"resolution\": [100000, 100000]}}"
 scene string_spp "{$ok_hand, $base_seq, \"render\": {\"spp\": \"many\"}}"
 scene bad_edge_spp "{$ok_hand, $base_seq, \"render\": {\"edge_spp\": -1}}"
+scene bad_indirect "{$ok_hand, $base_seq, \"render\": {\"indirect_samples\": 0}}"
 scene bad_hand_spp "{$ok_hand, $base_seq, \"render\": {\"hand_spp\": 1.5}}"
 scene bad_edge_radius "{$ok_hand, $base_seq, \"render\": {\"edge_radius_px\": 65}}"
 scene adaptive_neg "{$ok_hand, $base_seq, \"render\": {\"adaptive\": {\"threshold\": -0.01}}}"
@@ -277,6 +278,7 @@ scene render spp 0           | bad_spp_scene.json: /render/spp               | r
 scene render resolution      | bad_resolution_scene.json: /render/resolution | render $W/bad_resolution_scene.json -o $W/out
 scene render spp string      | string_spp.json: /render/spp                  | render $W/string_spp.json -o $W/out
 scene render edge_spp -1     | bad_edge_spp.json: /render/edge_spp          | render $W/bad_edge_spp.json -o $W/out
+scene render indirect 0      | bad_indirect.json: /render/indirect_samples  | render $W/bad_indirect.json -o $W/out
 scene render hand_spp 1.5    | bad_hand_spp.json: /render/hand_spp          | render $W/bad_hand_spp.json -o $W/out
 scene render edge_radius 65  | bad_edge_radius.json: /render/edge_radius_px | render $W/bad_edge_radius.json -o $W/out
 scene adaptive threshold < 0 | adaptive_neg.json: /render/adaptive/threshold | render $W/adaptive_neg.json -o $W/out
@@ -338,6 +340,7 @@ denoise chunk limit          | dn_wide/frame.0001.exr: a chunk of 2 scanlines x 
 cli spp 0                    | --spp                                         | render $W/good.json -o $W/out --spp 0
 cli edge-spp -1              | --edge-spp                                    | render $W/good.json -o $W/out --edge-spp -1
 cli hand-spp -1              | --hand-spp                                    | render $W/good.json -o $W/out --hand-spp -1
+cli indirect-samples 17      | --indirect-samples                            | render $W/good.json -o $W/out --indirect-samples 17
 cli edge-radius -1           | --edge-radius                                 | render $W/good.json -o $W/out --edge-radius -1
 cli spp -4                   | --spp                                         | render $W/good.json -o $W/out --spp -4
 cli seed -1                  | --seed                                        | render $W/good.json -o $W/out --seed -1
