@@ -192,6 +192,7 @@ void PathIntegrator::exit_direct(int inst, const SurfacePoint& xp, const Imath::
 PathIntegrator::PathIntegrator(const TracingScene& scene, const LightSet& lights, const Environment& environment,
                                const std::vector<InstanceFlags>& flags, const RenderSettings& settings)
     : scene_(scene), lights_(lights), environment_(environment), flags_(flags), settings_(settings) {
+  indirect_samples_ = std::clamp(settings_.indirect_samples, 1, 16);  // the Renderer refuses others
   // A constant sky alone is left to BSDF sampling where what hides the sky is about as bright as the sky
   // (lights.cpp), but where it is dark a second, independent look at the sky halves the variance. With the
   // two strategies' densities alike (cosine), counts a : 1 give the sky sample the weight c = a / (1 + a);
@@ -207,7 +208,6 @@ PathIntegrator::PathIntegrator(const TracingScene& scene, const LightSet& lights
   // more CPU (fewer paths reach it; its light reaches the pixel through one bounce).
   // Computed once a frame (a skinned surface's area changes with the pose), and not for paths that end at
   // the first hit (max_depth 0: the denoiser's feature samples sample no light).
-  indirect_samples_ = std::clamp(settings_.indirect_samples, 1, 16);
   if (settings_.max_depth > 0 && settings_.strategy == SamplingStrategy::Mis && lights_.empty() &&
       environment_.is_constant() && !environment_.is_black()) {
     const float rho = std::clamp(scene_mean_albedo(scene_.geometry()), 0.0f, 1.0f);
@@ -254,9 +254,9 @@ float scene_mean_albedo(const SceneGeometry& g) {
 // The state a path carries from vertex to vertex (PathIntegrator::extend).
 struct PathIntegrator::PathState {
   Imath::V3f L{0, 0, 0}, beta{1, 1, 1};
-  Imath::V3f org, dir;
+  Imath::V3f org{0, 0, 0}, dir{0, 0, 1};
   float prev_bsdf_pdf = 0.0f, prev_env_nee_pdf = 0.0f;
-  Imath::V3f prev_p, prev_ng{0, 0, 0};  // the previous vertex and its BSDF's geometric normal
+  Imath::V3f prev_p{0, 0, 0}, prev_ng{0, 0, 0};  // the previous vertex and its BSDF's geometric normal
   float tnear = 0.0f;
   int passes = 0;
   int depth = 0;
@@ -281,8 +281,13 @@ struct PathIntegrator::PathState {
 
 namespace {
 // The sampler dimensions of split-off path k >= 1 (RenderSettings::indirect_samples): every dimension of a path
-// (all below 1 << 22) moved past all of them, one block of 1 << 22 per path.
+// (all below 1 << 22 for max_depth <= kMaxPathDepth) moved past all of them, one block of 1 << 22 per path.
 inline uint32_t split_dimension(int k) { return static_cast<uint32_t>(k) << 22; }
+// Walks start at depths below max_depth (walk_dimension).
+static_assert(static_cast<uint64_t>(1u << 20) +
+                      static_cast<uint64_t>(kMaxPathDepth) * WalkLimits::kPairsPerStep * WalkLimits::kMaxSteps <=
+                  (1u << 22),
+              "the deepest walk's pairs stay below the first split-off path's");
 }  // namespace
 
 PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir0, float time, PixelSampler& sampler,
@@ -440,10 +445,10 @@ void PathIntegrator::extend(PathState& st, const Imath::V3f& origin, float time,
     st.emission_scale = st.exit_direct_scale;
     st.exit_direct_scale = 1.0f;
     // A camera vertex on a surface (not a subsurface entry) splits (RenderSettings::indirect_samples = n): n BSDF
-    // samples at indices n i + k of the vertex's BSDF pair (one stratified set over the pixel's samples). Each finds
-    // the next vertex, its emission and its direct light (NEE, sky samples), as a path of full weight would (so
-    // clamps see each as one path), and the n results are averaged; the light from further on comes from the
-    // main path (k = 0) alone, at full weight. Each part is estimated without bias, so the sum is. Under lamps
+    // samples at indices n i + k of the vertex's BSDF pair (the first n spp points of its sequence, a (0, 2)-net
+    // when n spp is a power of two). Each finds the next vertex, its emission and its direct light (NEE, sky
+    // samples), as a path of full weight would (so clamps see each as one path), and the n results are averaged;
+    // the light from further on comes from the main path (k = 0) alone, at full weight. Each part is estimated without bias, so the sum is. Under lamps
     // the next vertex's direct light is the noise of the first bounce, while the deeper light is ~15% of the
     // indirect (docs/cycles-benchmark.md): the split-off paths cost about a third of a sample each.
     if (depth == 0 && !at_exit && indirect_samples_ > 1 && s.layer == SurfaceSample::Layer::Surface) {

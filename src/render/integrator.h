@@ -1,6 +1,7 @@
 // Unidirectional path tracing with next-event estimation and multiple importance sampling (power
-// heuristic, Veach 1997 chapter 9; pbrt-v4 PathIntegrator, section 13.4): one light sample and one BSDF
-// sample per vertex, Russian roulette on throughput after rr_start_depth, optional clamp of indirect light.
+// heuristic, Veach 1997 chapter 9; pbrt-v4 PathIntegrator, section 13.4): one light sample (of every light group)
+// and one BSDF sample per vertex, n BSDF samples at the camera vertex with RenderSettings::indirect_samples,
+// Russian roulette on throughput after rr_start_depth, optional clamp of indirect light.
 // A constant sky with no other light gets a second, cosine-distributed sample per vertex (environment_nee), and
 // RenderSettings::sky_samples of them at the camera vertex and the next.
 #pragma once

@@ -33,10 +33,13 @@ inline constexpr NameTable<bool, 2> kLightSamplingNames{{{"all", true}, {"one", 
 // (for consistency tests and debugging; delta lights always use light sampling).
 enum class SamplingStrategy { Mis, LightsOnly, BsdfOnly };
 
+// The deepest path the integrator's sampler layout has room for (PathIntegrator; the scene file's limit too).
+inline constexpr int kMaxPathDepth = 1024;
+
 struct RenderSettings {
   int width = 960, height = 540;
   int spp = 64;
-  int max_depth = 8;  // path vertices after the camera (1 = direct light only)
+  int max_depth = 8;  // path vertices after the camera (1 = direct light only), at most kMaxPathDepth
   uint32_t seed = 1;
   double shutter = 0.5;  // fraction of a frame, centred on the frame time; 0 = no motion blur
   int motion_steps = 2;  // transforms per instance over the shutter (>= 2 when shutter > 0)
@@ -59,9 +62,9 @@ struct RenderSettings {
   int sky_samples = 4;
   // Samples of the first bounce per camera sample, at its first surface (not a subsurface entry): n BSDF
   // directions there, each one's next vertex's emission and direct light averaged; the light from deeper on from
-  // the first direction alone (PathIntegrator). Like Arnold's diffuse and specular samples or Cycles'
-  // (2.x) branched path tracing, for scenes whose noise is the first bounce's. 1 (default): one direction.
-  // 1..16 (scene render.indirect_samples, --indirect-samples).
+  // the first direction alone (PathIntegrator). Akin to Arnold's diffuse and specular samples or Cycles' (2.x)
+  // branched path tracing, whose extra paths go on to the end; for scenes whose noise is the first bounce's.
+  // 1 (default): one direction. 1..16 (scene render.indirect_samples, --indirect-samples).
   int indirect_samples = 1;
   int threads = 0;  // 0 = all cores (TBB default)
   int tile_size = 16;

@@ -262,6 +262,26 @@ TEST(Integrator, IndirectSamplesKeepTheWhiteFurnace) {
   }
 }
 
+// The split-off paths under Russian roulette from the first bounce on (each with its own roulette numbers and 1 / q):
+// the furnace still reads L. Out-of-range settings are refused.
+TEST(Integrator, IndirectSamplesKeepTheFurnaceUnderRoulette) {
+  const SceneGeometry g = furnace_scene();
+  RenderParts p = furnace_parts(64);
+  p.settings.indirect_samples = 2;
+  p.settings.rr_start_depth = 1;
+  Renderer r(g, p);
+  FrameBuffers fb;
+  r.render(0, fb);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(mean_channel(fb, c, 0, 0, 32, 32), 0.5, 0.0075);
+  for (int bad : {0, 17}) {
+    p.settings.indirect_samples = bad;
+    EXPECT_THROW(Renderer(g, p), std::invalid_argument) << bad;
+  }
+  p.settings.indirect_samples = 1;
+  p.settings.max_depth = kMaxPathDepth + 1;  // past the sampler layout's room
+  EXPECT_THROW(Renderer(g, p), std::invalid_argument);
+}
+
 // Under a lamp the first bounce's noise is which surface point the bounce finds: a floor lit by an area light
 // through the gap beside a wall that shades part of it and bounces light onto it (a rough, grey scene like the
 // benchmark's backdrop). n = 4 directions agree with one (1%; measured 0.06%) and cut the seed-to-seed rms to 0.75x
@@ -289,6 +309,16 @@ TEST(Integrator, IndirectSamplesAgreeWithOneAndAreQuieterUnderALamp) {
               mean[1], rms[1]);
   EXPECT_NEAR(mean[0], mean[1], 0.01 * mean[1]);
   EXPECT_LT(rms[0], 0.75 * rms[1]);
+}
+
+// The split with the sky sample on (a constant sky alone over dark surfaces): a split-off path's next vertex takes the
+// K sky samples of the vertex after the camera's, and its emission found by the BSDF is weighed against the camera
+// vertex's sky samples. 4 directions agree with one (1%).
+TEST(Integrator, IndirectSamplesAgreeWithOneUnderASkyAlone) {
+  const DarkSkyNoise n = dark_sky_noise(61u, [](int mode, RenderSettings& s) { s.indirect_samples = mode == 0 ? 4 : 1; });
+  std::printf("4 first-bounce directions under the sky: mean %.5f seed-to-seed rms %.5f; 1: mean %.5f rms %.5f\n",
+              n.mean[0], n.rms[0], n.mean[1], n.rms[1]);
+  EXPECT_NEAR(n.mean[0], n.mean[1], 0.01 * n.mean[1]);
 }
 
 // The sky sample's weight comes from the area-weighted mean base colour of the non-emitting surfaces.
