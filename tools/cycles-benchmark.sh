@@ -75,6 +75,8 @@ log="$out/log.txt"
 ref_spp=$((spp * ref_factor))
 max_depth=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1])).get('render',{}).get('max_depth',8))" "$scene")
 seed=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1])).get('render',{}).get('seed',1))" "$scene")
+# First-bounce directions per camera sample (render.indirect_samples): every gesturetrace render of the scene uses it.
+indirect=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1])).get('render',{}).get('indirect_samples',1))" "$scene")
 ref_seed=$((seed + 7919))  # references use other sample sets: a test image must not share samples with its reference
 glb="$out/benchmark.glb"
 "$gt" export "$scene" -o "$glb" --resolution "$resolution" 2>>"$log"
@@ -226,9 +228,9 @@ if [[ "$eq_spp" -gt 0 ]]; then
   fi
 fi
 
-"$py" - "$out" "$spp" "$ref_spp" "$resolution" "$threads" <<'EOF'
+"$py" - "$out" "$spp" "$ref_spp" "$resolution" "$threads" "$indirect" <<'EOF'
 import json, re, sys, os, statistics as st
-out, spp, ref_spp, res, threads = sys.argv[1:6]
+out, spp, ref_spp, res, threads, indirect = sys.argv[1:7]
 def gt_times(name):
     return [float(m.group(2)) for m in re.finditer(r"frame (\d+) done ([0-9.]+) s", open(f"{out}/{name}.stderr").read())]
 def cy_times(name):
@@ -243,7 +245,8 @@ agg = {}
 for r in rows:
     agg.setdefault(r["label"], []).append(r["m"])
 def mean(label, key): return st.mean(m[key] for m in agg[label])
-res_ = {"spp": int(spp), "ref_spp": int(ref_spp), "resolution": res, "threads": int(threads), "frames": len(gt),
+res_ = {"spp": int(spp), "ref_spp": int(ref_spp), "resolution": res, "threads": int(threads),
+        "indirect_samples": int(indirect), "frames": len(gt),
         "gt_frame_s": gt, "cycles_frame_s": cy, "gt_wall_s": wall("gt"), "cycles_wall_s": wall("cycles"),
         "gt_cpu_s": cpu("gt"), "cycles_cpu_s": cpu("cycles"), "gt_startup_cpu_s": cpu("gt-startup"),
         "cycles_startup_cpu_s": cpu("cycles-startup"), "load_average": os.getloadavg(),
@@ -299,10 +302,11 @@ if eqrows:
         c = chosen[0]
         if c["mode"] == "fixed":
             cal = next(r for r in eqrows if r["label"] == "gt-fixed-cal" and r["spp"] == c["spp"])
-            setting = f"{c['spp']} spp fixed"
+            setting = f"{c['spp']} spp fixed" + (f", {indirect} first-bounce directions" if int(indirect) > 1 else "")
         else:
             cal = next(r for r in eqrows if r["label"] == "gt-adaptive" and r["threshold"] == c["threshold"])
-            setting = f"adaptive {c['threshold']}, {c['min_spp']}-{c['spp']} spp"
+            setting = f"adaptive {c['threshold']}, {c['min_spp']}-{c['spp']} spp" + (
+                f", {indirect} first-bounce directions" if int(indirect) > 1 else "")
         ge, ce = gt_times("gt-eq"), cy_times("cycles-eq")
         print(f"| settings ({len(ge)} frames) | {setting} | {cyr['spp']} spp fixed |")
         print(f"| rel. RMSE / mean rel. diff vs own reference | {cal['rel_rmse']:.4f} / {cal['mean_rel_diff']:.4f} | {cyr['rel_rmse']:.4f} / {cyr['mean_rel_diff']:.4f} |")
