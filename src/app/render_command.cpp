@@ -132,7 +132,7 @@ void add_render_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--indirect-samples", opt->indirect_samples,
                   "first-bounce directions per camera sample at its first surface: their next vertex's direct "
                   "light averaged, deeper light from one (1 = one; overrides render.indirect_samples)")
-      ->check(CLI::Range(1, 16));
+      ->check(CLI::Range(1, render::kMaxIndirectSamples));
   cmd->add_option("--hand-spp", opt->hand_spp,
                   "samples in all for pixels whose first --spp samples see the hand (with --edge-spp: edge "
                   "pixels take the larger count); 0 = none extra; overrides render.hand_spp")

@@ -218,7 +218,7 @@ void parse_render(const Value& v, render::RenderSettings& s, render::LightRig& r
   if (feature_spp) s.feature_spp = static_cast<int>(feature_spp->integer(0, 1 << 16));
   if (edge_spp) s.edge_spp = static_cast<int>(edge_spp->integer(0, 1 << 20));
   if (hand_spp) s.hand_spp = static_cast<int>(hand_spp->integer(0, 1 << 20));
-  if (indirect) s.indirect_samples = static_cast<int>(indirect->integer(1, 16));
+  if (indirect) s.indirect_samples = static_cast<int>(indirect->integer(1, render::kMaxIndirectSamples));
   if (edge_radius) s.edge_radius_px = static_cast<float>(edge_radius->number(Range::closed(0, 64)));
   if (depth) s.max_depth = static_cast<int>(depth->integer(0, render::kMaxPathDepth));
   if (seed) s.seed = static_cast<uint32_t>(seed->integer(0, 4294967295LL));

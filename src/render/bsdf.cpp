@@ -8,6 +8,7 @@
 #include "common/math.h"
 
 #include "render/albedo_tables.h"
+#include "render/environment.h"  // luminance
 #include "render/lobe_selection.h"
 #include "render/microfacet.h"
 
@@ -50,8 +51,6 @@ float lookup1(const std::array<float, kRRes>& a, float r) {
   const float fy = y - y0;
   return (1 - fy) * a[y0] + fy * a[y0 + 1];
 }
-
-float luminance(const V3f& c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
 
 V3f schlick(const V3f& f0, const V3f& f90w, float c) {
   const float q = std::clamp(1.0f - c, 0.0f, 1.0f), q2 = q * q;

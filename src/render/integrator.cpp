@@ -192,7 +192,7 @@ void PathIntegrator::exit_direct(int inst, const SurfacePoint& xp, const Imath::
 PathIntegrator::PathIntegrator(const TracingScene& scene, const LightSet& lights, const Environment& environment,
                                const std::vector<InstanceFlags>& flags, const RenderSettings& settings)
     : scene_(scene), lights_(lights), environment_(environment), flags_(flags), settings_(settings) {
-  indirect_samples_ = std::clamp(settings_.indirect_samples, 1, 16);  // the Renderer refuses others
+  indirect_samples_ = std::clamp(settings_.indirect_samples, 1, kMaxIndirectSamples);  // the Renderer refuses others
   // A constant sky alone is left to BSDF sampling where what hides the sky is about as bright as the sky
   // (lights.cpp), but where it is dark a second, independent look at the sky halves the variance. With the
   // two strategies' densities alike (cosine), counts a : 1 give the sky sample the weight c = a / (1 + a);
@@ -302,26 +302,23 @@ PathResult PathIntegrator::trace(const Imath::V3f& origin, const Imath::V3f& dir
   return result;
 }
 
-void PathIntegrator::advance(PathState& st, const SurfacePoint& sp, const Bsdf& bsdf, const Imath::V3f& ng,
-                             const BsdfSample& bs, float nee_count, uint32_t rr_dimension, PixelSampler& sampler,
-                             bool& alive) const {
+bool PathIntegrator::advance(PathState& st, const SurfacePoint& sp, const Bsdf& bsdf, const Imath::V3f& ng,
+                             const BsdfSample& bs, float nee_count, uint32_t rr_dimension,
+                             PixelSampler& sampler) const {
   st.prev_bsdf_pdf = bs.pdf;
   st.prev_env_nee_pdf = environment_nee_pdf(ng, bs.wi, nee_count);  // 0 when the sky sample is off
   st.prev_p = sp.p;
   st.prev_ng = bsdf.geometric_normal();
   ++st.depth;
-  alive = true;
   if (st.depth >= settings_.rr_start_depth) {
     const float q = std::min(1.0f, max_component(st.beta));
     sampler.set_dimension(rr_dimension);
-    if (sampler.next_1d() >= q) {
-      alive = false;
-      return;
-    }
+    if (sampler.next_1d() >= q) return false;
     st.beta /= q;
   }
   st.org = offset_origin(sp.p, sp.ng, bs.wi);
   st.dir = bs.wi;
+  return true;
 }
 
 void PathIntegrator::extend(PathState& st, const Imath::V3f& origin, float time, PixelSampler& sampler,
@@ -381,7 +378,8 @@ void PathIntegrator::extend(PathState& st, const Imath::V3f& origin, float time,
           const Imath::V3f Le = lights_.emitted(inst, sp, wo);
           if (Le.x > 0 || Le.y > 0 || Le.z > 0) L += Le;
         } else {
-          L += emitter_emission(inst, prim, sp, wo, st.prev_p, st.prev_ng, beta, st.prev_bsdf_pdf, st.emission_scale, time, split);
+          L += emitter_emission(inst, prim, sp, wo, st.prev_p, st.prev_ng, beta, st.prev_bsdf_pdf, st.emission_scale,
+                                time, split);
         }
       }
       st.emission_scale = 1.0f;
@@ -448,9 +446,10 @@ void PathIntegrator::extend(PathState& st, const Imath::V3f& origin, float time,
     // samples at indices n i + k of the vertex's BSDF pair (the first n spp points of its sequence, a (0, 2)-net
     // when n spp is a power of two). Each finds the next vertex, its emission and its direct light (NEE, sky
     // samples), as a path of full weight would (so clamps see each as one path), and the n results are averaged;
-    // the light from further on comes from the main path (k = 0) alone, at full weight. Each part is estimated without bias, so the sum is. Under lamps
-    // the next vertex's direct light is the noise of the first bounce, while the deeper light is ~15% of the
-    // indirect (docs/cycles-benchmark.md): the split-off paths cost about a third of a sample each.
+    // the light from further on comes from the main path (k = 0) alone, at full weight. Each part is estimated
+    // without bias, so the sum is. Under lamps the next vertex's direct light is the noise of the first bounce,
+    // while the deeper light is ~15% of the indirect (docs/cycles-benchmark.md): the split-off paths cost about a
+    // third of a sample each.
     if (depth == 0 && !at_exit && indirect_samples_ > 1 && s.layer == SurfaceSample::Layer::Surface) {
       const int n = indirect_samples_;
       const uint32_t first = static_cast<uint32_t>(n) * sampler.sample_index();
@@ -464,9 +463,8 @@ void PathIntegrator::extend(PathState& st, const Imath::V3f& origin, float time,
         child.emission_scale = st.emission_scale;
         child.dim_offset = off + split_dimension(k);
         child.one_bounce = true;
-        bool alive;
-        advance(child, sp, bsdf, s.geometric_normal, bk, nee_count, rr_dimension + split_dimension(k), sampler, alive);
-        if (!alive) continue;
+        if (!advance(child, sp, bsdf, s.geometric_normal, bk, nee_count, rr_dimension + split_dimension(k), sampler))
+          continue;
         extend(child, origin, time, sampler, forward, result);
         st.L_split += child.L;
       }
@@ -497,11 +495,12 @@ void PathIntegrator::extend(PathState& st, const Imath::V3f& origin, float time,
         if (!x) continue;
         const Imath::V3f wx = beta * x->weight * (1.0f / static_cast<float>(n_walks));
         if (!(max_component(wx) > 0) || !std::isfinite(wx.x + wx.y + wx.z)) continue;
-        exit_direct(inst, x->point, wx, kSplitExitDimension + static_cast<uint32_t>(j - 1) * kSplitExitPairs + off, split_groups,
-                    time, sampler, L, result.rays);
+        exit_direct(inst, x->point, wx, kSplitExitDimension + static_cast<uint32_t>(j - 1) * kSplitExitPairs + off,
+                    split_groups, time, sampler, L, result.rays);
       }
       const std::optional<WalkExit> exit =
-          random_walk(scene_, inst, prim, sp.p, bs.wi, time, medium, sampler, walk_dimension(depth) + off, result.rays);
+          random_walk(scene_, inst, prim, sp.p, bs.wi, time, medium, sampler, walk_dimension(depth) + off,
+                      result.rays);
       if (!exit) break;
       st.exit_direct_scale = 1.0f / static_cast<float>(n_walks);
       beta *= exit->weight;
@@ -510,9 +509,7 @@ void PathIntegrator::extend(PathState& st, const Imath::V3f& origin, float time,
       st.walk_inst = inst;
       continue;
     }
-    bool alive;
-    advance(st, sp, bsdf, s.geometric_normal, bs, nee_count, rr_dimension, sampler, alive);
-    if (!alive) break;
+    if (!advance(st, sp, bsdf, s.geometric_normal, bs, nee_count, rr_dimension, sampler)) break;
   }
   if (st.split_n > 1) {
     const float inv = 1.0f / static_cast<float>(st.split_n);

@@ -87,9 +87,9 @@ class PathIntegrator {
   void extend(PathState& st, const Imath::V3f& origin, float time, PixelSampler& sampler, const Imath::V3f& forward,
               PathResult& result) const;
   // From vertex sp along BSDF sample bs (beta already multiplied by its weight): the MIS state for the emission
-  // the next ray finds, the next depth, Russian roulette (alive = false: the path ends) and the next ray.
-  void advance(PathState& st, const SurfacePoint& sp, const Bsdf& bsdf, const Imath::V3f& ng, const BsdfSample& bs,
-               float nee_count, uint32_t rr_dimension, PixelSampler& sampler, bool& alive) const;
+  // the next ray finds, the next depth, Russian roulette (false: the path ends) and the next ray.
+  bool advance(PathState& st, const SurfacePoint& sp, const Bsdf& bsdf, const Imath::V3f& ng, const BsdfSample& bs,
+               float nee_count, uint32_t rr_dimension, PixelSampler& sampler) const;
 
   const TracingScene& scene_;
   const LightSet& lights_;
@@ -101,7 +101,7 @@ class PathIntegrator {
   float environment_nee_weight_ = 0.0f;
   float sky_count_ = 0.0f;
   int sky_samples_ = 1;
-  int indirect_samples_ = 1;  // RenderSettings::indirect_samples, 1..16
+  int indirect_samples_ = 1;  // RenderSettings::indirect_samples, 1..kMaxIndirectSamples
 };
 
 // The area-weighted mean luminance of the base colour factors of the scene's non-emitting surfaces (textures not

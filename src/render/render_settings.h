@@ -35,6 +35,8 @@ enum class SamplingStrategy { Mis, LightsOnly, BsdfOnly };
 
 // The deepest path the integrator's sampler layout has room for (PathIntegrator; the scene file's limit too).
 inline constexpr int kMaxPathDepth = 1024;
+// The most first-bounce directions per camera sample (RenderSettings::indirect_samples).
+inline constexpr int kMaxIndirectSamples = 16;
 
 struct RenderSettings {
   int width = 960, height = 540;
@@ -64,7 +66,7 @@ struct RenderSettings {
   // directions there, each one's next vertex's emission and direct light averaged; the light from deeper on from
   // the first direction alone (PathIntegrator). Akin to Arnold's diffuse and specular samples or Cycles' (2.x)
   // branched path tracing, whose extra paths go on to the end; for scenes whose noise is the first bounce's.
-  // 1 (default): one direction. 1..16 (scene render.indirect_samples, --indirect-samples).
+  // 1 (default): one direction. 1..kMaxIndirectSamples (scene render.indirect_samples, --indirect-samples).
   int indirect_samples = 1;
   int threads = 0;  // 0 = all cores (TBB default)
   int tile_size = 16;
