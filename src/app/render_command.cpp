@@ -41,6 +41,7 @@ struct RenderOptions {
   int feature_spp = 0;
   int edge_spp = 0;
   int indirect_samples = 1;
+  int sky_samples = 4;
   int hand_spp = 0;
   double edge_radius = 0;
   std::string light_sampling, resolution, format, view, material_override;
@@ -133,6 +134,10 @@ void add_render_command(CLI::App& app, int& exit_code) {
                   "first-bounce directions per camera sample at its first surface: their next vertex's direct "
                   "light averaged, deeper light from one (1 = one; overrides render.indirect_samples)")
       ->check(CLI::Range(1, render::kMaxIndirectSamples));
+  cmd->add_option("--sky-samples", opt->sky_samples,
+                  "under a constant sky with no other light: sky samples at the camera vertex (at most 4 at the "
+                  "next; powers of two stratify best; overrides render.sky_samples, default 4)")
+      ->check(CLI::Range(1, render::kMaxSkySamples));
   cmd->add_option("--hand-spp", opt->hand_spp,
                   "samples in all for pixels whose first --spp samples see the hand (with --edge-spp: edge "
                   "pixels take the larger count); 0 = none extra; overrides render.hand_spp")
@@ -179,6 +184,7 @@ void add_render_command(CLI::App& app, int& exit_code) {
     if (given("--feature-spp")) r.feature_spp = opt->feature_spp;
     if (given("--edge-spp")) r.edge_spp = opt->edge_spp;
     if (given("--indirect-samples")) r.indirect_samples = opt->indirect_samples;
+    if (given("--sky-samples")) r.sky_samples = opt->sky_samples;
     if (given("--hand-spp")) r.hand_spp = opt->hand_spp;
     if (given("--edge-radius")) r.edge_radius_px = static_cast<float>(opt->edge_radius);
     if (given("--light-sampling")) r.sample_all_lights = parse_name(render::kLightSamplingNames, opt->light_sampling);

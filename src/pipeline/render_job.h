@@ -26,6 +26,7 @@ struct RenderRequest {
   std::optional<int> feature_spp;  // --feature-spp: primary-only samples for the denoiser's features
   std::optional<int> edge_spp;     // --edge-spp: samples in all for pixels that see an object edge
   std::optional<int> indirect_samples;  // --indirect-samples: first-bounce directions per camera sample
+  std::optional<int> sky_samples;  // --sky-samples: constant-sky samples at the camera vertex
   std::optional<int> hand_spp;     // --hand-spp: samples in all for pixels that see the hand
   std::optional<float> edge_radius_px;  // --edge-radius: also pixels within this many pixels of an edge
   std::optional<bool> sample_all_lights;

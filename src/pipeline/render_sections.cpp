@@ -206,7 +206,7 @@ void parse_render(const Value& v, render::RenderSettings& s, render::LightRig& r
   const auto material = j.find("material_override"), backdrop = j.find("studio_backdrop");
   const auto adaptive = j.find("adaptive"), lights = j.find("light_sampling");
   const auto feature_spp = j.find("feature_spp"), edge_spp = j.find("edge_spp"), edge_radius = j.find("edge_radius_px");
-  const auto hand_spp = j.find("hand_spp"), indirect = j.find("indirect_samples");
+  const auto hand_spp = j.find("hand_spp"), indirect = j.find("indirect_samples"), sky = j.find("sky_samples");
   j.finish();
   if (res) {
     if (!res->is_array() || res->raw().size() != 2) res->fail("expected [width, height] in pixels");
@@ -219,6 +219,7 @@ void parse_render(const Value& v, render::RenderSettings& s, render::LightRig& r
   if (edge_spp) s.edge_spp = static_cast<int>(edge_spp->integer(0, 1 << 20));
   if (hand_spp) s.hand_spp = static_cast<int>(hand_spp->integer(0, 1 << 20));
   if (indirect) s.indirect_samples = static_cast<int>(indirect->integer(1, render::kMaxIndirectSamples));
+  if (sky) s.sky_samples = static_cast<int>(sky->integer(1, render::kMaxSkySamples));
   if (edge_radius) s.edge_radius_px = static_cast<float>(edge_radius->number(Range::closed(0, 64)));
   if (depth) s.max_depth = static_cast<int>(depth->integer(0, render::kMaxPathDepth));
   if (seed) s.seed = static_cast<uint32_t>(seed->integer(0, 4294967295LL));

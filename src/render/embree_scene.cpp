@@ -74,6 +74,10 @@ TracingScene::TracingScene(const EmbreeDevice& device, const SceneGeometry& geom
     throw std::invalid_argument("TracingScene: " + std::to_string(initial.size()) + " initial transforms given, " +
                                 std::to_string(geometry.instances.size()) + " instances");
   RTCDevice dev = device.get();
+  if (rtcGetDeviceProperty(dev, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED))
+    packet_width_ = 16;
+  else if (rtcGetDeviceProperty(dev, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED))
+    packet_width_ = 8;
   mesh_scenes_.reserve(geometry.meshes.size());
   for (size_t mi = 0; mi < geometry.meshes.size(); ++mi) {
     const Mesh& mesh = geometry.meshes[mi];
@@ -362,6 +366,57 @@ bool TracingScene::occluded(const Ray& ray) const {
   init_ray(r, ray);
   rtcOccluded1(top_.get(), &ctx, &r);
   return !(r.tfar >= 0);
+}
+
+namespace {
+// One packet of m <= W rays (W = 8 or 16) from rays[0..m): Embree's RTCRayW layout, the unused lanes invalid.
+template <int W, typename Packet, typename Trace>
+void occluded_packet(const Ray* rays, int m, bool* blocked, Trace trace) {
+  alignas(64) int valid[W];
+  alignas(64) Packet r;
+  for (int i = 0; i < W; ++i) {
+    const Ray& ray = rays[std::min(i, m - 1)];
+    valid[i] = i < m ? -1 : 0;
+    r.org_x[i] = ray.org.x;
+    r.org_y[i] = ray.org.y;
+    r.org_z[i] = ray.org.z;
+    r.dir_x[i] = ray.dir.x;
+    r.dir_y[i] = ray.dir.y;
+    r.dir_z[i] = ray.dir.z;
+    r.tnear[i] = ray.tnear;
+    r.tfar[i] = ray.tfar;
+    r.time[i] = ray.time;
+    r.mask[i] = 0xFFFFFFFFu;
+    r.id[i] = 0;
+    r.flags[i] = 0;
+  }
+  trace(valid, &r);
+  for (int i = 0; i < m; ++i) blocked[i] = !(r.tfar[i] >= 0);
+}
+}  // namespace
+
+void TracingScene::occluded_many(const Ray* rays, int n, bool* blocked) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  RTCScene top = top_.get();
+  for (int base = 0; base < n;) {
+    const int m = n - base;
+    if (packet_width_ == 16) {
+      const int w = std::min(16, m);
+      occluded_packet<16, RTCRay16>(rays + base, w, blocked + base,
+                                    [&](int* v, RTCRay16* r) { rtcOccluded16(v, top, &ctx, r); });
+      base += w;
+    } else if (packet_width_ == 8 && m > 1) {
+      const int w = std::min(8, m);
+      occluded_packet<8, RTCRay8>(rays + base, w, blocked + base,
+                                  [&](int* v, RTCRay8* r) { rtcOccluded8(v, top, &ctx, r); });
+      base += w;
+    } else {
+      blocked[base] = occluded(rays[base]);
+      ++base;
+    }
+  }
 }
 
 Imath::Box3f TracingScene::bounds() const {

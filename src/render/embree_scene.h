@@ -107,6 +107,9 @@ class TracingScene {
   std::optional<Hit> intersect_instance(const Ray& ray, int inst, int skip_prim = -1) const;
   // Whether anything lies in (tnear, tfar): shadow rays.
   bool occluded(const Ray& ray) const;
+  // occluded() for up to 16 rays at once (Embree's ray packets, 8 or 16 wide by the machine: rays from one
+  // point, such as a vertex's sky samples, traverse together). blocked[i] as occluded(rays[i]).
+  void occluded_many(const Ray* rays, int n, bool* blocked) const;
 
   // The Embree scene, for benchmarks that measure Embree itself (tools/bench_render).
   RTCScene top() const { return top_.get(); }
@@ -192,6 +195,8 @@ class TracingScene {
   bool deformed_set(int inst) const { return !deformed_[inst].p.empty(); }
   SurfacePoint deformed_point(int inst, unsigned prim, float b1, float b2, float time) const;
   EmbreeScene top_;
+  // occluded_many's packets: 16 or 8 where the device traces that width natively, 1 (one ray at a time) elsewhere.
+  int packet_width_ = 1;
 };
 
 }  // namespace gt::render

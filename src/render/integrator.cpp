@@ -115,27 +115,42 @@ float PathIntegrator::environment_nee_pdf(const Imath::V3f& ng, const Imath::V3f
 }
 
 void PathIntegrator::environment_nee(const Bsdf& bsdf, const SurfacePoint& sp, const Imath::V3f& ng,
-                                     const Imath::V3f& weight, float scale, bool clamp, const Imath::V2f& u, float time,
-                                     float count, float share, Imath::V3f& L, uint32_t& rays) const {
+                                     const Imath::V3f& weight, float scale, bool clamp, const Imath::V2f* u, int n,
+                                     float time, float count, float share, Imath::V3f& L, uint32_t& rays) const {
   // Cosine-weighted about ng.
   Imath::V3f t, bt;
   orthonormal_basis(ng, t, bt);
-  const Imath::V3f l = cosine_local(u);
-  const Imath::V3f wi = (l.x * t + l.y * bt + l.z * ng).normalized();
-  const float cos_i = wi.dot(ng);
-  if (!(cos_i > 0.0f)) return;
+  Ray shadow[16];
+  float cos_i[16];
+  int m = 0;
+  for (int k = 0; k < n; ++k) {
+    const Imath::V3f l = cosine_local(u[k]);
+    const Imath::V3f wi = (l.x * t + l.y * bt + l.z * ng).normalized();
+    const float c = wi.dot(ng);
+    if (!(c > 0.0f)) continue;
+    shadow[m] = Ray{offset_origin(sp.p, sp.ng, wi), wi, 0.0f, kInf, time};
+    cos_i[m++] = c;
+  }
+  if (m == 0) return;
   // Visibility first: a third to a half of the sky samples are hidden on the presets, and the ray costs less
   // than the layered BSDF's evaluation it saves (f is 0 only below the shading normal, rare for a cosine sample).
-  const bool blocked = scene_.occluded(Ray{offset_origin(sp.p, sp.ng, wi), wi, 0.0f, kInf, time});
-  ++rays;
-  if (blocked) return;
-  float bsdf_pdf;
-  const Imath::V3f f = bsdf.eval(wi, bsdf_pdf);
-  if (!(f.x > 0 || f.y > 0 || f.z > 0)) return;
-  const float pdf = cos_i / kPiF, light_pdf = count * pdf;
-  const float w = light_pdf / (light_pdf + bsdf_pdf);  // balance heuristic, counts a : 1
-  const Imath::V3f c = weight * f * environment_.eval(wi) * (w * scale / pdf);
-  L += share * (clamp ? clamped(c, settings_.clamp) : c);
+  bool blocked[16];
+  if (m == 1)
+    blocked[0] = scene_.occluded(shadow[0]);
+  else
+    scene_.occluded_many(shadow, m, blocked);
+  rays += static_cast<uint32_t>(m);
+  for (int k = 0; k < m; ++k) {
+    if (blocked[k]) continue;
+    const Imath::V3f& wi = shadow[k].dir;
+    float bsdf_pdf;
+    const Imath::V3f f = bsdf.eval(wi, bsdf_pdf);
+    if (!(f.x > 0 || f.y > 0 || f.z > 0)) continue;
+    const float pdf = cos_i[k] / kPiF, light_pdf = count * pdf;
+    const float w = light_pdf / (light_pdf + bsdf_pdf);  // balance heuristic, counts a : 1
+    const Imath::V3f c = weight * f * environment_.eval(wi) * (w * scale / pdf);
+    L += share * (clamp ? clamped(c, settings_.clamp) : c);
+  }
 }
 
 Imath::V3f PathIntegrator::escaped_emission(const Imath::V3f& dir, const Imath::V3f& beta, float bsdf_pdf, float scale,
@@ -206,6 +221,11 @@ PathIntegrator::PathIntegrator(const TracingScene& scene, const LightSet& lights
   // set. Environment preset frame 4, 4 spp, K = 4 at the camera vertex: rel. RMSE 0.171 -> 0.108 (0.146 with K
   // independent samples at the weight of one, the variant tried before); at the next vertex too: 0.100 for ~5%
   // more CPU (fewer paths reach it; its light reaches the pixel through one bounce).
+  // More at the camera vertex pay at fewer spp: environment preset frame 4 at 1 spp with 16 (the next vertex
+  // keeps 4, at the camera vertex's count c; 8 there: 3% less error for 6% more CPU; its own optimal count: 0.5%
+  // more error) and 3 spp on the hand, rel. RMSE / mean rel. diff 0.119 / 0.075 for 1.57 s CPU (4 frames), where
+  // 3 spp of 4 give 0.119 / 0.077 for 1.99 s. 12 instead of 16: 0.087 mean rel. diff on the backdrop instead of
+  // 0.073, as 16 x 1 points form a (0, 2)-net and 12 do not.
   // Computed once a frame (a skinned surface's area changes with the pose), and not for paths that end at
   // the first hit (max_depth 0: the denoiser's feature samples sample no light).
   if (settings_.max_depth > 0 && settings_.strategy == SamplingStrategy::Mis && lights_.empty() &&
@@ -214,8 +234,9 @@ PathIntegrator::PathIntegrator(const TracingScene& scene, const LightSet& lights
     const float c = 0.5f * (1.0f - rho);
     if (c > 0.0f) {
       environment_nee_weight_ = c / (1.0f - c);
-      sky_samples_ = std::clamp(settings_.sky_samples, 1, 64);
-      const float k = static_cast<float>(sky_samples_);
+      sky_samples_[0] = std::clamp(settings_.sky_samples, 1, kMaxSkySamples);
+      sky_samples_[1] = std::min(sky_samples_[0], kSkySamplesAfterCamera);
+      const float k = static_cast<float>(sky_samples_[0]);
       const float ck = k * (1.0f - rho) / (k + 1.0f);  // < 1
       sky_count_ = ck / (1.0f - ck);
     }
@@ -421,12 +442,18 @@ void PathIntegrator::extend(PathState& st, const Imath::V3f& origin, float time,
     const bool near_camera = depth <= 1 && !at_exit;
     const float nee_count = near_camera ? sky_count_ : environment_nee_weight_;
     if (environment_nee_weight_ > 0.0f) {
-      const uint32_t k_n = near_camera ? static_cast<uint32_t>(sky_samples_) : 1u, first = k_n * sampler.sample_index();
+      const uint32_t k_n = near_camera ? static_cast<uint32_t>(sky_samples_[depth]) : 1u,
+                     first = k_n * sampler.sample_index();
       const float share = 1.0f / static_cast<float>(k_n);
-      for (uint32_t k = 0; k < k_n; ++k)
-        environment_nee(bsdf, sp, s.geometric_normal, beta, st.exit_direct_scale, depth > 0,
-                        k_n == 1 ? u_light : sampler.pair_at(light_pair, first + k), time, nee_count, share, L,
-                        result.rays);
+      Imath::V2f u_sky[16];
+      if (k_n == 1) u_sky[0] = u_light;
+      for (uint32_t k0 = 0; k0 < k_n; k0 += 16) {
+        const uint32_t m = std::min(16u, k_n - k0);
+        if (k_n > 1)
+          for (uint32_t k = 0; k < m; ++k) u_sky[k] = sampler.pair_at(light_pair, first + k0 + k);
+        environment_nee(bsdf, sp, s.geometric_normal, beta, st.exit_direct_scale, depth > 0, u_sky,
+                        static_cast<int>(m), time, nee_count, share, L, result.rays);
+      }
     }
 
     // After the direct light of the vertex after a split camera vertex: a split-off path ends here, and the main

@@ -3,7 +3,7 @@
 // and one BSDF sample per vertex, n BSDF samples at the camera vertex with RenderSettings::indirect_samples,
 // Russian roulette on throughput after rr_start_depth, optional clamp of indirect light.
 // A constant sky with no other light gets a second, cosine-distributed sample per vertex (environment_nee), and
-// RenderSettings::sky_samples of them at the camera vertex and the next.
+// RenderSettings::sky_samples of them at the camera vertex (at most kSkySamplesAfterCamera at the next).
 #pragma once
 
 #include "render/bsdf.h"
@@ -69,9 +69,10 @@ class PathIntegrator {
   // stays below the limit (clamping the 1 / K shares would let it reach K times the limit). A clamp's bias depends on
   // the estimator's weights, so K = 4 and K = 1 still converge to different clamped images (dark-sky test scene,
   // clamp 0.1: 0.313 and 0.290; unclamped both 0.314).
+  // n (1..16) samples from the points u[0..n), their shadow rays traced together (TracingScene::occluded_many).
   void environment_nee(const Bsdf& bsdf, const SurfacePoint& sp, const Imath::V3f& ng, const Imath::V3f& weight,
-                       float scale, bool clamp, const Imath::V2f& u, float time, float count, float share, Imath::V3f& L,
-                       uint32_t& rays) const;
+                       float scale, bool clamp, const Imath::V2f* u, int n, float time, float count, float share,
+                       Imath::V3f& L, uint32_t& rays) const;
   // The MIS partner's density count * cos / pi of wi for escaped_emission (0 below the surface).
   static float environment_nee_pdf(const Imath::V3f& ng, const Imath::V3f& wi, float count);
   Imath::V3f emitter_emission(int inst, unsigned prim, const SurfacePoint& p, const Imath::V3f& wo,
@@ -97,10 +98,11 @@ class PathIntegrator {
   const std::vector<InstanceFlags>& flags_;
   const RenderSettings& settings_;
   // The sample count a of environment_nee() against the BSDF sample's one (0: off); sky_count_: the total count
-  // of the sky_samples_ sky samples at each of the first two vertices. See the constructor.
+  // of the sky samples at each of the first two vertices, sky_samples_[0] at the camera vertex and
+  // sky_samples_[1] at the next (RenderSettings::sky_samples). See the constructor.
   float environment_nee_weight_ = 0.0f;
   float sky_count_ = 0.0f;
-  int sky_samples_ = 1;
+  int sky_samples_[2] = {1, 1};
   int indirect_samples_ = 1;  // RenderSettings::indirect_samples, 1..kMaxIndirectSamples
 };
 

@@ -37,6 +37,9 @@ enum class SamplingStrategy { Mis, LightsOnly, BsdfOnly };
 inline constexpr int kMaxPathDepth = 1024;
 // The most first-bounce directions per camera sample (RenderSettings::indirect_samples).
 inline constexpr int kMaxIndirectSamples = 16;
+// The most sky samples at a camera vertex (RenderSettings::sky_samples), and the most at the vertex after it.
+inline constexpr int kMaxSkySamples = 64;
+inline constexpr int kSkySamplesAfterCamera = 4;
 
 struct RenderSettings {
   int width = 960, height = 540;
@@ -57,10 +60,13 @@ struct RenderSettings {
   // (LightSet::split_groups; Arnold's practice), false picks one light by power (pbrt-v4, Cycles).
   // On the Cycles benchmark "all" gives 16-spp error 0.045 instead of 0.074 for ~25% more time.
   bool sample_all_lights = true;
-  // A constant sky with no other light: this many cosine-distributed sky samples at the camera vertex and at the
-  // vertex after it (one at every later vertex), drawn as one stratified set, their MIS count set for the scene's
-  // albedo (PathIntegrator's constructor). On the environment preset 4 cuts the error squared at equal spp to
-  // 0.34x for ~1.7x the render's CPU (docs/cycles-benchmark.md). 1: one sample, as at every later vertex.
+  // A constant sky with no other light: this many cosine-distributed sky samples at the camera vertex, at most
+  // kSkySamplesAfterCamera of them at the vertex after it (one at every later vertex), each vertex's drawn as one
+  // stratified set over the pixel (a (0, 2)-net when sky_samples x spp is a power of two), their MIS count set for
+  // sky_samples and the scene's albedo (PathIntegrator's constructor), their shadow rays traced as packets. On the
+  // environment preset 4 cuts the error squared at equal spp to 0.34x for ~1.7x the render's CPU; at 1 spp, 16
+  // match 3 spp of 4 for ~20% less CPU (docs/cycles-benchmark.md). 1: one sample, as at every later vertex.
+  // 1..kMaxSkySamples (scene render.sky_samples, --sky-samples).
   int sky_samples = 4;
   // Samples of the first bounce per camera sample, at its first surface (not a subsurface entry): n BSDF
   // directions there, each one's next vertex's emission and direct light averaged; the light from deeper on from

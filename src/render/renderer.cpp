@@ -81,10 +81,12 @@ Renderer::Renderer(const SceneGeometry& geometry, const RenderParts& parts)
   const RenderSettings& s = m.settings;
   if (s.width <= 0 || s.height <= 0 || s.spp <= 0 || s.max_depth < 0 || s.max_depth > kMaxPathDepth ||
       s.edge_spp < 0 || s.hand_spp < 0 || !(s.edge_radius_px >= 0 && s.edge_radius_px <= 64) ||
-      s.indirect_samples < 1 || s.indirect_samples > kMaxIndirectSamples)
+      s.indirect_samples < 1 || s.indirect_samples > kMaxIndirectSamples || s.sky_samples < 1 ||
+      s.sky_samples > kMaxSkySamples)
     throw std::invalid_argument("Renderer: resolution, spp must be positive, max_depth in [0, " +
                                 std::to_string(kMaxPathDepth) + "], edge_spp and hand_spp >= 0, edge_radius_px in "
-                                "[0, 64], indirect_samples in [1, " + std::to_string(kMaxIndirectSamples) + "]");
+                                "[0, 64], indirect_samples in [1, " + std::to_string(kMaxIndirectSamples) + "], sky_samples in [1, " +
+                                std::to_string(kMaxSkySamples) + "]");
   if (!(s.adaptive_threshold >= 0) || !std::isfinite(s.adaptive_threshold) || s.adaptive_min_spp < 0)
     throw std::invalid_argument("Renderer: adaptive_threshold must be finite and >= 0, adaptive_min_spp >= 0");
   m.caller_instances = static_cast<int>(m.geometry.instances.size());

@@ -45,6 +45,7 @@ scene bad_resolution_scene "{$ok_hand, $base_seq, \"render\": {\"resolution\": [
 scene string_spp "{$ok_hand, $base_seq, \"render\": {\"spp\": \"many\"}}"
 scene bad_edge_spp "{$ok_hand, $base_seq, \"render\": {\"edge_spp\": -1}}"
 scene bad_indirect "{$ok_hand, $base_seq, \"render\": {\"indirect_samples\": 0}}"
+scene bad_sky "{$ok_hand, $base_seq, \"render\": {\"sky_samples\": 65}}"
 scene bad_hand_spp "{$ok_hand, $base_seq, \"render\": {\"hand_spp\": 1.5}}"
 scene bad_edge_radius "{$ok_hand, $base_seq, \"render\": {\"edge_radius_px\": 65}}"
 scene adaptive_neg "{$ok_hand, $base_seq, \"render\": {\"adaptive\": {\"threshold\": -0.01}}}"
@@ -279,6 +280,7 @@ scene render resolution      | bad_resolution_scene.json: /render/resolution | r
 scene render spp string      | string_spp.json: /render/spp                  | render $W/string_spp.json -o $W/out
 scene render edge_spp -1     | bad_edge_spp.json: /render/edge_spp          | render $W/bad_edge_spp.json -o $W/out
 scene render indirect 0      | bad_indirect.json: /render/indirect_samples  | render $W/bad_indirect.json -o $W/out
+scene render sky 65          | bad_sky.json: /render/sky_samples            | render $W/bad_sky.json -o $W/out
 scene render hand_spp 1.5    | bad_hand_spp.json: /render/hand_spp          | render $W/bad_hand_spp.json -o $W/out
 scene render edge_radius 65  | bad_edge_radius.json: /render/edge_radius_px | render $W/bad_edge_radius.json -o $W/out
 scene adaptive threshold < 0 | adaptive_neg.json: /render/adaptive/threshold | render $W/adaptive_neg.json -o $W/out
@@ -341,6 +343,7 @@ cli spp 0                    | --spp                                         | r
 cli edge-spp -1              | --edge-spp                                    | render $W/good.json -o $W/out --edge-spp -1
 cli hand-spp -1              | --hand-spp                                    | render $W/good.json -o $W/out --hand-spp -1
 cli indirect-samples 17      | --indirect-samples                            | render $W/good.json -o $W/out --indirect-samples 17
+cli sky-samples 0            | --sky-samples                                 | render $W/good.json -o $W/out --sky-samples 0
 cli edge-radius -1           | --edge-radius                                 | render $W/good.json -o $W/out --edge-radius -1
 cli spp -4                   | --spp                                         | render $W/good.json -o $W/out --spp -4
 cli seed -1                  | --seed                                        | render $W/good.json -o $W/out --seed -1

@@ -50,7 +50,7 @@ TEST(RenderSceneJson, ParsesAllSections) {
     ],
     "render": {"resolution": [320, 200], "spp": 4, "max_depth": 3, "seed": 9, "shutter": 0.25, "motion_steps": 3,
                "filter": "gaussian", "clamp": 10, "transparent": true, "material_override": "white-clay",
-               "studio_backdrop": false, "indirect_samples": 3}
+               "studio_backdrop": false, "indirect_samples": 3, "sky_samples": 16}
   })");
   const render::RenderParts p = parse_render_parts(j, kScene);
   EXPECT_DOUBLE_EQ(p.camera.f_stop, 2.8);
@@ -72,6 +72,7 @@ TEST(RenderSceneJson, ParsesAllSections) {
   EXPECT_EQ(p.settings.material_override, render::MaterialOverride::kWhiteClay);
   EXPECT_FALSE(p.lights.studio_backdrop);
   EXPECT_EQ(p.settings.indirect_samples, 3);
+  EXPECT_EQ(p.settings.sky_samples, 16);
 }
 
 TEST(RenderSceneJson, EnvironmentMapResolvesAgainstSceneFile) {
@@ -102,6 +103,8 @@ TEST(RenderSceneJson, ErrorsNameTheField) {
   EXPECT_EQ(error_at(json::parse(R"({"render": {"samples": 4}})")), "/render/samples");
   EXPECT_EQ(error_at(json::parse(R"({"render": {"indirect_samples": 0}})")), "/render/indirect_samples");
   EXPECT_EQ(error_at(json::parse(R"({"render": {"indirect_samples": 17}})")), "/render/indirect_samples");
+  EXPECT_EQ(error_at(json::parse(R"({"render": {"sky_samples": 0}})")), "/render/sky_samples");
+  EXPECT_EQ(error_at(json::parse(R"({"render": {"sky_samples": 65}})")), "/render/sky_samples");
   EXPECT_EQ(error_at(json::parse(R"({"lights": {"type": "point"}})")), "/lights");
   EXPECT_EQ(error_at(json::parse(R"({"lights": [{"type": "laser"}]})")), "/lights/0/type");
   EXPECT_EQ(error_at(json::parse(R"({"lights": [{"type": "point", "position": [0, 0, 0]}]})")), "/lights/0/intensity");

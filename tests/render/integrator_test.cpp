@@ -195,18 +195,26 @@ TEST(Integrator, SampleAllLightsAgreesWithPickingOneAndIsQuieter) {
 struct DarkSkyNoise {
   double mean[2], rms[2];
 };
-template <typename Set>
-DarkSkyNoise dark_sky_noise(uint32_t seed, Set set) {
+SceneGeometry dark_sky_geometry() {
   SceneGeometry g;
   add_object(g, make_floor(3.0f), diffuse(0.2f));
   add_object(g, make_sphere(0.3f), diffuse(0.2f), translate(0, 0.3, 0));
   EXPECT_NEAR(scene_mean_albedo(g), 0.2, 1e-6);
+  return g;
+}
+RenderParts dark_sky_parts() {
   RenderParts p = basic_parts(24, 24, 16);
   set_constant_environment(p, 1.0f);
   p.camera.position = {0, 0.9, 1.6};
   p.camera.look_at = {0, 0.15, 0};
   p.camera.fov_deg = 40;
   p.settings.max_depth = 4;
+  return p;
+}
+template <typename Set>
+DarkSkyNoise dark_sky_noise(uint32_t seed, Set set) {
+  const SceneGeometry g = dark_sky_geometry();
+  RenderParts p = dark_sky_parts();
   DarkSkyNoise out;
   for (int mode = 0; mode < 2; ++mode) {
     set(mode, p.settings);
@@ -244,6 +252,31 @@ TEST(Integrator, SkySamplesNearTheCameraAgreeWithOneAndAreQuieter) {
               n.rms[0], n.mean[1], n.rms[1]);
   EXPECT_NEAR(n.mean[0], n.mean[1], 0.01 * n.mean[1]);
   EXPECT_LT(n.rms[0], 0.87 * n.rms[1]);
+}
+
+// More sky samples at the camera vertex than at the next (16 there, kSkySamplesAfterCamera = 4 at the next, both at
+// the MIS count of 16), at 1 spp, where more of them pay: unbiased (agrees with 4 at both, 16 spp) and quieter. The
+// dark-sky scene, the camera seeing only the floor beside the sphere that hides part of its sky, so the noise is the
+// sky's visibility and the indirect light, not the pixel's coverage.
+TEST(Integrator, SixteenSkySamplesAtTheCameraAgreeWithFourAndAreQuieter) {
+  const SceneGeometry g = dark_sky_geometry();
+  RenderParts p = dark_sky_parts();
+  p.camera.position = {0.75, 0.8, 0.25};
+  p.camera.look_at = {0.5, 0, 0};
+  p.camera.fov_deg = 20;
+  double mean[2], rms[2];
+  for (int mode = 0; mode < 2; ++mode) {
+    p.settings.sky_samples = mode == 0 ? 16 : 4;
+    p.settings.spp = 16;
+    mean[mode] = seed_pair_noise(g, p, 41u).mean;
+    p.settings.spp = 1;
+    rms[mode] = seed_pair_noise(g, p, 43u).rms;
+  }
+  std::printf("16 sky samples at the camera vertex: mean %.5f, 1-spp seed-to-seed rms %.5f; 4: mean %.5f rms %.5f\n",
+              mean[0], rms[0], mean[1], rms[1]);
+  // 0.3%: the means agree to 0.01%; the next vertex's samples weighed 1/16 each instead of 1/4 read 0.7% low.
+  EXPECT_NEAR(mean[0], mean[1], 0.003 * mean[1]);
+  EXPECT_LT(rms[0], 0.8 * rms[1]);  // measured 0.48x
 }
 
 // RenderSettings::indirect_samples: a split camera vertex averages its n directions' next-vertex direct light and
