@@ -77,6 +77,12 @@ max_depth=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1])).get('r
 seed=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1])).get('render',{}).get('seed',1))" "$scene")
 # First-bounce directions per camera sample (render.indirect_samples): every gesturetrace render of the scene uses it.
 indirect=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1])).get('render',{}).get('indirect_samples',1))" "$scene")
+# Sky samples at the camera vertex under a constant sky alone (render.sky_samples, default 4): every render uses them.
+sky=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1])).get('render',{}).get('sky_samples',4))" "$scene")
+# Samples in all on the hand (render.hand_spp): the equal-quality renders only. The renders that compare the two at
+# EQUAL spp take --spp everywhere (equal_spp).
+hand=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1])).get('render',{}).get('hand_spp',0))" "$scene")
+equal_spp=(--hand-spp 0 --edge-spp 0)
 ref_seed=$((seed + 7919))  # references use other sample sets: a test image must not share samples with its reference
 glb="$out/benchmark.glb"
 "$gt" export "$scene" -o "$glb" --resolution "$resolution" 2>>"$log"
@@ -117,14 +123,14 @@ if "$py" -c "import json,sys; sys.exit(0 if 'skin' in json.load(open(sys.argv[1]
   lambert_label="Lambertian + SSS skin"
 fi
 echo "$lambert_label" >"$out/lambert-label.txt"
-gt_render gt-startup 1 1
+gt_render gt-startup 1 1 "${equal_spp[@]}"
 cy_render cycles-startup 1 1
-gt_render gt "$spp" "$frames"
+gt_render gt "$spp" "$frames" "${equal_spp[@]}"
 cy_render cycles "$spp" "$frames"
 # Untimed renders (references, Lambertian versions): one gesturetrace and one Blender job side by side.
-( gt_render gt-ref "$ref_spp" "$ref_frames" --seed "$ref_seed"
-  gt_render gt-lambert "$spp" "$ref_frames" "${gt_lambert[@]}"
-  gt_render gt-lambert-ref "$ref_spp" "$ref_frames" "${gt_lambert[@]}" --seed "$ref_seed" ) &
+( gt_render gt-ref "$ref_spp" "$ref_frames" --seed "$ref_seed" "${equal_spp[@]}"
+  gt_render gt-lambert "$spp" "$ref_frames" "${gt_lambert[@]}" "${equal_spp[@]}"
+  gt_render gt-lambert-ref "$ref_spp" "$ref_frames" "${gt_lambert[@]}" --seed "$ref_seed" "${equal_spp[@]}" ) &
 gt_job=$!
 cy_render cycles-ref "$ref_spp" "$ref_frames" --seed "$ref_seed"
 cy_render cycles-lambert "$spp" "$ref_frames" "${cy_lambert[@]}"
@@ -190,20 +196,20 @@ eq_row() {  # label spp threshold render kind reference
 : >"$out/equal-quality.jsonl"
 if [[ "$eq_spp" -gt 0 ]]; then
   echo "cycles-benchmark: equal quality: Cycles $eq_spp spp vs gesturetrace $eq_mode (references $eq_ref_spp spp)" >&2
-  ( gt_render gt-eq-ref "$eq_ref_spp" "$ref_frames" --seed "$ref_seed" ) &
+  ( gt_render gt-eq-ref "$eq_ref_spp" "$ref_frames" --seed "$ref_seed" "${equal_spp[@]}" ) &
   gt_job=$!
   cy_render cycles-eq-ref "$eq_ref_spp" "$ref_frames" --seed "$ref_seed"
   wait "$gt_job"
   cy_render cycles-eq "$eq_spp" "$frames"
   read -r cy_rmse cy_mrd < <(eq_row cycles "$eq_spp" 0 cycles-eq cy cycles-eq-ref)
   # gesturetrace at Cycles' spp without adaptive sampling: the same-spp noise at this level.
-  gt_render gt-eq-fixed "$eq_spp" "$ref_frames"
+  gt_render gt-eq-fixed "$eq_spp" "$ref_frames" "${equal_spp[@]}"
   eq_row gt-fixed "$eq_spp" 0 gt-eq-fixed gt gt-eq-ref >/dev/null
   chosen=""
   match() { "$py" -c "import sys; a=[float(x) for x in sys.argv[1:]]; sys.exit(0 if a[0] <= a[2] and a[1] <= a[3] else 1)" "$@"; }
   if [[ "$eq_mode" == fixed ]]; then
-    # The fewest fixed samples per pixel that match Cycles' error on both metrics.
-    for n in 2 3 4 5 6 8 10 12 16 20 24 32 48 64; do
+    # The fewest fixed samples per pixel that match Cycles' error on both metrics (the scene's hand_spp on the hand).
+    for n in 1 2 3 4 5 6 8 10 12 16 20 24 32 48 64; do
       gt_render "gt-eq-cal-$n" "$n" "$ref_frames"
       read -r r d < <(eq_row gt-fixed-cal "$n" 0 "gt-eq-cal-$n" gt gt-eq-ref)
       if match "$r" "$d" "$cy_rmse" "$cy_mrd"; then chosen="$n"; break; fi
@@ -228,9 +234,9 @@ if [[ "$eq_spp" -gt 0 ]]; then
   fi
 fi
 
-"$py" - "$out" "$spp" "$ref_spp" "$resolution" "$threads" "$indirect" <<'EOF'
+"$py" - "$out" "$spp" "$ref_spp" "$resolution" "$threads" "$indirect" "$sky" "$hand" <<'EOF'
 import json, re, sys, os, statistics as st
-out, spp, ref_spp, res, threads, indirect = sys.argv[1:7]
+out, spp, ref_spp, res, threads, indirect, sky, hand = sys.argv[1:9]
 def gt_times(name):
     return [float(m.group(2)) for m in re.finditer(r"frame (\d+) done ([0-9.]+) s", open(f"{out}/{name}.stderr").read())]
 def cy_times(name):
@@ -246,7 +252,7 @@ for r in rows:
     agg.setdefault(r["label"], []).append(r["m"])
 def mean(label, key): return st.mean(m[key] for m in agg[label])
 res_ = {"spp": int(spp), "ref_spp": int(ref_spp), "resolution": res, "threads": int(threads),
-        "indirect_samples": int(indirect), "frames": len(gt),
+        "indirect_samples": int(indirect), "sky_samples": int(sky), "hand_spp": int(hand), "frames": len(gt),
         "gt_frame_s": gt, "cycles_frame_s": cy, "gt_wall_s": wall("gt"), "cycles_wall_s": wall("cycles"),
         "gt_cpu_s": cpu("gt"), "cycles_cpu_s": cpu("cycles"), "gt_startup_cpu_s": cpu("gt-startup"),
         "cycles_startup_cpu_s": cpu("cycles-startup"), "load_average": os.getloadavg(),
@@ -302,11 +308,14 @@ if eqrows:
         c = chosen[0]
         if c["mode"] == "fixed":
             cal = next(r for r in eqrows if r["label"] == "gt-fixed-cal" and r["spp"] == c["spp"])
-            setting = f"{c['spp']} spp fixed" + (f", {indirect} first-bounce directions" if int(indirect) > 1 else "")
+            setting = f"{c['spp']} spp fixed" + (f" ({hand} on the hand)" if int(hand) > c["spp"] else "") + (
+                f", {indirect} first-bounce directions" if int(indirect) > 1 else "")
         else:
             cal = next(r for r in eqrows if r["label"] == "gt-adaptive" and r["threshold"] == c["threshold"])
             setting = f"adaptive {c['threshold']}, {c['min_spp']}-{c['spp']} spp" + (
                 f", {indirect} first-bounce directions" if int(indirect) > 1 else "")
+        if int(sky) != 4:
+            setting += f", {sky} sky samples at the camera vertex"
         ge, ce = gt_times("gt-eq"), cy_times("cycles-eq")
         print(f"| settings ({len(ge)} frames) | {setting} | {cyr['spp']} spp fixed |")
         print(f"| rel. RMSE / mean rel. diff vs own reference | {cal['rel_rmse']:.4f} / {cal['mean_rel_diff']:.4f} | {cyr['rel_rmse']:.4f} / {cyr['mean_rel_diff']:.4f} |")
