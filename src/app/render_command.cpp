@@ -42,6 +42,7 @@ struct RenderOptions {
   int edge_spp = 0;
   int indirect_samples = 1;
   int sky_samples = 4;
+  int hand_radius = 0;
   int hand_spp = 0;
   double edge_radius = 0;
   std::string light_sampling, resolution, format, view, material_override;
@@ -142,6 +143,10 @@ void add_render_command(CLI::App& app, int& exit_code) {
                   "samples in all for pixels whose first --spp samples see the hand (with --edge-spp: edge "
                   "pixels take the larger count); 0 = none extra; overrides render.hand_spp")
       ->check(CLI::Range(0, 1 << 20));
+  cmd->add_option("--hand-radius", opt->hand_radius,
+                  "with --hand-spp: also pixels within this many pixels of a pixel centre that sees the hand (one "
+                  "ray per pixel; 0 = the pixel's own samples only); overrides render.hand_radius_px")
+      ->check(CLI::Range(0, render::kMaxHandRadius));
   cmd->add_option("--edge-radius", opt->edge_radius,
                   "with --edge-spp: also pixels whose probes this many pixels left, right, up and down see another "
                   "surface (0 = the pixel's own samples only); overrides render.edge_radius_px")
@@ -186,6 +191,7 @@ void add_render_command(CLI::App& app, int& exit_code) {
     if (given("--indirect-samples")) r.indirect_samples = opt->indirect_samples;
     if (given("--sky-samples")) r.sky_samples = opt->sky_samples;
     if (given("--hand-spp")) r.hand_spp = opt->hand_spp;
+    if (given("--hand-radius")) r.hand_radius_px = opt->hand_radius;
     if (given("--edge-radius")) r.edge_radius_px = static_cast<float>(opt->edge_radius);
     if (given("--light-sampling")) r.sample_all_lights = parse_name(render::kLightSamplingNames, opt->light_sampling);
     if (given("--format")) r.format = parse_name(formats::kImageFormatNames, opt->format);

@@ -42,6 +42,7 @@ render::RenderSettings effective_settings(const Scene& scene, const RenderReques
   if (r.indirect_samples) s.indirect_samples = *r.indirect_samples;
   if (r.sky_samples) s.sky_samples = *r.sky_samples;
   if (r.hand_spp) s.hand_spp = *r.hand_spp;
+  if (r.hand_radius_px) s.hand_radius_px = *r.hand_radius_px;
   if (r.edge_radius_px) s.edge_radius_px = *r.edge_radius_px;
   if (r.sample_all_lights) s.sample_all_lights = *r.sample_all_lights;
   if (r.width) s.width = *r.width;

@@ -28,6 +28,7 @@ struct RenderRequest {
   std::optional<int> indirect_samples;  // --indirect-samples: first-bounce directions per camera sample
   std::optional<int> sky_samples;  // --sky-samples: constant-sky samples at the camera vertex
   std::optional<int> hand_spp;     // --hand-spp: samples in all for pixels that see the hand
+  std::optional<int> hand_radius_px;  // --hand-radius: also pixels this near a pixel centre that sees it
   std::optional<float> edge_radius_px;  // --edge-radius: also pixels within this many pixels of an edge
   std::optional<bool> sample_all_lights;
   std::optional<int> width, height;

@@ -207,6 +207,7 @@ void parse_render(const Value& v, render::RenderSettings& s, render::LightRig& r
   const auto adaptive = j.find("adaptive"), lights = j.find("light_sampling");
   const auto feature_spp = j.find("feature_spp"), edge_spp = j.find("edge_spp"), edge_radius = j.find("edge_radius_px");
   const auto hand_spp = j.find("hand_spp"), indirect = j.find("indirect_samples"), sky = j.find("sky_samples");
+  const auto hand_radius = j.find("hand_radius_px");
   j.finish();
   if (res) {
     if (!res->is_array() || res->raw().size() != 2) res->fail("expected [width, height] in pixels");
@@ -218,6 +219,7 @@ void parse_render(const Value& v, render::RenderSettings& s, render::LightRig& r
   if (feature_spp) s.feature_spp = static_cast<int>(feature_spp->integer(0, 1 << 16));
   if (edge_spp) s.edge_spp = static_cast<int>(edge_spp->integer(0, 1 << 20));
   if (hand_spp) s.hand_spp = static_cast<int>(hand_spp->integer(0, 1 << 20));
+  if (hand_radius) s.hand_radius_px = static_cast<int>(hand_radius->integer(0, render::kMaxHandRadius));
   if (indirect) s.indirect_samples = static_cast<int>(indirect->integer(1, render::kMaxIndirectSamples));
   if (sky) s.sky_samples = static_cast<int>(sky->integer(1, render::kMaxSkySamples));
   if (edge_radius) s.edge_radius_px = static_cast<float>(edge_radius->number(Range::closed(0, 64)));

@@ -40,6 +40,8 @@ inline constexpr int kMaxIndirectSamples = 16;
 // The most sky samples at a camera vertex (RenderSettings::sky_samples), and the most at the vertex after it.
 inline constexpr int kMaxSkySamples = 64;
 inline constexpr int kSkySamplesAfterCamera = 4;
+// The widest hand_radius_px.
+inline constexpr int kMaxHandRadius = 16;
 
 struct RenderSettings {
   int width = 960, height = 540;
@@ -107,6 +109,11 @@ struct RenderSettings {
   // most of its error (the bone interiors: docs/denoising.md), while the backdrop denoises well from fewer
   // samples. Decided from the pixel's own samples, as edge_spp.
   int hand_spp = 0;
+  // With hand_spp: a pixel also takes hand_spp when a pixel centre within hand_radius_px pixels of it (a square
+  // window) sees the hand, one ray per pixel through its centre (the lens centre, mid-shutter) traced before the
+  // samples. Silhouette pixels whose first samples missed the hand keep the base count otherwise, which shows as
+  // stair-steps at 1 spp. 0: the pixel's own samples only. 0..kMaxHandRadius.
+  int hand_radius_px = 0;
   // Also fill FrameBuffers::motion (needs Renderer::set_neighbour_transforms per frame).
   bool motion_vectors = false;
 };

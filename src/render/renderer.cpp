@@ -82,11 +82,12 @@ Renderer::Renderer(const SceneGeometry& geometry, const RenderParts& parts)
   if (s.width <= 0 || s.height <= 0 || s.spp <= 0 || s.max_depth < 0 || s.max_depth > kMaxPathDepth ||
       s.edge_spp < 0 || s.hand_spp < 0 || !(s.edge_radius_px >= 0 && s.edge_radius_px <= 64) ||
       s.indirect_samples < 1 || s.indirect_samples > kMaxIndirectSamples || s.sky_samples < 1 ||
-      s.sky_samples > kMaxSkySamples)
+      s.sky_samples > kMaxSkySamples || s.hand_radius_px < 0 || s.hand_radius_px > kMaxHandRadius)
     throw std::invalid_argument("Renderer: resolution, spp must be positive, max_depth in [0, " +
                                 std::to_string(kMaxPathDepth) + "], edge_spp and hand_spp >= 0, edge_radius_px in "
                                 "[0, 64], indirect_samples in [1, " + std::to_string(kMaxIndirectSamples) + "], sky_samples in [1, " +
-                                std::to_string(kMaxSkySamples) + "]");
+                                std::to_string(kMaxSkySamples) + "], hand_radius_px in [0, " +
+                                std::to_string(kMaxHandRadius) + "]");
   if (!(s.adaptive_threshold >= 0) || !std::isfinite(s.adaptive_threshold) || s.adaptive_min_spp < 0)
     throw std::invalid_argument("Renderer: adaptive_threshold must be finite and >= 0, adaptive_min_spp >= 0");
   m.caller_instances = static_cast<int>(m.geometry.instances.size());
@@ -323,6 +324,43 @@ void Renderer::render(int frame, FrameBuffers& fb) {
   constexpr int kAdaptiveStep = 8;
   m.rays.store(0);
   m.samples.store(0);
+  // RenderSettings::hand_radius_px: whether a pixel lies within that many pixels of a pixel centre that sees the
+  // hand (one ray per pixel through its centre and the lens centre at mid-shutter, all traced before any pixel's
+  // samples, so the decision is the same for any thread count or tile order).
+  const int hand_radius = s.hand_spp > s.spp ? s.hand_radius_px : 0;
+  std::vector<uint8_t> near_hand;
+  auto find_hand = [&] {
+    const size_t w = static_cast<size_t>(s.width);
+    std::vector<uint8_t> centre(w * s.height, 0);
+    tbb::parallel_for(tbb::blocked_range<int>(0, s.height, 4), [&](const tbb::blocked_range<int>& r) {
+      uint64_t rays = 0;
+      for (int y = r.begin(); y != r.end(); ++y)
+        for (int x = 0; x < s.width; ++x) {
+          PixelSampler ps(PixelSeeds(s.seed, static_cast<uint32_t>(frame), static_cast<uint32_t>(x),
+                                     static_cast<uint32_t>(y), 3),
+                          0);
+          Imath::V3f o, d;
+          m.camera.generate_ray(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f, Imath::V2f(0.5f, 0.5f),
+                                o, d);
+          const PathResult pr = primary.trace(o, d, 0.5f, ps, m.camera.forward());
+          rays += pr.rays;
+          centre[static_cast<size_t>(y) * w + x] = pr.bone_id > 0;
+        }
+      m.rays.fetch_add(rays);
+    });
+    // Dilated by the radius (a square window): rows, then columns.
+    std::vector<uint8_t> rows(centre.size(), 0);
+    near_hand.assign(centre.size(), 0);
+    const int R = hand_radius;
+    for (int y = 0; y < s.height; ++y)
+      for (int x = 0; x < s.width; ++x)
+        for (int k = std::max(0, x - R); k <= std::min(s.width - 1, x + R) && !rows[y * w + x]; ++k)
+          rows[y * w + x] = centre[y * w + k];
+    for (int y = 0; y < s.height; ++y)
+      for (int x = 0; x < s.width; ++x)
+        for (int k = std::max(0, y - R); k <= std::min(s.height - 1, y + R) && !near_hand[y * w + x]; ++k)
+          near_hand[y * w + x] = rows[k * w + x];
+  };
 
   auto render_tile = [&](int t) {
     _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
@@ -392,9 +430,12 @@ void Renderer::render(int frame, FrameBuffers& fb) {
               if (pr.hit != first_hit || pr.instance != first_instance || pr.bone_id != first_id) mixed = true;
             }
           }
-          // RenderSettings::hand_spp: any of the pixel's spp samples saw the hand (an edge pixel takes the
-          // larger of the two counts).
-          if (i + 1 == s.spp) spp = std::max({s.spp, mixed ? s.edge_spp : 0, saw_hand ? s.hand_spp : 0});
+          // RenderSettings::hand_spp: any of the pixel's spp samples saw the hand, or (hand_radius_px) a pixel
+          // centre near it did (an edge pixel takes the larger of the two counts).
+          if (i + 1 == s.spp) {
+            saw_hand = saw_hand || (!near_hand.empty() && near_hand[static_cast<size_t>(y) * s.width + x]);
+            spp = std::max({s.spp, mixed ? s.edge_spp : 0, saw_hand ? s.hand_spp : 0});
+          }
         }
         if (feature_spp > 0) {
           // Primary-only samples for the denoiser's albedo and normal (RenderSettings::feature_spp): two
@@ -428,6 +469,7 @@ void Renderer::render(int frame, FrameBuffers& fb) {
   };
 
   auto run = [&] {
+    if (hand_radius > 0) find_hand();
     tbb::parallel_for(
         tbb::blocked_range<int>(0, tiles_x * tiles_y, 1),
         [&](const tbb::blocked_range<int>& r) {

@@ -344,6 +344,7 @@ cli edge-spp -1              | --edge-spp                                    | r
 cli hand-spp -1              | --hand-spp                                    | render $W/good.json -o $W/out --hand-spp -1
 cli indirect-samples 17      | --indirect-samples                            | render $W/good.json -o $W/out --indirect-samples 17
 cli sky-samples 0            | --sky-samples                                 | render $W/good.json -o $W/out --sky-samples 0
+cli hand-radius 17           | --hand-radius                                 | render $W/good.json -o $W/out --hand-radius 17
 cli edge-radius -1           | --edge-radius                                 | render $W/good.json -o $W/out --edge-radius -1
 cli spp -4                   | --spp                                         | render $W/good.json -o $W/out --spp -4
 cli seed -1                  | --seed                                        | render $W/good.json -o $W/out --seed -1

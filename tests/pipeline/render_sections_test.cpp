@@ -50,7 +50,7 @@ TEST(RenderSceneJson, ParsesAllSections) {
     ],
     "render": {"resolution": [320, 200], "spp": 4, "max_depth": 3, "seed": 9, "shutter": 0.25, "motion_steps": 3,
                "filter": "gaussian", "clamp": 10, "transparent": true, "material_override": "white-clay",
-               "studio_backdrop": false, "indirect_samples": 3, "sky_samples": 16}
+               "studio_backdrop": false, "indirect_samples": 3, "sky_samples": 16, "hand_radius_px": 2}
   })");
   const render::RenderParts p = parse_render_parts(j, kScene);
   EXPECT_DOUBLE_EQ(p.camera.f_stop, 2.8);
@@ -73,6 +73,7 @@ TEST(RenderSceneJson, ParsesAllSections) {
   EXPECT_FALSE(p.lights.studio_backdrop);
   EXPECT_EQ(p.settings.indirect_samples, 3);
   EXPECT_EQ(p.settings.sky_samples, 16);
+  EXPECT_EQ(p.settings.hand_radius_px, 2);
 }
 
 TEST(RenderSceneJson, EnvironmentMapResolvesAgainstSceneFile) {
@@ -105,6 +106,7 @@ TEST(RenderSceneJson, ErrorsNameTheField) {
   EXPECT_EQ(error_at(json::parse(R"({"render": {"indirect_samples": 17}})")), "/render/indirect_samples");
   EXPECT_EQ(error_at(json::parse(R"({"render": {"sky_samples": 0}})")), "/render/sky_samples");
   EXPECT_EQ(error_at(json::parse(R"({"render": {"sky_samples": 65}})")), "/render/sky_samples");
+  EXPECT_EQ(error_at(json::parse(R"({"render": {"hand_radius_px": 17}})")), "/render/hand_radius_px");
   EXPECT_EQ(error_at(json::parse(R"({"lights": {"type": "point"}})")), "/lights");
   EXPECT_EQ(error_at(json::parse(R"({"lights": [{"type": "laser"}]})")), "/lights/0/type");
   EXPECT_EQ(error_at(json::parse(R"({"lights": [{"type": "point", "position": [0, 0, 0]}]})")), "/lights/0/intensity");

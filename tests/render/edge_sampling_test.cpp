@@ -5,7 +5,8 @@
 // an edge between two static objects (same bone id, other instance) counts; the edge pixels' error
 // against a converged render falls with the extra samples; the result is the same for any thread count.
 // Hand samples (RenderSettings::hand_spp): a pixel whose samples saw a bone takes hand_spp in all, an edge
-// pixel the larger count, a static object none; every other pixel keeps its bits.
+// pixel the larger count, a static object none; every other pixel keeps its bits; with hand_radius_px the pixels
+// near the bone too.
 #include "render/renderer.h"
 #include "render_test_scenes.h"
 
@@ -171,6 +172,7 @@ TEST(EdgeSamples, SameBitsForAnyThreadCount) {
   const SceneGeometry g = edge_scene(true);
   RenderParts one = edge_parts(8, 64, 3, 1, 2.0f, 24), two = edge_parts(8, 64, 3, 2, 2.0f, 24);
   one.settings.denoise_features = two.settings.denoise_features = true;
+  one.settings.hand_radius_px = two.settings.hand_radius_px = 2;
   const FrameBuffers a = render_frame(g, one), b = render_frame(g, two);
   EXPECT_EQ(a.samples, b.samples);
   EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0);
@@ -204,6 +206,49 @@ TEST(HandSamples, PixelsThatSawTheHandTakeThemAndEveryOtherPixelIsBitIdentical) 
   std::printf("hand samples: %zu pixels, %zu of them bone interior, of %zu\n", taken, interior, plain.samples.size());
   ASSERT_GT(interior, 30u);  // measured 51 (the sphere's disc away from its silhouette)
   EXPECT_LT(taken, plain.samples.size() / 2);
+}
+
+// RenderSettings::hand_radius_px 2: a pixel also takes the hand's samples when a pixel centre within 2 px sees the
+// bone. Every pixel the own-samples rule takes is still taken; more are; none lies farther from a bone pixel than
+// the radius (+1: a pixel's stored id is its first sample's, within the filter of its centre); the rest keep their
+// bits. At 1 spp the own samples miss most of the silhouette, and the radius takes it.
+TEST(HandSamples, ARadiusAlsoTakesThePixelsBesideTheHandAndNoOthers) {
+  const SceneGeometry g = edge_scene(true);
+  for (int spp : {8, 1}) {
+    const FrameBuffers plain = render_frame(g, edge_parts(spp, 0));
+    const FrameBuffers own = render_frame(g, edge_parts(spp, 0, 1, 2, 0, 32));
+    RenderParts rp = edge_parts(spp, 0, 1, 2, 0, 32);
+    rp.settings.hand_radius_px = 2;
+    const FrameBuffers radius = render_frame(g, rp);
+    const int w = plain.width, h = plain.height;
+    size_t n_own = 0, n_radius = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const size_t i = static_cast<size_t>(y) * w + x;
+        n_own += own.samples[i] == 32u;
+        n_radius += radius.samples[i] == 32u;
+        if (own.samples[i] == 32u) {
+          EXPECT_EQ(radius.samples[i], 32u) << "spp " << spp << " pixel " << i;
+        }
+        if (radius.samples[i] == 32u) {
+          bool near_bone = false;
+          for (int dy = -3; dy <= 3; ++dy)
+            for (int dx = -3; dx <= 3; ++dx) {
+              const int u = x + dx, v = y + dy;
+              near_bone = near_bone || (u >= 0 && v >= 0 && u < w && v < h && plain.bone_id[v * w + u] == 1u);
+            }
+          EXPECT_TRUE(near_bone) << "spp " << spp << " pixel " << i << " took hand samples far from the bone";
+        } else {
+          ASSERT_EQ(radius.samples[i], static_cast<uint32_t>(spp));
+          EXPECT_EQ(std::memcmp(&plain.rgba[4 * i], &radius.rgba[4 * i], 4 * sizeof(float)), 0) << "pixel " << i;
+        }
+      }
+    std::printf("hand pixels at %d spp: own samples %zu, radius 2 %zu, of %zu\n", spp, n_own, n_radius,
+                plain.samples.size());
+    // A band about 2 px wide around the sphere's disc (measured: 8 spp 197 -> 296, 1 spp 166 -> 296).
+    EXPECT_GT(n_radius, n_own + 60) << n_radius << " vs " << n_own;
+    EXPECT_LT(n_radius, plain.samples.size() / 2);
+  }
 }
 
 TEST(HandSamples, EdgePixelsTakeTheLargerCountAndStaticObjectsNone) {
