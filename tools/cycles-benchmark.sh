@@ -82,6 +82,7 @@ sky=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1])).get('render'
 # Samples in all on the hand (render.hand_spp): the equal-quality renders only. The renders that compare the two at
 # EQUAL spp take --spp everywhere (equal_spp).
 hand=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1])).get('render',{}).get('hand_spp',0))" "$scene")
+hand_radius=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1])).get('render',{}).get('hand_radius_px',0))" "$scene")
 equal_spp=(--hand-spp 0 --edge-spp 0)
 ref_seed=$((seed + 7919))  # references use other sample sets: a test image must not share samples with its reference
 glb="$out/benchmark.glb"
@@ -234,9 +235,9 @@ if [[ "$eq_spp" -gt 0 ]]; then
   fi
 fi
 
-"$py" - "$out" "$spp" "$ref_spp" "$resolution" "$threads" "$indirect" "$sky" "$hand" <<'EOF'
+"$py" - "$out" "$spp" "$ref_spp" "$resolution" "$threads" "$indirect" "$sky" "$hand" "$hand_radius" <<'EOF'
 import json, re, sys, os, statistics as st
-out, spp, ref_spp, res, threads, indirect, sky, hand = sys.argv[1:9]
+out, spp, ref_spp, res, threads, indirect, sky, hand, hand_radius = sys.argv[1:10]
 def gt_times(name):
     return [float(m.group(2)) for m in re.finditer(r"frame (\d+) done ([0-9.]+) s", open(f"{out}/{name}.stderr").read())]
 def cy_times(name):
@@ -252,7 +253,8 @@ for r in rows:
     agg.setdefault(r["label"], []).append(r["m"])
 def mean(label, key): return st.mean(m[key] for m in agg[label])
 res_ = {"spp": int(spp), "ref_spp": int(ref_spp), "resolution": res, "threads": int(threads),
-        "indirect_samples": int(indirect), "sky_samples": int(sky), "hand_spp": int(hand), "frames": len(gt),
+        "indirect_samples": int(indirect), "sky_samples": int(sky), "hand_spp": int(hand),
+        "hand_radius_px": int(hand_radius), "frames": len(gt),
         "gt_frame_s": gt, "cycles_frame_s": cy, "gt_wall_s": wall("gt"), "cycles_wall_s": wall("cycles"),
         "gt_cpu_s": cpu("gt"), "cycles_cpu_s": cpu("cycles"), "gt_startup_cpu_s": cpu("gt-startup"),
         "cycles_startup_cpu_s": cpu("cycles-startup"), "load_average": os.getloadavg(),
@@ -308,7 +310,9 @@ if eqrows:
         c = chosen[0]
         if c["mode"] == "fixed":
             cal = next(r for r in eqrows if r["label"] == "gt-fixed-cal" and r["spp"] == c["spp"])
-            setting = f"{c['spp']} spp fixed" + (f" ({hand} on the hand)" if int(hand) > c["spp"] else "") + (
+            setting = f"{c['spp']} spp fixed" + (
+                f" ({hand} on the hand" + (f" and within {hand_radius} px of it" if int(hand_radius) > 0 else "") + ")"
+                if int(hand) > c["spp"] else "") + (
                 f", {indirect} first-bounce directions" if int(indirect) > 1 else "")
         else:
             cal = next(r for r in eqrows if r["label"] == "gt-adaptive" and r["threshold"] == c["threshold"])
