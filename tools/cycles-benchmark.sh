@@ -253,8 +253,8 @@ for r in rows:
     agg.setdefault(r["label"], []).append(r["m"])
 def mean(label, key): return st.mean(m[key] for m in agg[label])
 res_ = {"spp": int(spp), "ref_spp": int(ref_spp), "resolution": res, "threads": int(threads),
-        "indirect_samples": int(indirect), "sky_samples": int(sky), "hand_spp": int(hand),
-        "hand_radius_px": int(hand_radius), "frames": len(gt),
+        "indirect_samples": int(indirect), "sky_samples": int(sky),
+        "eq_hand_spp": int(hand), "eq_hand_radius_px": int(hand_radius),  # the equal-quality renders' (scene's) "frames": len(gt),
         "gt_frame_s": gt, "cycles_frame_s": cy, "gt_wall_s": wall("gt"), "cycles_wall_s": wall("cycles"),
         "gt_cpu_s": cpu("gt"), "cycles_cpu_s": cpu("cycles"), "gt_startup_cpu_s": cpu("gt-startup"),
         "cycles_startup_cpu_s": cpu("cycles-startup"), "load_average": os.getloadavg(),
@@ -318,6 +318,8 @@ if eqrows:
             cal = next(r for r in eqrows if r["label"] == "gt-adaptive" and r["threshold"] == c["threshold"])
             setting = f"adaptive {c['threshold']}, {c['min_spp']}-{c['spp']} spp" + (
                 f", {indirect} first-bounce directions" if int(indirect) > 1 else "")
+            if int(hand) > 0:
+                setting += f", {hand} spp on the hand" + (f" and within {hand_radius} px of it" if int(hand_radius) > 0 else "")
         if int(sky) != 4:
             setting += f", {sky} sky samples at the camera vertex"
         ge, ce = gt_times("gt-eq"), cy_times("cycles-eq")

@@ -75,9 +75,10 @@ TracingScene::TracingScene(const EmbreeDevice& device, const SceneGeometry& geom
                                 std::to_string(geometry.instances.size()) + " instances");
   RTCDevice dev = device.get();
   if (rtcGetDeviceProperty(dev, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED))
-    packet_width_ = 16;
+    native_packet_width_ = 16;
   else if (rtcGetDeviceProperty(dev, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED))
-    packet_width_ = 8;
+    native_packet_width_ = 8;
+  packet_width_ = native_packet_width_;
   mesh_scenes_.reserve(geometry.meshes.size());
   for (size_t mi = 0; mi < geometry.meshes.size(); ++mi) {
     const Mesh& mesh = geometry.meshes[mi];
@@ -395,6 +396,13 @@ void occluded_packet(const Ray* rays, int m, bool* blocked, Trace trace) {
 }
 }  // namespace
 
+void TracingScene::set_packet_width(int width) {
+  if (!(width == 1 || width == 8 || width == 16) || width > native_packet_width_)
+    throw std::invalid_argument("set_packet_width: " + std::to_string(width) + " (the device traces up to " +
+                                std::to_string(native_packet_width_) + " natively)");
+  packet_width_ = width;
+}
+
 void TracingScene::occluded_many(const Ray* rays, int n, bool* blocked) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
@@ -402,7 +410,7 @@ void TracingScene::occluded_many(const Ray* rays, int n, bool* blocked) const {
   RTCScene top = top_.get();
   for (int base = 0; base < n;) {
     const int m = n - base;
-    if (packet_width_ == 16) {
+    if (packet_width_ == 16 && m > 1) {
       const int w = std::min(16, m);
       occluded_packet<16, RTCRay16>(rays + base, w, blocked + base,
                                     [&](int* v, RTCRay16* r) { rtcOccluded16(v, top, &ctx, r); });

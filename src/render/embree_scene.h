@@ -110,6 +110,10 @@ class TracingScene {
   // occluded() for up to 16 rays at once (Embree's ray packets, 8 or 16 wide by the machine: rays from one
   // point, such as a vertex's sky samples, traverse together). blocked[i] as occluded(rays[i]).
   void occluded_many(const Ray* rays, int n, bool* blocked) const;
+  // occluded_many's packet width: 16 or 8 where the device traces that width natively, else 1. set_packet_width
+  // narrows it (tests: every width the machine has); a width the device lacks is refused.
+  int packet_width() const { return packet_width_; }
+  void set_packet_width(int width);
 
   // The Embree scene, for benchmarks that measure Embree itself (tools/bench_render).
   RTCScene top() const { return top_.get(); }
@@ -195,8 +199,8 @@ class TracingScene {
   bool deformed_set(int inst) const { return !deformed_[inst].p.empty(); }
   SurfacePoint deformed_point(int inst, unsigned prim, float b1, float b2, float time) const;
   EmbreeScene top_;
-  // occluded_many's packets: 16 or 8 where the device traces that width natively, 1 (one ray at a time) elsewhere.
-  int packet_width_ = 1;
+  int packet_width_ = 1;  // occluded_many's packets (packet_width())
+  int native_packet_width_ = 1;
 };
 
 }  // namespace gt::render

@@ -8,6 +8,7 @@
 #include "render/subsurface.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -117,6 +118,7 @@ float PathIntegrator::environment_nee_pdf(const Imath::V3f& ng, const Imath::V3f
 void PathIntegrator::environment_nee(const Bsdf& bsdf, const SurfacePoint& sp, const Imath::V3f& ng,
                                      const Imath::V3f& weight, float scale, bool clamp, const Imath::V2f* u, int n,
                                      float time, float count, float share, Imath::V3f& L, uint32_t& rays) const {
+  assert(n >= 1 && n <= 16);
   // Cosine-weighted about ng.
   Imath::V3f t, bt;
   orthonormal_basis(ng, t, bt);

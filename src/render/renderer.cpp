@@ -334,11 +334,12 @@ void Renderer::render(int frame, FrameBuffers& fb) {
     std::vector<uint8_t> centre(w * s.height, 0);
     tbb::parallel_for(tbb::blocked_range<int>(0, s.height, 4), [&](const tbb::blocked_range<int>& r) {
       uint64_t rays = 0;
-      for (int y = r.begin(); y != r.end(); ++y)
+      for (int y = r.begin(); y != r.end(); ++y) {
+        if (m.cancel && m.cancel->load(std::memory_order_relaxed)) break;  // checked per row, as the tiles
         for (int x = 0; x < s.width; ++x) {
-          PixelSampler ps(PixelSeeds(s.seed, static_cast<uint32_t>(frame), static_cast<uint32_t>(x),
-                                     static_cast<uint32_t>(y), 3),
-                          0);
+          const PixelSeeds seeds(s.seed, static_cast<uint32_t>(frame), static_cast<uint32_t>(x),
+                                 static_cast<uint32_t>(y), 3);
+          PixelSampler ps(seeds, 0);  // the sampler keeps a pointer to the seeds
           Imath::V3f o, d;
           m.camera.generate_ray(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f, Imath::V2f(0.5f, 0.5f),
                                 o, d);
@@ -346,6 +347,7 @@ void Renderer::render(int frame, FrameBuffers& fb) {
           rays += pr.rays;
           centre[static_cast<size_t>(y) * w + x] = pr.bone_id > 0;
         }
+      }
       m.rays.fetch_add(rays);
     });
     // Dilated by the radius (a square window): rows, then columns.

@@ -7,6 +7,7 @@
 
 #include <Imath/ImathEuler.h>
 
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -94,9 +95,10 @@ TEST(EmbreeScene, RejectsWrongInstanceCount) {
   EXPECT_THROW(scene.set_instance_transforms({{}}), std::invalid_argument);
 }
 
-// occluded_many (Embree's packets of the machine's width, or single rays) answers as occluded() ray by ray, for
-// any count (a partial last packet too), finite and infinite tfar, and times over the shutter of a moving instance:
-// rays from points over a floor toward a sphere that moves across them, about half of them blocked.
+// occluded_many (Embree's packets of every width the machine traces natively, and single rays) answers as
+// occluded() ray by ray, for any count (a partial last packet too), finite and infinite tfar, and times over the
+// shutter of a moving instance: rays from points over a floor toward a sphere that moves across them, about half of
+// them blocked.
 TEST(EmbreeScene, OccludedManyAnswersAsOccludedRayByRay) {
   EmbreeDevice device;
   SceneGeometry g;
@@ -104,31 +106,40 @@ TEST(EmbreeScene, OccludedManyAnswersAsOccludedRayByRay) {
   testing::add_object(g, testing::make_sphere(0.45f), testing::diffuse(0.5f));
   TracingScene scene(device, g);
   scene.set_instance_transforms({{Imath::M44d()}, {testing::translate(-0.3, 0.6, 0), testing::translate(0.3, 0.6, 0)}});
-  uint32_t state = 12345u;
-  const auto uniform = [&state] {
-    state = state * 1664525u + 1013904223u;
-    return static_cast<float>(state >> 8) / 16777216.0f;
-  };
-  int blocked_count = 0, total = 0;
-  for (int n : {1, 2, 7, 8, 9, 15, 16, 17, 37}) {
-    std::vector<Ray> rays(static_cast<size_t>(n));
-    const Imath::V3f origin(uniform() - 0.5f, 0.01f, uniform() - 0.5f);
-    for (Ray& r : rays) {
-      r.org = origin;
-      r.dir = Imath::V3f(1.6f * uniform() - 0.8f, 0.4f + uniform(), 1.6f * uniform() - 0.8f).normalized();
-      r.tfar = uniform() < 0.3f ? 0.2f + uniform() : std::numeric_limits<float>::infinity();
-      r.time = uniform();
+  const int native = scene.packet_width();
+  std::printf("native packet width %d\n", native);
+  EXPECT_THROW(scene.set_packet_width(4), std::invalid_argument);
+  for (int width : {1, 8, 16}) {
+    if (width > native) continue;
+    scene.set_packet_width(width);
+    uint32_t state = 12345u;
+    const auto uniform = [&state] {
+      state = state * 1664525u + 1013904223u;
+      return static_cast<float>(state >> 8) / 16777216.0f;
+    };
+    int blocked_count = 0, total = 0;
+    for (int n : {1, 2, 7, 8, 9, 15, 16, 17, 37}) {
+      std::vector<Ray> rays(static_cast<size_t>(n));
+      const float ox = uniform() - 0.5f, oz = uniform() - 0.5f;
+      for (Ray& r : rays) {
+        r.org = Imath::V3f(ox, 0.01f, oz);
+        const float dx = 1.6f * uniform() - 0.8f, dy = 0.4f + uniform(), dz = 1.6f * uniform() - 0.8f;
+        r.dir = Imath::V3f(dx, dy, dz).normalized();
+        const bool finite = uniform() < 0.3f;
+        r.tfar = finite ? 0.2f + uniform() : std::numeric_limits<float>::infinity();
+        r.time = uniform();
+      }
+      std::unique_ptr<bool[]> many(new bool[static_cast<size_t>(n)]);
+      scene.occluded_many(rays.data(), n, many.get());
+      for (int i = 0; i < n; ++i) {
+        EXPECT_EQ(many[i], scene.occluded(rays[static_cast<size_t>(i)])) << "width " << width << " n " << n << " ray " << i;
+        blocked_count += many[i];
+        ++total;
+      }
     }
-    std::unique_ptr<bool[]> many(new bool[static_cast<size_t>(n)]);
-    scene.occluded_many(rays.data(), n, many.get());
-    for (int i = 0; i < n; ++i) {
-      EXPECT_EQ(many[i], scene.occluded(rays[static_cast<size_t>(i)])) << "n " << n << " ray " << i;
-      blocked_count += many[i];
-      ++total;
-    }
+    EXPECT_GT(blocked_count, total / 5) << "width " << width;
+    EXPECT_LT(blocked_count, total * 4 / 5) << "width " << width;
   }
-  EXPECT_GT(blocked_count, total / 5);
-  EXPECT_LT(blocked_count, total * 4 / 5);
 }
 
 }  // namespace
