@@ -85,9 +85,9 @@ Renderer::Renderer(const SceneGeometry& geometry, const RenderParts& parts)
       s.sky_samples > kMaxSkySamples || s.hand_radius_px < 0 || s.hand_radius_px > kMaxHandRadius)
     throw std::invalid_argument("Renderer: resolution, spp must be positive, max_depth in [0, " +
                                 std::to_string(kMaxPathDepth) + "], edge_spp and hand_spp >= 0, edge_radius_px in "
-                                "[0, 64], indirect_samples in [1, " + std::to_string(kMaxIndirectSamples) + "], sky_samples in [1, " +
-                                std::to_string(kMaxSkySamples) + "], hand_radius_px in [0, " +
-                                std::to_string(kMaxHandRadius) + "]");
+                                "[0, 64], indirect_samples in [1, " + std::to_string(kMaxIndirectSamples) +
+                                "], sky_samples in [1, " + std::to_string(kMaxSkySamples) +
+                                "], hand_radius_px in [0, " + std::to_string(kMaxHandRadius) + "]");
   if (!(s.adaptive_threshold >= 0) || !std::isfinite(s.adaptive_threshold) || s.adaptive_min_spp < 0)
     throw std::invalid_argument("Renderer: adaptive_threshold must be finite and >= 0, adaptive_min_spp >= 0");
   m.caller_instances = static_cast<int>(m.geometry.instances.size());

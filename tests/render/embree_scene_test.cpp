@@ -132,7 +132,8 @@ TEST(EmbreeScene, OccludedManyAnswersAsOccludedRayByRay) {
       std::unique_ptr<bool[]> many(new bool[static_cast<size_t>(n)]);
       scene.occluded_many(rays.data(), n, many.get());
       for (int i = 0; i < n; ++i) {
-        EXPECT_EQ(many[i], scene.occluded(rays[static_cast<size_t>(i)])) << "width " << width << " n " << n << " ray " << i;
+        EXPECT_EQ(many[i], scene.occluded(rays[static_cast<size_t>(i)]))
+            << "width " << width << " n " << n << " ray " << i;
         blocked_count += many[i];
         ++total;
       }
