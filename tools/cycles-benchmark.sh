@@ -73,16 +73,21 @@ mkdir -p "$out"
 log="$out/log.txt"
 : >"$log"
 ref_spp=$((spp * ref_factor))
-max_depth=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1])).get('render',{}).get('max_depth',8))" "$scene")
-seed=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1])).get('render',{}).get('seed',1))" "$scene")
+# The scene's render.KEY (an integer), or DEFAULT.
+scene_render() {  # KEY DEFAULT
+  "$py" -c "import json,sys; print(json.load(open(sys.argv[1])).get('render',{}).get(sys.argv[2],int(sys.argv[3])))" \
+    "$scene" "$1" "$2"
+}
+max_depth=$(scene_render max_depth 8)
+seed=$(scene_render seed 1)
 # First-bounce directions per camera sample (render.indirect_samples): every gesturetrace render of the scene uses it.
-indirect=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1])).get('render',{}).get('indirect_samples',1))" "$scene")
+indirect=$(scene_render indirect_samples 1)
 # Sky samples at the camera vertex under a constant sky alone (render.sky_samples, default 4): every render uses them.
-sky=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1])).get('render',{}).get('sky_samples',4))" "$scene")
+sky=$(scene_render sky_samples 4)
 # Samples in all on the hand (render.hand_spp): the equal-quality renders only. The renders that compare the two at
 # EQUAL spp take --spp everywhere (equal_spp).
-hand=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1])).get('render',{}).get('hand_spp',0))" "$scene")
-hand_radius=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1])).get('render',{}).get('hand_radius_px',0))" "$scene")
+hand=$(scene_render hand_spp 0)
+hand_radius=$(scene_render hand_radius_px 0)
 equal_spp=(--hand-spp 0 --edge-spp 0)
 ref_seed=$((seed + 7919))  # references use other sample sets: a test image must not share samples with its reference
 glb="$out/benchmark.glb"

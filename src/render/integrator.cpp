@@ -137,10 +137,7 @@ void PathIntegrator::environment_nee(const Bsdf& bsdf, const SurfacePoint& sp, c
   // Visibility first: a third to a half of the sky samples are hidden on the presets, and the ray costs less
   // than the layered BSDF's evaluation it saves (f is 0 only below the shading normal, rare for a cosine sample).
   bool blocked[16];
-  if (m == 1)
-    blocked[0] = scene_.occluded(shadow[0]);
-  else
-    scene_.occluded_many(shadow, m, blocked);
+  scene_.occluded_many(shadow, m, blocked);  // one ray alone as occluded()
   rays += static_cast<uint32_t>(m);
   for (int k = 0; k < m; ++k) {
     if (blocked[k]) continue;

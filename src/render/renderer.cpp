@@ -318,6 +318,14 @@ void Renderer::render(int frame, FrameBuffers& fb) {
     time = motion ? sampler.next_1d() : 0.5f;
     m.camera.generate_ray(static_cast<float>(x) + 0.5f + off.x, static_cast<float>(y) + 0.5f + off.y, lens, o, d);
   };
+  // The first surface through image point (px, py), the lens centre and mid-shutter (a primary-only path): the edge
+  // probes' and the hand mask's ray.
+  auto first_surface = [&](const PixelSeeds& seeds, float px, float py) {
+    PixelSampler ps(seeds, 0);
+    Imath::V3f o, d;
+    m.camera.generate_ray(px, py, Imath::V2f(0.5f, 0.5f), o, d);
+    return primary.trace(o, d, 0.5f, ps, m.camera.forward());
+  };
   const float probe_px = s.edge_radius_px;
   const bool adaptive = s.adaptive_threshold > 0;
   const int min_spp = adaptive_min_samples(s);
@@ -339,11 +347,7 @@ void Renderer::render(int frame, FrameBuffers& fb) {
         for (int x = 0; x < s.width; ++x) {
           const PixelSeeds seeds(s.seed, static_cast<uint32_t>(frame), static_cast<uint32_t>(x),
                                  static_cast<uint32_t>(y), 3);
-          PixelSampler ps(seeds, 0);  // the sampler keeps a pointer to the seeds
-          Imath::V3f o, d;
-          m.camera.generate_ray(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f, Imath::V2f(0.5f, 0.5f),
-                                o, d);
-          const PathResult pr = primary.trace(o, d, 0.5f, ps, m.camera.forward());
+          const PathResult pr = first_surface(seeds, static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
           rays += pr.rays;
           centre[static_cast<size_t>(y) * w + x] = pr.bone_id > 0;
         }
@@ -423,11 +427,8 @@ void Renderer::render(int frame, FrameBuffers& fb) {
           if (i + 1 == s.spp && !mixed && probe_px > 0 && s.edge_spp > s.spp) {
             const float dx[4] = {probe_px, -probe_px, 0, 0}, dy[4] = {0, 0, probe_px, -probe_px};
             for (int k = 0; k < 4 && !mixed; ++k) {
-              PixelSampler ps(seeds, 0);
-              Imath::V3f po, pd;
-              m.camera.generate_ray(static_cast<float>(x) + 0.5f + dx[k], static_cast<float>(y) + 0.5f + dy[k],
-                                    Imath::V2f(0.5f, 0.5f), po, pd);
-              const PathResult pr = primary.trace(po, pd, 0.5f, ps, m.camera.forward());
+              const PathResult pr =
+                  first_surface(seeds, static_cast<float>(x) + 0.5f + dx[k], static_cast<float>(y) + 0.5f + dy[k]);
               rays += pr.rays;
               if (pr.hit != first_hit || pr.instance != first_instance || pr.bone_id != first_id) mixed = true;
             }
